@@ -1,0 +1,8 @@
+# swirl_aero: geometry, panels, lattices, lifting lines, particle wake. Depends on Eigen and
+# OpenMP only: it never includes Simbody, multibody/ or coupling/ headers.
+add_library(swirl_aero
+  src/airfoil.cpp
+)
+target_include_directories(swirl_aero PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(swirl_aero PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+swirl_warnings(swirl_aero)

@@ -1,0 +1,277 @@
+// The `swirl` program: one command line over the whole solver.
+//   exit 0  success
+//   exit 2  bad input (case file, command line, data file); nothing computed or written
+//   exit 1  failure during the run, with what, when and where; or an internal error
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/matrix_pencil.hpp"
+#include "swirl/coupling/schema.hpp"
+#include "swirl/coupling/time_history.hpp"
+#include "swirl/coupling/version.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using swirl::InputError;
+
+// Options shared by the commands that take a case file.
+struct CaseArgs {
+  std::string file;
+  std::vector<std::string> sets;
+  std::string out;
+  int threads = 0;
+  bool quiet = false;
+
+  void attach(CLI::App* cmd) {
+    cmd->add_option("CASE", file, "case file (YAML)")->required();
+    cmd->add_option("--set", sets, "override one case value: key.path=value (repeatable)");
+    cmd->add_option("--out", out, "output folder (replaces output.dir)");
+    cmd->add_option("--threads", threads, "OpenMP threads")->check(CLI::Range(1, 1024));
+    cmd->add_flag("-q,--quiet", quiet, "no progress on stderr");
+  }
+
+  swirl::caseio::Case load() const {
+    std::vector<std::string> all = sets;
+    if (!out.empty()) all.push_back("output.dir=" + out);
+    if (threads > 0) omp_set_num_threads(threads);
+    return swirl::caseio::Case::load(file, all);
+  }
+};
+
+[[noreturn]] void not_available(const std::string& command, const std::string& what) {
+  throw InputError(fmt::format("'swirl {}' is not available yet: it needs {}, which this build does "
+                               "not have (the case file itself is valid)", command, what));
+}
+
+std::pair<double, double> parse_band(const std::string& text) {
+  const auto colon = text.find(':');
+  double a = 0, b = 0;
+  try {
+    if (colon == std::string::npos) throw std::invalid_argument("no colon");
+    std::size_t ia = 0, ib = 0;
+    a = std::stod(text.substr(0, colon), &ia);
+    b = std::stod(text.substr(colon + 1), &ib);
+    if (ia != colon || ib != text.size() - colon - 1) throw std::invalid_argument("junk");
+  } catch (const std::exception&) {
+    throw InputError(fmt::format("--band {}: expected FMIN:FMAX in Hz", text));
+  }
+  if (!(a >= 0 && b > a)) throw InputError(fmt::format("--band {}: needs 0 <= FMIN < FMAX", text));
+  return {a, b};
+}
+
+struct MpeArgs {
+  std::string file;
+  std::vector<std::string> columns;
+  std::string time_column;
+  std::optional<double> t0, t1;
+  std::optional<int> modes;
+  std::string band;
+  double threshold = 1e-3;
+  double pencil = 1.0 / 3.0;
+  bool json = false;
+};
+
+int run_mpe(const MpeArgs& a) {
+  const swirl::TimeHistory h = swirl::read_csv(a.file);
+  const int tcol = a.time_column.empty() ? 0 : h.column(a.time_column, a.file);
+  std::vector<int> cols;
+  for (const auto& c : a.columns) {
+    const int idx = h.column(c, a.file);
+    if (idx == tcol) throw InputError(fmt::format("{}: column '{}' is the time column", a.file, c));
+    cols.push_back(idx);
+  }
+  const Eigen::VectorXd t_all = h.data.col(tcol);
+  Eigen::Index first = 0, last = t_all.size();
+  if (a.t0) while (first < last && t_all(first) < *a.t0 - 1e-12) ++first;
+  if (a.t1) while (last > first && t_all(last - 1) > *a.t1 + 1e-12) --last;
+  const Eigen::Index n = last - first;
+  if (n < 2) throw InputError(fmt::format("{}: no samples between --t0 and --t1", a.file));
+  const Eigen::VectorXd t = t_all.segment(first, n);
+  const double dt = swirl::uniform_step(t, a.file);
+  Eigen::MatrixXd y(n, static_cast<Eigen::Index>(cols.size()));
+  for (std::size_t c = 0; c < cols.size(); ++c) {
+    y.col(static_cast<Eigen::Index>(c)) = h.data.col(cols[c]).segment(first, n);
+    const double lo = y.col(static_cast<Eigen::Index>(c)).minCoeff();
+    const double hi = y.col(static_cast<Eigen::Index>(c)).maxCoeff();
+    if (!(hi - lo > 1e-14 * std::max({1.0, std::fabs(lo), std::fabs(hi)})))
+      throw InputError(fmt::format("{}: column '{}' is constant in the window", a.file, a.columns[c]));
+  }
+  swirl::stability::PencilOptions opt;
+  opt.modes = a.modes;
+  opt.threshold = a.threshold;
+  opt.pencil_fraction = a.pencil;
+  if (!a.band.empty()) opt.band = parse_band(a.band);
+  swirl::stability::PencilResult r;
+  try {
+    r = swirl::stability::matrix_pencil(y, dt, opt);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", a.file, e.what()));
+  }
+  if (a.json) {
+    nlohmann::json j;
+    j["modes"] = nlohmann::json::array();
+    for (const auto& m : r.modes) {
+      nlohmann::json jm;
+      jm["frequency_hz"] = m.frequency_hz;
+      jm["damped_frequency_hz"] = m.damped_frequency_hz;
+      jm["damping_ratio"] = m.damping_ratio;
+      jm["amplitude"] = m.amplitude[0];
+      jm["phase_rad"] = m.phase_rad[0];
+      jm["confidence"] = m.confidence;
+      jm["pole_spread"] = m.pole_spread;
+      for (std::size_t c = 0; c < cols.size(); ++c) {
+        jm["amplitudes"][a.columns[c]] = m.amplitude[c];
+        jm["phases_rad"][a.columns[c]] = m.phase_rad[c];
+      }
+      j["modes"].push_back(jm);
+    }
+    j["fit_residual"] = r.fit_residual;
+    j["order"] = r.order;
+    j["pencil"] = r.pencil;
+    j["samples"] = n;
+    j["dt_s"] = dt;
+    j["t_first_s"] = t(0);
+    j["columns"] = a.columns;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::string names;
+  for (const auto& c : a.columns) names += (names.empty() ? "" : ", ") + c;
+  fmt::print("# matrix pencil of {} [{}]: {} samples, dt = {:.6g} s, t = {:.6g} .. {:.6g} s\n", a.file,
+             names, n, dt, t(0), t(n - 1));
+  fmt::print("# order {} poles, pencil parameter {}, fit residual {:.3e}\n", r.order, r.pencil, r.fit_residual);
+  fmt::print("# phase at t = {:.6g} s; amplitude in the column's unit\n", t(0));
+  fmt::print("{:>4} {:>14} {:>14} {:>14} {:>10}", "mode", "frequency_hz", "damping_ratio",
+             "damped_freq_hz", "confidence");
+  for (const auto& c : a.columns) fmt::print(" {:>16} {:>12}", "amplitude[" + c + "]", "phase_rad");
+  fmt::print("\n");
+  int k = 1;
+  for (const auto& m : r.modes) {
+    fmt::print("{:>4} {:>14.6f} {:>14.6f} {:>14.6f} {:>10.3f}", k++, m.frequency_hz, m.damping_ratio,
+               m.damped_frequency_hz, m.confidence);
+    for (std::size_t c = 0; c < cols.size(); ++c) fmt::print(" {:>16.6e} {:>12.6f}", m.amplitude[c], m.phase_rad[c]);
+    fmt::print("\n");
+  }
+  if (r.modes.empty()) fmt::print("# no oscillatory mode found\n");
+  return 0;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"Swirl: mid-fidelity aeroelastic solver for wing-propeller systems.\n"
+               "Exit codes: 0 success, 2 bad input (nothing computed), 1 failure during the run."};
+  app.set_version_flag("--version", fmt::format("swirl {} (commit {})", swirl::version(), swirl::git_commit()));
+  app.require_subcommand(1);
+
+  CaseArgs run_a, modes_a, trim_a, sweep_a, pk_a, check_a;
+  auto* run_cmd = app.add_subcommand("run", "one time-domain simulation -> history.csv, loads.csv, run.json");
+  run_a.attach(run_cmd);
+  auto* modes_cmd = app.add_subcommand("modes", "structural modes with rotor spin -> modes.csv");
+  modes_a.attach(modes_cmd);
+  std::string rpm_range;
+  modes_cmd->add_option("--rpm", rpm_range, "A:B:STEP rotor speeds for a Campbell diagram -> campbell.csv");
+  auto* trim_cmd = app.add_subcommand("trim", "propeller collective for the trim condition -> trim.json");
+  trim_a.attach(trim_cmd);
+  auto* sweep_cmd = app.add_subcommand("sweep", "flutter sweep over speed -> sweep.csv, flutter.json");
+  sweep_a.attach(sweep_cmd);
+  int jobs = 1;
+  sweep_cmd->add_option("-j,--jobs", jobs, "speeds run in parallel processes")->check(CLI::Range(1, 256));
+  auto* pk_cmd = app.add_subcommand("pk", "frequency-domain p-k flutter -> pk.csv, pk.json");
+  pk_a.attach(pk_cmd);
+  std::string pk_speeds;
+  pk_cmd->add_option("--speeds", pk_speeds, "A:B:STEP speeds in m/s");
+  auto* check_cmd = app.add_subcommand("check", "validate a case file and print the resolved case (JSON)");
+  check_a.attach(check_cmd);
+
+  MpeArgs mpe;
+  auto* mpe_cmd = app.add_subcommand("mpe", "matrix pencil on a time history (CSV) -> table on stdout");
+  mpe_cmd->add_option("FILE", mpe.file, "CSV file with a header row")->required();
+  mpe_cmd->add_option("--column", mpe.columns, "channel(s) to analyse; several share the poles")->required();
+  mpe_cmd->add_option("--time", mpe.time_column, "time column (default: the first column)");
+  mpe_cmd->add_option("--t0", mpe.t0, "skip samples before this time (s)");
+  mpe_cmd->add_option("--t1", mpe.t1, "skip samples after this time (s)");
+  mpe_cmd->add_option("--modes", mpe.modes, "number of modes K to fit (order 2K); default: from the singular values")
+      ->check(CLI::Range(1, 500));
+  mpe_cmd->add_option("--band", mpe.band, "FMIN:FMAX in Hz: report modes in this band only");
+  mpe_cmd->add_option("--threshold", mpe.threshold, "relative singular-value threshold for the order (default 1e-3)")
+      ->check(CLI::Range(1e-15, 0.999));
+  mpe_cmd->add_option("--pencil", mpe.pencil, "pencil parameter as a fraction of the samples, 1/3 .. 1/2")
+      ->check(CLI::Range(1.0 / 3.0 - 1e-9, 0.5 + 1e-9));
+  mpe_cmd->add_flag("--json", mpe.json, "print JSON instead of a table");
+
+  bool markdown = false;
+  auto* schema_cmd = app.add_subcommand("schema", "every case key with type, unit, default and meaning");
+  schema_cmd->add_flag("--markdown", markdown, "as a Markdown table");
+  bool bench_json = false;
+  auto* bench_cmd = app.add_subcommand("bench", "kernel, fast-summation and end-to-end benchmarks");
+  bench_cmd->add_flag("--json", bench_json, "print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    throw InputError(e.what());
+  }
+
+  if (*mpe_cmd) return run_mpe(mpe);
+  if (*schema_cmd) {
+    std::cout << (markdown ? swirl::caseio::schema_markdown() : swirl::caseio::schema_text());
+    return 0;
+  }
+  if (*check_cmd) {
+    const auto c = check_a.load();
+    std::cout << c.to_json().dump(2) << "\n";
+    return 0;
+  }
+  if (*bench_cmd) not_available("bench", "the fast induced-velocity summation");
+  if (*run_cmd) {
+    run_a.load();
+    not_available("run", "the time-marching aerodynamics and coupling");
+  }
+  if (*modes_cmd) {
+    modes_a.load();
+    not_available("modes", "the structural model");
+  }
+  if (*trim_cmd) {
+    trim_a.load();
+    not_available("trim", "the propeller aerodynamics");
+  }
+  if (*sweep_cmd) {
+    sweep_a.load();
+    not_available("sweep", "the coupled time marching");
+  }
+  if (*pk_cmd) {
+    pk_a.load();
+    not_available("pk", "the structural modes and strip-theory aerodynamics");
+  }
+  throw std::logic_error("no command handled");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const swirl::InputError& e) {
+    std::fflush(stdout);
+    std::cerr << "swirl: error: " << e.what() << "\n";
+    return 2;
+  } catch (const swirl::RunError& e) {
+    std::fflush(stdout);
+    std::cerr << "swirl: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::fflush(stdout);
+    std::cerr << "swirl: internal error: " << e.what() << " (this is a bug in swirl; please report it)\n";
+    return 1;
+  }
+}

@@ -1,0 +1,59 @@
+#pragma once
+// Matrix-pencil estimation of modal frequency and damping from uniformly sampled time histories
+// (Hua & Sarkar 1990; Sarkar & Pereira 1995).
+//
+// Model:   y_c(t_k) = sum_m R_cm z_m^k,   z_m = exp(s_m dt),   t_k = t_first + k dt,
+// for channels c sharing the poles s_m. For a conjugate pair s = -zeta w_n +/- i w_n sqrt(1-zeta^2)
+//          y_c(t) = A_c exp(-zeta w_n (t - t_first)) cos(w_d (t - t_first) + phi_c),
+//          A_c = 2 |R_cm|, phi_c = arg R_cm.
+// Steps: each channel, scaled by its rms, fills a Hankel matrix (N - L) x (L + 1) with pencil
+// parameter L; the channels' matrices are stacked; SVD; the first M right singular vectors V
+// (order M from the singular values above threshold * sigma_max, or M = 2 K for K requested
+// modes); the poles are the eigenvalues of the least-squares solution A of V1 A = V2 (V without
+// its last / first row); residues by least squares on the Vandermonde matrix of the poles.
+// Reported: oscillatory poles (Im z > 0, hence below Nyquist), sorted by frequency:
+//   frequency_hz = |s| / (2 pi)          undamped natural frequency
+//   damped_frequency_hz = Im(s) / (2 pi)
+//   damping_ratio = -Re(s) / |s|         negative for a growing mode
+// Real poles (offsets, drifts, divergence) take part in the fit but are not listed.
+// Confidence: the poles are re-estimated with the pencil parameter at N/3 and N/2 and with the
+// window shortened by 10 % at its start; pole_spread = the largest |s' - s| / |s| of the nearest
+// re-estimated pole; confidence = exp(-pole_spread / 0.01) (1: stable, 0.37: moved by 1 %).
+#include <Eigen/Dense>
+
+#include <complex>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace swirl::stability {
+
+struct PencilOptions {
+  std::optional<int> modes;          ///< K physical modes (order 2K); empty: from singular values
+  double threshold = 1e-3;           ///< singular values above threshold * sigma_max are kept
+  double pencil_fraction = 1.0 / 3;  ///< L / N, within [1/3, 1/2]
+  std::optional<std::pair<double, double>> band;  ///< keep modes with frequency in [fmin, fmax] Hz
+  bool estimate_confidence = true;
+};
+
+struct PencilMode {
+  double frequency_hz = 0, damped_frequency_hz = 0, damping_ratio = 0;
+  std::vector<double> amplitude;   ///< per channel, in the channel's unit
+  std::vector<double> phase_rad;   ///< per channel, at the first sample of the window
+  double pole_spread = 0, confidence = 1;
+  std::complex<double> s;          ///< continuous-time pole, 1/s
+};
+
+struct PencilResult {
+  std::vector<PencilMode> modes;   ///< sorted by frequency
+  double fit_residual = 0;         ///< rms over channels of ||y - fit|| / ||y|| (all poles)
+  int order = 0;                   ///< number of poles M
+  int pencil = 0;                  ///< pencil parameter L
+  std::vector<double> singular_values;  ///< normalised by the largest
+};
+
+/// y: N samples x C channels, sampled every dt seconds. Throws InputError on unusable data
+/// (too few samples, a constant or non-finite channel, a bad option).
+PencilResult matrix_pencil(const Eigen::MatrixXd& y, double dt, const PencilOptions& options = {});
+
+}  // namespace swirl::stability

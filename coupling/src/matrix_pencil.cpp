@@ -1,0 +1,166 @@
+#include "swirl/coupling/matrix_pencil.hpp"
+
+#include "swirl/coupling/errors.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace swirl::stability {
+namespace {
+
+using cd = std::complex<double>;
+
+struct Poles {
+  std::vector<cd> z;
+  std::vector<double> sigma;  // normalised singular values
+};
+
+// Poles of the stacked pencil for channels already scaled to unit rms.
+// order > 0: that many poles; order == 0: from the singular values above threshold.
+Poles pencil_poles(const Eigen::MatrixXd& y, int L, int order, double threshold) {
+  const int N = static_cast<int>(y.rows());
+  const int C = static_cast<int>(y.cols());
+  const int rows = N - L;
+  Eigen::MatrixXd H(static_cast<Eigen::Index>(rows) * C, L + 1);
+  for (int c = 0; c < C; ++c)
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j <= L; ++j) H(static_cast<Eigen::Index>(c) * rows + i, j) = y(i + j, c);
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeThinV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  Poles p;
+  const double smax = sv(0);
+  for (Eigen::Index i = 0; i < sv.size(); ++i) p.sigma.push_back(sv(i) / smax);
+  int M = 0;
+  if (order > 0) {
+    M = order;
+  } else {
+    for (double s : p.sigma)
+      if (s > threshold) ++M;
+  }
+  M = std::min(M, L);
+  if (M < 1) return p;
+  const Eigen::MatrixXd V = svd.matrixV().leftCols(M);
+  const Eigen::MatrixXd V1 = V.topRows(L);
+  const Eigen::MatrixXd V2 = V.bottomRows(L);
+  const Eigen::MatrixXd A = V1.colPivHouseholderQr().solve(V2);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, false);
+  if (es.info() != Eigen::Success) throw RunError("matrix pencil: the eigenvalue solver failed");
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) p.z.push_back(es.eigenvalues()(i));
+  return p;
+}
+
+cd to_s(cd z, double dt) { return std::log(z) / dt; }
+
+}  // namespace
+
+PencilResult matrix_pencil(const Eigen::MatrixXd& y_in, double dt, const PencilOptions& opt) {
+  const int N = static_cast<int>(y_in.rows());
+  const int C = static_cast<int>(y_in.cols());
+  if (C < 1) throw InputError("matrix pencil: no channel given");
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("matrix pencil: the time step must be > 0");
+  if (!(opt.pencil_fraction >= 1.0 / 3 - 1e-12 && opt.pencil_fraction <= 0.5 + 1e-12))
+    throw InputError("matrix pencil: the pencil fraction must lie in [1/3, 1/2]");
+  if (!(opt.threshold > 0.0 && opt.threshold < 1.0))
+    throw InputError("matrix pencil: the singular-value threshold must lie in (0, 1)");
+  if (opt.modes && *opt.modes < 1) throw InputError("matrix pencil: --modes must be >= 1");
+  const int order = opt.modes ? 2 * *opt.modes : 0;
+  const int min_samples = opt.modes ? std::max(12, 4 * (order + 1)) : 12;
+  if (N < min_samples)
+    throw InputError(fmt::format("matrix pencil: {} samples are too few{}; at least {} are needed", N,
+                                 opt.modes ? fmt::format(" for {} modes", *opt.modes) : "", min_samples));
+
+  Eigen::MatrixXd y = y_in;
+  std::vector<double> scale(C);
+  for (int c = 0; c < C; ++c) {
+    if (!y.col(c).allFinite()) throw InputError(fmt::format("matrix pencil: channel {} has non-finite values", c + 1));
+    const double lo = y.col(c).minCoeff(), hi = y.col(c).maxCoeff();
+    if (!(hi - lo > 1e-14 * std::max(1.0, std::max(std::fabs(lo), std::fabs(hi)))))
+      throw InputError(fmt::format("matrix pencil: channel {} is constant", c + 1));
+    scale[c] = std::sqrt(y.col(c).squaredNorm() / N);
+    y.col(c) /= scale[c];
+  }
+
+  const int L = static_cast<int>(std::lround(opt.pencil_fraction * N));
+  const int fixed = opt.modes ? order : 0;
+  Poles base = pencil_poles(y, L, fixed, opt.threshold);
+
+  PencilResult out;
+  out.pencil = L;
+  out.order = static_cast<int>(base.z.size());
+  out.singular_values = base.sigma;
+  // drop poles at the origin (no continuous-time counterpart)
+  std::vector<cd> z;
+  for (cd zz : base.z)
+    if (std::abs(zz) > 1e-300) z.push_back(zz);
+  const int M = static_cast<int>(z.size());
+  if (M == 0) return out;
+
+  // residues: Z R = y with Z(k, m) = z_m^k, least squares, all channels at once (original units)
+  Eigen::MatrixXcd Z(N, M);
+  for (int m = 0; m < M; ++m) {
+    cd p(1.0, 0.0);
+    for (int k = 0; k < N; ++k) {
+      Z(k, m) = p;
+      p *= z[m];
+    }
+  }
+  const Eigen::MatrixXcd Y = y_in.cast<cd>();
+  const auto qr = Z.colPivHouseholderQr();
+  const Eigen::MatrixXcd R = qr.solve(Y);
+  const Eigen::MatrixXd fit = (Z * R).real();
+  double res2 = 0.0;
+  for (int c = 0; c < C; ++c)
+    res2 += (fit.col(c) - y_in.col(c)).squaredNorm() / y_in.col(c).squaredNorm();
+  out.fit_residual = std::sqrt(res2 / C);
+
+  // the variants used for the confidence estimate
+  std::vector<std::vector<cd>> variants;
+  if (opt.estimate_confidence) {
+    const int shift = std::max(1, static_cast<int>(std::lround(0.1 * N)));
+    const Eigen::MatrixXd tail = y.bottomRows(N - shift);
+    const std::vector<std::pair<const Eigen::MatrixXd*, int>> runs = {
+        {&y, static_cast<int>(std::lround(N / 3.0))},
+        {&y, static_cast<int>(std::lround(N / 2.0))},
+        {&tail, static_cast<int>(std::lround(opt.pencil_fraction * (N - shift)))}};
+    for (const auto& [data, Lv] : runs) {
+      if (Lv == L && data == &y) continue;
+      Poles v = pencil_poles(*data, Lv, fixed, opt.threshold);
+      variants.push_back(v.z);
+    }
+  }
+
+  for (int m = 0; m < M; ++m) {
+    if (!(z[m].imag() > 0.0)) continue;
+    const cd s = to_s(z[m], dt);
+    PencilMode mode;
+    mode.s = s;
+    mode.frequency_hz = std::abs(s) / (2.0 * std::numbers::pi);
+    mode.damped_frequency_hz = s.imag() / (2.0 * std::numbers::pi);
+    mode.damping_ratio = -s.real() / std::abs(s);
+    if (opt.band && (mode.frequency_hz < opt.band->first || mode.frequency_hz > opt.band->second))
+      continue;
+    for (int c = 0; c < C; ++c) {
+      mode.amplitude.push_back(2.0 * std::abs(R(m, c)));
+      mode.phase_rad.push_back(std::arg(R(m, c)));
+    }
+    double spread = 0.0;
+    for (const auto& v : variants) {
+      double best = std::numeric_limits<double>::infinity();
+      for (cd zv : v)
+        if (zv.imag() > 0.0) best = std::min(best, std::abs(to_s(zv, dt) - s) / std::abs(s));
+      spread = std::max(spread, best);
+    }
+    mode.pole_spread = spread;
+    mode.confidence = std::isfinite(spread) ? std::exp(-spread / 0.01) : 0.0;
+    out.modes.push_back(std::move(mode));
+  }
+  std::sort(out.modes.begin(), out.modes.end(),
+            [](const PencilMode& a, const PencilMode& b) { return a.frequency_hz < b.frequency_hz; });
+  return out;
+}
+
+}  // namespace swirl::stability

@@ -1,0 +1,57 @@
+#include "swirl/coupling/output.hpp"
+
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/version.hpp"
+#include "swirl/multibody/simbody_info.hpp"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+namespace swirl::output {
+
+void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
+  std::error_code ec;
+  if (path.has_parent_path()) {
+    std::filesystem::create_directories(path.parent_path(), ec);
+    if (ec) throw RunError(fmt::format("cannot create the folder {}: {}", path.parent_path().string(), ec.message()));
+  }
+  const std::filesystem::path tmp = path.string() + fmt::format(".tmp{}", static_cast<long>(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.flush();
+    if (!out) {
+      std::filesystem::remove(tmp, ec);
+      throw RunError(fmt::format("cannot write {}", path.string()));
+    }
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw RunError(fmt::format("cannot write {}: {}", path.string(), ec.message()));
+  }
+}
+
+nlohmann::json run_json(const caseio::Case& c, const RunInfo& info) {
+  nlohmann::json j;
+  j["swirl_version"] = version();
+  j["git_commit"] = git_commit();
+  j["simbody_version"] = multibody::simbody_version();
+  j["case_file"] = c.file();
+  j["command_line"] = info.command_line;
+  j["threads"] = info.threads;
+  j["wall_time_s"] = info.wall_time_s;
+  j["case"] = c.to_json();
+  for (const auto& [k, v] : info.extra.items()) j[k] = v;
+  return j;
+}
+
+void write_run_json(const std::filesystem::path& dir, const caseio::Case& c, const RunInfo& info) {
+  write_file_atomic(dir / "run.json", run_json(c, info).dump(2) + "\n");
+}
+
+}  // namespace swirl::output
