@@ -20,11 +20,11 @@ endfunction()
 
 swirl_test(test_aero SOURCES test_airfoil.cpp LIBS swirl_aero)
 
-
-
-
 # Module direction: aero never sees Simbody, multibody or coupling; multibody never sees aero or
 # coupling. The targets enforce it at link time; this test also checks every #include.
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}
          -P ${CMAKE_SOURCE_DIR}/cmake/CheckLayering.cmake)
 set_tests_properties(layering PROPERTIES LABELS unit)
+swirl_test(test_case SOURCES test_case.cpp test_cli.cpp LIBS swirl_coupling)
+add_dependencies(test_case swirl)
+swirl_test(test_stability SOURCES test_matrix_pencil.cpp LIBS swirl_coupling)

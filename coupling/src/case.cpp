@@ -101,17 +101,22 @@ public:
     for (const auto* opt : kids) {
       const std::string key = leaf(opt->path);
       const std::string sub = path.empty() ? key : path + "." + key;
-      YAML::Node child = (node && node.IsMap()) ? node[key] : YAML::Node();
-      if (child && !child.IsNull()) {
-        YAML::Node key_node;
+      YAML::Node child, key_node;
+      bool found = false;
+      if (node && node.IsMap())
         for (auto it = node.begin(); it != node.end(); ++it)
-          if (it->first.Scalar() == key) key_node = it->first;
+          if (it->first.IsScalar() && it->first.Scalar() == key) {
+            key_node.reset(it->first);
+            child.reset(it->second);
+            found = true;
+          }
+      if (found && !child.IsNull()) {
         const std::string kloc = where(sub, key_node);
         c_.where_[sub] = kloc;
+        c_.given_[sub] = true;
         value(*opt, child, sub, kloc);
-      } else if (child && child.IsNull() && node && node.IsMap() && node[key].IsDefined() &&
-                 opt->kind != Kind::Section) {
-        fail(where(sub, child), sub, "has no value");
+      } else if (found && opt->kind != Kind::Section) {
+        fail(where(sub, key_node), sub, "has no value");
       } else if (opt->required) {
         fail(loc, sub, fmt::format("missing (required{}: {})",
                                    path.empty() ? "" : " in '" + path + "'", opt->meaning));
@@ -451,11 +456,9 @@ void cross_checks(const Case& c) {
   if (wing) {
     const std::size_t nsec = c.count("wing.sections");
     if (nsec > 0) {
-      for (const char* k : {"wing.chord", "wing.twist", "wing.sweep"})
-        if (c.where(k).find("(default)") == std::string::npos && c.has(k))
+      for (const char* k : {"wing.chord", "wing.twist", "wing.sweep", "wing.planform", "wing.x_le"})
+        if (c.given(k))
           c.fail(k, "not allowed together with 'wing.sections' (give chord, twist and x_le per section)");
-      if (c.text("wing.planform") != "rectangular" && c.where("wing.planform").find("(default)") == std::string::npos)
-        c.fail("wing.planform", "not allowed together with 'wing.sections'");
       if (nsec < 2) c.fail("wing.sections", "needs at least 2 sections (root and tip)");
       const double b = c.real("wing.semi_span");
       double prev = -1.0;
@@ -486,8 +489,8 @@ void cross_checks(const Case& c) {
   for (std::size_t i = 0; i < nprop; ++i) {
     const std::string p = fmt::format("propellers.{}", i);
     if (wing) {
-      if (!c.has(p + ".span_fraction")) c.fail(p, fmt::format("missing key '{}.span_fraction' (the pylon station on the wing)", p));
       if (c.has(p + ".hub")) c.fail(p + ".hub", "a propeller on a wing is placed by span_fraction, not hub");
+      if (!c.has(p + ".span_fraction")) c.fail(p, fmt::format("missing key '{}.span_fraction' (the pylon station on the wing)", p));
     } else {
       if (!c.has(p + ".hub")) c.fail(p, fmt::format("missing key '{}.hub' (an isolated propeller needs its hub position)", p));
       if (c.has(p + ".span_fraction")) c.fail(p + ".span_fraction", "there is no wing; place the propeller with hub");
@@ -572,6 +575,8 @@ Case Case::parse(const std::string& text, const std::string& origin,
 Case Case::load(const std::string& file, const std::vector<std::string>& overrides) {
   return parse(read_file(file), file, overrides);
 }
+
+bool Case::given(std::string_view path) const { return given_.count(path) > 0; }
 
 bool Case::has(std::string_view path) const {
   return values_.count(path) || sections_.count(path) || lists_.count(path);

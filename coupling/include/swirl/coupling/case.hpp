@@ -29,6 +29,7 @@ public:
                     const std::vector<std::string>& overrides = {});
 
   bool has(std::string_view path) const;          ///< value given or defaulted, or section present
+  bool given(std::string_view path) const;        ///< written in the file or by --set (not a default)
   std::size_t count(std::string_view list_path) const;  ///< items in a list (0 when absent)
 
   double real(std::string_view path) const;
@@ -62,6 +63,7 @@ private:
   std::map<std::string, std::size_t, std::less<>> lists_;
   std::map<std::string, bool, std::less<>> sections_;
   std::map<std::string, std::string, std::less<>> where_;
+  std::map<std::string, bool, std::less<>> given_;
 };
 
 /// Levenshtein distance, for "did you mean".

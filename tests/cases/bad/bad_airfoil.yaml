@@ -1,0 +1,7 @@
+case: bad
+flow: {speed: 30.0}
+time: {dt: 0.001, steps: 10}
+wing: {semi_span: 4.0, chord: 1.0, airfoil: NACA00X2}
+# expect: :4:
+# expect: key 'wing.airfoil'
+# expect: NACA

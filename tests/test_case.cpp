@@ -1,0 +1,102 @@
+// Case files: defaults resolved from the schema, typed access, cross-key rules.
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/schema.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+using swirl::InputError;
+using swirl::caseio::Case;
+
+namespace {
+const char* kWing = R"(flow: {speed: 30.0, alpha: 5.0}
+time: {dt: 0.01, steps: 100}
+wing:
+  semi_span: 4.0
+  chord: 1.0
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    Case::parse(text, "t.yaml", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("defaults are filled from the schema and angles convert to radians", "[unit]") {
+  const Case c = Case::parse(kWing, "wing_ar8.yaml");
+  CHECK(c.name() == "wing_ar8");                       // from the file name
+  CHECK(c.text("output.dir") == "out/wing_ar8");
+  CHECK(c.real("flow.density") == 1.225);
+  CHECK(c.radians("flow.alpha") == Approx(5.0 * std::numbers::pi / 180.0).epsilon(1e-15));
+  CHECK(c.text("wing.root") == "symmetry");
+  CHECK(c.integer("wing.aero_mesh.spanwise") == 24);
+  CHECK(c.text("coupling.acceleration") == "iqn-ils");
+  CHECK(c.boolean("wake.particles"));
+  CHECK_FALSE(c.has("wing.structure"));              // absent optional section: rigid wing
+  CHECK(c.count("propellers") == 0);
+  CHECK(c.given("wing.chord"));
+  CHECK_FALSE(c.given("wing.twist"));
+  const auto j = c.to_json();
+  CHECK(j["wing"]["aero_mesh"]["model"] == "panel");
+  CHECK(j["time"]["steps"] == 100);
+}
+
+TEST_CASE("every declared option has a meaning, and defaults pass their own checks", "[unit]") {
+  for (const auto& o : swirl::caseio::options()) {
+    INFO(o.path);
+    CHECK(!o.meaning.empty());
+    CHECK(!(o.required && !o.default_value.empty()));
+    if (o.kind == swirl::caseio::Kind::Real || o.kind == swirl::caseio::Kind::Integer)
+      CHECK(!o.unit.empty());
+  }
+}
+
+TEST_CASE("a constant profile reads as a two-row table; tables keep their rows", "[unit]") {
+  const std::string text = std::string(kWing) +
+      "  structure: {elastic_axis: 0.3, cg: 0.35, mass_per_length: 20, inertia_per_length: 2,\n"
+      "              EI_flap: [[0, 2e6], [1, 1e6]], EI_lag: 1e7, GJ: 1e5}\n";
+  const Case c = Case::parse(text, "t.yaml");
+  const auto m = c.table("wing.structure.mass_per_length");
+  REQUIRE(m.size() == 2);
+  CHECK(m[0] == swirl::caseio::Row{0.0, 20.0});
+  CHECK(m[1] == swirl::caseio::Row{1.0, 20.0});
+  const auto ei = c.table("wing.structure.EI_flap");
+  CHECK(ei[1][1] == 1e6);
+  CHECK(c.real("wing.structure.damping.stiffness_proportional") == 0.0);
+  CHECK(c.where("wing.structure.EI_lag") == "t.yaml:7");
+}
+
+TEST_CASE("rules across keys are enforced with the key named", "[unit]") {
+  CHECK(error_of(std::string(kWing) + "  sections: [{y: 0, chord: 1}, {y: 4, chord: 0.5}]\n")
+            .find("key 'wing.chord': not allowed together with 'wing.sections'") != std::string::npos);
+  const std::string no_chord = "flow: {speed: 30.0}\ntime: {dt: 0.01, steps: 10}\nwing:\n  semi_span: 4.0\n";
+  CHECK(error_of(no_chord).find("'wing.chord' (required unless 'wing.sections'") != std::string::npos);
+  CHECK(error_of(no_chord + "  sections: [{y: 0, chord: 1}, {y: 3, chord: 0.5}]\n")
+            .find("the last section must be the tip") != std::string::npos);
+  CHECK(error_of(no_chord + "  sections: [{y: 0, chord: 1}, {y: 0, chord: 0.5}, {y: 4, chord: 0.5}]\n")
+            .find("strictly increasing") != std::string::npos);
+  CHECK_NOTHROW(Case::parse(no_chord + "  sections: [{y: 0, chord: 1}, {y: 4, chord: 0.5, twist: -2}]\n", "t.yaml"));
+  CHECK(error_of(std::string(kWing) + "interaction: hybrid\n").find("needs at least one propeller") != std::string::npos);
+  CHECK(error_of(std::string(kWing) + "trim: {condition: windmilling}\n").find("no propeller to trim") != std::string::npos);
+  CHECK(error_of(std::string(kWing) + "excitation: {station: tip, force: 1, duration: 0.01}\n")
+            .find("needs a flexible wing") != std::string::npos);
+  CHECK(error_of(std::string(kWing) + "propellers:\n  - {hub: [0, 0, 0], blades: 2, radius: 1, hub_radius: 0.2, rpm: 100, chord: 0.1, collective: 10}\n")
+            .find("key 'propellers.0.hub': a propeller on a wing is placed by span_fraction") != std::string::npos);
+  CHECK(error_of(kWing, {"case=a b"}).find("must be letters") != std::string::npos);
+  CHECK(error_of(kWing, {"wing.motion.pitch.amplitude=2"}).find("key 'wing.motion.pitch.frequency': missing") != std::string::npos);
+}
+
+TEST_CASE("did-you-mean uses the edit distance", "[unit]") {
+  CHECK(swirl::caseio::edit_distance("sped", "speed") == 1);
+  CHECK(swirl::caseio::edit_distance("", "abc") == 3);
+  CHECK(swirl::caseio::edit_distance("kitten", "sitting") == 3);
+}

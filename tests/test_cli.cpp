@@ -1,0 +1,164 @@
+// The swirl program as users meet it: exit codes, error messages naming file, line and key, and
+// no output written on bad input.
+#include "cli_util.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace swirl_test;
+
+TEST_CASE("every malformed case file exits 2, names line and key, and writes nothing", "[regression]") {
+  const fs::path dir = fs::path(SWIRL_SOURCE_DIR) / "tests" / "cases" / "bad";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::printf("%zu malformed case files (the issue asks for at least 15)\n", files.size());
+  REQUIRE(files.size() >= 15);
+  for (const auto& f : files) {
+    const fs::path work = scratch("bad-" + f.stem().string());
+    const fs::path out = work / "out";
+    const Output r = swirl("run " + quote(f.string()) + " --out " + quote(out.string()), work);
+    INFO(f.filename().string() << " -> exit " << r.code << ": " << r.err);
+    std::printf("  %-28s exit %d  %s", f.filename().string().c_str(), r.code, r.err.c_str());
+    CHECK(r.code == 2);
+    CHECK(r.err.rfind("swirl: error: ", 0) == 0);
+    CHECK(r.err.find(f.string()) != std::string::npos);  // names the file
+    CHECK(!fs::exists(out));                             // nothing written
+    // every "# expect: TEXT" line of the file must appear in the message
+    std::ifstream in(f, std::ios::binary);
+    std::string line;
+    int expects = 0;
+    while (std::getline(in, line))
+      if (line.rfind("# expect: ", 0) == 0) {
+        ++expects;
+        const std::string want = line.substr(10);
+        INFO("expected: " << want);
+        CHECK(r.err.find(want) != std::string::npos);
+      }
+    CHECK(expects >= 1);
+  }
+}
+
+TEST_CASE("overrides by --set are checked like the file and named in errors", "[regression]") {
+  const std::string good = quote(std::string(SWIRL_SOURCE_DIR) + "/tests/cases/good.yaml");
+  const fs::path work = scratch("set");
+  Output r = swirl("check " + good + " --set propellers.0.collective=40 --set flow.speed=133", work);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["propellers"][0]["collective"].get<double>() == 40.0);
+  CHECK(j["flow"]["speed"].get<double>() == 133.0);
+  CHECK(j["flow"]["density"].get<double>() == 1.225);  // untouched values keep theirs
+
+  r = swirl("check " + good + " --set flow.speed=-3", work);
+  std::printf("--set flow.speed=-3 -> exit %d: %s", r.code, r.err.c_str());
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--set flow.speed=-3: key 'flow.speed': must be >= 0") != std::string::npos);
+
+  r = swirl("check " + good + " --set flow.sped=3", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("did you mean 'speed'") != std::string::npos);
+
+  r = swirl("check " + good + " --set propellers.3.rpm=100", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("not an index") != std::string::npos);
+
+  r = swirl("check " + good + " --set flow.speed", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("expected key.path=value") != std::string::npos);
+}
+
+TEST_CASE("command line: --help and --version exit 0, unknown options exit 2", "[regression]") {
+  const fs::path work = scratch("cli");
+  CHECK(swirl("--version", work).code == 0);
+  CHECK(swirl("--help", work).code == 0);
+  CHECK(swirl("mpe --help", work).code == 0);
+  Output r = swirl("", work);
+  CHECK(r.code == 2);
+  r = swirl("run --no-such-option x.yaml", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.rfind("swirl: error: ", 0) == 0);
+  r = swirl("run /no/such/file.yaml", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("/no/such/file.yaml") != std::string::npos);
+}
+
+TEST_CASE("swirl schema lists every key with type, unit, default and meaning", "[regression]") {
+  const fs::path work = scratch("schema");
+  const Output r = swirl("schema", work);
+  REQUIRE(r.code == 0);
+  for (const char* key : {"flow.speed", "wing.structure.EI_flap", "propellers[].pylon.yaw_stiffness",
+                          "coupling.acceleration", "sweep.speeds", "excitation.chord_offset"}) {
+    INFO(key);
+    CHECK(r.out.find(std::string("\n") + key + "\n") != std::string::npos);
+  }
+  CHECK(r.out.find("unit: m/s") != std::string::npos);
+  CHECK(r.out.find("default: 1.225") != std::string::npos);
+}
+
+namespace {
+std::string fmt_double(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.12g", x);
+  return b;
+}
+// A two-mode decaying signal written as CSV, the way a run's history.csv looks.
+void write_signal(const fs::path& file, int n, double dt, bool uniform = true, bool nan = false) {
+  std::ofstream out(file);
+  out << "time_s,tip_heave_m,tip_pitch_rad,flat\n";
+  for (int k = 0; k < n; ++k) {
+    double t = k * dt;
+    if (!uniform && k > n / 2) t += 0.5 * dt;
+    // natural frequencies 2 and 5 Hz, damping ratios 0.02 and 0.05
+    const double w1 = 2 * M_PI * 2, w2 = 2 * M_PI * 5;
+    const double h = std::exp(-0.02 * w1 * t) * std::cos(w1 * std::sqrt(1 - 0.02 * 0.02) * t);
+    const double p = 0.1 * std::exp(-0.05 * w2 * t) * std::sin(w2 * std::sqrt(1 - 0.05 * 0.05) * t + 0.3);
+    out << fmt_double(t) << "," << ((nan && k == 7) ? std::string("nan") : fmt_double(h)) << ","
+        << fmt_double(p) << ",1.0\n";
+  }
+}
+}  // namespace
+
+TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regression]") {
+  const fs::path work = scratch("mpe");
+  const fs::path csv = work / "history.csv";
+  write_signal(csv, 400, 0.01);
+  Output r = swirl("mpe " + quote(csv.string()) + " --column tip_heave_m --column tip_pitch_rad --json", work);
+  REQUIRE(r.code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["modes"].size() >= 2);
+  CHECK(j["modes"][0]["frequency_hz"].get<double>() == Approx(2.0).epsilon(1e-6));
+  CHECK(j["modes"][1]["frequency_hz"].get<double>() == Approx(5.0).epsilon(1e-6));
+  CHECK(j["modes"][0]["damping_ratio"].get<double>() == Approx(0.02).epsilon(1e-5));
+  CHECK(j["fit_residual"].get<double>() < 1e-8);
+  r = swirl("mpe " + quote(csv.string()) + " --column tip_heave_m --t0 0.5 --band 1:3", work);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("2.000000") != std::string::npos);
+
+  struct Bad { std::string args, message; };
+  write_signal(work / "nonuniform.csv", 400, 0.01, false);
+  write_signal(work / "nan.csv", 400, 0.01, true, true);
+  write_signal(work / "short.csv", 20, 0.01);
+  const std::vector<Bad> bad = {
+      {"mpe " + quote((work / "nonuniform.csv").string()) + " --column tip_heave_m", "not uniformly sampled"},
+      {"mpe " + quote((work / "nan.csv").string()) + " --column tip_heave_m", "nan.csv:9: column 'tip_heave_m': non-finite"},
+      {"mpe " + quote(csv.string()) + " --column heave", "no column 'heave'"},
+      {"mpe " + quote(csv.string()) + " --column flat", "column 'flat' is constant"},
+      {"mpe " + quote((work / "short.csv").string()) + " --column tip_heave_m --modes 3", "too few"},
+      {"mpe " + quote(csv.string()) + " --column tip_heave_m --band 5:1", "FMIN < FMAX"},
+      {"mpe /no/such.csv --column x", "cannot open"},
+  };
+  for (const auto& b : bad) {
+    r = swirl(b.args, work);
+    std::printf("  swirl %s -> exit %d: %s", b.args.c_str(), r.code, r.err.c_str());
+    INFO(b.args << " -> " << r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(b.message) != std::string::npos);
+  }
+}

@@ -1,0 +1,183 @@
+// Matrix pencil against exact signals (VALIDATION.md M1-M3) and seeded noise (M2).
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/matrix_pencil.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+using swirl::stability::matrix_pencil;
+using swirl::stability::PencilMode;
+using swirl::stability::PencilOptions;
+using swirl::stability::PencilResult;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+// e^(-zeta w t) cos(w_d t + phi), w = 2 pi f (natural), w_d = w sqrt(1 - zeta^2)
+double mode(double t, double f, double zeta, double amp, double phi) {
+  const double w = 2 * kPi * f;
+  return amp * std::exp(-zeta * w * t) * std::cos(w * std::sqrt(1 - zeta * zeta) * t + phi);
+}
+
+// The M1 signal: y = e^(-z1 w1 t) cos(w_d1 t) + 0.5 e^(-z2 w2 t) sin(w_d2 t + 0.3)
+Eigen::MatrixXd m1_signal(int n, double dt) {
+  Eigen::MatrixXd y(n, 1);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    y(k, 0) = mode(t, 2.0, 0.02, 1.0, 0.0) + mode(t, 5.0, 0.05, 0.5, 0.3 - kPi / 2);
+  }
+  return y;
+}
+
+const PencilMode* nearest(const PencilResult& r, double f) {
+  const PencilMode* best = nullptr;
+  for (const auto& m : r.modes)
+    if (!best || std::fabs(m.frequency_hz - f) < std::fabs(best->frequency_hz - f)) best = &m;
+  return best;
+}
+
+// Standard normal deviates from the fully specified mt19937_64 by Box-Muller, so the
+// realisations are the same with every standard library.
+struct Gauss {
+  std::mt19937_64 gen;
+  explicit Gauss(std::uint64_t seed) : gen(seed) {}
+  double uniform() { return (static_cast<double>(gen() >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
+  double operator()() {
+    return std::sqrt(-2.0 * std::log(uniform())) * std::cos(2 * kPi * uniform());
+  }
+};
+}  // namespace
+
+TEST_CASE("M1: noise-free two-mode signal, frequency and damping to 1e-6", "[validation]") {
+  const PencilResult r = matrix_pencil(m1_signal(300, 0.01), 0.01);
+  REQUIRE(r.modes.size() == 2);
+  const double ref_f[2] = {2.0, 5.0}, ref_z[2] = {0.02, 0.05}, ref_a[2] = {1.0, 0.5};
+  const double ref_phi[2] = {0.0, 0.3 - kPi / 2};
+  for (int i = 0; i < 2; ++i) {
+    const auto& m = r.modes[i];
+    std::printf("M1 mode %d: f = %.10f Hz (ref %.1f), zeta = %.10f (ref %.2f), A = %.8f (ref %.1f), "
+                "phase = %.8f (ref %.8f), confidence %.3f\n", i + 1, m.frequency_hz, ref_f[i],
+                m.damping_ratio, ref_z[i], m.amplitude[0], ref_a[i], m.phase_rad[0], ref_phi[i], m.confidence);
+    CHECK(std::fabs(m.frequency_hz - ref_f[i]) / ref_f[i] < 1e-6);
+    CHECK(std::fabs(m.damping_ratio - ref_z[i]) / ref_z[i] < 1e-6);
+    CHECK(std::fabs(m.amplitude[0] - ref_a[i]) / ref_a[i] < 1e-6);
+    CHECK(std::fabs(m.phase_rad[0] - ref_phi[i]) < 1e-6);
+    CHECK(m.confidence > 0.99);
+  }
+  std::printf("M1 order %d, fit residual %.2e\n", r.order, r.fit_residual);
+  CHECK(r.order == 4);
+  CHECK(r.fit_residual < 1e-9);
+}
+
+TEST_CASE("M2: 30 dB white noise, 200 seeded realisations", "[validation]") {
+  const int n = 300, runs = 200;
+  const double dt = 0.01;
+  const Eigen::MatrixXd clean = m1_signal(n, dt);
+  const double rms = std::sqrt(clean.squaredNorm() / n);
+  const double sigma = rms / std::pow(10.0, 30.0 / 20.0);  // SNR 30 dB on power
+  for (const bool fixed_order : {false, true}) {
+    Gauss g(20261212);
+    double sum_dz = 0, sum_df = 0, sum_z = 0, sum_z2 = 0;
+    int found = 0;
+    for (int run = 0; run < runs; ++run) {
+      Eigen::MatrixXd y = clean;
+      for (int k = 0; k < n; ++k) y(k, 0) += sigma * g();
+      PencilOptions opt;
+      if (fixed_order) opt.modes = 2;
+      opt.estimate_confidence = false;
+      const PencilResult r = matrix_pencil(y, dt, opt);
+      const PencilMode* m = nearest(r, 2.0);
+      if (!m || std::fabs(m->frequency_hz - 2.0) > 0.2) continue;
+      ++found;
+      sum_dz += std::fabs(m->damping_ratio - 0.02);
+      sum_df += std::fabs(m->frequency_hz - 2.0) / 2.0;
+      sum_z += m->damping_ratio;
+      sum_z2 += m->damping_ratio * m->damping_ratio;
+    }
+    const double mean_dz = sum_dz / found, mean_df = sum_df / found;
+    const double mean_z = sum_z / found, sd_z = std::sqrt(sum_z2 / found - mean_z * mean_z);
+    std::printf("M2 (%s order): mode 1 found in %d/%d; mean |dzeta| = %.5f (limit 0.002), mean |df|/f = "
+                "%.5f %% (limit 0.1 %%); zeta mean %.5f, spread (sd) %.5f (ref 0.02)\n",
+                fixed_order ? "fixed" : "automatic", found, runs, mean_dz, 100 * mean_df, mean_z, sd_z);
+    CHECK(found == runs);
+    CHECK(mean_dz < 0.002);
+    CHECK(mean_df < 0.001);
+  }
+}
+
+TEST_CASE("M3: growing mode, zeta = -0.01, to 1e-6", "[validation]") {
+  const double dt = 0.01;
+  Eigen::MatrixXd y(300, 1);
+  for (int k = 0; k < 300; ++k) y(k, 0) = mode(k * dt, 3.0, -0.01, 0.2, 0.7);
+  const PencilResult r = matrix_pencil(y, dt);
+  REQUIRE(r.modes.size() == 1);
+  const auto& m = r.modes[0];
+  std::printf("M3: f = %.10f Hz (ref 3), zeta = %.10f (ref -0.01)\n", m.frequency_hz, m.damping_ratio);
+  CHECK(std::fabs(m.frequency_hz - 3.0) / 3.0 < 1e-6);
+  CHECK(std::fabs(m.damping_ratio + 0.01) / 0.01 < 1e-6);
+  CHECK(m.amplitude[0] == Approx(0.2).epsilon(1e-6));
+}
+
+TEST_CASE("two modes 10 % apart are both found when the record resolves them", "[validation]") {
+  // 5.0 and 5.5 Hz; a 4 s record spans 8 beat periods (1 / 0.5 Hz = 2 s)
+  const double dt = 0.01;
+  Eigen::MatrixXd y(400, 1);
+  for (int k = 0; k < 400; ++k) y(k, 0) = mode(k * dt, 5.0, 0.01, 1.0, 0.2) + mode(k * dt, 5.5, 0.015, 0.8, -0.4);
+  const PencilResult r = matrix_pencil(y, dt);
+  REQUIRE(r.modes.size() == 2);
+  std::printf("close modes: %.8f Hz zeta %.8f, %.8f Hz zeta %.8f (ref 5.0/0.01, 5.5/0.015)\n",
+              r.modes[0].frequency_hz, r.modes[0].damping_ratio, r.modes[1].frequency_hz,
+              r.modes[1].damping_ratio);
+  CHECK(r.modes[0].frequency_hz == Approx(5.0).epsilon(1e-6));
+  CHECK(r.modes[1].frequency_hz == Approx(5.5).epsilon(1e-6));
+  CHECK(r.modes[0].damping_ratio == Approx(0.01).epsilon(1e-5));
+  CHECK(r.modes[1].damping_ratio == Approx(0.015).epsilon(1e-5));
+}
+
+TEST_CASE("several channels share the poles; amplitudes per channel", "[unit]") {
+  const double dt = 0.005;
+  const int n = 400;
+  Eigen::MatrixXd y(n, 2);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    y(k, 0) = mode(t, 4.0, 0.03, 0.05, 0.0) + mode(t, 9.0, 0.02, 0.001, 1.0);  // heave, m
+    y(k, 1) = mode(t, 4.0, 0.03, 0.002, 0.5) + mode(t, 9.0, 0.02, 0.01, -1.0); // pitch, rad
+  }
+  const PencilResult r = matrix_pencil(y, dt);
+  REQUIRE(r.modes.size() == 2);
+  std::printf("two channels: %.8f Hz A = (%.6f, %.6f), %.8f Hz A = (%.6f, %.6f)\n", r.modes[0].frequency_hz,
+              r.modes[0].amplitude[0], r.modes[0].amplitude[1], r.modes[1].frequency_hz,
+              r.modes[1].amplitude[0], r.modes[1].amplitude[1]);
+  CHECK(r.modes[0].frequency_hz == Approx(4.0).epsilon(1e-8));
+  CHECK(r.modes[1].frequency_hz == Approx(9.0).epsilon(1e-8));
+  CHECK(r.modes[0].amplitude[0] == Approx(0.05).epsilon(1e-8));
+  CHECK(r.modes[0].amplitude[1] == Approx(0.002).epsilon(1e-8));
+  CHECK(r.modes[1].amplitude[1] == Approx(0.01).epsilon(1e-8));
+  CHECK(r.modes[1].phase_rad[0] == Approx(1.0).epsilon(1e-8));
+}
+
+TEST_CASE("band, fixed order and bad data", "[unit]") {
+  const Eigen::MatrixXd y = m1_signal(300, 0.01);
+  PencilOptions opt;
+  opt.band = std::make_pair(3.0, 10.0);
+  const PencilResult r = matrix_pencil(y, 0.01, opt);
+  REQUIRE(r.modes.size() == 1);
+  CHECK(r.modes[0].frequency_hz == Approx(5.0).epsilon(1e-6));
+  PencilOptions one;
+  one.modes = 1;
+  CHECK(matrix_pencil(y, 0.01, one).order == 2);
+
+  Eigen::MatrixXd flat = Eigen::MatrixXd::Constant(100, 1, 3.0);
+  CHECK_THROWS_AS(matrix_pencil(flat, 0.01), swirl::InputError);
+  Eigen::MatrixXd bad = y;
+  bad(10, 0) = std::nan("");
+  CHECK_THROWS_AS(matrix_pencil(bad, 0.01), swirl::InputError);
+  PencilOptions many;
+  many.modes = 40;
+  CHECK_THROWS_AS(matrix_pencil(y, 0.01, many), swirl::InputError);
+}
