@@ -28,3 +28,8 @@ set_tests_properties(layering PROPERTIES LABELS unit)
 swirl_test(test_case SOURCES test_case.cpp test_cli.cpp LIBS swirl_coupling)
 add_dependencies(test_case swirl)
 swirl_test(test_stability SOURCES test_matrix_pencil.cpp LIBS swirl_coupling)
+
+# The README's key reference is generated from the schema; this fails when it is stale.
+add_test(NAME readme_schema COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swirl> -DSRC=${CMAKE_SOURCE_DIR}
+         -P ${CMAKE_SOURCE_DIR}/cmake/CheckReadmeSchema.cmake)
+set_tests_properties(readme_schema PROPERTIES LABELS regression)

@@ -83,7 +83,7 @@ TEST_CASE("M2: 30 dB white noise, 200 seeded realisations", "[validation]") {
   for (const bool fixed_order : {false, true}) {
     Gauss g(20261212);
     double sum_dz = 0, sum_df = 0, sum_z = 0, sum_z2 = 0;
-    int found = 0;
+    int found = 0, exact_order = 0;
     for (int run = 0; run < runs; ++run) {
       Eigen::MatrixXd y = clean;
       for (int k = 0; k < n; ++k) y(k, 0) += sigma * g();
@@ -91,6 +91,7 @@ TEST_CASE("M2: 30 dB white noise, 200 seeded realisations", "[validation]") {
       if (fixed_order) opt.modes = 2;
       opt.estimate_confidence = false;
       const PencilResult r = matrix_pencil(y, dt, opt);
+      if (r.order == 4) ++exact_order;
       const PencilMode* m = nearest(r, 2.0);
       if (!m || std::fabs(m->frequency_hz - 2.0) > 0.2) continue;
       ++found;
@@ -104,7 +105,10 @@ TEST_CASE("M2: 30 dB white noise, 200 seeded realisations", "[validation]") {
     std::printf("M2 (%s order): mode 1 found in %d/%d; mean |dzeta| = %.5f (limit 0.002), mean |df|/f = "
                 "%.5f %% (limit 0.1 %%); zeta mean %.5f, spread (sd) %.5f (ref 0.02)\n",
                 fixed_order ? "fixed" : "automatic", found, runs, mean_dz, 100 * mean_df, mean_z, sd_z);
+    std::printf("M2 (%s order): the order is the true 4 poles in %d/%d realisations\n",
+                fixed_order ? "fixed" : "automatic", exact_order, runs);
     CHECK(found == runs);
+    CHECK(exact_order >= 190);  // the noise floor is not mistaken for modes
     CHECK(mean_dz < 0.002);
     CHECK(mean_df < 0.001);
   }

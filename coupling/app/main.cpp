@@ -76,7 +76,8 @@ struct MpeArgs {
   std::optional<double> t0, t1;
   std::optional<int> modes;
   std::string band;
-  double threshold = 1e-3;
+  double threshold = 1e-6;
+  double floor_factor = 5.0;
   double pencil = 1.0 / 3.0;
   bool json = false;
 };
@@ -109,6 +110,7 @@ int run_mpe(const MpeArgs& a) {
   swirl::stability::PencilOptions opt;
   opt.modes = a.modes;
   opt.threshold = a.threshold;
+  opt.floor_factor = a.floor_factor;
   opt.pencil_fraction = a.pencil;
   if (!a.band.empty()) opt.band = parse_band(a.band);
   swirl::stability::PencilResult r;
@@ -202,8 +204,12 @@ int run(int argc, char** argv) {
   mpe_cmd->add_option("--modes", mpe.modes, "number of modes K to fit (order 2K); default: from the singular values")
       ->check(CLI::Range(1, 500));
   mpe_cmd->add_option("--band", mpe.band, "FMIN:FMAX in Hz: report modes in this band only");
-  mpe_cmd->add_option("--threshold", mpe.threshold, "relative singular-value threshold for the order (default 1e-3)")
+  mpe_cmd->add_option("--threshold", mpe.threshold,
+                      "automatic order: keep singular values above this fraction of the largest (default 1e-6)")
       ->check(CLI::Range(1e-15, 0.999));
+  mpe_cmd->add_option("--floor", mpe.floor_factor,
+                      "automatic order: and above this multiple of their median, the noise floor (default 5; 0: off)")
+      ->check(CLI::Range(0.0, 1e6));
   mpe_cmd->add_option("--pencil", mpe.pencil, "pencil parameter as a fraction of the samples, 1/3 .. 1/2")
       ->check(CLI::Range(1.0 / 3.0 - 1e-9, 0.5 + 1e-9));
   mpe_cmd->add_flag("--json", mpe.json, "print JSON instead of a table");

@@ -20,8 +20,9 @@ struct Poles {
 };
 
 // Poles of the stacked pencil for channels already scaled to unit rms.
-// order > 0: that many poles; order == 0: from the singular values above threshold.
-Poles pencil_poles(const Eigen::MatrixXd& y, int L, int order, double threshold) {
+// order > 0: that many poles; order == 0: from the singular values, those above both
+// threshold * sigma_max and floor_factor * median(sigma) (the noise floor).
+Poles pencil_poles(const Eigen::MatrixXd& y, int L, int order, double threshold, double floor_factor) {
   const int N = static_cast<int>(y.rows());
   const int C = static_cast<int>(y.cols());
   const int rows = N - L;
@@ -38,8 +39,11 @@ Poles pencil_poles(const Eigen::MatrixXd& y, int L, int order, double threshold)
   if (order > 0) {
     M = order;
   } else {
+    std::vector<double> sorted = p.sigma;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double cut = std::max(threshold, floor_factor * sorted[sorted.size() / 2]);
     for (double s : p.sigma)
-      if (s > threshold) ++M;
+      if (s > cut) ++M;
   }
   M = std::min(M, L);
   if (M < 1) return p;
@@ -64,6 +68,7 @@ PencilResult matrix_pencil(const Eigen::MatrixXd& y_in, double dt, const PencilO
   if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("matrix pencil: the time step must be > 0");
   if (!(opt.pencil_fraction >= 1.0 / 3 - 1e-12 && opt.pencil_fraction <= 0.5 + 1e-12))
     throw InputError("matrix pencil: the pencil fraction must lie in [1/3, 1/2]");
+  if (!(opt.floor_factor >= 0.0)) throw InputError("matrix pencil: the noise-floor factor must be >= 0");
   if (!(opt.threshold > 0.0 && opt.threshold < 1.0))
     throw InputError("matrix pencil: the singular-value threshold must lie in (0, 1)");
   if (opt.modes && *opt.modes < 1) throw InputError("matrix pencil: --modes must be >= 1");
@@ -86,7 +91,7 @@ PencilResult matrix_pencil(const Eigen::MatrixXd& y_in, double dt, const PencilO
 
   const int L = static_cast<int>(std::lround(opt.pencil_fraction * N));
   const int fixed = opt.modes ? order : 0;
-  Poles base = pencil_poles(y, L, fixed, opt.threshold);
+  Poles base = pencil_poles(y, L, fixed, opt.threshold, opt.floor_factor);
 
   PencilResult out;
   out.pencil = L;
@@ -128,7 +133,7 @@ PencilResult matrix_pencil(const Eigen::MatrixXd& y_in, double dt, const PencilO
         {&tail, static_cast<int>(std::lround(opt.pencil_fraction * (N - shift)))}};
     for (const auto& [data, Lv] : runs) {
       if (Lv == L && data == &y) continue;
-      Poles v = pencil_poles(*data, Lv, fixed, opt.threshold);
+      Poles v = pencil_poles(*data, Lv, fixed, opt.threshold, opt.floor_factor);
       variants.push_back(v.z);
     }
   }

@@ -8,8 +8,9 @@
 //          A_c = 2 |R_cm|, phi_c = arg R_cm.
 // Steps: each channel, scaled by its rms, fills a Hankel matrix (N - L) x (L + 1) with pencil
 // parameter L; the channels' matrices are stacked; SVD; the first M right singular vectors V
-// (order M from the singular values above threshold * sigma_max, or M = 2 K for K requested
-// modes); the poles are the eigenvalues of the least-squares solution A of V1 A = V2 (V without
+// (order M = 2 K for K requested modes, or else the number of singular values above both
+// threshold * sigma_max and floor_factor * median(sigma): with L >= N/3 most singular values
+// belong to the noise, so their median measures the noise floor); the poles are the eigenvalues of the least-squares solution A of V1 A = V2 (V without
 // its last / first row); residues by least squares on the Vandermonde matrix of the poles.
 // Reported: oscillatory poles (Im z > 0, hence below Nyquist), sorted by frequency:
 //   frequency_hz = |s| / (2 pi)          undamped natural frequency
@@ -30,7 +31,8 @@ namespace swirl::stability {
 
 struct PencilOptions {
   std::optional<int> modes;          ///< K physical modes (order 2K); empty: from singular values
-  double threshold = 1e-3;           ///< singular values above threshold * sigma_max are kept
+  double threshold = 1e-6;           ///< singular values above threshold * sigma_max ...
+  double floor_factor = 5.0;         ///< ... and above floor_factor * median(sigma) are kept
   double pencil_fraction = 1.0 / 3;  ///< L / N, within [1/3, 1/2]
   std::optional<std::pair<double, double>> band;  ///< keep modes with frequency in [fmin, fmax] Hz
   bool estimate_confidence = true;

@@ -1,0 +1,20 @@
+# Fails when the README's case-key reference differs from `swirl schema --markdown`, the text
+# generated from the one declaration in coupling/src/schema.cpp. Refresh it with
+# scripts/update_readme.sh.
+execute_process(COMMAND ${EXE} schema --markdown OUTPUT_VARIABLE generated RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "swirl schema --markdown failed")
+endif()
+file(READ ${SRC}/README.md readme)
+string(FIND "${readme}" "<!-- schema:begin -->\n" a)
+string(FIND "${readme}" "<!-- schema:end -->" b)
+if(a EQUAL -1 OR b EQUAL -1)
+  message(FATAL_ERROR "README.md lacks the schema markers")
+endif()
+math(EXPR a "${a} + 22")
+math(EXPR len "${b} - ${a}")
+string(SUBSTRING "${readme}" ${a} ${len} current)
+if(NOT current STREQUAL generated)
+  message(FATAL_ERROR "README.md's key reference is out of date: run scripts/update_readme.sh")
+endif()
+message(STATUS "README key reference matches the schema")
