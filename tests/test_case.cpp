@@ -100,3 +100,34 @@ TEST_CASE("did-you-mean uses the edit distance", "[unit]") {
   CHECK(swirl::caseio::edit_distance("", "abc") == 3);
   CHECK(swirl::caseio::edit_distance("kitten", "sitting") == 3);
 }
+
+#include "swirl/coupling/output.hpp"
+#include "swirl/coupling/version.hpp"
+
+#include <filesystem>
+#include <fstream>
+
+TEST_CASE("run.json holds the resolved case, version, commit, command line, threads and wall time", "[unit]") {
+  const Case c = Case::parse(kWing, "wing.yaml", {"flow.speed=12.5"});
+  swirl::output::RunInfo info;
+  info.command_line = "swirl run wing.yaml --set flow.speed=12.5";
+  info.threads = 2;
+  info.wall_time_s = 1.25;
+  const auto dir = std::filesystem::path(SWIRL_BINARY_DIR) / "test-scratch" / "runjson";
+  std::filesystem::remove_all(dir);
+  swirl::output::write_run_json(dir, c, info);
+  std::ifstream in(dir / "run.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["case"]["flow"]["speed"] == 12.5);
+  CHECK(j["case"]["flow"]["density"] == 1.225);  // defaults are written out
+  CHECK(j["swirl_version"] == swirl::version());
+  CHECK(j["git_commit"] == swirl::git_commit());
+  CHECK(!j["simbody_version"].get<std::string>().empty());
+  CHECK(j["command_line"] == info.command_line);
+  CHECK(j["threads"] == 2);
+  CHECK(j["wall_time_s"] == 1.25);
+  // written whole: no temporary file is left beside it
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
+  CHECK(files == 1);
+}
