@@ -4,7 +4,9 @@ add_library(swirl_coupling
   src/case.cpp
   src/matrix_pencil.cpp
   src/output.cpp
+  src/pk.cpp
   src/schema.cpp
+  src/strip_theory.cpp
   src/time_history.cpp
   ${SWIRL_VERSION_CPP}
 )

@@ -33,3 +33,4 @@ swirl_test(test_stability SOURCES test_matrix_pencil.cpp LIBS swirl_coupling)
 add_test(NAME readme_schema COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swirl> -DSRC=${CMAKE_SOURCE_DIR}
          -P ${CMAKE_SOURCE_DIR}/cmake/CheckReadmeSchema.cmake)
 set_tests_properties(readme_schema PROPERTIES LABELS regression)
+swirl_test(test_flutter SOURCES test_pk.cpp LIBS swirl_coupling)

@@ -1,0 +1,169 @@
+#include "swirl/coupling/pk.hpp"
+
+#include "swirl/coupling/errors.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace swirl::flutter {
+namespace {
+
+using cd = std::complex<double>;
+
+double mac(const Eigen::VectorXcd& a, const Eigen::VectorXcd& b) {
+  const double num = std::norm(a.dot(b));
+  const double den = a.squaredNorm() * b.squaredNorm();
+  return den > 0 ? num / den : 0.0;
+}
+
+struct Roots {
+  Eigen::VectorXcd p;
+  Eigen::MatrixXcd shapes;  // n x 2n, unit columns
+};
+
+// Roots of p^2 M + p C + K = 0 through the state matrix [[0, I], [-M^-1 K, -M^-1 C]].
+Roots state_roots(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const Eigen::MatrixXd& K) {
+  const Eigen::Index n = M.rows();
+  const auto lu = M.partialPivLu();
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  A.topRightCorner(n, n).setIdentity();
+  A.bottomLeftCorner(n, n) = -lu.solve(K);
+  A.bottomRightCorner(n, n) = -lu.solve(C);
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
+  if (es.info() != Eigen::Success) throw RunError("p-k: the eigenvalue solver failed");
+  Roots r;
+  r.p = es.eigenvalues();
+  r.shapes = es.eigenvectors().topRows(n);
+  for (Eigen::Index j = 0; j < r.shapes.cols(); ++j) r.shapes.col(j).normalize();
+  return r;
+}
+
+PkRoot make_root(cd p, const Eigen::VectorXcd& shape) {
+  PkRoot r;
+  r.p = p;
+  r.frequency_hz = p.imag() / (2.0 * std::numbers::pi);
+  r.damping_ratio = std::abs(p) > 0 ? -p.real() / std::abs(p) : 0.0;
+  r.shape = shape;
+  return r;
+}
+
+}  // namespace
+
+PkSolver::PkSolver(Eigen::MatrixXd M, Eigen::MatrixXd C, Eigen::MatrixXd K, AeroOperator Q,
+                   PkOptions options)
+    : M_(std::move(M)), C_(std::move(C)), K_(std::move(K)), Q_(std::move(Q)), opt_(options) {
+  const Eigen::Index n = M_.rows();
+  if (n == 0 || M_.cols() != n || C_.rows() != n || C_.cols() != n || K_.rows() != n || K_.cols() != n)
+    throw std::logic_error("p-k: M, C and K must be square and of one size");
+}
+
+std::vector<PkRoot> PkSolver::structural_roots() const {
+  const Roots r = state_roots(M_, C_, K_);
+  std::vector<PkRoot> out;
+  for (Eigen::Index j = 0; j < r.p.size(); ++j)
+    if (r.p(j).imag() > 0)
+      out.push_back(make_root(r.p(j), r.shapes.col(j)));
+  std::sort(out.begin(), out.end(), [](const PkRoot& a, const PkRoot& b) { return a.p.imag() < b.p.imag(); });
+  for (auto& r0 : out) r0.converged = true;
+  return out;
+}
+
+PkRoot PkSolver::solve(double U, const PkRoot& start) const {
+  double w = std::max(start.p.imag(), opt_.omega_floor);
+  Eigen::VectorXcd ref = start.shape;
+  PkRoot best;
+  for (int it = 1; it <= opt_.max_iterations; ++it) {
+    const Eigen::MatrixXcd Q = Q_(U, w);
+    const Eigen::MatrixXd Keff = K_ - Q.real();
+    const Eigen::MatrixXd Ceff = C_ - Q.imag() / w;
+    const Roots r = state_roots(M_, Ceff, Keff);
+    // the root of this mode: upper half plane (or real), most like the reference shape; among
+    // nearly equal shapes the one nearest the current frequency
+    double best_score = -1.0;
+    Eigen::Index pick = -1;
+    for (Eigen::Index j = 0; j < r.p.size(); ++j) {
+      if (r.p(j).imag() < 0) continue;
+      const double score = mac(r.shapes.col(j), ref) - 1e-3 * std::fabs(r.p(j).imag() - w) / std::max(w, 1.0);
+      if (score > best_score) {
+        best_score = score;
+        pick = j;
+      }
+    }
+    if (pick < 0) throw RunError(fmt::format("p-k: no root found at {} m/s", U));
+    best = make_root(r.p(pick), r.shapes.col(pick));
+    best.iterations = it;
+    const double w_new = std::max(r.p(pick).imag(), opt_.omega_floor);
+    if (std::fabs(w_new - w) <= opt_.tolerance * std::max(w, 1.0)) {
+      best.converged = true;
+      return best;
+    }
+    w = w_new;
+    ref = best.shape;
+  }
+  return best;  // not converged: the caller reports it
+}
+
+PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
+  PkResult out;
+  std::vector<PkRoot> current = structural_roots();
+  for (double U : speeds) {
+    PkSpeed s;
+    s.speed = U;
+    for (const auto& start : current) s.modes.push_back(U == 0.0 ? start : solve(U, start));
+    current = s.modes;
+    out.speeds.push_back(std::move(s));
+  }
+  // flutter: the lowest speed where an oscillatory mode's damping goes from >= 0 to < 0
+  for (std::size_t i = 1; i < out.speeds.size(); ++i) {
+    std::optional<Crossing> first;
+    for (std::size_t m = 0; m < out.speeds[i].modes.size(); ++m) {
+      const PkRoot& lo = out.speeds[i - 1].modes[m];
+      const PkRoot& hi = out.speeds[i].modes[m];
+      if (!(lo.damping_ratio >= 0 && hi.damping_ratio < 0)) continue;
+      if (hi.p.imag() <= opt_.omega_floor * 10) continue;  // aperiodic: divergence, not flutter
+      double a = out.speeds[i - 1].speed, b = out.speeds[i].speed;
+      PkRoot ra = lo, rb = hi;
+      for (int it = 0; it < opt_.refine_iterations && b - a > 1e-9 * b; ++it) {
+        const double mid = 0.5 * (a + b);
+        const PkRoot rm = solve(mid, ra);
+        if (rm.damping_ratio >= 0) {
+          a = mid;
+          ra = rm;
+        } else {
+          b = mid;
+          rb = rm;
+        }
+      }
+      Crossing c;
+      c.speed_mps = 0.5 * (a + b);
+      c.frequency_hz = 0.5 * (ra.frequency_hz + rb.frequency_hz);
+      c.mode = static_cast<int>(m);
+      c.bracket[0] = out.speeds[i - 1].speed;
+      c.bracket[1] = out.speeds[i].speed;
+      if (!first || c.speed_mps < first->speed_mps) first = c;
+    }
+    if (first) {
+      out.flutter = first;
+      break;
+    }
+  }
+  return out;
+}
+
+std::optional<double> divergence_speed(const Eigen::MatrixXd& K, const Eigen::MatrixXd& A0, double rho) {
+  // K v = q A0 v  <=>  (K^-1 A0) v = (1/q) v: the largest positive real 1/q gives the lowest q
+  Eigen::EigenSolver<Eigen::MatrixXd> es(K.partialPivLu().solve(A0), false);
+  if (es.info() != Eigen::Success) throw RunError("divergence: the eigenvalue solver failed");
+  double best = 0.0;
+  for (Eigen::Index j = 0; j < es.eigenvalues().size(); ++j) {
+    const cd mu = es.eigenvalues()(j);
+    if (std::fabs(mu.imag()) <= 1e-9 * std::abs(mu) && mu.real() > best) best = mu.real();
+  }
+  if (best <= 0.0) return std::nullopt;
+  return std::sqrt(2.0 / (rho * best));
+}
+
+}  // namespace swirl::flutter

@@ -1,0 +1,221 @@
+// Frequency-domain flutter: Theodorsen's function, strip theory and the p-k method.
+//
+// The Goland wing is modelled here independently of the multibody library: a Rayleigh-Ritz
+// basis of uncoupled cantilever bending and torsion modes, coupled through the CG offset.
+#include "swirl/coupling/pk.hpp"
+#include "swirl/coupling/strip_theory.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+using namespace swirl::flutter;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+
+// Cantilever Euler-Bernoulli mode n (1-based) at xi = y/L, and its second derivative in xi.
+struct Bending {
+  double beta, sigma;
+  explicit Bending(int n) {
+    const double roots[] = {1.87510407, 4.69409113, 7.85475744, 10.99554073, 14.13716839};
+    beta = roots[n - 1];
+    sigma = (std::cosh(beta) + std::cos(beta)) / (std::sinh(beta) + std::sin(beta));
+  }
+  double phi(double x) const {
+    const double b = beta * x;
+    return std::cosh(b) - std::cos(b) - sigma * (std::sinh(b) - std::sin(b));
+  }
+  double phi2(double x) const {
+    const double b = beta * x;
+    return beta * beta * (std::cosh(b) + std::cos(b) - sigma * (std::sinh(b) + std::sin(b)));
+  }
+};
+
+struct Goland {
+  double L = 6.096, c = 1.8288, m = 35.71, Iea = 8.64, EI = 9.77e6, GJ = 0.99e6;
+  double x_theta = (0.43 - 0.33) * 1.8288;  // CG aft of the elastic axis, m
+  int nb = 4, nt = 4;
+  Eigen::MatrixXd M, K;
+  StripModes strips;
+
+  Goland() {
+    const int n = nb + nt, pts = 4000;
+    M = Eigen::MatrixXd::Zero(n, n);
+    K = Eigen::MatrixXd::Zero(n, n);
+    std::vector<Bending> bend;
+    for (int i = 1; i <= nb; ++i) bend.emplace_back(i);
+    auto shapes = [&](double xi, Eigen::VectorXd& w, Eigen::VectorXd& th, Eigen::VectorXd& w2,
+                      Eigen::VectorXd& th1) {
+      w = th = w2 = th1 = Eigen::VectorXd::Zero(n);
+      for (int i = 0; i < nb; ++i) {
+        w(i) = bend[i].phi(xi);
+        w2(i) = bend[i].phi2(xi) / (L * L);
+      }
+      for (int j = 0; j < nt; ++j) {
+        const double k = (2 * j + 1) * kPi / 2;
+        th(nb + j) = std::sin(k * xi);
+        th1(nb + j) = k / L * std::cos(k * xi);
+      }
+    };
+    // midpoint rule over the span
+    Eigen::VectorXd w, th, w2, th1;
+    const double dy = L / pts;
+    for (int p = 0; p < pts; ++p) {
+      shapes((p + 0.5) / pts, w, th, w2, th1);
+      M += dy * (m * w * w.transpose() - m * x_theta * (w * th.transpose() + th * w.transpose()) +
+                 Iea * th * th.transpose());
+      K += dy * (EI * w2 * w2.transpose() + GJ * th1 * th1.transpose());
+    }
+    const int ns = 40;
+    strips.heave.resize(ns, n);
+    strips.pitch.resize(ns, n);
+    for (int s = 0; s < ns; ++s) {
+      Strip st;
+      st.y = (s + 0.5) * L / ns;
+      st.width = L / ns;
+      st.b = c / 2;
+      st.a = (0.33 - 0.5) / 0.5;  // elastic axis at 33 % chord
+      strips.strips.push_back(st);
+      shapes(st.y / L, w, th, w2, th1);
+      strips.heave.row(s) = w.transpose();
+      strips.pitch.row(s) = th.transpose();
+    }
+  }
+};
+
+// Durand-Kerner roots of a monic polynomial sum c_k p^k (c[deg] = 1): an independent path.
+std::vector<std::complex<double>> poly_roots(const std::vector<double>& c) {
+  const int deg = static_cast<int>(c.size()) - 1;
+  std::vector<std::complex<double>> z(deg);
+  for (int i = 0; i < deg; ++i) z[i] = std::pow(std::complex<double>(0.4, 0.9), i) * 30.0;
+  auto eval = [&](std::complex<double> x) {
+    std::complex<double> v = 0;
+    for (int k = deg; k >= 0; --k) v = v * x + c[k];
+    return v;
+  };
+  for (int it = 0; it < 2000; ++it) {
+    for (int i = 0; i < deg; ++i) {
+      std::complex<double> d = 1;
+      for (int j = 0; j < deg; ++j)
+        if (j != i) d *= z[i] - z[j];
+      z[i] -= eval(z[i]) / d;
+    }
+  }
+  return z;
+}
+}  // namespace
+
+TEST_CASE("Theodorsen's function against tabulated F and G", "[unit]") {
+  const double k[] = {0.1, 0.3, 0.5};
+  const double F[] = {0.8319, 0.6650, 0.5979}, G[] = {-0.1723, -0.1793, -0.1507};
+  for (int i = 0; i < 3; ++i) {
+    const auto C = theodorsen(k[i]);
+    std::printf("C(%.1f) = %.4f %+.4f i (reference %.4f %+.4f i)\n", k[i], C.real(), C.imag(), F[i], G[i]);
+    CHECK(C.real() == Approx(F[i]).margin(1e-4));
+    CHECK(C.imag() == Approx(G[i]).margin(1e-4));
+  }
+  CHECK(theodorsen(0.0) == std::complex<double>(1.0, 0.0));
+  CHECK(std::abs(theodorsen(1e-6) - 1.0) < 1e-4);
+}
+
+TEST_CASE("strip theory: steady limit equals 2 pi alpha lift and the quarter-chord moment", "[unit]") {
+  StripModes s;
+  s.strips.push_back({0.5, 1.0, 0.5, -0.2});
+  s.heave = Eigen::MatrixXd::Zero(1, 2);
+  s.pitch = Eigen::MatrixXd::Zero(1, 2);
+  s.heave(0, 0) = 1.0;  // mode 0: unit heave
+  s.pitch(0, 1) = 1.0;  // mode 1: unit pitch
+  const double rho = 1.2, U = 50.0, q = 0.5 * rho * U * U;
+  const Eigen::MatrixXcd Q = strip_forces(s, rho, U, 1e-9);
+  // lift of unit pitch: q 2 pi c; moment about the axis: lift times (a + 1/2) b
+  CHECK(Q(0, 1).real() == Approx(q * 2 * kPi * 1.0).epsilon(1e-9));
+  CHECK(Q(1, 1).real() == Approx(q * 2 * kPi * 1.0 * 0.5 * (-0.2 + 0.5)).epsilon(1e-9));
+  const Eigen::MatrixXd A0 = strip_steady_stiffness(s);
+  CHECK(A0(0, 1) * q == Approx(Q(0, 1).real()).epsilon(1e-9));
+  // a steady heave rate w' = 1 m/s up lowers the angle of attack by 1/U: lift -q 2 pi c / U
+  const double w = 1e-4;
+  const Eigen::MatrixXcd Qw = strip_forces(s, rho, U, w);
+  CHECK(Qw(0, 0).imag() / w == Approx(-q * 2 * kPi / U).epsilon(1e-5));  // C(k = 1e-6) differs from 1 by 2e-6
+}
+
+TEST_CASE("Goland wing Ritz model: in-vacuo frequencies (independent of the beam model)", "[unit]") {
+  const Goland g;
+  const PkSolver pk(g.M, Eigen::MatrixXd::Zero(8, 8), g.K, [](double, double) { return Eigen::MatrixXcd::Zero(8, 8); });
+  const auto roots = pk.structural_roots();
+  const double ref[] = {48.16, 95.84, 244.0};
+  for (int i = 0; i < 3; ++i) {
+    std::printf("Goland in vacuo mode %d: %.2f rad/s (reference %.2f)\n", i + 1, roots[i].p.imag(), ref[i]);
+    CHECK(roots[i].p.imag() == Approx(ref[i]).epsilon(0.01));
+  }
+}
+
+TEST_CASE("F1: Goland wing flutter and divergence by strip theory and p-k, rho = 1.225", "[validation]") {
+  const Goland g;
+  const double rho = 1.225;
+  const StripModes& sm = g.strips;
+  const PkSolver pk(g.M, Eigen::MatrixXd::Zero(8, 8), g.K,
+                    [&](double U, double w) { return strip_forces(sm, rho, U, w); });
+  std::vector<double> speeds;
+  for (double U = 10; U <= 200; U += 10) speeds.push_back(U);
+  const PkResult r = pk.sweep(speeds);
+  for (const auto& s : r.speeds)
+    for (const auto& m : s.modes) REQUIRE(m.converged);
+  REQUIRE(r.flutter.has_value());
+  const double Uf = r.flutter->speed_mps, wf = 2 * kPi * r.flutter->frequency_hz;
+  const auto Ud = divergence_speed(g.K, strip_steady_stiffness(sm), rho);
+  REQUIRE(Ud.has_value());
+  std::printf("F1 Goland: flutter %.2f m/s (reference 137.2-138.1, tolerance 2 %%), %.2f rad/s "
+              "(reference 70.0-70.7), mode %d; divergence %.1f m/s (reference 253)\n",
+              Uf, wf, r.flutter->mode + 1, *Ud);
+  CHECK(Uf > 137.2 * 0.98);
+  CHECK(Uf < 138.1 * 1.02);
+  CHECK(wf > 70.0 * 0.98);
+  CHECK(wf < 70.7 * 1.02);
+  CHECK(*Ud == Approx(253.0).epsilon(0.02));
+}
+
+TEST_CASE("p-k roots with frozen derivatives equal the characteristic polynomial's roots", "[unit]") {
+  // Pylon pitch and yaw with a spinning rotor: I th'' + Ix W psi' + K th = f_th,
+  // I psi'' - Ix W th' + K psi = f_psi; frozen aerodynamic stiffness and damping derivatives.
+  const double I = 4.99, Ix = 2.35, W = 2500 * 2 * kPi / 60, Kp = 188000, Ky = 150000;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(2, 2) * I, C(2, 2), K(2, 2);
+  C << 2.0, Ix * W, -Ix * W, 3.0;
+  K << Kp, 0, 0, Ky;
+  const double rho = 1.225, S = kPi * 0.81, R = 0.9;
+  Eigen::MatrixXd Dk(2, 2), Dc(2, 2);  // per q S R, and per q S R (R / U)
+  Dk << 0.05, -0.6, 0.6, 0.05;
+  Dc << -0.9, 0.1, -0.1, -0.9;
+  const double U = 133.0, q = 0.5 * rho * U * U;
+  const PkSolver pk(M, C, K, [&](double u, double w) {
+    const double qq = 0.5 * rho * u * u;
+    Eigen::MatrixXcd Q = (qq * S * R * Dk).cast<std::complex<double>>();
+    Q += std::complex<double>(0.0, w) * (qq * S * R * R / u * Dc).cast<std::complex<double>>();
+    return Q;
+  });
+  const auto r = pk.sweep({50.0, 100.0, U});
+  const Eigen::MatrixXd Ke = K - q * S * R * Dk, Ce = C - q * S * R * R / U * Dc;
+  // det(p^2 M + p Ce + Ke) for 2 x 2, as a monic quartic
+  const double m = I;
+  std::vector<double> c(5);
+  c[4] = m * m;
+  c[3] = m * Ce(1, 1) + m * Ce(0, 0);
+  c[2] = m * Ke(1, 1) + Ce(0, 0) * Ce(1, 1) + m * Ke(0, 0) - Ce(0, 1) * Ce(1, 0);
+  c[1] = Ce(0, 0) * Ke(1, 1) + Ke(0, 0) * Ce(1, 1) - Ce(0, 1) * Ke(1, 0) - Ke(0, 1) * Ce(1, 0);
+  c[0] = Ke(0, 0) * Ke(1, 1) - Ke(0, 1) * Ke(1, 0);
+  for (auto& x : c) x /= m * m;
+  const auto z = poly_roots(c);
+  for (const auto& mode : r.speeds.back().modes) {
+    double best = 1e300;
+    for (const auto& zz : z) best = std::min(best, std::abs(zz - mode.p) / std::abs(zz));
+    std::printf("frozen-derivative p-k root %.10f %+.10f i: nearest polynomial root differs by %.2e (limit 1e-8)\n",
+                mode.p.real(), mode.p.imag(), best);
+    CHECK(best < 1e-8);
+    CHECK(mode.converged);
+  }
+  CHECK(r.speeds.back().modes.size() == 2);
+}
