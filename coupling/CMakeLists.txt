@@ -5,6 +5,7 @@ add_library(swirl_coupling
   src/matrix_pencil.cpp
   src/output.cpp
   src/pk.cpp
+  src/propeller_derivatives.cpp
   src/schema.cpp
   src/strip_theory.cpp
   src/time_history.cpp

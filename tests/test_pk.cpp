@@ -219,3 +219,58 @@ TEST_CASE("p-k roots with frozen derivatives equal the characteristic polynomial
   }
   CHECK(r.speeds.back().modes.size() == 2);
 }
+
+#include "swirl/coupling/propeller_derivatives.hpp"
+
+namespace {
+// The reconstructed seed propeller (VALIDATION.md): 4 blades, R 0.9 m, root 0.2 R, chord
+// 0.12 m, the twist table added to a collective at 0.75 R.
+PropellerGeometry seed_propeller(double collective_deg, int sign) {
+  PropellerGeometry g;
+  g.blades = 4;
+  g.radius = 0.9;
+  g.hub_radius = 0.18;
+  g.r_over_R = {0.2, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0};
+  const double twist[] = {33.52, 25.04, 17.71, 11.50, 6.28, 0.0, -4.87, -7.53};
+  for (int i = 0; i < 8; ++i) {
+    g.chord.push_back(0.12);
+    g.pitch_rad.push_back((collective_deg + twist[i]) * kPi / 180);
+  }
+  g.rotation_sign = sign;
+  return g;
+}
+}  // namespace
+
+TEST_CASE("propeller derivatives: the linearisation matches direct quadrature of the element loads", "[unit]") {
+  const double rho = 1.225, U = 133.0, W = 2500 * 2 * kPi / 60;
+  for (int sign : {1, -1}) {
+    const PropellerGeometry g = seed_propeller(38.2, sign);
+    const PropellerDerivatives d = propeller_derivatives(g, rho, U, W);
+    double worst = 0;
+    for (int j = 0; j < 8; ++j) {
+      Eigen::Vector4d x = Eigen::Vector4d::Zero(), xd = Eigen::Vector4d::Zero();
+      const double eps = j < 4 ? 1e-6 : 1e-4;
+      (j < 4 ? x : xd)(j % 4) = eps;
+      const Eigen::Vector4d fp = propeller_hub_loads(g, rho, U, W, x, xd);
+      (j < 4 ? x : xd)(j % 4) = -eps;
+      const Eigen::Vector4d fm = propeller_hub_loads(g, rho, U, W, x, xd);
+      const Eigen::Vector4d fd = (fp - fm) / (2 * eps);
+      const Eigen::Vector4d lin = j < 4 ? Eigen::Vector4d(d.K.col(j)) : Eigen::Vector4d(d.C.col(j - 4));
+      const double scale = std::max(1.0, lin.cwiseAbs().maxCoeff());
+      worst = std::max(worst, (fd - lin).cwiseAbs().maxCoeff() / scale);
+    }
+    std::printf("propeller (sense %+d): T0 = %.1f N, Q0 = %.1f N m; dF_z/dtheta_y = %.1f N/rad, "
+                "dM_y/dtheta_z = %.1f N m/rad, dM_y/dtheta_y' = %.2f N m s/rad; largest relative "
+                "difference to quadrature %.1e (limit 1e-5)\n",
+                sign, d.thrust, d.torque, d.K(1, 2), d.K(2, 3), d.C(2, 2), worst);
+    CHECK(worst < 1e-5);
+    // isotropy of a rotor with 3 or more blades
+    CHECK(d.K(1, 2) == Approx(-d.K(0, 3)).epsilon(1e-12));
+    CHECK(d.K(3, 2) == Approx(-d.K(2, 3)).epsilon(1e-12));
+    CHECK(d.C(2, 2) < 0);  // pitch-rate damping
+  }
+  const auto a = propeller_derivatives(seed_propeller(38.2, 1), rho, U, W);
+  const auto b = propeller_derivatives(seed_propeller(38.2, -1), rho, U, W);
+  CHECK(a.K(2, 3) == Approx(-b.K(2, 3)).epsilon(1e-12));  // cross-coupling flips with the sense
+  CHECK(a.K(1, 2) == Approx(b.K(1, 2)).epsilon(1e-12));
+}

@@ -1,0 +1,122 @@
+#include "swirl/coupling/propeller_derivatives.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace swirl::flutter {
+namespace {
+
+double interp(const std::vector<double>& x, const std::vector<double>& y, double xi) {
+  if (xi <= x.front()) return y.front();
+  if (xi >= x.back()) return y.back();
+  std::size_t i = 1;
+  while (x[i] < xi) ++i;
+  const double t = (xi - x[i - 1]) / (x[i] - x[i - 1]);
+  return y[i - 1] + t * (y[i] - y[i - 1]);
+}
+
+struct Element {
+  double r, dr, c, beta;
+};
+
+std::vector<Element> elements(const PropellerGeometry& g, int n) {
+  if (g.blades < 1 || !(g.radius > g.hub_radius) || g.r_over_R.size() < 2 ||
+      g.chord.size() != g.r_over_R.size() || g.pitch_rad.size() != g.r_over_R.size())
+    throw std::invalid_argument("propeller geometry is incomplete");
+  std::vector<Element> e;
+  const double dr = (g.radius - g.hub_radius) / n;
+  for (int i = 0; i < n; ++i) {
+    const double r = g.hub_radius + (i + 0.5) * dr;
+    e.push_back({r, dr, interp(g.r_over_R, g.chord, r / g.radius), interp(g.r_over_R, g.pitch_rad, r / g.radius)});
+  }
+  return e;
+}
+
+// Element thrust and tangential force per unit radius at air speeds (U_P, U_T).
+void element_loads(double rho, double a0, const Element& e, double up, double ut, double& dT, double& dF) {
+  const double phi = std::atan2(up, ut);
+  const double dL = 0.5 * rho * e.c * a0 * (up * up + ut * ut) * (e.beta - phi);
+  dT = dL * std::cos(phi);
+  dF = dL * std::sin(phi);
+}
+
+}  // namespace
+
+PropellerDerivatives propeller_derivatives(const PropellerGeometry& g, double rho, double U,
+                                           double omega, int radial_stations) {
+  PropellerDerivatives d;
+  d.K.setZero();
+  d.C.setZero();
+  const double s = g.rotation_sign >= 0 ? 1.0 : -1.0;
+  const double N = g.blades;
+  for (const Element& e : elements(g, radial_stations)) {
+    const double up = U, ut = omega * e.r, W2 = up * up + ut * ut;
+    const double phi = std::atan2(up, ut);
+    const double A = 0.5 * rho * e.c * g.lift_slope;
+    const double dL = A * W2 * (e.beta - phi);
+    // partial derivatives of the element loads in U_P and U_T (per unit radius)
+    const double L_P = A * (2 * up * (e.beta - phi) - ut), L_T = A * (2 * ut * (e.beta - phi) + up);
+    const double cphi = std::cos(phi), sphi = std::sin(phi);
+    const double T_P = L_P * cphi - dL * sphi * ut / W2, T_T = L_T * cphi + dL * sphi * up / W2;
+    const double F_P = L_P * sphi + dL * cphi * ut / W2, F_T = L_T * sphi - dL * cphi * up / W2;
+    d.thrust += N * dL * cphi * e.dr;
+    d.torque += N * dL * sphi * e.r * e.dr;
+    // azimuth averages <sin^2> = <cos^2> = 1/2, <sin cos> = 0, applied to
+    //   M_y = -r dT sin, M_z = r dT cos, F_y = s dF sin, F_z = -s dF cos
+    // with dU_P = -r sin th_y' + r cos th_z',  dU_T = s (v_y sin - v_z cos)
+    const double h = 0.5 * N * e.dr, r = e.r;
+    // index: 0 y_h, 1 z_h, 2 theta_y, 3 theta_z; rows: 0 F_y, 1 F_z, 2 M_y, 3 M_z
+    // v_y = -U th_z - y',  v_z = U th_y - z'
+    // F_y = h [ s F_T s v_y + s F_P (-r th_y') ] = h [F_T v_y - s r F_P th_y']
+    d.K(0, 3) += h * F_T * (-U);
+    d.C(0, 0) += h * F_T * (-1.0);
+    d.C(0, 2) += h * (-s * r * F_P);
+    // F_z = h [ -s F_T s (-v_z) - s F_P r th_z' ] = h [F_T v_z - s r F_P th_z']
+    d.K(1, 2) += h * F_T * U;
+    d.C(1, 1) += h * F_T * (-1.0);
+    d.C(1, 3) += h * (-s * r * F_P);
+    // M_y = h [ -r T_P (-r th_y') - r T_T s v_y ] = h [r^2 T_P th_y' - s r T_T v_y]
+    d.C(2, 2) += h * r * r * T_P;
+    d.K(2, 3) += h * (-s * r * T_T) * (-U);
+    d.C(2, 0) += h * (-s * r * T_T) * (-1.0);
+    // M_z = h [ r T_P r th_z' + r T_T s (-v_z) ] = h [r^2 T_P th_z' - s r T_T v_z]
+    d.C(3, 3) += h * r * r * T_P;
+    d.K(3, 2) += h * (-s * r * T_T) * U;
+    d.C(3, 1) += h * (-s * r * T_T) * (-1.0);
+  }
+  // the steady thrust turns with the shaft
+  d.K(0, 3) += -d.thrust;
+  d.K(1, 2) += d.thrust;
+  return d;
+}
+
+Eigen::Vector4d propeller_hub_loads(const PropellerGeometry& g, double rho, double U, double omega,
+                                    const Eigen::Vector4d& x, const Eigen::Vector4d& xd,
+                                    int radial_stations, int azimuths) {
+  const double s = g.rotation_sign >= 0 ? 1.0 : -1.0;
+  const double N = g.blades, pi = std::numbers::pi;
+  Eigen::Vector4d f = Eigen::Vector4d::Zero();
+  double thrust = 0;
+  const double vy = -U * x(3) - xd(0), vz = U * x(2) - xd(1);
+  for (const Element& e : elements(g, radial_stations)) {
+    for (int k = 0; k < azimuths; ++k) {
+      const double psi = 2 * pi * (k + 0.5) / azimuths, sn = std::sin(psi), cs = std::cos(psi);
+      const double up = U - xd(2) * e.r * sn + xd(3) * e.r * cs;
+      const double ut = omega * e.r + s * (vy * sn - vz * cs);
+      double dT = 0, dF = 0;
+      element_loads(rho, g.lift_slope, e, up, ut, dT, dF);
+      const double w = N / azimuths * e.dr;
+      thrust += w * dT;
+      f(0) += w * s * dF * sn;
+      f(1) += w * (-s) * dF * cs;
+      f(2) += w * (-e.r) * dT * sn;
+      f(3) += w * e.r * dT * cs;
+    }
+  }
+  f(0) += -thrust * x(3);
+  f(1) += thrust * x(2);
+  return f;
+}
+
+}  // namespace swirl::flutter
