@@ -19,6 +19,7 @@ function(swirl_test name)
 endfunction()
 
 swirl_test(test_aero SOURCES test_airfoil.cpp LIBS swirl_aero)
+swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody)
 
 
 

@@ -1,0 +1,165 @@
+// Linearised modes about the current state, rotors spinning.
+#ifdef NDEBUG
+#error "Simbody translation units must be compiled without NDEBUG (see DEPENDENCIES.md)"
+#endif
+#include "model_impl.hpp"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+
+namespace swirl::multibody {
+
+namespace {
+
+// Hub rotation Jacobian, 3 x n_free: small rotation vector of the hub body in G per unit free
+// coordinate, by central differences of R_GH: phi ~ vee(R+ R-^T) / (2 dq).
+Eigen::MatrixXd hub_rotation_jacobian(const StructureModel::Impl& I, SimTK::State& s,
+                                      SimTK::MobilizedBodyIndex hub, double dq) {
+  const int n = I.n_free();
+  Eigen::MatrixXd Jr(3, n);
+  const SimTK::MobilizedBody& b = I.matter.getMobilizedBody(hub);
+  for (int j = 0; j < n; ++j) {
+    const int qj = I.dofs[j].q;
+    const double q0 = s.getQ()[qj];
+    s.updQ()[qj] = q0 + dq;
+    I.system.realize(s, SimTK::Stage::Position);
+    const SimTK::Rotation Rp = b.getBodyRotation(s);
+    s.updQ()[qj] = q0 - dq;
+    I.system.realize(s, SimTK::Stage::Position);
+    const SimTK::Rotation Rm = b.getBodyRotation(s);
+    s.updQ()[qj] = q0;
+    const SimTK::Mat33 W = (Rp * ~Rm).asMat33();
+    Jr(0, j) = 0.5 * (W(2, 1) - W(1, 2)) / (2 * dq);
+    Jr(1, j) = 0.5 * (W(0, 2) - W(2, 0)) / (2 * dq);
+    Jr(2, j) = 0.5 * (W(1, 0) - W(0, 1)) / (2 * dq);
+  }
+  return Jr;
+}
+
+const char* group_name(int g) {
+  static const char* names[5] = {"flap bending", "torsion", "in-plane bending", "pylon pitch", "pylon yaw"};
+  return names[g];
+}
+
+}  // namespace
+
+// Linearisation of M(q) udot = f(t, q, u) - C u about (q*, u*), free coordinates only:
+//   x = [q_f, u_f],  xdot = A x,  A = [[0, I], [da/dq, da/du - M_ff(q*)^-1 C]]
+// with a the accelerations without damping, by central differences (step `perturbation`);
+// da/du carries the gyroscopic (Coriolis) terms of the spinning rotors. The term
+// -(d M^-1/dq) C u* is dropped (zero at rest). Eigenvalues lambda of A (2n x 2n, Eigen):
+// f = |lambda| / 2 pi, zeta = -Re(lambda) / |lambda|; one mode per pair, Im(lambda) > 0.
+// Description: strain-energy shares 1/2 k_j |phi_j|^2 by group (flap, torsion, in-plane, pylon
+// pitch, pylon yaw); the largest names the mode, a second one >= 25 % is appended. Whirl, for a
+// spinning hinged pylon with >= 5 % of the strain energy: the nose (rotor centre relative to the
+// pivot) moves by y = -a phi_z, z = a phi_y with phi the hub's rotation in G, and its orbit
+// turns about +x with the sign of Im(Y conj(Z)); forward whirl when that sign is the spin's.
+ModesResult modes(const StructureModel& model, const StructureState& st,
+                  const std::vector<MarkerLoad>& loads, const ModeOptions& opt) {
+  const auto& I = model.impl();
+  SimTK::State s = I.default_state;
+  I.write_state(s, st);
+  if (!loads.empty()) I.write_loads(s, loads);
+  const int n = I.n_free();
+  ModesResult res;
+  if (n == 0) return res;
+  const double d = opt.perturbation;
+  I.system.realize(s, SimTK::Stage::Position);
+  const Eigen::MatrixXd Mf = I.free_mass_matrix(s);
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  A.topRightCorner(n, n).setIdentity();
+  for (int j = 0; j < n; ++j) {
+    const int qj = I.dofs[j].q, uj = I.dofs[j].u;
+    const double q0 = s.getQ()[qj], u0 = s.getU()[uj];
+    s.updQ()[qj] = q0 + d;
+    const Eigen::VectorXd aqp = I.free_accel_undamped(s);
+    s.updQ()[qj] = q0 - d;
+    const Eigen::VectorXd aqm = I.free_accel_undamped(s);
+    s.updQ()[qj] = q0;
+    s.updU()[uj] = u0 + d;
+    const Eigen::VectorXd aup = I.free_accel_undamped(s);
+    s.updU()[uj] = u0 - d;
+    const Eigen::VectorXd aum = I.free_accel_undamped(s);
+    s.updU()[uj] = u0;
+    A.block(n, j, n, 1) = (aqp - aqm) / (2 * d);
+    A.block(n, n + j, n, 1) = (aup - aum) / (2 * d);
+  }
+  A.bottomRightCorner(n, n) -= Mf.ldlt().solve(Eigen::MatrixXd(I.c.asDiagonal()));
+
+  // Hub rotation Jacobians of the spinning hinged pylons.
+  std::vector<Eigen::MatrixXd> Jhub(I.pylons.size());
+  for (std::size_t p = 0; p < I.pylons.size(); ++p)
+    if (I.pylons[p].hinged && I.pylons[p].omega_x != 0.0)
+      Jhub[p] = hub_rotation_jacobian(I, s, I.pylons[p].hub, d);
+
+  Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
+  if (es.info() != Eigen::Success) throw std::runtime_error("modes: eigenvalue solver failed");
+  const Eigen::VectorXcd lam = es.eigenvalues();
+  const Eigen::MatrixXcd V = es.eigenvectors();
+  for (int m = 0; m < 2 * n; ++m) {
+    const std::complex<double> L = lam(m);
+    if (!(L.imag() > 1e-9 * std::abs(L))) {
+      if (std::abs(L.imag()) <= 1e-9 * std::abs(L)) ++res.overdamped;  // a real pair counts twice
+      continue;
+    }
+    Mode md;
+    md.eigenvalue = L;
+    md.frequency_hz = std::abs(L) / (2 * M_PI);
+    md.damping_ratio = -L.real() / std::abs(L);
+    Eigen::VectorXcd phi = V.col(m).head(n);
+    Eigen::Index imax = 0;
+    phi.cwiseAbs().maxCoeff(&imax);
+    phi /= phi(imax);
+    md.shape.assign(phi.data(), phi.data() + n);
+    double total = 0.0;
+    std::vector<double> pylon_energy(I.pylons.size(), 0.0);
+    for (int j = 0; j < n; ++j) {
+      const double e = 0.5 * I.dofs[j].k * std::norm(phi(j));
+      md.energy_share[I.dofs[j].group] += e;
+      if (I.dofs[j].group == PylonPitch || I.dofs[j].group == PylonYaw) pylon_energy[I.dofs[j].owner] += e;
+      total += e;
+    }
+    for (double& e : md.energy_share) e /= total;
+    // Whirl of the pylon with the most strain energy.
+    int pw = -1;
+    double best = 0.0;
+    for (std::size_t p = 0; p < I.pylons.size(); ++p)
+      if (Jhub[p].size() > 0 && pylon_energy[p] / total >= 0.05 && pylon_energy[p] > best) {
+        best = pylon_energy[p];
+        pw = static_cast<int>(p);
+      }
+    if (pw >= 0) {
+      const Eigen::Vector3cd rot = Jhub[pw].cast<std::complex<double>>() * phi;
+      const std::complex<double> Y = -rot(2), Z = rot(1);
+      const double sense = (Y * std::conj(Z)).imag();
+      if (std::abs(sense) > 1e-6 * (std::norm(Y) + std::norm(Z)))
+        md.whirl = (sense > 0) == (I.pylons[pw].omega_x > 0) ? +1 : -1;
+    }
+    res.modes.push_back(md);
+  }
+  std::sort(res.modes.begin(), res.modes.end(),
+            [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
+  int count[5] = {0, 0, 0, 0, 0};
+  for (Mode& md : res.modes) {
+    int g1 = 0;
+    for (int g = 1; g < 5; ++g)
+      if (md.energy_share[g] > md.energy_share[g1]) g1 = g;
+    int g2 = -1;
+    for (int g = 0; g < 5; ++g)
+      if (g != g1 && md.energy_share[g] >= 0.25 && (g2 < 0 || md.energy_share[g] > md.energy_share[g2])) g2 = g;
+    ++count[g1];
+    std::string desc = group_name(g1);
+    if (g1 <= InPlane) desc += " " + std::to_string(count[g1]);
+    if ((g1 == PylonPitch && g2 == PylonYaw) || (g1 == PylonYaw && g2 == PylonPitch))
+      desc = "pylon pitch/yaw";
+    else if (g2 >= 0)
+      desc += std::string(" + ") + group_name(g2);
+    if (md.whirl != 0) desc += md.whirl > 0 ? ", forward whirl" : ", backward whirl";
+    md.description = desc;
+  }
+  return res;
+}
+
+}  // namespace swirl::multibody
