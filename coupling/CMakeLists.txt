@@ -3,8 +3,10 @@
 add_library(swirl_coupling
   src/case.cpp
   src/matrix_pencil.cpp
+  src/modes_command.cpp
   src/output.cpp
   src/schema.cpp
+  src/structure_from_case.cpp
   src/time_history.cpp
   ${SWIRL_VERSION_CPP}
 )

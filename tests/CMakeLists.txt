@@ -20,6 +20,7 @@ endfunction()
 
 swirl_test(test_aero SOURCES test_airfoil.cpp LIBS swirl_aero)
 swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody)
+swirl_test(test_structure_case SOURCES test_structure_case.cpp LIBS swirl_coupling)
 
 
 

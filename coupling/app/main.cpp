@@ -5,6 +5,7 @@
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
+#include "swirl/coupling/modes_command.hpp"
 #include "swirl/coupling/schema.hpp"
 #include "swirl/coupling/time_history.hpp"
 #include "swirl/coupling/version.hpp"
@@ -238,8 +239,10 @@ int run(int argc, char** argv) {
     not_available("run", "the time-marching aerodynamics and coupling");
   }
   if (*modes_cmd) {
-    modes_a.load();
-    not_available("modes", "the structural model");
+    const auto c = modes_a.load();
+    std::string command_line;
+    for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+    return swirl::coupling::run_modes(c, rpm_range, command_line, modes_a.quiet);
   }
   if (*trim_cmd) {
     trim_a.load();

@@ -1,0 +1,88 @@
+# The seed wing-propeller system, reconstructed (shared/design/VALIDATION.md, "The seed
+# wing-propeller system (reconstructed)"). The seed paper gives no structural data; the values
+# below rebuild it so that the wind-off modes land on the paper's.
+#
+# Every value, where it comes from:
+#   flow          130 m/s (the middle speed of the seed's sweep), sea-level density 1.225 kg/m^3,
+#                 alpha 0 deg.
+#   time          dt 0.5 ms, 1 s simulated (about 7 cycles of the first bending mode per 1 s).
+#   wing          rectangular, semi-span 4.56 m, chord 1.0 m (full-span aspect ratio 9.12),
+#                 NACA 0012, 0 deg incidence, leading edge at x = 0 (VALIDATION.md).
+#   wing.structure
+#     elements    20 rigid segments (S1: bending within -0.12 / -0.40 / -0.65 % at 20 elements).
+#     elastic_axis 0.30 c, cg 0.34 c (VALIDATION.md).
+#     mass        22.37 kg/m (102 kg over 4.56 m).
+#     inertia     1.79 kg m about the elastic axis: radius of gyration 0.28 c about the CG,
+#                 22.37 (0.28^2 + 0.04^2) = 1.7896 kg m.
+#     EI_flap     1.4276e6 N m^2, GJ 6.9445e4 N m^2, EI_lag 5.991e6 N m^2. DEVIATION: VALIDATION.md
+#                 gives "approximately" 1.42e6, 6.9e4, 5.9e6, which in this model give 6.732 Hz,
+#                 10.925 Hz and 13.685 Hz; they were scaled by (f_target / f)^2 to land on the
+#                 paper's 6.75 / 10.96 / 13.79 Hz. This model (wing alone, swirl modes with the
+#                 propellers removed) gives 6.7502 Hz flap bending 1, 10.9611 Hz torsion 1,
+#                 13.7896 Hz in-plane bending 1, then 32.03 Hz torsion 2 and 43.06 Hz flap bending 2.
+#                 Note: the paper's fourth mode (30.33 Hz, "~32 Hz second bending" in VALIDATION.md)
+#                 is matched here by the second torsion mode; a uniform beam cannot put its second
+#                 bending mode near 32 Hz with the first at 6.75 Hz (ratio 6.27 -> 42.3 Hz).
+#     damping     "1 % stiffness-proportional": C = beta K with beta = 2 zeta / omega_1 =
+#                 0.02 / (2 pi 6.75 Hz) = 4.716e-4 s, so zeta = 1 % at the first bending mode and
+#                 beta omega / 2 at every other mode (1.62 % at torsion 1).
+#   propellers    one, at 50 % semi-span (y = 2.28 m); pivot 0.8 m ahead of the elastic axis
+#                 (x = -0.5 m), rotor plane 0.4 m further ahead (x = -0.9 m); 4 blades, R = 0.9 m,
+#                 root at r/R = 0.2 (hub_radius 0.18 m), constant chord 0.12 m, NACA 0012,
+#                 2500 rpm, the twist table of VALIDATION.md added to the collective 38.2 deg at
+#                 0.75 R. Rotation: counterclockwise seen from the front (the schema default; the
+#                 seed does not say; the Campbell diagram's whirl directions follow it).
+#     mass        blades 8.8 kg, motor 25 kg on the hub, polar inertia 2.35 kg m^2, pylon inertia
+#                 5.0 kg m^2 about the pivot (VALIDATION.md). DEVIATION (model, not data): 33.8 kg
+#                 at the rotor plane 0.4 m from the pivot plus the rotor's own 1.175 kg m^2 would
+#                 be 6.58 kg m^2 > 5.0, so the model places the motor's centre of gravity
+#                 0.311 m from the pivot (on the shaft) to honour pylon_inertia = 5.0.
+#     pylon       pitch and yaw stiffness 40 000 N m/rad (the paper's failure case), no hinge damping.
+#   interaction, trim, wake, coupling, excitation, sweep: the seed's fully coupled windmilling
+#                 runs at 125 / 130 / 133 m/s; the excitation is a 1000 N blended impulse of 2 ms
+#                 at the tip, a quarter chord ahead of the elastic axis (bending and torsion both
+#                 excited); the matrix pencil skips the first 0.1 s.
+case: wing_propeller
+flow: {speed: 130.0, density: 1.225, alpha: 0.0}
+time: {dt: 0.0005, duration: 1.0}
+wing:
+  semi_span: 4.56
+  root: symmetry
+  chord: 1.0
+  airfoil: NACA0012
+  incidence: 0.0
+  x_le: 0.0
+  aero_mesh: {model: panel, spanwise: 24, chordwise: 12, spacing: cosine}
+  structure:
+    elements: 20
+    elastic_axis: 0.30
+    cg: 0.34
+    mass_per_length: 22.37
+    inertia_per_length: 1.7896
+    EI_flap: 1.4276e6
+    EI_lag: 5.991e6
+    GJ: 6.9445e4
+    damping: {stiffness_proportional: 4.716e-4}
+propellers:
+  - span_fraction: 0.5
+    pivot_ahead: 0.8
+    hub_ahead: 0.4
+    blades: 4
+    radius: 0.9
+    hub_radius: 0.18
+    rpm: 2500
+    rotation: counterclockwise
+    chord: 0.12
+    twist: [[0.2, 33.52], [0.3, 25.04], [0.4, 17.71], [0.5, 11.50], [0.6, 6.28], [0.75, 0.0], [0.9, -4.87], [1.0, -7.53]]
+    collective: 38.2
+    airfoil: NACA0012
+    mass: {blades: 8.8, motor: 25.0, polar_inertia: 2.35, pylon_inertia: 5.0}
+    pylon: {pitch_stiffness: 40000, yaw_stiffness: 40000, pitch_damping: 0, yaw_damping: 0}
+    aero_mesh: {radial: 16}
+interaction: fully_coupled
+trim: {condition: windmilling}
+wake: {particles: true, panel_rows: 1, box_length: 10.0}
+coupling: {tolerance: 1.0e-6, max_iterations: 20, acceleration: iqn-ils}
+excitation: {type: blended_impulse, station: tip, force: 1000.0, duration: 0.002, chord_offset: -0.25}
+sweep: {speeds: [125, 130, 133], monitor: [tip_heave, tip_pitch], t_start: 0.1}
+output: {dir: out/wing_propeller, vtk_every: 0}
