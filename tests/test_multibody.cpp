@@ -278,3 +278,22 @@ TEST_CASE("Invalid spec: inertia violating the triangle inequality, pylon outsid
     CHECK(e.index == 0);
   }
 }
+
+TEST_CASE("Energy monitor: kinetic + potential = work of the loads - dissipated work (damped, loaded)", "[unit]") {
+  const StructureModel model(seed_spec(0.0, true));
+  Structure st(model);
+  std::vector<MarkerLoad> loads(model.markers().size());
+  loads[model.marker("node20")].F_G = Eigen::Vector3d(0, 0, 2000.0);
+  loads[model.marker("node20")].M_G = Eigen::Vector3d(0, 200.0, 0);
+  loads[model.marker("hub0")].F_G = Eigen::Vector3d(0, 300.0, 100.0);
+  st.set_loads(loads);
+  const Energy e0 = st.energy();
+  for (int k = 0; k < 600; ++k) st.step(5e-4);
+  const Energy e = st.energy();
+  const double stored = e.kinetic + e.potential - e0.kinetic - e0.potential;
+  const double balance = e.work_loads - e.work_damping;
+  std::printf("energy: stored %.5f J, work of loads %.5f J - dissipated %.5f J = %.5f J (%+.3f %% of the work)\n",
+              stored, e.work_loads, e.work_damping, balance, 100 * (stored - balance) / e.work_loads);
+  CHECK(e.work_damping > 0.0);
+  CHECK(std::abs(stored - balance) < 0.01 * e.work_loads);
+}

@@ -98,10 +98,11 @@ ModesResult modes(const StructureModel& model, const StructureState& st,
   if (es.info() != Eigen::Success) throw std::runtime_error("modes: eigenvalue solver failed");
   const Eigen::VectorXcd lam = es.eigenvalues();
   const Eigen::MatrixXcd V = es.eigenvectors();
+  int real_eigenvalues = 0;
   for (int m = 0; m < 2 * n; ++m) {
     const std::complex<double> L = lam(m);
     if (!(L.imag() > 1e-9 * std::abs(L))) {
-      if (std::abs(L.imag()) <= 1e-9 * std::abs(L)) ++res.overdamped;  // a real pair counts twice
+      if (std::abs(L.imag()) <= 1e-9 * std::abs(L)) ++real_eigenvalues;
       continue;
     }
     Mode md;
@@ -139,6 +140,7 @@ ModesResult modes(const StructureModel& model, const StructureState& st,
     }
     res.modes.push_back(md);
   }
+  res.overdamped = real_eigenvalues / 2;  // an overdamped mode is a pair of real eigenvalues
   std::sort(res.modes.begin(), res.modes.end(),
             [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
   int count[5] = {0, 0, 0, 0, 0};

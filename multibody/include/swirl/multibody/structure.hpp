@@ -143,7 +143,7 @@ struct Mode {
 
 struct ModesResult {
   std::vector<Mode> modes;       ///< oscillatory modes, by increasing frequency
-  int overdamped = 0;            ///< real eigenvalues left out
+  int overdamped = 0;            ///< overdamped modes (pairs of real eigenvalues) left out
 };
 
 class StructureModel {
