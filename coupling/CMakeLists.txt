@@ -3,11 +3,13 @@
 add_library(swirl_coupling
   src/case.cpp
   src/matrix_pencil.cpp
+  src/modes_command.cpp
   src/output.cpp
   src/pk.cpp
   src/propeller_derivatives.cpp
   src/schema.cpp
   src/strip_theory.cpp
+  src/structure_from_case.cpp
   src/time_history.cpp
   ${SWIRL_VERSION_CPP}
 )

@@ -19,6 +19,8 @@ function(swirl_test name)
 endfunction()
 
 swirl_test(test_aero SOURCES test_airfoil.cpp LIBS swirl_aero)
+swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody)
+swirl_test(test_structure_case SOURCES test_structure_case.cpp LIBS swirl_coupling)
 
 # Module direction: aero never sees Simbody, multibody or coupling; multibody never sees aero or
 # coupling. The targets enforce it at link time; this test also checks every #include.
