@@ -20,6 +20,7 @@ target_link_libraries(swirl_coupling
   PRIVATE yaml-cpp fmt::fmt)
 swirl_warnings(swirl_coupling)
 
-add_executable(swirl app/main.cpp)
+add_executable(swirl app/main.cpp app/bench.cpp)
+target_compile_definitions(swirl PRIVATE SWIRL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(swirl PRIVATE swirl_coupling CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
 swirl_warnings(swirl)

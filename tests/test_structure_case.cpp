@@ -10,7 +10,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -96,25 +95,4 @@ TEST_CASE("Bad structural input exits 2 naming the key", "[regression]") {
     CHECK(err.find(std::string("'") + b.key + "'") != std::string::npos);
   }
   CHECK(!std::filesystem::exists(out + "/modes.csv"));
-}
-
-TEST_CASE("Stepping cost of the 20-element seed wing with propeller", "[regression]") {
-  const auto c = swirl::caseio::Case::load(kSeed);
-  const auto model = swirl::coupling::build_structure(c);
-  swirl::multibody::Structure st(*model);
-  std::vector<swirl::multibody::MarkerLoad> loads(model->markers().size());
-  loads[model->marker("node20")].F_G = Eigen::Vector3d(0, 0, 1000.0);
-  loads[model->marker("hub0")].F_G = Eigen::Vector3d(-500.0, 0, 50.0);
-  st.set_loads(loads);
-  const double dt = c.real("time.dt"), T = 0.25;
-  const int steps = static_cast<int>(std::lround(T / dt));
-  const std::clock_t t0 = std::clock();
-  for (int k = 0; k < steps; ++k) st.step(dt);
-  const double cpu = double(std::clock() - t0) / CLOCKS_PER_SEC;
-  const int n = model->substeps(dt);
-  std::printf("stepping: %.3f CPU s for %.3f s simulated = %.3f CPU s per simulated s (aim <= 2); "
-              "%d sub-steps of %.3f us per %g s step (omega_max %.0f rad/s)\n",
-              cpu, T, cpu / T, n, 1e6 * dt / n, dt, model->omega_max());
-  CHECK(std::isfinite(st.state().q[0]));
-  CHECK(cpu / T <= 2.0);
 }

@@ -2,6 +2,7 @@
 //   exit 0  success
 //   exit 2  bad input (case file, command line, data file); nothing computed or written
 //   exit 1  failure during the run, with what, when and where; or an internal error
+#include "bench.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
@@ -221,6 +222,8 @@ int run(int argc, char** argv) {
   bool bench_json = false;
   auto* bench_cmd = app.add_subcommand("bench", "kernel, fast-summation and end-to-end benchmarks");
   bench_cmd->add_flag("--json", bench_json, "print JSON");
+  std::string bench_case = SWIRL_SOURCE_DIR "/examples/wing_propeller.yaml";
+  bench_cmd->add_option("--case", bench_case, "case for the structure benchmark (default: the seed example)");
 
   try {
     app.parse(argc, argv);
@@ -239,7 +242,7 @@ int run(int argc, char** argv) {
     std::cout << c.to_json().dump(2) << "\n";
     return 0;
   }
-  if (*bench_cmd) not_available("bench", "the fast induced-velocity summation");
+  if (*bench_cmd) return swirl::app::run_bench(bench_json, bench_case);
   if (*run_cmd) {
     run_a.load();
     not_available("run", "the time-marching aerodynamics and coupling");

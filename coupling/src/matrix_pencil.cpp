@@ -30,8 +30,23 @@ Poles pencil_poles(const Eigen::MatrixXd& y, int L, int order, double threshold,
   for (int c = 0; c < C; ++c)
     for (int i = 0; i < rows; ++i)
       for (int j = 0; j <= L; ++j) H(static_cast<Eigen::Index>(c) * rows + i, j) = y(i + j, c);
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(H, Eigen::ComputeThinV);
-  const Eigen::VectorXd& sv = svd.singularValues();
+  // Right singular vectors and singular values of H from the symmetric eigenproblem of the
+  // (L+1) x (L+1) Gram matrix H^T H: one matrix product and a small eigensolve instead of an SVD
+  // of the tall stacked matrix (several times faster for long records). Singular values below
+  // ~1e-8 sigma_max are then round-off, far under any order threshold used here.
+  Eigen::MatrixXd G(L + 1, L + 1);
+  G.setZero();
+  G.selfadjointView<Eigen::Lower>().rankUpdate(H.transpose());
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G.selfadjointView<Eigen::Lower>());
+  if (eig.info() != Eigen::Success) throw RunError("matrix pencil: the eigenvalue solver failed");
+  // ascending eigenvalues -> descending singular values
+  const Eigen::Index nv = eig.eigenvalues().size();
+  Eigen::VectorXd sv(nv);
+  Eigen::MatrixXd Vall(L + 1, nv);
+  for (Eigen::Index i = 0; i < nv; ++i) {
+    sv(i) = std::sqrt(std::max(0.0, eig.eigenvalues()(nv - 1 - i)));
+    Vall.col(i) = eig.eigenvectors().col(nv - 1 - i);
+  }
   Poles p;
   const double smax = sv(0);
   for (Eigen::Index i = 0; i < sv.size(); ++i) p.sigma.push_back(sv(i) / smax);
@@ -47,7 +62,7 @@ Poles pencil_poles(const Eigen::MatrixXd& y, int L, int order, double threshold,
   }
   M = std::min(M, L);
   if (M < 1) return p;
-  const Eigen::MatrixXd V = svd.matrixV().leftCols(M);
+  const Eigen::MatrixXd V = Vall.leftCols(M);
   const Eigen::MatrixXd V1 = V.topRows(L);
   const Eigen::MatrixXd V2 = V.bottomRows(L);
   const Eigen::MatrixXd A = V1.colPivHouseholderQr().solve(V2);
