@@ -6,7 +6,9 @@ add_library(swirl_coupling
   src/modes_command.cpp
   src/output.cpp
   src/pk.cpp
+  src/pk_command.cpp
   src/propeller_derivatives.cpp
+  src/ranges.cpp
   src/schema.cpp
   src/strip_theory.cpp
   src/structure_from_case.cpp

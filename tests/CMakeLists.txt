@@ -36,3 +36,5 @@ add_test(NAME readme_schema COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swirl> 
          -P ${CMAKE_SOURCE_DIR}/cmake/CheckReadmeSchema.cmake)
 set_tests_properties(readme_schema PROPERTIES LABELS regression)
 swirl_test(test_flutter SOURCES test_pk.cpp LIBS swirl_coupling)
+swirl_test(test_pk_command SOURCES test_pk_command.cpp LIBS swirl_coupling)
+add_dependencies(test_pk_command swirl)

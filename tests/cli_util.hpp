@@ -31,7 +31,7 @@ inline std::filesystem::path scratch(const std::string& name) {
 }
 
 /// Runs `swirl ARGS` (ARGS already shell-quoted) with stdout/stderr captured.
-inline Output swirl(const std::string& args, const std::filesystem::path& dir) {
+inline Output run_swirl(const std::string& args, const std::filesystem::path& dir) {
   const auto o = dir / "stdout.txt", e = dir / "stderr.txt";
   const std::string cmd = std::string("'") + SWIRL_EXE + "' " + args + " >'" + o.string() + "' 2>'" + e.string() + "'";
   const int status = std::system(cmd.c_str());

@@ -24,7 +24,7 @@ TEST_CASE("every malformed case file exits 2, names line and key, and writes not
   for (const auto& f : files) {
     const fs::path work = scratch("bad-" + f.stem().string());
     const fs::path out = work / "out";
-    const Output r = swirl("run " + quote(f.string()) + " --out " + quote(out.string()), work);
+    const Output r = run_swirl("run " + quote(f.string()) + " --out " + quote(out.string()), work);
     INFO(f.filename().string() << " -> exit " << r.code << ": " << r.err);
     std::printf("  %-28s exit %d  %s", f.filename().string().c_str(), r.code, r.err.c_str());
     CHECK(r.code == 2);
@@ -49,49 +49,49 @@ TEST_CASE("every malformed case file exits 2, names line and key, and writes not
 TEST_CASE("overrides by --set are checked like the file and named in errors", "[regression]") {
   const std::string good = quote(std::string(SWIRL_SOURCE_DIR) + "/tests/cases/good.yaml");
   const fs::path work = scratch("set");
-  Output r = swirl("check " + good + " --set propellers.0.collective=40 --set flow.speed=133", work);
+  Output r = run_swirl("check " + good + " --set propellers.0.collective=40 --set flow.speed=133", work);
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["propellers"][0]["collective"].get<double>() == 40.0);
   CHECK(j["flow"]["speed"].get<double>() == 133.0);
   CHECK(j["flow"]["density"].get<double>() == 1.225);  // untouched values keep theirs
 
-  r = swirl("check " + good + " --set flow.speed=-3", work);
+  r = run_swirl("check " + good + " --set flow.speed=-3", work);
   std::printf("--set flow.speed=-3 -> exit %d: %s", r.code, r.err.c_str());
   CHECK(r.code == 2);
   CHECK(r.err.find("--set flow.speed=-3: key 'flow.speed': must be >= 0") != std::string::npos);
 
-  r = swirl("check " + good + " --set flow.sped=3", work);
+  r = run_swirl("check " + good + " --set flow.sped=3", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("did you mean 'speed'") != std::string::npos);
 
-  r = swirl("check " + good + " --set propellers.3.rpm=100", work);
+  r = run_swirl("check " + good + " --set propellers.3.rpm=100", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("not an index") != std::string::npos);
 
-  r = swirl("check " + good + " --set flow.speed", work);
+  r = run_swirl("check " + good + " --set flow.speed", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("expected key.path=value") != std::string::npos);
 }
 
 TEST_CASE("command line: --help and --version exit 0, unknown options exit 2", "[regression]") {
   const fs::path work = scratch("cli");
-  CHECK(swirl("--version", work).code == 0);
-  CHECK(swirl("--help", work).code == 0);
-  CHECK(swirl("mpe --help", work).code == 0);
-  Output r = swirl("", work);
+  CHECK(run_swirl("--version", work).code == 0);
+  CHECK(run_swirl("--help", work).code == 0);
+  CHECK(run_swirl("mpe --help", work).code == 0);
+  Output r = run_swirl("", work);
   CHECK(r.code == 2);
-  r = swirl("run --no-such-option x.yaml", work);
+  r = run_swirl("run --no-such-option x.yaml", work);
   CHECK(r.code == 2);
   CHECK(r.err.rfind("swirl: error: ", 0) == 0);
-  r = swirl("run /no/such/file.yaml", work);
+  r = run_swirl("run /no/such/file.yaml", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("/no/such/file.yaml") != std::string::npos);
 }
 
 TEST_CASE("swirl schema lists every key with type, unit, default and meaning", "[regression]") {
   const fs::path work = scratch("schema");
-  const Output r = swirl("schema", work);
+  const Output r = run_swirl("schema", work);
   REQUIRE(r.code == 0);
   for (const char* key : {"flow.speed", "wing.structure.EI_flap", "propellers[].pylon.yaw_stiffness",
                           "coupling.acceleration", "sweep.speeds", "excitation.chord_offset"}) {
@@ -129,7 +129,7 @@ TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regr
   const fs::path work = scratch("mpe");
   const fs::path csv = work / "history.csv";
   write_signal(csv, 400, 0.01);
-  Output r = swirl("mpe " + quote(csv.string()) + " --column tip_heave_m --column tip_pitch_rad --json", work);
+  Output r = run_swirl("mpe " + quote(csv.string()) + " --column tip_heave_m --column tip_pitch_rad --json", work);
   REQUIRE(r.code == 0);
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j["modes"].size() >= 2);
@@ -137,7 +137,7 @@ TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regr
   CHECK(j["modes"][1]["frequency_hz"].get<double>() == Approx(5.0).epsilon(1e-6));
   CHECK(j["modes"][0]["damping_ratio"].get<double>() == Approx(0.02).epsilon(1e-5));
   CHECK(j["fit_residual"].get<double>() < 1e-8);
-  r = swirl("mpe " + quote(csv.string()) + " --column tip_heave_m --t0 0.5 --band 1:3", work);
+  r = run_swirl("mpe " + quote(csv.string()) + " --column tip_heave_m --t0 0.5 --band 1:3", work);
   REQUIRE(r.code == 0);
   CHECK(r.out.find("2.000000") != std::string::npos);
 
@@ -155,7 +155,7 @@ TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regr
       {"mpe /no/such.csv --column x", "cannot open"},
   };
   for (const auto& b : bad) {
-    r = swirl(b.args, work);
+    r = run_swirl(b.args, work);
     std::printf("  swirl %s -> exit %d: %s", b.args.c_str(), r.code, r.err.c_str());
     INFO(b.args << " -> " << r.err);
     CHECK(r.code == 2);

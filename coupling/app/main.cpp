@@ -7,6 +7,7 @@
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/modes_command.hpp"
+#include "swirl/coupling/pk_command.hpp"
 #include "swirl/coupling/schema.hpp"
 #include "swirl/coupling/time_history.hpp"
 #include "swirl/coupling/version.hpp"
@@ -191,8 +192,13 @@ int run(int argc, char** argv) {
   sweep_cmd->add_option("-j,--jobs", jobs, "speeds run in parallel processes")->check(CLI::Range(1, 256));
   auto* pk_cmd = app.add_subcommand("pk", "frequency-domain p-k flutter -> pk.csv, pk.json");
   pk_a.attach(pk_cmd);
-  std::string pk_speeds;
-  pk_cmd->add_option("--speeds", pk_speeds, "A:B:STEP speeds in m/s");
+  swirl::coupling::PkArgs pk;
+  pk_cmd->add_option("--speeds", pk.speeds, "A:B:STEP speeds in m/s");
+  pk_cmd->add_option("--modes", pk.modes, "structural modes kept (default 12)")->check(CLI::Range(1, 1000));
+  pk_cmd->add_flag("--finite-span", pk.finite_span, "lift slope 2 pi AR/(AR + 2) instead of 2 pi");
+  pk_cmd->add_flag("--wing-alone", pk.wing_alone, "leave the propellers out (mass and aerodynamics)");
+  pk_cmd->add_flag("--whirl-map", pk.whirl_map, "pylon stiffness for neutral whirl stability -> whirl_map.csv");
+  pk_cmd->add_option("--ratios", pk.ratios, "A:B:STEP yaw/pitch stiffness ratios for --whirl-map (default 0.2:2.0:0.1)");
   auto* check_cmd = app.add_subcommand("check", "validate a case file and print the resolved case (JSON)");
   check_a.attach(check_cmd);
 
@@ -232,6 +238,8 @@ int run(int argc, char** argv) {
     throw InputError(e.what());
   }
 
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   if (*mpe_cmd) return run_mpe(mpe);
   if (*schema_cmd) {
     std::cout << (markdown ? swirl::caseio::schema_markdown() : swirl::caseio::schema_text());
@@ -249,8 +257,6 @@ int run(int argc, char** argv) {
   }
   if (*modes_cmd) {
     const auto c = modes_a.load();
-    std::string command_line;
-    for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
     return swirl::coupling::run_modes(c, rpm_range, command_line, modes_a.quiet);
   }
   if (*trim_cmd) {
@@ -262,8 +268,10 @@ int run(int argc, char** argv) {
     not_available("sweep", "the coupled time marching");
   }
   if (*pk_cmd) {
-    pk_a.load();
-    not_available("pk", "the structural modes and strip-theory aerodynamics");
+    const auto c = pk_a.load();
+    pk.command_line = command_line;
+    pk.quiet = pk_a.quiet;
+    return swirl::coupling::run_pk(c, pk);
   }
   throw std::logic_error("no command handled");
 }

@@ -3,6 +3,7 @@
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/ranges.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
 
 #include <fmt/format.h>
@@ -26,34 +27,9 @@ std::string csv_text(const std::string& s) {
 
 }  // namespace
 
-std::vector<double> parse_rpm_range(const std::string& text) {
-  double v[3] = {0, 0, 0};
-  std::size_t start = 0;
-  for (int k = 0; k < 3; ++k) {
-    const std::size_t colon = k < 2 ? text.find(':', start) : text.size();
-    if (colon == std::string::npos) throw InputError(fmt::format("--rpm {}: expected A:B:STEP in rev/min", text));
-    const std::string part = text.substr(start, colon - start);
-    std::size_t used = 0;
-    try {
-      v[k] = std::stod(part, &used);
-    } catch (const std::exception&) {
-      used = std::string::npos;
-    }
-    if (part.empty() || used != part.size() || !std::isfinite(v[k]))
-      throw InputError(fmt::format("--rpm {}: expected A:B:STEP in rev/min", text));
-    start = colon + 1;
-  }
-  if (!(v[0] >= 0 && v[1] >= v[0] && v[2] > 0))
-    throw InputError(fmt::format("--rpm {}: needs 0 <= A <= B and STEP > 0", text));
-  if ((v[1] - v[0]) / v[2] > 10000) throw InputError(fmt::format("--rpm {}: more than 10000 speeds", text));
-  std::vector<double> r;
-  for (int i = 0; v[0] + i * v[2] <= v[1] * (1 + 1e-12) + 1e-12; ++i) r.push_back(v[0] + i * v[2]);
-  return r;
-}
-
 int run_modes(const caseio::Case& c, const std::string& rpm_range, const std::string& command_line, bool quiet) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::vector<double> rpms = rpm_range.empty() ? std::vector<double>{} : parse_rpm_range(rpm_range);
+  const std::vector<double> rpms = rpm_range.empty() ? std::vector<double>{} : parse_range(rpm_range, "--rpm", "rev/min", true);
   if (!rpms.empty() && c.count("propellers") == 0)
     throw InputError(fmt::format("{}: --rpm needs at least one propeller in the case", c.file()));
   const auto model = build_structure(c);

@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include <omp.h>
+
 #include <fstream>
 #include <system_error>
 #include <unistd.h>
@@ -43,7 +45,7 @@ nlohmann::json run_json(const caseio::Case& c, const RunInfo& info) {
   j["simbody_version"] = multibody::simbody_version();
   j["case_file"] = c.file();
   j["command_line"] = info.command_line;
-  j["threads"] = info.threads;
+  j["threads"] = info.threads > 0 ? info.threads : omp_get_max_threads();
   j["wall_time_s"] = info.wall_time_s;
   j["case"] = c.to_json();
   for (const auto& [k, v] : info.extra.items()) j[k] = v;

@@ -122,14 +122,16 @@ PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
     for (std::size_t m = 0; m < out.speeds[i].modes.size(); ++m) {
       const PkRoot& lo = out.speeds[i - 1].modes[m];
       const PkRoot& hi = out.speeds[i].modes[m];
-      if (!(lo.damping_ratio >= 0 && hi.damping_ratio < 0)) continue;
+      // a crossing from stable to unstable; a mode with no damping at all (no aerodynamics
+      // reaches it, e.g. in-plane bending) only jitters about zero and is not flutter
+      if (!(lo.damping_ratio >= -opt_.neutral_damping && hi.damping_ratio < -opt_.neutral_damping)) continue;
       if (hi.p.imag() <= opt_.omega_floor * 10) continue;  // aperiodic: divergence, not flutter
       double a = out.speeds[i - 1].speed, b = out.speeds[i].speed;
       PkRoot ra = lo, rb = hi;
       for (int it = 0; it < opt_.refine_iterations && b - a > 1e-9 * b; ++it) {
         const double mid = 0.5 * (a + b);
         const PkRoot rm = solve(mid, ra);
-        if (rm.damping_ratio >= 0) {
+        if (rm.damping_ratio >= -opt_.neutral_damping) {
           a = mid;
           ra = rm;
         } else {

@@ -13,37 +13,77 @@ namespace swirl::multibody {
 
 namespace {
 
-// Hub rotation Jacobian, 3 x n_free: small rotation vector of the hub body in G per unit free
-// coordinate, by central differences of R_GH: phi ~ vee(R+ R-^T) / (2 dq).
-Eigen::MatrixXd hub_rotation_jacobian(const StructureModel::Impl& I, SimTK::State& s,
-                                      SimTK::MobilizedBodyIndex hub, double dq) {
-  const int n = I.n_free();
-  Eigen::MatrixXd Jr(3, n);
-  const SimTK::MobilizedBody& b = I.matter.getMobilizedBody(hub);
-  for (int j = 0; j < n; ++j) {
-    const int qj = I.dofs[j].q;
-    const double q0 = s.getQ()[qj];
-    s.updQ()[qj] = q0 + dq;
-    I.system.realize(s, SimTK::Stage::Position);
-    const SimTK::Rotation Rp = b.getBodyRotation(s);
-    s.updQ()[qj] = q0 - dq;
-    I.system.realize(s, SimTK::Stage::Position);
-    const SimTK::Rotation Rm = b.getBodyRotation(s);
-    s.updQ()[qj] = q0;
-    const SimTK::Mat33 W = (Rp * ~Rm).asMat33();
-    Jr(0, j) = 0.5 * (W(2, 1) - W(1, 2)) / (2 * dq);
-    Jr(1, j) = 0.5 * (W(0, 2) - W(2, 0)) / (2 * dq);
-    Jr(2, j) = 0.5 * (W(1, 0) - W(0, 1)) / (2 * dq);
-  }
-  return Jr;
-}
-
 const char* group_name(int g) {
   static const char* names[5] = {"flap bending", "torsion", "in-plane bending", "pylon pitch", "pylon yaw"};
   return names[g];
 }
 
 }  // namespace
+
+Linearization linearize(const StructureModel& model, const StructureState& st,
+                        const std::vector<MarkerLoad>& loads, const ModeOptions& opt) {
+  const auto& I = model.impl();
+  SimTK::State s = I.default_state;
+  I.write_state(s, st);
+  if (!loads.empty()) I.write_loads(s, loads);
+  const int n = I.n_free();
+  const double d = opt.perturbation;
+  Linearization lin;
+  I.system.realize(s, SimTK::Stage::Position);
+  lin.M = I.free_mass_matrix(s);
+  Eigen::MatrixXd Aq(n, n), Au(n, n);
+  for (int j = 0; j < n; ++j) {
+    const int qj = I.dofs[j].q, uj = I.dofs[j].u;
+    const double q0 = s.getQ()[qj], u0 = s.getU()[uj];
+    s.updQ()[qj] = q0 + d;
+    const Eigen::VectorXd aqp = I.free_accel_undamped(s);
+    s.updQ()[qj] = q0 - d;
+    const Eigen::VectorXd aqm = I.free_accel_undamped(s);
+    s.updQ()[qj] = q0;
+    s.updU()[uj] = u0 + d;
+    const Eigen::VectorXd aup = I.free_accel_undamped(s);
+    s.updU()[uj] = u0 - d;
+    const Eigen::VectorXd aum = I.free_accel_undamped(s);
+    s.updU()[uj] = u0;
+    Aq.col(j) = (aqp - aqm) / (2 * d);
+    Au.col(j) = (aup - aum) / (2 * d);
+  }
+  lin.K = -lin.M * Aq;
+  lin.C = -lin.M * Au + Eigen::MatrixXd(I.c.asDiagonal());
+  // marker Jacobians by central differences of the marker frames
+  const std::size_t nm = I.marker_defs.size();
+  lin.marker_jacobians.assign(nm, Eigen::MatrixXd::Zero(6, n));
+  std::vector<SimTK::Vec3> pp(nm), pm(nm);
+  std::vector<SimTK::Rotation> Rp(nm), Rm(nm);
+  auto frames = [&](std::vector<SimTK::Vec3>& p, std::vector<SimTK::Rotation>& R) {
+    I.system.realize(s, SimTK::Stage::Position);
+    for (std::size_t k = 0; k < nm; ++k) {
+      const auto& md = I.marker_defs[k];
+      const SimTK::MobilizedBody& b = I.matter.getMobilizedBody(md.body);
+      p[k] = b.findStationLocationInGround(s, md.X_BM.p());
+      R[k] = b.getBodyRotation(s) * md.X_BM.R();
+    }
+  };
+  for (int j = 0; j < n; ++j) {
+    const int qj = I.dofs[j].q;
+    const double q0 = s.getQ()[qj];
+    s.updQ()[qj] = q0 + d;
+    frames(pp, Rp);
+    s.updQ()[qj] = q0 - d;
+    frames(pm, Rm);
+    s.updQ()[qj] = q0;
+    for (std::size_t k = 0; k < nm; ++k) {
+      const SimTK::Mat33 W = (Rp[k] * ~Rm[k]).asMat33();
+      auto& J = lin.marker_jacobians[k];
+      for (int i = 0; i < 3; ++i) J(i, j) = (pp[k][i] - pm[k][i]) / (2 * d);
+      J(3, j) = 0.5 * (W(2, 1) - W(1, 2)) / (2 * d);
+      J(4, j) = 0.5 * (W(0, 2) - W(2, 0)) / (2 * d);
+      J(5, j) = 0.5 * (W(1, 0) - W(0, 1)) / (2 * d);
+    }
+  }
+  I.system.realize(s, SimTK::Stage::Position);
+  return lin;
+}
 
 // Linearisation of M(q) udot = f(t, q, u) - C u about (q*, u*), free coordinates only:
 //   x = [q_f, u_f],  xdot = A x,  A = [[0, I], [da/dq, da/du - M_ff(q*)^-1 C]]
@@ -59,40 +99,21 @@ const char* group_name(int g) {
 ModesResult modes(const StructureModel& model, const StructureState& st,
                   const std::vector<MarkerLoad>& loads, const ModeOptions& opt) {
   const auto& I = model.impl();
-  SimTK::State s = I.default_state;
-  I.write_state(s, st);
-  if (!loads.empty()) I.write_loads(s, loads);
   const int n = I.n_free();
   ModesResult res;
   if (n == 0) return res;
-  const double d = opt.perturbation;
-  I.system.realize(s, SimTK::Stage::Position);
-  const Eigen::MatrixXd Mf = I.free_mass_matrix(s);
+  const Linearization lin = linearize(model, st, loads, opt);
+  const auto lu = lin.M.ldlt();
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(2 * n, 2 * n);
   A.topRightCorner(n, n).setIdentity();
-  for (int j = 0; j < n; ++j) {
-    const int qj = I.dofs[j].q, uj = I.dofs[j].u;
-    const double q0 = s.getQ()[qj], u0 = s.getU()[uj];
-    s.updQ()[qj] = q0 + d;
-    const Eigen::VectorXd aqp = I.free_accel_undamped(s);
-    s.updQ()[qj] = q0 - d;
-    const Eigen::VectorXd aqm = I.free_accel_undamped(s);
-    s.updQ()[qj] = q0;
-    s.updU()[uj] = u0 + d;
-    const Eigen::VectorXd aup = I.free_accel_undamped(s);
-    s.updU()[uj] = u0 - d;
-    const Eigen::VectorXd aum = I.free_accel_undamped(s);
-    s.updU()[uj] = u0;
-    A.block(n, j, n, 1) = (aqp - aqm) / (2 * d);
-    A.block(n, n + j, n, 1) = (aup - aum) / (2 * d);
-  }
-  A.bottomRightCorner(n, n) -= Mf.ldlt().solve(Eigen::MatrixXd(I.c.asDiagonal()));
+  A.bottomLeftCorner(n, n) = -lu.solve(lin.K);
+  A.bottomRightCorner(n, n) = -lu.solve(lin.C);
 
   // Hub rotation Jacobians of the spinning hinged pylons.
   std::vector<Eigen::MatrixXd> Jhub(I.pylons.size());
   for (std::size_t p = 0; p < I.pylons.size(); ++p)
     if (I.pylons[p].hinged && I.pylons[p].omega_x != 0.0)
-      Jhub[p] = hub_rotation_jacobian(I, s, I.pylons[p].hub, d);
+      Jhub[p] = lin.marker_jacobians[model.marker("hub" + std::to_string(p))].bottomRows(3);
 
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
   if (es.info() != Eigen::Success) throw std::runtime_error("modes: eigenvalue solver failed");

@@ -10,9 +10,6 @@ class Case;
 
 namespace swirl::coupling {
 
-/// "A:B:STEP" -> A, A + STEP, ..., <= B (rev/min). Throws InputError.
-std::vector<double> parse_rpm_range(const std::string& text);
-
 /// Runs the command; returns the exit code (0).
 int run_modes(const caseio::Case& c, const std::string& rpm_range, const std::string& command_line, bool quiet);
 

@@ -19,7 +19,7 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 /// Everything run.json records beside the resolved case.
 struct RunInfo {
   std::string command_line;
-  int threads = 1;
+  int threads = 0;  ///< 0: the OpenMP thread count in force
   double wall_time_s = 0.0;
   nlohmann::json extra = nlohmann::json::object();  ///< command-specific facts
 };

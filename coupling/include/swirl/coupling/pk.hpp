@@ -29,6 +29,7 @@ struct PkOptions {
   int max_iterations = 500;
   double omega_floor = 1e-6;     ///< rad/s: aerodynamics of an aperiodic root taken at this w
   int refine_iterations = 60;    ///< bisection steps for the flutter speed
+  double neutral_damping = 1e-7; ///< |damping ratio| below this counts as neutral, not unstable
 };
 
 struct PkRoot {

@@ -215,6 +215,21 @@ struct ModeOptions {
   double perturbation = 1e-6;  ///< rad and rad/s, central differences
 };
 
+/// The linearised structure about a state, in the free coordinates q_f (dof_names()):
+///   M q'' + C q' + K q = sum_markers J_m^T [F_G; M_G]
+/// M the free mass matrix (kg m^2), K = -M da/dq (N m/rad; includes the stiffness of held loads),
+/// C = -M da/du + C_struct (gyroscopic terms of the spinning rotors plus the dampers), with a
+/// the free accelerations without damping. J_m (6 x n) maps q_f to the marker's small
+/// displacement in G (rows 0-2, m) and small rotation vector in G (rows 3-5, rad); its
+/// transpose turns a marker load into generalised forces (virtual work).
+struct Linearization {
+  Eigen::MatrixXd M, C, K;
+  std::vector<Eigen::MatrixXd> marker_jacobians;  ///< one per marker, 6 x n
+};
+
+Linearization linearize(const StructureModel& model, const StructureState& s,
+                        const std::vector<MarkerLoad>& loads = {}, const ModeOptions& opt = {});
+
 /// Linearised modes about `s` (rotors spinning), with `loads` held. x = [q_f, u_f];
 /// A = [[0, I], [da/dq, da/du]] by central differences of the free accelerations, including
 /// gyroscopic terms and the damping C; eigenvalues by Eigen. Frequencies |lambda|/2pi.

@@ -1,0 +1,459 @@
+#include "swirl/coupling/pk_command.hpp"
+
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/output.hpp"
+#include "swirl/coupling/pk.hpp"
+#include "swirl/coupling/propeller_derivatives.hpp"
+#include "swirl/coupling/ranges.hpp"
+#include "swirl/coupling/strip_theory.hpp"
+#include "swirl/coupling/structure_from_case.hpp"
+#include "swirl/multibody/structure.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <numbers>
+
+namespace swirl::coupling {
+namespace {
+
+using flutter::PropellerDerivatives;
+using flutter::PropellerGeometry;
+constexpr double kPi = std::numbers::pi;
+
+struct Propeller {
+  PropellerGeometry geometry;  // pitch_rad holds the twist relative to 0.75 R (no collective)
+  double omega = 0;            // rad/s
+  double collective = 0;       // rad, from the case (no trim)
+  Eigen::MatrixXd T;           // 4 x n: [y_h, z_h, theta_y, theta_z] per free coordinate
+  int pitch_dof = -1, yaw_dof = -1;
+  double k_pitch = 0, k_yaw = 0;
+};
+
+// The linearised structure in its free coordinates, with the aerodynamic stations.
+struct Linear {
+  Eigen::MatrixXd M, C, K;
+  flutter::StripModes wing;  // shapes per free coordinate
+  std::vector<Propeller> props;
+  std::vector<multibody::Mode> structural_modes;  // for the descriptions
+};
+
+double interp(const std::vector<double>& x, const std::vector<double>& y, double xi) {
+  if (xi <= x.front()) return y.front();
+  if (xi >= x.back()) return y.back();
+  std::size_t i = 1;
+  while (x[i] < xi) ++i;
+  return y[i - 1] + (xi - x[i - 1]) / (x[i] - x[i - 1]) * (y[i] - y[i - 1]);
+}
+
+Linear linearise(const caseio::Case& c, const PkArgs& a) {
+  StructureOptions so;
+  so.propellers = !a.wing_alone;
+  const auto model = build_structure(c, so);
+  if (model->free_dofs() == 0)
+    throw InputError(fmt::format("{}: nothing to analyse: no wing structure and no pylon hinges", c.file()));
+  const auto state = model->initial_state();
+  const multibody::Linearization lin = multibody::linearize(*model, state);
+  Linear L;
+  L.M = lin.M;
+  L.C = lin.C;
+  L.K = lin.K;
+  L.structural_modes = multibody::modes(*model, state).modes;
+  const int n = model->free_dofs();
+  if (c.has("wing.structure")) {
+    const int ne = static_cast<int>(c.integer("wing.structure.elements"));
+    multibody::Structure st(*model);
+    const double b = 0.5 * c.real("wing.chord");
+    const double a_ea = 2.0 * c.real("wing.structure.elastic_axis") - 1.0;
+    L.wing.heave.resize(ne, n);
+    L.wing.pitch.resize(ne, n);
+    for (int k = 0; k < ne; ++k) {
+      const int m0 = model->marker("node" + std::to_string(k)), m1 = model->marker("node" + std::to_string(k + 1));
+      const double y0 = st.marker(m0).p_G.y(), y1 = st.marker(m1).p_G.y();
+      L.wing.strips.push_back({0.5 * (y0 + y1), y1 - y0, b, a_ea});
+      // segment k is rigid: its mid-point moves as the mean of its end nodes, and it turns as
+      // node k + 1's frame (which belongs to segment k)
+      L.wing.heave.row(k) = 0.5 * (lin.marker_jacobians[m0].row(2) + lin.marker_jacobians[m1].row(2));
+      L.wing.pitch.row(k) = lin.marker_jacobians[m1].row(4);
+    }
+  }
+  if (!a.wing_alone && c.text("interaction") != "none") {
+    for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+      const std::string p = fmt::format("propellers.{}", i);
+      Propeller pr;
+      PropellerGeometry& g = pr.geometry;
+      g.blades = static_cast<int>(c.integer(p + ".blades"));
+      g.radius = c.real(p + ".radius");
+      g.hub_radius = c.real(p + ".hub_radius");
+      const auto chord = c.table(p + ".chord"), twist = c.table(p + ".twist");
+      std::vector<double> tx, tv;
+      for (const auto& r : twist) {
+        tx.push_back(r[0]);
+        tv.push_back(r[1]);
+      }
+      const double t75 = interp(tx, tv, 0.75);
+      std::vector<double> cx, cv;
+      for (const auto& r : chord) {
+        cx.push_back(r[0]);
+        cv.push_back(r[1]);
+      }
+      for (int k = 0; k <= 40; ++k) {
+        const double x = c.real(p + ".hub_radius") / g.radius + (1.0 - c.real(p + ".hub_radius") / g.radius) * k / 40.0;
+        g.r_over_R.push_back(x);
+        g.chord.push_back(interp(cx, cv, x));
+        g.pitch_rad.push_back((interp(tx, tv, x) - t75) * kPi / 180.0);
+      }
+      g.rotation_sign = c.text(p + ".rotation") == "counterclockwise" ? -1 : 1;
+      pr.omega = c.real(p + ".rpm") * 2 * kPi / 60.0;
+      pr.collective = c.has(p + ".collective") ? c.radians(p + ".collective") : 0.0;
+      const auto& J = lin.marker_jacobians[model->marker("hub" + std::to_string(i))];
+      pr.T.resize(4, n);
+      pr.T.row(0) = J.row(1);
+      pr.T.row(1) = J.row(2);
+      pr.T.row(2) = J.row(4);
+      pr.T.row(3) = J.row(5);
+      const auto& names = model->dof_names();
+      for (int j = 0; j < n; ++j) {
+        if (names[j] == fmt::format("pylon{}.pitch", i)) pr.pitch_dof = j;
+        if (names[j] == fmt::format("pylon{}.yaw", i)) pr.yaw_dof = j;
+      }
+      if (c.has(p + ".pylon")) {
+        pr.k_pitch = c.real(p + ".pylon.pitch_stiffness");
+        pr.k_yaw = c.real(p + ".pylon.yaw_stiffness");
+      }
+      L.props.push_back(std::move(pr));
+    }
+  }
+  return L;
+}
+
+// Blade-element trim of one propeller at speed U: the collective (rad) for zero torque
+// (windmilling) or the given thrust, by bisection over +-25 deg about the inflow angle at 0.75 R.
+double trim_collective(const caseio::Case& c, const Propeller& pr, double rho, double U, std::size_t index) {
+  const std::string cond = c.text("trim.condition");
+  if (cond == "none") return pr.collective;
+  const double phi75 = std::atan2(U, pr.omega * 0.75 * pr.geometry.radius);
+  auto eval = [&](double col) {
+    PropellerGeometry g = pr.geometry;
+    for (double& b : g.pitch_rad) b += col;
+    const PropellerDerivatives d = flutter::propeller_derivatives(g, rho, U, pr.omega);
+    return cond == "windmilling" ? d.torque : d.thrust - c.real("trim.thrust");
+  };
+  double lo = phi75 - 25 * kPi / 180, hi = phi75 + 25 * kPi / 180;
+  double flo = eval(lo), fhi = eval(hi);
+  if (flo * fhi > 0) {
+    if (cond == "thrusting")
+      c.fail("trim.thrust", fmt::format("{} N is out of reach at {} m/s: blade elements give {:.0f} .. {:.0f} N "
+                                        "within 25 deg of the inflow angle (propeller {})",
+                                        c.real("trim.thrust"), U, flo + c.real("trim.thrust"),
+                                        fhi + c.real("trim.thrust"), index));
+    throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: no zero-torque collective "
+                               "within 25 deg of the inflow angle", index, U));
+  }
+  for (int it = 0; it < 80; ++it) {
+    const double mid = 0.5 * (lo + hi), fm = eval(mid);
+    if ((fm > 0) == (fhi > 0)) {
+      hi = mid;
+      fhi = fm;
+    } else {
+      lo = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
+// The reduced model: the lowest undamped modes of (K, M) as the basis.
+struct Reduced {
+  Eigen::MatrixXd Phi, M, C, K;
+  flutter::StripModes wing;
+  std::vector<Eigen::MatrixXd> T;
+};
+
+Reduced reduce(const Linear& L, const Eigen::MatrixXd& K, int modes) {
+  const Eigen::MatrixXd Ms = 0.5 * (L.M + L.M.transpose()), Ks = 0.5 * (K + K.transpose());
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Ks, Ms);
+  if (es.info() != Eigen::Success) throw RunError("p-k: the structural eigenproblem failed");
+  const int n = static_cast<int>(L.M.rows());
+  const int m = std::min(modes, n);
+  Reduced r;
+  r.Phi = es.eigenvectors().leftCols(m);
+  r.M = r.Phi.transpose() * L.M * r.Phi;
+  r.C = r.Phi.transpose() * L.C * r.Phi;
+  r.K = r.Phi.transpose() * K * r.Phi;
+  r.wing.strips = L.wing.strips;
+  if (!L.wing.strips.empty()) {
+    r.wing.heave = L.wing.heave * r.Phi;
+    r.wing.pitch = L.wing.pitch * r.Phi;
+  } else {
+    r.wing.heave.resize(0, m);
+    r.wing.pitch.resize(0, m);
+  }
+  for (const auto& p : L.props) r.T.push_back(p.T * r.Phi);
+  return r;
+}
+
+struct Aero {
+  const caseio::Case* c;
+  const Linear* L;
+  double rho, lift_slope;
+  std::shared_ptr<std::map<double, std::vector<std::pair<double, PropellerDerivatives>>>> cache =
+      std::make_shared<std::map<double, std::vector<std::pair<double, PropellerDerivatives>>>>();
+
+  // (collective, derivatives) of every propeller at speed U
+  const std::vector<std::pair<double, PropellerDerivatives>>& props(double U) const {
+    auto it = cache->find(U);
+    if (it != cache->end()) return it->second;
+    std::vector<std::pair<double, PropellerDerivatives>> v;
+    for (std::size_t i = 0; i < L->props.size(); ++i) {
+      const Propeller& p = L->props[i];
+      const double col = trim_collective(*c, p, rho, U, i);
+      PropellerGeometry g = p.geometry;
+      for (double& b : g.pitch_rad) b += col;
+      v.emplace_back(col, flutter::propeller_derivatives(g, rho, U, p.omega));
+    }
+    return cache->emplace(U, std::move(v)).first->second;
+  }
+
+  flutter::AeroOperator op(const Reduced& r) const {
+    return [this, &r](double U, double w) {
+      const Eigen::Index m = r.M.rows();
+      Eigen::MatrixXcd Q = Eigen::MatrixXcd::Zero(m, m);
+      if (U <= 0.0) return Q;
+      if (!r.wing.strips.empty()) Q += flutter::strip_forces(r.wing, rho, U, w, lift_slope);
+      const auto& pd = props(U);
+      for (std::size_t i = 0; i < pd.size(); ++i) {
+        const Eigen::Matrix4cd H = pd[i].second.K.cast<std::complex<double>>() +
+                                   std::complex<double>(0.0, w) * pd[i].second.C.cast<std::complex<double>>();
+        Q += r.T[i].transpose() * H * r.T[i];
+      }
+      return Q;
+    };
+  }
+};
+
+std::string describe(const Linear& L, double f_hz) {
+  const multibody::Mode* best = nullptr;
+  for (const auto& m : L.structural_modes)
+    if (!best || std::fabs(m.frequency_hz - f_hz) < std::fabs(best->frequency_hz - f_hz)) best = &m;
+  return best ? best->description : "";
+}
+
+std::string quoted(const std::string& s) {
+  std::string o = "\"";
+  for (char ch : s) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return o + "\"";
+}
+
+// Lowest speed in [speeds] where det(K - Re Q(U, 0)) changes sign, refined by bisection.
+std::optional<double> divergence(const Reduced& r, const flutter::AeroOperator& Q, const std::vector<double>& speeds) {
+  auto det = [&](double U) { return (r.K - Q(U, 1e-6).real()).determinant(); };
+  double prevU = 0.0, prev = r.K.determinant();
+  for (double U : speeds) {
+    if (U <= 0) continue;
+    const double d = det(U);
+    if ((d > 0) != (prev > 0)) {
+      double a = prevU, b = U, fa = prev;
+      for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (a + b), fm = det(mid);
+        if ((fm > 0) == (fa > 0)) {
+          a = mid;
+          fa = fm;
+        } else {
+          b = mid;
+        }
+      }
+      return 0.5 * (a + b);
+    }
+    prevU = U;
+    prev = d;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+int run_pk(const caseio::Case& c, const PkArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (a.speeds.empty() && !a.whirl_map) throw InputError("swirl pk: give --speeds A:B:STEP (m/s) or --whirl-map");
+  const std::vector<double> speeds = a.speeds.empty() ? std::vector<double>{} : parse_range(a.speeds, "--speeds", "m/s", false);
+  if (a.modes < 1) throw InputError("--modes must be >= 1");
+  if (a.whirl_map) {
+    if (a.wing_alone || c.count("propellers") == 0)
+      c.fail("propellers", "--whirl-map needs a propeller");
+    if (!c.has("propellers.0.pylon"))
+      c.fail("propellers.0", "--whirl-map needs the pylon hinges ('propellers.0.pylon')");
+    if (c.text("interaction") == "none")
+      c.fail("interaction", "--whirl-map needs the propeller aerodynamics (interaction hybrid or fully_coupled)");
+  }
+  if (!a.wing_alone && c.count("propellers") > 0 && c.text("interaction") != "none")
+    for (std::size_t i = 0; i < c.count("propellers"); ++i)
+      if (c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
+        c.fail(fmt::format("propellers.{}.rpm", i), "whirl derivatives need a spinning rotor (rpm > 0)");
+
+  const Linear L = linearise(c, a);
+  const double rho = c.real("flow.density");
+  double lift_slope = 2.0 * kPi;
+  if (a.finite_span && c.has("wing")) {
+    // full-span aspect ratio of the planform the half wing stands for
+    const double s = c.real("wing.semi_span"), chord = c.real("wing.chord");
+    const double AR = c.text("wing.root") == "symmetry" ? 2.0 * s / chord : s / chord;
+    lift_slope = 2.0 * kPi * AR / (AR + 2.0);
+  }
+  const Aero aero{&c, &L, rho, lift_slope};
+  const std::filesystem::path dir = c.text("output.dir");
+  nlohmann::json summary;
+  summary["lift_slope_per_rad"] = lift_slope;
+  summary["structural_modes_kept"] = std::min<long>(a.modes, L.M.rows());
+
+  if (!speeds.empty()) {
+    const Reduced r = reduce(L, L.K, a.modes);
+    const flutter::AeroOperator Q = aero.op(r);
+    const flutter::PkSolver solver(r.M, r.C, r.K, Q);
+    const flutter::PkResult res = solver.sweep(speeds);
+    const auto roots0 = solver.structural_roots();
+    std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,reduced_frequency,converged,description\n";
+    int unconverged = 0;
+    const double bref = L.wing.strips.empty() ? 0.0 : L.wing.strips.front().b;
+    for (const auto& s : res.speeds)
+      for (std::size_t m = 0; m < s.modes.size(); ++m) {
+        const auto& root = s.modes[m];
+        unconverged += !root.converged;
+        const double k = s.speed > 0 && bref > 0 ? root.p.imag() * bref / s.speed : 0.0;
+        csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{},{}\n", s.speed, m + 1, root.frequency_hz,
+                           root.damping_ratio, k, root.converged ? 1 : 0,
+                           quoted(describe(L, roots0[m].frequency_hz)));
+      }
+    output::write_file_atomic(dir / "pk.csv", csv);
+    const auto div = divergence(r, Q, speeds);
+    nlohmann::json j;
+    if (res.flutter) {
+      j["flutter_speed_mps"] = res.flutter->speed_mps;
+      j["flutter_frequency_hz"] = res.flutter->frequency_hz;
+      j["flutter_mode"] = res.flutter->mode + 1;
+      j["flutter_mode_description"] = describe(L, roots0[res.flutter->mode].frequency_hz);
+      j["bracket"] = {res.flutter->bracket[0], res.flutter->bracket[1]};
+    } else {
+      j["flutter_speed_mps"] = nullptr;
+      j["flutter_frequency_hz"] = nullptr;
+      j["flutter_mode"] = nullptr;
+      j["flutter_reason"] = fmt::format("no mode's damping turns negative between {} and {} m/s",
+                                        speeds.front(), speeds.back());
+    }
+    if (div) {
+      j["divergence_speed_mps"] = *div;
+    } else {
+      j["divergence_speed_mps"] = nullptr;
+      j["divergence_reason"] = fmt::format("no static divergence between {} and {} m/s", speeds.front(), speeds.back());
+    }
+    j["lift_slope_per_rad"] = lift_slope;
+    j["structural_modes_kept"] = r.M.rows();
+    j["unconverged_roots"] = unconverged;
+    if (!L.props.empty()) {
+      nlohmann::json trims = nlohmann::json::array();
+      for (double U : speeds) {
+        nlohmann::json t;
+        t["speed_mps"] = U;
+        for (const auto& [col, d] : aero.props(U)) {
+          t["collective_deg"].push_back(col * 180 / kPi);
+          t["thrust_N"].push_back(d.thrust);
+          t["torque_Nm"].push_back(d.torque);
+        }
+        trims.push_back(t);
+      }
+      j["propellers"] = trims;
+    }
+    output::write_file_atomic(dir / "pk.json", j.dump(2) + "\n");
+    summary["pk"] = j;
+
+    fmt::print("# p-k flutter of {}: {} structural modes, strip theory (lift slope {:.4f} /rad){}\n", c.file(),
+               r.M.rows(), lift_slope,
+               L.props.empty() ? "" : ", quasi-steady blade-element whirl derivatives at the hubs");
+    fmt::print("{:>9} {:>5} {:>13} {:>14}  {}\n", "speed_mps", "mode", "frequency_hz", "damping_ratio",
+               "least damped mode");
+    for (const auto& s : res.speeds) {
+      std::size_t crit = 0;
+      for (std::size_t m = 1; m < s.modes.size(); ++m)
+        if (s.modes[m].damping_ratio < s.modes[crit].damping_ratio) crit = m;
+      fmt::print("{:>9.2f} {:>5} {:>13.4f} {:>14.5f}  {}\n", s.speed, crit + 1, s.modes[crit].frequency_hz,
+                 s.modes[crit].damping_ratio, describe(L, roots0[crit].frequency_hz));
+    }
+    if (res.flutter)
+      fmt::print("flutter: {:.2f} m/s at {:.3f} Hz ({:.2f} rad/s), mode {} ({})\n", res.flutter->speed_mps,
+                 res.flutter->frequency_hz, 2 * kPi * res.flutter->frequency_hz, res.flutter->mode + 1,
+                 describe(L, roots0[res.flutter->mode].frequency_hz));
+    else
+      fmt::print("flutter: none between {} and {} m/s\n", speeds.front(), speeds.back());
+    if (div) fmt::print("divergence: {:.2f} m/s\n", *div);
+    else fmt::print("divergence: none between {} and {} m/s\n", speeds.front(), speeds.back());
+    if (unconverged > 0)
+      fmt::print(stderr, "swirl: warning: {} p-k roots did not converge (converged = 0 in pk.csv)\n", unconverged);
+  }
+
+  if (a.whirl_map) {
+    const std::vector<double> ratios = parse_range(a.ratios, "--ratios", "yaw/pitch stiffness ratio", true);
+    if (ratios.front() <= 0) throw InputError(fmt::format("--ratios {}: ratios must be > 0", a.ratios));
+    const Propeller& p0 = L.props.at(0);
+    if (p0.pitch_dof < 0 || p0.yaw_dof < 0) throw std::logic_error("pylon coordinates not found");
+    const double U = c.real("flow.speed");
+    if (!(U > 0)) c.fail("flow.speed", "--whirl-map needs a freestream speed > 0");
+    // least damping ratio at U for pitch stiffness kp, yaw stiffness ratio * kp
+    auto margin = [&](double kp, double ratio, double& f_crit) {
+      Eigen::MatrixXd K = L.K;
+      K(p0.pitch_dof, p0.pitch_dof) += kp - p0.k_pitch;
+      K(p0.yaw_dof, p0.yaw_dof) += ratio * kp - p0.k_yaw;
+      const Reduced r = reduce(L, K, a.modes);
+      const flutter::PkSolver solver(r.M, r.C, r.K, aero.op(r));
+      const auto res = solver.sweep({0.25 * U, 0.5 * U, 0.75 * U, U});
+      double zmin = 1e300;
+      for (const auto& m : res.speeds.back().modes)
+        if (m.damping_ratio < zmin) {
+          zmin = m.damping_ratio;
+          f_crit = m.frequency_hz;
+        }
+      return zmin;
+    };
+    std::string csv = "stiffness_ratio,pitch_stiffness_Nm_per_rad,yaw_stiffness_Nm_per_rad,frequency_hz\n";
+    nlohmann::json map = nlohmann::json::array();
+    fmt::print("# whirl map of {} at {} m/s: pylon stiffness for neutral stability\n", c.file(), U);
+    fmt::print("{:>15} {:>26} {:>24} {:>13}\n", "yaw/pitch", "pitch_stiffness_Nm_per_rad", "yaw_stiffness_Nm_per_rad",
+               "frequency_hz");
+    for (double ratio : ratios) {
+      double f = 0, lo = std::log(1e2), hi = std::log(1e9);
+      const bool unstable_low = margin(std::exp(lo), ratio, f) < 0, stable_high = margin(std::exp(hi), ratio, f) >= 0;
+      if (!(unstable_low && stable_high)) {
+        csv += fmt::format("{:.6g},nan,nan,nan\n", ratio);
+        fmt::print("{:>15.4f} {:>26} {:>24} {:>13}\n", ratio, "no crossing in 1e2..1e9", "", "");
+        continue;
+      }
+      for (int it = 0; it < 50; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        if (margin(std::exp(mid), ratio, f) < 0) lo = mid;
+        else hi = mid;
+      }
+      const double kp = std::exp(0.5 * (lo + hi));
+      margin(kp, ratio, f);
+      csv += fmt::format("{:.6g},{:.8g},{:.8g},{:.8g}\n", ratio, kp, ratio * kp, f);
+      map.push_back({{"stiffness_ratio", ratio}, {"pitch_stiffness_Nm_per_rad", kp}, {"frequency_hz", f}});
+      fmt::print("{:>15.4f} {:>26.1f} {:>24.1f} {:>13.4f}\n", ratio, kp, ratio * kp, f);
+    }
+    output::write_file_atomic(dir / "whirl_map.csv", csv);
+    summary["whirl_map"] = map;
+  }
+
+  output::RunInfo info;
+  info.command_line = a.command_line;
+  info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  info.extra["pk"] = summary;
+  output::write_run_json(dir, c, info);
+  return 0;
+}
+
+}  // namespace swirl::coupling

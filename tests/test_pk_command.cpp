@@ -1,0 +1,155 @@
+// `swirl pk` from case files to flutter speeds: the multibody beam, strip theory and p-k together.
+#include "cli_util.hpp"
+
+#include "swirl/coupling/pk.hpp"
+#include "swirl/coupling/propeller_derivatives.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace swirl_test;
+
+namespace {
+const std::string kExamples = std::string(SWIRL_SOURCE_DIR) + "/examples/";
+
+nlohmann::json pk_json(const std::string& args, const std::string& name) {
+  const fs::path work = scratch(name);
+  const Output r = run_swirl("pk " + args + " --out " + quote((work / "out").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream in(work / "out" / "pk.json");
+  return nlohmann::json::parse(in);
+}
+}  // namespace
+
+TEST_CASE("F1 through the beam model: Goland wing, strip theory p-k at rho = 1.225", "[validation]") {
+  const auto j = pk_json(quote(kExamples + "goland.yaml") + " --speeds 100:300:5 --set flow.density=1.225", "f1");
+  const double U = j["flutter_speed_mps"], w = 2 * std::numbers::pi * j["flutter_frequency_hz"].get<double>();
+  const double Ud = j["divergence_speed_mps"];
+  std::printf("F1 (beam model): flutter %.2f m/s (reference 137.2-138.1, 2 %%), %.2f rad/s (reference "
+              "70.0-70.7, 2 %%), divergence %.1f m/s (reference 253, 2 %%)\n", U, w, Ud);
+  CHECK(U > 137.2 * 0.98);
+  CHECK(U < 138.1 * 1.02);
+  CHECK(w > 70.0 * 0.98);
+  CHECK(w < 70.7 * 1.02);
+  CHECK(Ud == Approx(253.0).epsilon(0.02));
+  CHECK(j["unconverged_roots"] == 0);
+}
+
+TEST_CASE("Goland wing at rho = 1.02: strip theory near 147 m/s (VALIDATION.md F2, derived)", "[validation]") {
+  const auto j = pk_json(quote(kExamples + "goland.yaml") + " --speeds 100:200:5", "f2strip");
+  const double U = j["flutter_speed_mps"];
+  std::printf("Goland, rho 1.02, strip theory: flutter %.2f m/s (reference 147, derived; 2 %%)\n", U);
+  CHECK(U == Approx(147.0).epsilon(0.02));
+}
+
+TEST_CASE("the reconstructed seed wing alone: strip p-k near 97 m/s at 8.5 Hz", "[validation]") {
+  // VALIDATION.md's derived figure is taken without structural damping; with the example's
+  // 1 % stiffness-proportional damping the flutter speed is printed beside it.
+  const std::string seed = quote(kExamples + "wing_propeller.yaml");
+  const auto j = pk_json(seed + " --wing-alone --speeds 20:160:5 --set wing.structure.damping.stiffness_proportional=0",
+                         "seedwing");
+  const auto jd = pk_json(seed + " --wing-alone --speeds 20:160:5", "seedwing_damped");
+  const double U = j["flutter_speed_mps"], f = j["flutter_frequency_hz"];
+  std::printf("seed wing alone: flutter %.2f m/s at %.3f Hz (reference ~97 m/s at ~8.5 Hz, 3 %%); with the "
+              "example's structural damping %.2f m/s at %.3f Hz\n", U, f,
+              jd["flutter_speed_mps"].get<double>(), jd["flutter_frequency_hz"].get<double>());
+  CHECK(U == Approx(97.0).epsilon(0.03));
+  CHECK(f == Approx(8.5).epsilon(0.03));
+  CHECK(jd["flutter_speed_mps"].get<double>() > U);  // damping delays flutter
+}
+
+TEST_CASE("propeller on a pylon: the beam-model chain equals the two-degree-of-freedom equations", "[regression]") {
+  // I th'' + s J W th_z' + K th + ... with the same blade-element derivatives, assembled by hand:
+  // hub 0.4 m ahead of the pivot, q = [theta_y, theta_z], hub motion x = T q.
+  using namespace swirl::flutter;
+  const double pi = std::numbers::pi, rho = 1.225, U = 133.0, W = 2500 * 2 * pi / 60;
+  const double I = 4.99, J = 2.35, K = 188000, h = 0.4;
+  PropellerGeometry g;
+  g.blades = 4;
+  g.radius = 0.9;
+  g.hub_radius = 0.18;
+  const double xs[] = {0.2, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0};
+  const double tw[] = {33.52, 25.04, 17.71, 11.50, 6.28, 0.0, -4.87, -7.53};
+  for (int i = 0; i < 8; ++i) {
+    g.r_over_R.push_back(xs[i]);
+    g.chord.push_back(0.12);
+    g.pitch_rad.push_back(tw[i] * pi / 180);
+  }
+  g.rotation_sign = -1;  // counterclockwise seen from the front
+  auto with = [&](double col) {
+    PropellerGeometry q = g;
+    for (double& b : q.pitch_rad) b += col;
+    return propeller_derivatives(q, rho, U, W);
+  };
+  double lo = 0.3, hi = 1.0;  // windmilling: zero torque
+  for (int it = 0; it < 80; ++it) (with(0.5 * (lo + hi)).torque > 0 ? hi : lo) = 0.5 * (lo + hi);
+  const PropellerDerivatives d = with(0.5 * (lo + hi));
+  Eigen::Matrix<double, 4, 2> T;
+  T << 0, -h, h, 0, 1, 0, 0, 1;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(2, 2) * I, C(2, 2), Kq = Eigen::MatrixXd::Identity(2, 2) * K;
+  C << 0, -J * W, J * W, 0;
+  C -= T.transpose() * d.C * T;
+  Kq -= T.transpose() * d.K * T;
+  const PkSolver pk(M, C, Kq, [](double, double) { return Eigen::MatrixXcd::Zero(2, 2); });
+  const auto roots = pk.structural_roots();
+
+  const fs::path work = scratch("whirl2dof");
+  const Output r = run_swirl("pk " + quote(kExamples + "propeller_whirl.yaml") + " --speeds 33:133:100 --out " +
+                             quote((work / "out").string()), work);
+  REQUIRE(r.code == 0);
+  std::ifstream in(work / "out" / "pk.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::pair<double, double>> at133;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string cell;
+    std::vector<std::string> cells;
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    if (std::stod(cells[0]) == 133.0) at133.emplace_back(std::stod(cells[2]), std::stod(cells[3]));
+  }
+  REQUIRE(at133.size() == 2);
+  REQUIRE(roots.size() == 2);
+  for (int m = 0; m < 2; ++m) {
+    std::printf("whirl mode %d at 133 m/s: chain %.6f Hz zeta %.6f; 2-DOF equations %.6f Hz zeta %.6f "
+                "(seed, DUST: 22.6 / 42.2 Hz, zeta 0.02 %% / 3 %%)\n", m + 1, at133[m].first, at133[m].second,
+                roots[m].frequency_hz, roots[m].damping_ratio);
+    CHECK(at133[m].first == Approx(roots[m].frequency_hz).epsilon(1e-5));
+    CHECK(at133[m].second == Approx(roots[m].damping_ratio).epsilon(1e-4));
+  }
+}
+
+TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]") {
+  const fs::path work = scratch("pkbad");
+  const std::string goland = quote(kExamples + "goland.yaml");
+  const std::string out = " --out " + quote((work / "out").string());
+  const fs::path rigid = work / "rigid.yaml";  // a rigid wing and no propeller: no modes at all
+  std::ofstream(rigid) << "flow: {speed: 50.0}\ntime: {dt: 0.001, steps: 10}\nwing: {semi_span: 4.0, chord: 1.0}\n";
+  struct Bad { std::string args, message; };
+  const std::vector<Bad> bad = {
+      {"pk " + quote(rigid.string()) + " --speeds 10:50:10", "nothing to analyse"},
+      {"pk " + goland + " --speeds 150:100:5", "--speeds 150:100:5: needs 0 <= A < B"},
+      {"pk " + goland + " --speeds 100:150", "--speeds 100:150: expected A:B:STEP"},
+      {"pk " + goland + " --speeds 100:150:0", "STEP > 0"},
+      {"pk " + goland, "give --speeds"},
+      {"pk " + goland + " --whirl-map", "key 'propellers': --whirl-map needs a propeller"},
+      {"pk " + goland + " --speeds 100:150:5 --set wing.structure.GJ=-1", "key 'wing.structure.GJ'"},
+      {"pk " + quote(kExamples + "propeller_whirl.yaml") + " --whirl-map --set interaction=none",
+       "key 'interaction'"},
+  };
+  for (const auto& b : bad) {
+    const Output r = run_swirl(b.args + out, work);
+    std::printf("  swirl %s -> exit %d: %s", b.args.c_str(), r.code, r.err.c_str());
+    INFO(r.err);
+    CHECK(r.code == 2);
+    CHECK(r.err.find(b.message) != std::string::npos);
+    CHECK(!fs::exists(work / "out" / "pk.json"));
+  }
+}
