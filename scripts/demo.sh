@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Set-up, build, then the most complete job Swirl can do today:
-#   1. the matrix pencil on a wing-tip response (two decaying modes, 8.5 Hz bending-torsion at
-#      1.2 % damping and 13.8 Hz in-plane at 2 %, with 40 dB of seeded measurement noise), the way
-#      a flutter sweep reads every time history;
-#   2. the default wing-propeller case checked and resolved, as every command does first.
+# Set-up, build, then the most complete job Swirl does today on the default case, the
+# reconstructed seed wing-propeller system (examples/wing_propeller.yaml):
+#   1. its structural modes with the rotor spinning (swirl modes) and a Campbell diagram;
+#   2. frequency-domain flutter (swirl pk): the wing alone, then with the windmilling propeller,
+#      and the v-g / v-f plots;
+#   3. the standalone propeller's whirl-stability map (required pylon stiffness);
+#   4. the matrix pencil on a noisy wing-tip response, the way a sweep reads its histories.
+# Outputs go to out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -11,6 +14,25 @@ swirl=build/coupling/swirl
 out=out/demo
 mkdir -p "$out"
 
+echo "== swirl modes examples/wing_propeller.yaml --rpm 0:3000:500"
+"$swirl" modes examples/wing_propeller.yaml --rpm 0:3000:500 --out "$out/modes"
+
+echo
+echo "== swirl pk examples/wing_propeller.yaml --wing-alone --speeds 60:140:2"
+"$swirl" pk examples/wing_propeller.yaml --wing-alone --speeds 60:140:2 --out "$out/pk_wing" | tail -n 3
+python3 scripts/plot_sweep.py "$out/pk_wing"
+
+echo
+echo "== swirl pk examples/wing_propeller.yaml --speeds 60:160:2   (windmilling propeller)"
+"$swirl" pk examples/wing_propeller.yaml --speeds 60:160:2 --out "$out/pk_wing_propeller" | tail -n 3
+python3 scripts/plot_sweep.py "$out/pk_wing_propeller"
+
+echo
+echo "== swirl pk examples/propeller_whirl.yaml --whirl-map --ratios 0.5:2.0:0.5"
+"$swirl" pk examples/propeller_whirl.yaml --whirl-map --ratios 0.5:2.0:0.5 --out "$out/whirl"
+
+# A wing-tip response: 8.5 Hz bending-torsion at 1.2 % damping and 13.8 Hz in-plane at 2 %,
+# with 40 dB of seeded measurement noise.
 awk 'BEGIN {
   srand(1); pi = 3.141592653589793; dt = 0.002;
   w1 = 2*pi*8.5; z1 = 0.012; w2 = 2*pi*13.8; z2 = 0.02;
@@ -19,19 +41,11 @@ awk 'BEGIN {
     t = k*dt;
     h = 0.05*exp(-z1*w1*t)*cos(w1*sqrt(1-z1*z1)*t) + 0.01*exp(-z2*w2*t)*cos(w2*sqrt(1-z2*z2)*t + 1.0);
     p = 0.02*exp(-z1*w1*t)*cos(w1*sqrt(1-z1*z1)*t - 0.6);
-    # 40 dB noise: rms(noise) = rms(signal) / 100, Box-Muller from the seeded generator
     n1 = sqrt(-2*log(1-rand()))*cos(2*pi*rand()); n2 = sqrt(-2*log(1-rand()))*cos(2*pi*rand());
     printf "%.6f,%.9e,%.9e\n", t, h + 0.00025*n1, p + 0.0001*n2;
   }
 }' > "$out/response.csv"
-
-echo "== swirl mpe $out/response.csv --column tip_heave_m --column tip_pitch_rad --modes 2"
+echo
+echo "== swirl mpe $out/response.csv --column tip_heave_m --column tip_pitch_rad"
 echo "   (reference: 8.5 Hz at zeta 0.012, 13.8 Hz at zeta 0.020)"
-"$swirl" mpe "$out/response.csv" --column tip_heave_m --column tip_pitch_rad --modes 2
-
-if [ -f examples/wing_propeller.yaml ]; then
-  echo
-  echo "== swirl check examples/wing_propeller.yaml (resolved case, every default filled in)"
-  "$swirl" check examples/wing_propeller.yaml > "$out/wing_propeller.resolved.json"
-  echo "   written to $out/wing_propeller.resolved.json"
-fi
+"$swirl" mpe "$out/response.csv" --column tip_heave_m --column tip_pitch_rad
