@@ -1,6 +1,7 @@
 # swirl_coupling: case files, transfer, strong coupling, trim, stability analysis; sees aero
 # and multibody. The `swirl` program is built here too.
 add_library(swirl_coupling
+  src/acceleration.cpp
   src/case.cpp
   src/matrix_pencil.cpp
   src/modes_command.cpp
@@ -13,6 +14,7 @@ add_library(swirl_coupling
   src/strip_theory.cpp
   src/structure_from_case.cpp
   src/time_history.cpp
+  src/transfer.cpp
   ${SWIRL_VERSION_CPP}
 )
 add_dependencies(swirl_coupling swirl_version_info)

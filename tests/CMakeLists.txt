@@ -47,6 +47,7 @@ add_test(NAME readme_schema COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swirl> 
          -P ${CMAKE_SOURCE_DIR}/cmake/CheckReadmeSchema.cmake)
 set_tests_properties(readme_schema PROPERTIES LABELS regression)
 swirl_test(test_flutter SOURCES test_pk.cpp LIBS swirl_coupling TIERS unit validation)
+swirl_test(test_coupling SOURCES test_coupling.cpp LIBS swirl_coupling TIERS unit)
 swirl_test(test_pk_command SOURCES test_pk_command.cpp LIBS swirl_coupling TIERS regression validation)
 add_dependencies(test_pk_command swirl)
 
