@@ -2,6 +2,9 @@
 # OpenMP only: it never includes Simbody, multibody/ or coupling/ headers.
 add_library(swirl_aero
   src/airfoil.cpp
+  src/induced.cpp
+  src/uvlm.cpp
+  src/wing.cpp
 )
 target_include_directories(swirl_aero PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swirl_aero PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

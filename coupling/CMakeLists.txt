@@ -1,6 +1,7 @@
 # swirl_coupling: case files, transfer, strong coupling, trim, stability analysis; sees aero
 # and multibody. The `swirl` program is built here too.
 add_library(swirl_coupling
+  src/aero_run.cpp
   src/case.cpp
   src/matrix_pencil.cpp
   src/output.cpp

@@ -2,6 +2,7 @@
 //   exit 0  success
 //   exit 2  bad input (case file, command line, data file); nothing computed or written
 //   exit 1  failure during the run, with what, when and where; or an internal error
+#include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
@@ -240,8 +241,13 @@ int run(int argc, char** argv) {
   }
   if (*bench_cmd) not_available("bench", "the fast induced-velocity summation");
   if (*run_cmd) {
-    run_a.load();
-    not_available("run", "the time-marching aerodynamics and coupling");
+    const auto c = run_a.load();
+    const std::string missing = swirl::aero_run_missing(c);
+    if (!missing.empty()) not_available("run", missing);
+    swirl::AeroRunSettings settings;
+    settings.quiet = run_a.quiet;
+    for (int i = 0; i < argc; ++i) settings.command_line += (i ? " " : "") + std::string(argv[i]);
+    return swirl::run_aero(c, settings);
   }
   if (*modes_cmd) {
     modes_a.load();

@@ -213,6 +213,10 @@ std::vector<Option> build() {
           .def("1").ge(1).le(100));
   add(real("wake.box_length", "m", "particles farther downstream of the geometry are deleted")
           .def("10.0").gt(0.0));
+  add(real("wake.core_radius", "m",
+           "vortex-particle core radius (high-order algebraic kernel); also smooths the lattice "
+           "lines seen from the wake")
+          .computed("max(flow.speed * time.dt, semi_span / spanwise)").gt(0.0));
 
   add(section("coupling", "strong aero-structure coupling per time step").implicit());
   add(real("coupling.tolerance", "-", "relative interface residual that ends the sub-iterations")

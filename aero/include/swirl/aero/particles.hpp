@@ -1,0 +1,46 @@
+#pragma once
+// Vortex particles as a structure of arrays with an explicit capacity.
+//
+// Particle p carries a position x_p (m, global frame G), a vector strength alpha_p = int omega dV
+// (m^3/s, circulation times length) and a core radius sigma_p (m). The vorticity it represents is
+//   omega(x) = sum_p alpha_p zeta_sigma(x - x_p),   zeta_sigma(r) = zeta(|r| / sigma) / sigma^3.
+// The layout is defined here once; capacity is fixed at construction and adding beyond it throws
+// CapacityError (no reallocation in the middle of a step). The previous rates (u_prev, dalpha_prev)
+// belong to the time integrator (Adams-Bashforth 2) and travel with each particle.
+#include <cstddef>
+#include <stdexcept>
+#include <vector>
+
+namespace swirl::aero {
+
+class CapacityError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticleSet {
+  explicit ParticleSet(std::size_t capacity = 0);
+
+  std::size_t size() const { return n_; }
+  std::size_t capacity() const { return cap_; }
+
+  /// Appends one particle (previous rates unknown: the integrator starts it with Euler).
+  /// Throws CapacityError when full.
+  std::size_t add(double x, double y, double z, double ax, double ay, double az, double sigma);
+
+  /// Removes every particle p with remove[p] != 0, keeping the order of the others.
+  void compact(const std::vector<char>& remove);
+
+  // Storage: the first size() entries of each array are live; each array has capacity() entries.
+  std::vector<double> x, y, z;        ///< position, m (G)
+  std::vector<double> ax, ay, az;     ///< vector strength alpha, m^3/s (G)
+  std::vector<double> sigma;          ///< core radius, m
+  std::vector<double> ux, uy, uz;     ///< velocity of the previous step, m/s (AB2 history)
+  std::vector<double> dax, day, daz;  ///< d alpha/dt of the previous step, m^3/s^2
+  std::vector<char> has_prev;         ///< 1 once the previous rates are valid
+
+private:
+  std::size_t n_ = 0, cap_ = 0;
+};
+
+}  // namespace swirl::aero

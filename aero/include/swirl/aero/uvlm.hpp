@@ -1,0 +1,199 @@
+#pragma once
+// Unsteady vortex lattice (Katz & Plotkin, Low-Speed Aerodynamics, ch. 12-13) on the mean surface
+// of a lifting surface, with a wake of trailing-edge panel rows that turn into vortex particles.
+//
+// Lattice. Panel (i, j) of the mean-surface grid (wing.hpp) carries a vortex ring of circulation
+// Gamma_ij (m^2/s) whose leading segment lies at the panel's quarter chord and whose trailing
+// segment lies at the next panel's quarter chord (a quarter panel behind the trailing edge for the
+// last row). The collocation point is at the panel's three-quarter chord, mid-span; the normal is
+// the cross product of the panel diagonals (pointing to the upper side, +z for a flat wing).
+// Neumann condition at each collocation point C_i with normal n_i:
+//   sum_j A_ij Gamma_j = -(V_inf - v_body(C_i) + u_wake(C_i)) . n_i,
+// A_ij = n_i . (velocity at C_i of ring j with unit circulation and, with root: symmetry, of its
+// mirror image). A is built once and LU-factorised (partial pivoting); it is reused as long as the
+// surface moves rigidly in a way that keeps the mirror plane (any rigid motion with root: free).
+//
+// Kutta condition and wake. Each step the trailing-edge ring's circulation of the previous step is
+// shed into a new wake panel row attached to the trailing-edge segment (explicit Katz & Plotkin
+// shedding: the newest wake row carries Gamma_TE(t - dt), so the trailing-edge segment carries the
+// newly shed vorticity Gamma_TE(t) - Gamma_TE(t - dt)). After `panel_rows` rows the oldest row is
+// converted into particles (particles.hpp), one per strip at the ring's centroid carrying the row's
+// back-edge line and half of each interior side line, and one at the tip (and, with root: free, the
+// root) side-line midpoint carrying that trailing line: alpha = sum Gamma_net l, so the total
+// vector circulation of the lattice is conserved exactly; the remaining last panel row's back edge
+// carries Gamma_last - Gamma_converted.
+//
+// Wake kinematics, each step (stated schemes):
+//  * convection of wake nodes and particles by the total local velocity V_inf + u (all sources)
+//    with second-order Adams-Bashforth, x_{n+1} = x_n + dt (3/2 u_n - 1/2 u_{n-1}) (Euler on the
+//    first step of each node or particle);
+//  * vortex stretching, transpose scheme d alpha/dt = (grad u)^T alpha (conserves sum alpha);
+//    particle part of grad u analytic, segment part by central differences (h = 1e-3 sigma);
+//    integrated with the same AB2;
+//  * viscous diffusion by core spreading: d(sigma^2)/dt = 2 nu (exact for a Gaussian core);
+//  * regularisation: particles with the Winckelmans-Leonard high-order algebraic kernel, core
+//    sigma = wake core radius; lattice segments seen from wake points use the smoothing eps = sigma,
+//    seen from the surface a guard eps = 1e-6 c_ref (induced.hpp);
+//  * deletion: particles farther than box_length downstream (along V_inf) of the surface's most
+//    downstream point are removed;
+//  * surface protection: a particle whose step takes it through a surface panel (its signed
+//    distance to the panel plane changes sign between t_n and t_n+1 while its foot lies inside the
+//    panel) is reflected back across the panel's plane.
+//
+// Loads (Kutta-Joukowski with the unsteady term). On every bound lattice line l (except the
+// trailing-edge line, which is free vorticity) with net circulation Gamma_l:
+//   F_l = rho Gamma_l (V_inf + u(x_l) - v_body(x_l)) x l     at the line midpoint x_l,
+// u from all lattice lines, wake and particles; and on every panel
+//   F_ij = rho (dGamma_ij/dt) A_ij n_ij                      at the panel centroid,
+// dGamma/dt by second-order backward differences (first order on the first step, zero at the
+// impulsive start). Side-line forces are shared half and half between the two adjacent panels.
+#include "swirl/aero/induced.hpp"
+#include "swirl/aero/particles.hpp"
+#include "swirl/aero/wing.hpp"
+
+#include <Eigen/Dense>
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+namespace swirl::aero {
+
+/// A value became NaN or infinite: what, at which step and where.
+class NonFiniteError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Pose and rates of the body frame B in the global frame G at one instant:
+/// x_G = R_GB x_B + p_GB, v_G = v_GB + w_GB x (R_GB x_B).
+struct FrameMotion {
+  Eigen::Matrix3d R_GB = Eigen::Matrix3d::Identity();
+  Vec3 p_GB = Vec3::Zero();  ///< origin of B in G, m
+  Vec3 w_GB = Vec3::Zero();  ///< angular velocity of B in G, expressed in G, rad/s
+  Vec3 v_GB = Vec3::Zero();  ///< velocity of B's origin, m/s
+};
+
+/// Harmonic pitch theta = A sin(2 pi f t + phi) nose up about the line x = axis_x, z = 0 (B),
+/// parallel to y, and plunge h = H sin(2 pi f_h t + phi_h) along +z.
+struct PrescribedMotion {
+  double pitch_amplitude_rad = 0.0, pitch_frequency_hz = 0.0, pitch_phase_rad = 0.0;
+  double axis_x = 0.0;  ///< m, in B
+  double plunge_amplitude_m = 0.0, plunge_frequency_hz = 0.0, plunge_phase_rad = 0.0;
+  FrameMotion at(double t) const;
+};
+
+struct UvlmOptions {
+  Vec3 freestream_G = Vec3(1.0, 0.0, 0.0);  ///< m/s
+  double density = 1.225;                  ///< kg/m^3
+  double dt = 0.01;                        ///< s
+  int panel_rows = 1;                      ///< wake panel rows before particles
+  bool particles = true;                   ///< false: the panel wake grows without end
+  double box_length = 10.0;                ///< m downstream of the surface
+  double core_radius = 0.0;                ///< m; 0: max(|V_inf| dt, mean strip width)
+  double kinematic_viscosity = 1.5e-5;     ///< m^2/s
+  std::size_t particle_capacity = 100000;
+};
+
+/// Loads on the modelled surface (the mirror image's loads are not added), frame G.
+struct Loads {
+  std::vector<Vec3> panel_force;    ///< N, per panel (i*ns + j)
+  std::vector<Vec3> panel_moment0;  ///< N m, per panel, about the origin of G
+  Vec3 force = Vec3::Zero();
+  Vec3 moment0 = Vec3::Zero();
+  Vec3 moment_about(const Vec3& p_G) const { return moment0 - p_G.cross(force); }
+};
+
+/// Everything that changes in time; a copy is a checkpoint.
+struct UvlmState {
+  double t = 0.0;
+  long step = 0;
+  std::vector<Vec3> nodes, node_velocity;  ///< surface grid nodes in G, m and m/s
+  Eigen::VectorXd gamma, gamma_prev, gamma_prev2;  ///< ring circulations, i*ns + j
+  int gamma_history = 0;                   ///< how many of gamma_prev, gamma_prev2 are valid
+  int wake_rows = 0;                       ///< panel rows in the wake
+  std::vector<Vec3> wake_nodes;            ///< (wake_rows+1)*(ns+1), row 0 at the trailing edge
+  std::vector<Vec3> wake_u_prev;           ///< AB2 history per wake node
+  std::vector<char> wake_has_prev;
+  std::vector<double> wake_gamma;          ///< wake_rows*ns
+  std::vector<double> gamma_converted;     ///< ns: circulation of the last row turned into particles
+  ParticleSet particles;
+  Loads loads;
+  long particles_created = 0, particles_deleted = 0, particles_reflected = 0;
+};
+
+/// Steady solution with a frozen straight wake (one long row along V_inf carrying Gamma_TE).
+struct SteadySolution {
+  Eigen::VectorXd gamma;
+  Loads loads;
+};
+
+/// Sectional loads of one strip, frame G; per unit span of the strip's width in y (body frame).
+struct StripLoad {
+  double y = 0.0;          ///< m, strip centre in B
+  double width = 0.0;      ///< m
+  double chord = 0.0;      ///< m
+  Vec3 force_per_span = Vec3::Zero();   ///< N/m
+  Vec3 moment0_per_span = Vec3::Zero(); ///< N m/m about the origin of G
+};
+
+class UvlmModel {
+public:
+  UvlmModel(SurfaceGrid grid_B, UvlmOptions options,
+            std::shared_ptr<const InducedVelocity> evaluator = nullptr);
+
+  const SurfaceGrid& grid() const { return grid_; }
+  const UvlmOptions& options() const { return opt_; }
+  double core_radius() const { return sigma_; }
+  double reference_area() const { return area_; }  ///< planform area of the modelled half, m^2
+  double reference_chord() const { return cref_; }
+
+  /// Impulsive start at time t0 in pose m: no wake yet, circulation solved.
+  UvlmState start(const FrameMotion& m, double t0 = 0.0) const;
+  /// One step of dt to the pose m_next (rigid motion of the model's grid).
+  void advance(UvlmState& s, const FrameMotion& m_next) const;
+  /// One step of dt with node positions and velocities (G) set from outside (a deforming or
+  /// externally driven surface): the influence matrix is rebuilt and factorised for this step.
+  void advance(UvlmState& s, const std::vector<Vec3>& nodes_G,
+               const std::vector<Vec3>& velocities_G) const;
+
+  SteadySolution solve_steady(const FrameMotion& m = FrameMotion{}) const;
+
+  std::vector<StripLoad> strip_loads(const Loads& l) const;
+
+  /// Total velocity (V_inf + induced by lattice, wake and particles) at points in G, as seen by
+  /// the wake (smoothed lattice lines).
+  std::vector<Vec3> velocity_at(const UvlmState& s, const std::vector<Vec3>& points_G) const;
+
+private:
+  struct Kin;
+  Kin kinematics(const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const;
+  Eigen::MatrixXd influence(const Kin& k) const;
+  void place(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const;
+  void step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,
+                 const Eigen::PartialPivLU<Eigen::MatrixXd>* lu) const;
+  void solve(UvlmState& s, const Kin& k, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) const;
+  void compute_loads(UvlmState& s, const Kin& k, double dt_for_rate) const;
+  void convect(UvlmState& s, const Kin& k_old, const Kin& k_new) const;
+  void convert_last_row(UvlmState& s) const;
+  bool mirror_compatible(const FrameMotion& m) const;
+  std::vector<Vec3> frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const;
+
+  SurfaceGrid grid_;
+  UvlmOptions opt_;
+  std::shared_ptr<const InducedVelocity> eval_;
+  double sigma_ = 0.0, area_ = 0.0, cref_ = 1.0, guard_ = 1e-6;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_B_;
+};
+
+/// Particles on their own (no surface): one AB2 step of convection, transpose stretching and core
+/// spreading, as in the wake. Used by the vortex-ring test.
+struct ParticleStep {
+  double dt = 0.0;
+  double kinematic_viscosity = 0.0;
+  Vec3 freestream = Vec3::Zero();
+  bool mirror_y = false;
+};
+void advance_particles(ParticleSet& p, const InducedVelocity& ev, const ParticleStep& o);
+
+}  // namespace swirl::aero

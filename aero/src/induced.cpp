@@ -1,0 +1,227 @@
+#include "swirl/aero/induced.hpp"
+#include "swirl/aero/particles.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace swirl::aero {
+
+namespace {
+constexpr double inv4pi = 0.25 / std::numbers::pi;
+constexpr double tiny = 1e-300;
+}  // namespace
+
+// ---- ParticleSet ---------------------------------------------------------------------------------
+
+ParticleSet::ParticleSet(std::size_t capacity)
+    : x(capacity), y(capacity), z(capacity), ax(capacity), ay(capacity), az(capacity),
+      sigma(capacity), ux(capacity), uy(capacity), uz(capacity), dax(capacity), day(capacity),
+      daz(capacity), has_prev(capacity), cap_(capacity) {}
+
+std::size_t ParticleSet::add(double px, double py, double pz, double pax, double pay, double paz,
+                             double s) {
+  if (n_ >= cap_)
+    throw CapacityError("the particle container is full (capacity " + std::to_string(cap_) + ")");
+  const std::size_t i = n_++;
+  x[i] = px; y[i] = py; z[i] = pz;
+  ax[i] = pax; ay[i] = pay; az[i] = paz;
+  sigma[i] = s;
+  ux[i] = uy[i] = uz[i] = 0.0;
+  dax[i] = day[i] = daz[i] = 0.0;
+  has_prev[i] = 0;
+  return i;
+}
+
+void ParticleSet::compact(const std::vector<char>& remove) {
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n_; ++i) {
+    if (remove[i]) continue;
+    if (k != i) {
+      x[k] = x[i]; y[k] = y[i]; z[k] = z[i];
+      ax[k] = ax[i]; ay[k] = ay[i]; az[k] = az[i];
+      sigma[k] = sigma[i];
+      ux[k] = ux[i]; uy[k] = uy[i]; uz[k] = uz[i];
+      dax[k] = dax[i]; day[k] = day[i]; daz[k] = daz[i];
+      has_prev[k] = has_prev[i];
+    }
+    ++k;
+  }
+  n_ = k;
+}
+
+// ---- kernels -------------------------------------------------------------------------------------
+
+void segment_velocity(const double P[3], const double A[3], const double B[3], double gamma,
+                      double eps, double u[3]) {
+  const double r1x = P[0] - A[0], r1y = P[1] - A[1], r1z = P[2] - A[2];
+  const double r2x = P[0] - B[0], r2y = P[1] - B[1], r2z = P[2] - B[2];
+  const double r0x = B[0] - A[0], r0y = B[1] - A[1], r0z = B[2] - A[2];
+  const double cx = r1y * r2z - r1z * r2y;
+  const double cy = r1z * r2x - r1x * r2z;
+  const double cz = r1x * r2y - r1y * r2x;
+  const double r1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
+  const double r2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
+  const double den = cx * cx + cy * cy + cz * cz + eps * eps * (r0x * r0x + r0y * r0y + r0z * r0z);
+  if (r1 < tiny || r2 < tiny || den < tiny) return;
+  const double dot = r0x * (r1x / r1 - r2x / r2) + r0y * (r1y / r1 - r2y / r2) +
+                     r0z * (r1z / r1 - r2z / r2);
+  const double k = gamma * inv4pi * dot / den;
+  u[0] += k * cx;
+  u[1] += k * cy;
+  u[2] += k * cz;
+}
+
+void particle_velocity(const double P[3], const double X[3], const double alpha[3], double sigma,
+                       double u[3], double* grad) {
+  const double rx = P[0] - X[0], ry = P[1] - X[1], rz = P[2] - X[2];
+  const double s2 = sigma * sigma;
+  const double s = (rx * rx + ry * ry + rz * rz) / s2;
+  const double q = 1.0 / (s + 1.0);
+  const double sq = std::sqrt(q);
+  const double q52 = q * q * sq;           // (s+1)^(-5/2)
+  const double inv = inv4pi / (s2 * sigma);
+  const double F = (s + 2.5) * q52 * inv;  // F(s)
+  // alpha x r
+  const double cx = alpha[1] * rz - alpha[2] * ry;
+  const double cy = alpha[2] * rx - alpha[0] * rz;
+  const double cz = alpha[0] * ry - alpha[1] * rx;
+  u[0] += F * cx;
+  u[1] += F * cy;
+  u[2] += F * cz;
+  if (grad) {
+    const double dF = -(1.5 * s + 5.25) * q52 * q * inv;  // F'(s)
+    const double g = dF * 2.0 / s2;
+    const double r[3] = {rx, ry, rz};
+    const double c[3] = {cx, cy, cz};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) grad[3 * i + j] += g * r[j] * c[i];
+    // F (alpha x e_j)_i: e_x -> (0, a_z, -a_y), e_y -> (-a_z, 0, a_x), e_z -> (a_y, -a_x, 0)
+    grad[1 * 3 + 0] += F * alpha[2];
+    grad[2 * 3 + 0] -= F * alpha[1];
+    grad[0 * 3 + 1] -= F * alpha[2];
+    grad[2 * 3 + 1] += F * alpha[0];
+    grad[0 * 3 + 2] += F * alpha[1];
+    grad[1 * 3 + 2] -= F * alpha[0];
+  }
+}
+
+// ---- evaluators ----------------------------------------------------------------------------------
+
+namespace {
+
+// All sources at one target, in a fixed order: segments, their images, particles, their images.
+inline void one_target(const SourceSpan& S, const double P[3], double u[3], double* g) {
+  const SegmentSpan& sg = S.segments;
+  const std::size_t ns = sg.size();
+  for (std::size_t k = 0; k < ns; ++k) {
+    const double A[3] = {sg.ax[k], sg.ay[k], sg.az[k]};
+    const double B[3] = {sg.bx[k], sg.by[k], sg.bz[k]};
+    segment_velocity(P, A, B, sg.gamma[k], sg.eps, u);
+  }
+  if (S.mirror_y)
+    for (std::size_t k = 0; k < ns; ++k) {
+      const double A[3] = {sg.bx[k], -sg.by[k], sg.bz[k]};
+      const double B[3] = {sg.ax[k], -sg.ay[k], sg.az[k]};
+      segment_velocity(P, A, B, sg.gamma[k], sg.eps, u);
+    }
+  const ParticleSpan& pp = S.particles;
+  const std::size_t np = pp.size();
+  for (std::size_t k = 0; k < np; ++k) {
+    const double X[3] = {pp.x[k], pp.y[k], pp.z[k]};
+    const double a[3] = {pp.ax[k], pp.ay[k], pp.az[k]};
+    particle_velocity(P, X, a, pp.sigma[k], u, g);
+  }
+  if (S.mirror_y)
+    for (std::size_t k = 0; k < np; ++k) {
+      const double X[3] = {pp.x[k], -pp.y[k], pp.z[k]};
+      const double a[3] = {-pp.ax[k], pp.ay[k], -pp.az[k]};
+      particle_velocity(P, X, a, pp.sigma[k], u, g);
+    }
+}
+
+void check_sizes(const TargetSpan& T) {
+  const std::size_t n = T.size();
+  if (T.y.size() != n || T.z.size() != n || T.u.size() != n || T.v.size() != n ||
+      T.w.size() != n || (!T.gradient.empty() && T.gradient.size() != 9 * n))
+    throw std::logic_error("induced velocity: target arrays of different lengths");
+}
+
+}  // namespace
+
+void DirectEvaluator::evaluate(const SourceSpan& S, const TargetSpan& T) const {
+  check_sizes(T);
+  const long n = static_cast<long>(T.size());
+  const bool want_grad = !T.gradient.empty();
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const double P[3] = {T.x[i], T.y[i], T.z[i]};
+    double u[3] = {0.0, 0.0, 0.0};
+    double g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    one_target(S, P, u, want_grad ? g : nullptr);
+    T.u[i] = u[0];
+    T.v[i] = u[1];
+    T.w[i] = u[2];
+    if (want_grad)
+      for (int k = 0; k < 9; ++k) T.gradient[9 * i + k] = g[k];
+  }
+}
+
+// The twin: the same equations written again with Eigen vectors, one thread, no shared code.
+void ScalarReferenceEvaluator::evaluate(const SourceSpan& S, const TargetSpan& T) const {
+  using V = Eigen::Vector3d;
+  check_sizes(T);
+  const bool want_grad = !T.gradient.empty();
+  auto seg = [](const V& p, const V& a, const V& b, double gam, double eps) -> V {
+    const V r0 = b - a, r1 = p - a, r2 = p - b;
+    const V c = r1.cross(r2);
+    const double den = c.squaredNorm() + eps * eps * r0.squaredNorm();
+    if (r1.norm() < tiny || r2.norm() < tiny || den < tiny) return V::Zero();
+    return gam / (4.0 * std::numbers::pi) * r0.dot(r1.normalized() - r2.normalized()) / den * c;
+  };
+  auto part = [](const V& p, const V& x, const V& al, double sig, Eigen::Matrix3d* G) -> V {
+    const V r = p - x;
+    const double s = r.squaredNorm() / (sig * sig);
+    const double F = (s + 2.5) / std::pow(s + 1.0, 2.5) / (4.0 * std::numbers::pi * std::pow(sig, 3));
+    if (G) {
+      const double dF = -(1.5 * s + 5.25) / std::pow(s + 1.0, 3.5) /
+                        (4.0 * std::numbers::pi * std::pow(sig, 3));
+      const V c = al.cross(r);
+      for (int j = 0; j < 3; ++j) {
+        const V ej = V::Unit(j);
+        G->col(j) += dF * 2.0 * r(j) / (sig * sig) * c + F * al.cross(ej);
+      }
+    }
+    return F * al.cross(r);
+  };
+  const SegmentSpan& sg = S.segments;
+  const ParticleSpan& pp = S.particles;
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    const V p(T.x[i], T.y[i], T.z[i]);
+    V u = V::Zero();
+    Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < sg.size(); ++k)
+      u += seg(p, V(sg.ax[k], sg.ay[k], sg.az[k]), V(sg.bx[k], sg.by[k], sg.bz[k]), sg.gamma[k], sg.eps);
+    if (S.mirror_y)
+      for (std::size_t k = 0; k < sg.size(); ++k)
+        u += seg(p, V(sg.bx[k], -sg.by[k], sg.bz[k]), V(sg.ax[k], -sg.ay[k], sg.az[k]), sg.gamma[k],
+                 sg.eps);
+    for (std::size_t k = 0; k < pp.size(); ++k)
+      u += part(p, V(pp.x[k], pp.y[k], pp.z[k]), V(pp.ax[k], pp.ay[k], pp.az[k]), pp.sigma[k],
+                want_grad ? &G : nullptr);
+    if (S.mirror_y)
+      for (std::size_t k = 0; k < pp.size(); ++k)
+        u += part(p, V(pp.x[k], -pp.y[k], pp.z[k]), V(-pp.ax[k], pp.ay[k], -pp.az[k]), pp.sigma[k],
+                  want_grad ? &G : nullptr);
+    T.u[i] = u(0);
+    T.v[i] = u(1);
+    T.w[i] = u(2);
+    if (want_grad)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) T.gradient[9 * i + 3 * a + b] = G(a, b);
+  }
+}
+
+}  // namespace swirl::aero

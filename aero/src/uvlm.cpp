@@ -1,0 +1,744 @@
+#include "swirl/aero/uvlm.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+namespace swirl::aero {
+
+namespace {
+
+std::string where(long step, double t) {
+  std::ostringstream s;
+  s << "at step " << step << " (t = " << t << " s)";
+  return s.str();
+}
+
+std::string vec_str(const Vec3& v) {
+  std::ostringstream s;
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ") m";
+  return s.str();
+}
+
+// A network of straight vortex lines, structure of arrays.
+struct Lines {
+  std::vector<double> ax, ay, az, bx, by, bz, g;
+  void add(const Vec3& a, const Vec3& b, double gam) {
+    if (gam == 0.0) return;
+    ax.push_back(a.x()); ay.push_back(a.y()); az.push_back(a.z());
+    bx.push_back(b.x()); by.push_back(b.y()); bz.push_back(b.z());
+    g.push_back(gam);
+  }
+  SegmentSpan span(double eps) const { return SegmentSpan{ax, ay, az, bx, by, bz, g, eps}; }
+};
+
+// The lines of a grid of rings: node rows 0..R (ns+1 nodes each, row-major in `nodes`), ring
+// circulations gam[r*ns + j] for r < R. Spanwise line at node row r, strip j, along +y:
+// net = G(r, j) - G(r-1, j) with G(-1, .) = 0 and G(R, .) = after (or 0). Chordwise line at
+// column c between rows r and r+1, along +x: net = G(r, c-1) - G(r, c), zero outside. With the
+// mirror image the root column's lines cancel and are left out.
+void add_lattice(Lines& L, int R, int ns, const Vec3* nodes, const double* gam, const double* after,
+                 bool symmetric, int first_spanwise_row = 0) {
+  auto N = [&](int r, int j) -> const Vec3& { return nodes[r * (ns + 1) + j]; };
+  auto G = [&](int r, int j) -> double {
+    if (j < 0 || j >= ns || r < 0) return 0.0;
+    if (r >= R) return after ? after[j] : 0.0;
+    return gam[r * ns + j];
+  };
+  for (int r = first_spanwise_row; r <= R; ++r)
+    for (int j = 0; j < ns; ++j) L.add(N(r, j), N(r, j + 1), G(r, j) - G(r - 1, j));
+  for (int r = 0; r < R; ++r)
+    for (int c = symmetric ? 1 : 0; c <= ns; ++c) L.add(N(r, c), N(r + 1, c), G(r, c - 1) - G(r, c));
+}
+
+struct SoA {
+  std::vector<double> x, y, z, u, v, w;
+  explicit SoA(const std::vector<Vec3>& p)
+      : x(p.size()), y(p.size()), z(p.size()), u(p.size()), v(p.size()), w(p.size()) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      x[i] = p[i].x();
+      y[i] = p[i].y();
+      z[i] = p[i].z();
+    }
+  }
+  Vec3 vel(std::size_t i) const { return Vec3(u[i], v[i], w[i]); }
+};
+
+ParticleSpan particle_span(const ParticleSet& p) {
+  const std::size_t n = p.size();
+  auto s = [n](const std::vector<double>& a) { return std::span<const double>(a.data(), n); };
+  return ParticleSpan{s(p.x), s(p.y), s(p.z), s(p.ax), s(p.ay), s(p.az), s(p.sigma)};
+}
+
+// Induced velocity (no free stream) at points from lines (core eps) and particles.
+std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, double eps,
+                          const ParticleSet* p, bool mirror, const std::vector<Vec3>& pts) {
+  SoA t(pts);
+  SourceSpan S;
+  S.segments = L.span(eps);
+  if (p) S.particles = particle_span(*p);
+  S.mirror_y = mirror;
+  ev.evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, {}});
+  std::vector<Vec3> out(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = t.vel(i);
+  return out;
+}
+
+// Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme.
+// Segment part of the gradient by central differences with h = 1e-3 sigma_p.
+void particle_rates(const InducedVelocity& ev, const Lines* L, double eps, const ParticleSet& p,
+                    bool mirror, const Vec3& vinf, std::vector<Vec3>& u, std::vector<Vec3>& da) {
+  const std::size_t n = p.size();
+  u.assign(n, Vec3::Zero());
+  da.assign(n, Vec3::Zero());
+  if (n == 0) return;
+  std::vector<double> U(n), V(n), W(n), grad(9 * n);
+  SourceSpan S;
+  if (L) S.segments = L->span(eps);
+  S.particles = particle_span(p);
+  S.mirror_y = mirror;
+  ev.evaluate(S, TargetSpan{std::span<const double>(p.x.data(), n), std::span<const double>(p.y.data(), n),
+                            std::span<const double>(p.z.data(), n), U, V, W, grad});
+  if (L && !L->g.empty()) {
+    std::vector<double> fx(6 * n), fy(6 * n), fz(6 * n), fu(6 * n), fv(6 * n), fw(6 * n);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k)
+        for (int sgn = 0; sgn < 2; ++sgn) {
+          const std::size_t q = 6 * i + 2 * k + sgn;
+          const double h = (sgn ? -1.0 : 1.0) * 1e-3 * p.sigma[i];
+          fx[q] = p.x[i] + (k == 0 ? h : 0.0);
+          fy[q] = p.y[i] + (k == 1 ? h : 0.0);
+          fz[q] = p.z[i] + (k == 2 ? h : 0.0);
+        }
+    SourceSpan Sg;
+    Sg.segments = L->span(eps);
+    Sg.mirror_y = mirror;
+    ev.evaluate(Sg, TargetSpan{fx, fy, fz, fu, fv, fw, {}});
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const std::size_t q = 6 * i + 2 * k;
+        const double h2 = 2e-3 * p.sigma[i];
+        grad[9 * i + 0 * 3 + k] += (fu[q] - fu[q + 1]) / h2;
+        grad[9 * i + 1 * 3 + k] += (fv[q] - fv[q + 1]) / h2;
+        grad[9 * i + 2 * 3 + k] += (fw[q] - fw[q + 1]) / h2;
+      }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    u[i] = vinf + Vec3(U[i], V[i], W[i]);
+    const double* G = &grad[9 * i];
+    const Vec3 a(p.ax[i], p.ay[i], p.az[i]);
+    // transpose scheme: (d alpha/dt)_i = sum_j (du_j/dx_i) alpha_j
+    for (int r = 0; r < 3; ++r) da[i](r) = G[0 * 3 + r] * a(0) + G[1 * 3 + r] * a(1) + G[2 * 3 + r] * a(2);
+  }
+}
+
+// AB2 (Euler without history) for positions, strengths; core spreading.
+void update_particles(ParticleSet& p, const std::vector<Vec3>& u, const std::vector<Vec3>& da,
+                      double dt, double nu) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Vec3 du = u[i], dA = da[i];
+    if (p.has_prev[i]) {
+      du = 1.5 * u[i] - 0.5 * Vec3(p.ux[i], p.uy[i], p.uz[i]);
+      dA = 1.5 * da[i] - 0.5 * Vec3(p.dax[i], p.day[i], p.daz[i]);
+    }
+    p.x[i] += dt * du.x();
+    p.y[i] += dt * du.y();
+    p.z[i] += dt * du.z();
+    p.ax[i] += dt * dA.x();
+    p.ay[i] += dt * dA.y();
+    p.az[i] += dt * dA.z();
+    p.sigma[i] = std::sqrt(p.sigma[i] * p.sigma[i] + 2.0 * nu * dt);
+    p.ux[i] = u[i].x(); p.uy[i] = u[i].y(); p.uz[i] = u[i].z();
+    p.dax[i] = da[i].x(); p.day[i] = da[i].y(); p.daz[i] = da[i].z();
+    p.has_prev[i] = 1;
+  }
+}
+
+void check_particles(const ParticleSet& p, long step, double t) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool ok = std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.z[i]) &&
+                    std::isfinite(p.ax[i]) && std::isfinite(p.ay[i]) && std::isfinite(p.az[i]) &&
+                    std::isfinite(p.sigma[i]);
+    if (!ok)
+      throw NonFiniteError("non-finite particle " + std::to_string(i) + " " + where(step, t) +
+                           ": position (" + std::to_string(p.x[i]) + ", " + std::to_string(p.y[i]) +
+                           ", " + std::to_string(p.z[i]) + "), strength (" + std::to_string(p.ax[i]) +
+                           ", " + std::to_string(p.ay[i]) + ", " + std::to_string(p.az[i]) + ")");
+  }
+}
+
+}  // namespace
+
+// ---- motion ----------------------------------------------------------------------------------------
+
+FrameMotion PrescribedMotion::at(double t) const {
+  const double wp = 2.0 * std::numbers::pi * pitch_frequency_hz;
+  const double wh = 2.0 * std::numbers::pi * plunge_frequency_hz;
+  const double th = pitch_amplitude_rad * std::sin(wp * t + pitch_phase_rad);
+  const double thd = pitch_amplitude_rad * wp * std::cos(wp * t + pitch_phase_rad);
+  const double h = plunge_amplitude_m * std::sin(wh * t + plunge_phase_rad);
+  const double hd = plunge_amplitude_m * wh * std::cos(wh * t + plunge_phase_rad);
+  FrameMotion m;
+  m.R_GB = Eigen::AngleAxisd(th, Vec3::UnitY()).toRotationMatrix();
+  const Vec3 axis(axis_x, 0.0, 0.0);
+  m.p_GB = axis - m.R_GB * axis + Vec3(0.0, 0.0, h);
+  m.w_GB = Vec3(0.0, thd, 0.0);
+  m.v_GB = -m.w_GB.cross(m.R_GB * axis) + Vec3(0.0, 0.0, hd);
+  return m;
+}
+
+// ---- model -----------------------------------------------------------------------------------------
+
+struct UvlmModel::Kin {
+  std::vector<Vec3> ring, ring_vel;                             // (nc+1)*(ns+1)
+  std::vector<Vec3> colloc, colloc_vel, normal, centroid;       // nc*ns
+  std::vector<double> area;
+  std::vector<Vec3> nodes;                                      // surface nodes
+};
+
+UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const InducedVelocity> ev)
+    : grid_(std::move(g)), opt_(o), eval_(std::move(ev)) {
+  check_grid(grid_);
+  if (!eval_) eval_ = std::make_shared<DirectEvaluator>();
+  if (!(opt_.dt > 0.0)) throw std::invalid_argument("UVLM: dt must be positive");
+  if (opt_.panel_rows < 1) throw std::invalid_argument("UVLM: at least one wake panel row");
+  const int nc = grid_.nc, ns = grid_.ns;
+  double chord_sum = 0.0;
+  for (int j = 0; j <= ns; ++j) chord_sum += (grid_.node(nc, j) - grid_.node(0, j)).norm();
+  cref_ = chord_sum / (ns + 1);
+  area_ = 0.0;
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j < ns; ++j) {
+      const Vec3 d1 = grid_.node(i + 1, j + 1) - grid_.node(i, j);
+      const Vec3 d2 = grid_.node(i, j + 1) - grid_.node(i + 1, j);
+      area_ += 0.5 * std::fabs(d1.cross(d2).z());
+    }
+  guard_ = 1e-6 * cref_;
+  const double span = std::fabs(grid_.node(0, ns).y() - grid_.node(0, 0).y());
+  sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius
+                                  : std::max(opt_.freestream_G.norm() * opt_.dt, span / ns);
+  const std::vector<Vec3> zero(grid_.nodes.size(), Vec3::Zero());
+  const Kin k = kinematics(grid_.nodes, zero);
+  lu_B_.compute(influence(k));
+  const double rc = lu_B_.rcond();
+  if (!(rc > 1e-14))
+    throw GeometryError("wing.aero_mesh", "the vortex-lattice influence matrix is singular (rcond " +
+                                              std::to_string(rc) + ")");
+}
+
+UvlmModel::Kin UvlmModel::kinematics(const std::vector<Vec3>& P, const std::vector<Vec3>& V) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  auto id = [ns](int i, int j) { return static_cast<std::size_t>(i * (ns + 1) + j); };
+  Kin k;
+  k.nodes = P;
+  k.ring.resize(P.size());
+  k.ring_vel.resize(P.size());
+  for (int i = 0; i <= nc; ++i)
+    for (int j = 0; j <= ns; ++j) {
+      if (i < nc) {
+        k.ring[id(i, j)] = P[id(i, j)] + 0.25 * (P[id(i + 1, j)] - P[id(i, j)]);
+        k.ring_vel[id(i, j)] = V[id(i, j)] + 0.25 * (V[id(i + 1, j)] - V[id(i, j)]);
+      } else {
+        k.ring[id(i, j)] = P[id(i, j)] + 0.25 * (P[id(i, j)] - P[id(i - 1, j)]);
+        k.ring_vel[id(i, j)] = V[id(i, j)] + 0.25 * (V[id(i, j)] - V[id(i - 1, j)]);
+      }
+    }
+  const std::size_t np = static_cast<std::size_t>(nc * ns);
+  k.colloc.resize(np);
+  k.colloc_vel.resize(np);
+  k.normal.resize(np);
+  k.centroid.resize(np);
+  k.area.resize(np);
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j < ns; ++j) {
+      const std::size_t p = static_cast<std::size_t>(i * ns + j);
+      const Vec3 qa = P[id(i, j)] + 0.75 * (P[id(i + 1, j)] - P[id(i, j)]);
+      const Vec3 qb = P[id(i, j + 1)] + 0.75 * (P[id(i + 1, j + 1)] - P[id(i, j + 1)]);
+      const Vec3 va = V[id(i, j)] + 0.75 * (V[id(i + 1, j)] - V[id(i, j)]);
+      const Vec3 vb = V[id(i, j + 1)] + 0.75 * (V[id(i + 1, j + 1)] - V[id(i, j + 1)]);
+      k.colloc[p] = 0.5 * (qa + qb);
+      k.colloc_vel[p] = 0.5 * (va + vb);
+      const Vec3 c = (P[id(i + 1, j + 1)] - P[id(i, j)]).cross(P[id(i, j + 1)] - P[id(i + 1, j)]);
+      k.area[p] = 0.5 * c.norm();
+      k.normal[p] = c.normalized();
+      k.centroid[p] = 0.25 * (P[id(i, j)] + P[id(i + 1, j)] + P[id(i, j + 1)] + P[id(i + 1, j + 1)]);
+    }
+  return k;
+}
+
+Eigen::MatrixXd UvlmModel::influence(const Kin& k) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  const int n = nc * ns;
+  const bool sym = grid_.symmetric;
+  auto id = [ns](int i, int j) { return static_cast<std::size_t>(i * (ns + 1) + j); };
+  Eigen::MatrixXd A(n, n);
+  const double eps = guard_;
+#pragma omp parallel for schedule(static)
+  for (int col = 0; col < n; ++col) {
+    const int i = col / ns, j = col % ns;
+    const Vec3 c[4] = {k.ring[id(i, j)], k.ring[id(i, j + 1)], k.ring[id(i + 1, j + 1)],
+                       k.ring[id(i + 1, j)]};
+    for (int row = 0; row < n; ++row) {
+      const Vec3& P = k.colloc[static_cast<std::size_t>(row)];
+      double u[3] = {0, 0, 0};
+      for (int e = 0; e < 4; ++e) {
+        const Vec3& a = c[e];
+        const Vec3& b = c[(e + 1) % 4];
+        segment_velocity(P.data(), a.data(), b.data(), 1.0, eps, u);
+        if (sym) {
+          const double am[3] = {b.x(), -b.y(), b.z()}, bm[3] = {a.x(), -a.y(), a.z()};
+          segment_velocity(P.data(), am, bm, 1.0, eps, u);
+        }
+      }
+      A(row, col) = Vec3(u[0], u[1], u[2]).dot(k.normal[static_cast<std::size_t>(row)]);
+    }
+  }
+  return A;
+}
+
+bool UvlmModel::mirror_compatible(const FrameMotion& m) const {
+  if (!grid_.symmetric) return true;
+  const auto& R = m.R_GB;
+  const double tol = 1e-13;
+  return std::fabs(R(0, 1)) < tol && std::fabs(R(1, 0)) < tol && std::fabs(R(1, 2)) < tol &&
+         std::fabs(R(2, 1)) < tol && std::fabs(m.p_GB.y()) < tol * (1.0 + cref_);
+}
+
+std::vector<Vec3> UvlmModel::frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const {
+  std::vector<Vec3> x(grid_.nodes.size());
+  vel.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec3 r = m.R_GB * grid_.nodes[i];
+    x[i] = r + m.p_GB;
+    vel[i] = m.v_GB + m.w_GB.cross(r);
+  }
+  return x;
+}
+
+void UvlmModel::place(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const {
+  s.nodes = nodes;
+  s.node_velocity = vel;
+}
+
+UvlmState UvlmModel::start(const FrameMotion& m, double t0) const {
+  UvlmState s;
+  s.t = t0;
+  s.step = 0;
+  s.particles = ParticleSet(opt_.particle_capacity);
+  std::vector<Vec3> vel;
+  const auto nodes = frame_nodes(m, vel);
+  place(s, nodes, vel);
+  const int ns = grid_.ns;
+  s.gamma_converted.assign(static_cast<std::size_t>(ns), 0.0);
+  s.wake_rows = 0;
+  const Kin k = kinematics(s.nodes, s.node_velocity);
+  s.gamma = Eigen::VectorXd::Zero(grid_.panel_count());
+  if (mirror_compatible(m)) {
+    solve(s, k, lu_B_);
+  } else {
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(influence(k));
+    solve(s, k, lu);
+  }
+  s.gamma_history = 0;
+  compute_loads(s, k, opt_.dt);
+  return s;
+}
+
+void UvlmModel::advance(UvlmState& s, const FrameMotion& m_next) const {
+  std::vector<Vec3> vel;
+  const auto nodes = frame_nodes(m_next, vel);
+  if (mirror_compatible(m_next)) {
+    step_impl(s, nodes, vel, &lu_B_);
+  } else {
+    step_impl(s, nodes, vel, nullptr);
+  }
+}
+
+void UvlmModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G,
+                        const std::vector<Vec3>& vel_G) const {
+  if (nodes_G.size() != grid_.nodes.size() || vel_G.size() != grid_.nodes.size())
+    throw std::invalid_argument("UVLM: node arrays do not match the surface grid");
+  SurfaceGrid g = grid_;
+  g.nodes = nodes_G;
+  check_grid(g);
+  for (std::size_t i = 0; i < vel_G.size(); ++i)
+    if (!vel_G[i].allFinite())
+      throw NonFiniteError("non-finite surface node velocity " + std::to_string(i) + " " +
+                           where(s.step + 1, s.t + opt_.dt));
+  step_impl(s, nodes_G, vel_G, nullptr);
+}
+
+void UvlmModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,
+                          const Eigen::PartialPivLU<Eigen::MatrixXd>* lu) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  const Kin k_old = kinematics(s.nodes, s.node_velocity);
+  const Kin k_new = kinematics(nodes, vel);
+  const long step = s.step + 1;
+  const double t = s.t + opt_.dt;
+
+  convect(s, k_old, k_new);
+
+  // the body moves; the trailing edge sheds a new wake row carrying Gamma_TE(t_n)
+  place(s, nodes, vel);
+  const std::size_t w = static_cast<std::size_t>(ns + 1);
+  std::vector<Vec3> te(w);
+  for (int j = 0; j <= ns; ++j) te[static_cast<std::size_t>(j)] = k_new.ring[static_cast<std::size_t>(nc * (ns + 1) + j)];
+  s.wake_nodes.insert(s.wake_nodes.begin(), te.begin(), te.end());
+  s.wake_u_prev.insert(s.wake_u_prev.begin(), w, Vec3::Zero());
+  s.wake_has_prev.insert(s.wake_has_prev.begin(), w, 0);
+  std::vector<double> shed(static_cast<std::size_t>(ns));
+  for (int j = 0; j < ns; ++j) shed[static_cast<std::size_t>(j)] = s.gamma((nc - 1) * ns + j);
+  s.wake_gamma.insert(s.wake_gamma.begin(), shed.begin(), shed.end());
+  s.wake_rows += 1;
+  if (opt_.particles && s.wake_rows > opt_.panel_rows) convert_last_row(s);
+
+  // deletion outside the box
+  if (s.particles.size() > 0) {
+    const Vec3 e = opt_.freestream_G.norm() > 0 ? opt_.freestream_G.normalized() : Vec3::UnitX();
+    double xmax = -1e300;
+    for (const auto& p : s.nodes) xmax = std::max(xmax, p.dot(e));
+    std::vector<char> rm(s.particles.size(), 0);
+    long nrm = 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      if (Vec3(s.particles.x[i], s.particles.y[i], s.particles.z[i]).dot(e) - xmax > opt_.box_length) {
+        rm[i] = 1;
+        ++nrm;
+      }
+    if (nrm) {
+      s.particles.compact(rm);
+      s.particles_deleted += nrm;
+    }
+  }
+  s.step = step;
+  s.t = t;
+
+  if (lu) {
+    solve(s, k_new, *lu);
+  } else {
+    Eigen::PartialPivLU<Eigen::MatrixXd> f(influence(k_new));
+    if (!(f.rcond() > 1e-14))
+      throw NonFiniteError("the vortex-lattice influence matrix became singular " + where(step, t));
+    solve(s, k_new, f);
+  }
+  compute_loads(s, k_new, opt_.dt);
+}
+
+void UvlmModel::solve(UvlmState& s, const Kin& k, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) const {
+  const int ns = grid_.ns;
+  const int n = grid_.panel_count();
+  Lines wake;
+  if (s.wake_rows > 0)
+    add_lattice(wake, s.wake_rows, ns, s.wake_nodes.data(), s.wake_gamma.data(),
+                s.gamma_converted.data(), grid_.symmetric);
+  const auto uw = induced(*eval_, wake, guard_, &s.particles, grid_.symmetric, k.colloc);
+  Eigen::VectorXd rhs(n);
+  for (int p = 0; p < n; ++p) {
+    const std::size_t q = static_cast<std::size_t>(p);
+    rhs(p) = -(opt_.freestream_G - k.colloc_vel[q] + uw[q]).dot(k.normal[q]);
+  }
+  const Eigen::VectorXd g = lu.solve(rhs);
+  for (int p = 0; p < n; ++p)
+    if (!std::isfinite(g(p)))
+      throw NonFiniteError("non-finite ring circulation on panel " + std::to_string(p) +
+                           " (chordwise " + std::to_string(p / ns) + ", spanwise " +
+                           std::to_string(p % ns) + ") " + where(s.step, s.t) + " at " +
+                           vec_str(k.colloc[static_cast<std::size_t>(p)]));
+  if (s.gamma.size() == n) {
+    s.gamma_prev2 = s.gamma_prev;
+    s.gamma_prev = s.gamma;
+    s.gamma_history = std::min(2, s.gamma_history + 1);
+  }
+  s.gamma = g;
+}
+
+void UvlmModel::compute_loads(UvlmState& s, const Kin& k, double dt) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  const bool sym = grid_.symmetric;
+  auto id = [ns](int i, int j) { return static_cast<std::size_t>(i * (ns + 1) + j); };
+  auto G = [&](int i, int j) -> double {
+    if (i < 0 || j < 0 || j >= ns || i >= nc) return 0.0;
+    return s.gamma(i * ns + j);
+  };
+  // all lattice lines (bound + wake), seen from the surface
+  Lines all;
+  add_lattice(all, nc, ns, k.ring.data(), s.gamma.data(), nullptr, sym);
+  // the bound lattice's trailing-edge line above carries -Gamma_TE; the wake's front line adds
+  // Gamma_w0, so the pair is the shed vorticity Gamma_w0 - Gamma_TE
+  if (s.wake_rows > 0)
+    add_lattice(all, s.wake_rows, ns, s.wake_nodes.data(), s.wake_gamma.data(),
+                s.gamma_converted.data(), sym);
+  struct Seg { Vec3 a, b; double g; int p1, p2; };
+  std::vector<Seg> segs;
+  for (int r = 0; r < nc; ++r)  // spanwise lines except the trailing edge
+    for (int j = 0; j < ns; ++j)
+      segs.push_back({k.ring[id(r, j)], k.ring[id(r, j + 1)], G(r, j) - G(r - 1, j), r * ns + j, -1});
+  for (int r = 0; r < nc; ++r)
+    for (int c = sym ? 1 : 0; c <= ns; ++c)
+      segs.push_back({k.ring[id(r, c)], k.ring[id(r + 1, c)], G(r, c - 1) - G(r, c),
+                      c > 0 ? r * ns + c - 1 : -1, c < ns ? r * ns + c : -1});
+  std::vector<Vec3> mid(segs.size()), vb(segs.size());
+  for (std::size_t q = 0; q < segs.size(); ++q) mid[q] = 0.5 * (segs[q].a + segs[q].b);
+  {
+    std::size_t q = 0;
+    for (int r = 0; r < nc; ++r)
+      for (int j = 0; j < ns; ++j, ++q) vb[q] = 0.5 * (k.ring_vel[id(r, j)] + k.ring_vel[id(r, j + 1)]);
+    for (int r = 0; r < nc; ++r)
+      for (int c = sym ? 1 : 0; c <= ns; ++c, ++q)
+        vb[q] = 0.5 * (k.ring_vel[id(r, c)] + k.ring_vel[id(r + 1, c)]);
+  }
+  const auto u = induced(*eval_, all, guard_, &s.particles, sym, mid);
+  const int n = nc * ns;
+  Loads L;
+  L.panel_force.assign(static_cast<std::size_t>(n), Vec3::Zero());
+  L.panel_moment0.assign(static_cast<std::size_t>(n), Vec3::Zero());
+  const double rho = opt_.density;
+  for (std::size_t q = 0; q < segs.size(); ++q) {
+    const Seg& sg = segs[q];
+    if (sg.g == 0.0) continue;
+    const Vec3 V = opt_.freestream_G + u[q] - vb[q];
+    const Vec3 F = rho * sg.g * V.cross(sg.b - sg.a);
+    const Vec3 M = mid[q].cross(F);
+    const int both = (sg.p1 >= 0) + (sg.p2 >= 0);
+    for (int p : {sg.p1, sg.p2})
+      if (p >= 0) {
+        L.panel_force[static_cast<std::size_t>(p)] += F / both;
+        L.panel_moment0[static_cast<std::size_t>(p)] += M / both;
+      }
+  }
+  if (s.gamma_history > 0) {
+    Eigen::VectorXd rate = s.gamma_history >= 2
+                               ? Eigen::VectorXd((3.0 * s.gamma - 4.0 * s.gamma_prev + s.gamma_prev2) / (2.0 * dt))
+                               : Eigen::VectorXd((s.gamma - s.gamma_prev) / dt);
+    for (int p = 0; p < n; ++p) {
+      const std::size_t q = static_cast<std::size_t>(p);
+      const Vec3 F = rho * rate(p) * k.area[q] * k.normal[q];
+      L.panel_force[q] += F;
+      L.panel_moment0[q] += k.centroid[q].cross(F);
+    }
+  }
+  for (int p = 0; p < n; ++p) {
+    const std::size_t q = static_cast<std::size_t>(p);
+    if (!L.panel_force[q].allFinite() || !L.panel_moment0[q].allFinite())
+      throw NonFiniteError("non-finite load on panel " + std::to_string(p) + " (chordwise " +
+                           std::to_string(p / ns) + ", spanwise " + std::to_string(p % ns) + ") " +
+                           where(s.step, s.t) + " at " + vec_str(k.centroid[q]));
+    L.force += L.panel_force[q];
+    L.moment0 += L.panel_moment0[q];
+  }
+  s.loads = std::move(L);
+}
+
+void UvlmModel::convect(UvlmState& s, const Kin& k_old, const Kin& k_new) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  const bool sym = grid_.symmetric;
+  const double dt = opt_.dt;
+  // every lattice line at t_n, seen from the wake (smoothed by the core radius)
+  Lines all;
+  add_lattice(all, nc, ns, k_old.ring.data(), s.gamma.data(), nullptr, sym);
+  if (s.wake_rows > 0)
+    add_lattice(all, s.wake_rows, ns, s.wake_nodes.data(), s.wake_gamma.data(),
+                s.gamma_converted.data(), sym);
+  // wake nodes: the old trailing-edge row (current ring row nc) is row 0 of the wake and leaves
+  // the trailing edge; when the wake is empty it is created here
+  const std::size_t w = static_cast<std::size_t>(ns + 1);
+  if (s.wake_rows == 0) {
+    s.wake_nodes.assign(w, Vec3::Zero());
+    for (int j = 0; j <= ns; ++j) s.wake_nodes[static_cast<std::size_t>(j)] = k_old.ring[static_cast<std::size_t>(nc * (ns + 1) + j)];
+    s.wake_u_prev.assign(w, Vec3::Zero());
+    s.wake_has_prev.assign(w, 0);
+  }
+  const auto uw = induced(*eval_, all, sigma_, &s.particles, sym, s.wake_nodes);
+  for (std::size_t i = 0; i < s.wake_nodes.size(); ++i) {
+    const Vec3 u = opt_.freestream_G + uw[i];
+    const Vec3 du = s.wake_has_prev[i] ? Vec3(1.5 * u - 0.5 * s.wake_u_prev[i]) : u;
+    s.wake_nodes[i] += dt * du;
+    s.wake_u_prev[i] = u;
+    s.wake_has_prev[i] = 1;
+    if (!s.wake_nodes[i].allFinite())
+      throw NonFiniteError("non-finite wake node " + std::to_string(i) + " (row " +
+                           std::to_string(i / w) + ", column " + std::to_string(i % w) + ") " +
+                           where(s.step + 1, s.t + dt));
+  }
+  // particles
+  ParticleSet& P = s.particles;
+  const std::size_t np = P.size();
+  if (np == 0) return;
+  std::vector<Vec3> up, da;
+  particle_rates(*eval_, &all, sigma_, P, sym, opt_.freestream_G, up, da);
+  std::vector<Vec3> old(np);
+  for (std::size_t i = 0; i < np; ++i) old[i] = Vec3(P.x[i], P.y[i], P.z[i]);
+  update_particles(P, up, da, dt, opt_.kinematic_viscosity);
+  check_particles(P, s.step + 1, s.t + dt);
+
+  // surface protection: reflect particles whose step crosses a surface panel
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  double hmax = 0.0;
+  for (const Kin* k : {&k_old, &k_new})
+    for (const auto& p : k->nodes) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j < ns; ++j) {
+      const auto& N = k_new.nodes;
+      hmax = std::max(hmax, (N[static_cast<std::size_t>((i + 1) * (ns + 1) + j + 1)] -
+                             N[static_cast<std::size_t>(i * (ns + 1) + j)]).norm());
+    }
+  auto idn = [ns](int i, int j) { return static_cast<std::size_t>(i * (ns + 1) + j); };
+  auto in_tri = [](const Vec3& f, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
+    return (b - a).cross(f - a).dot(n) >= 0 && (c - b).cross(f - b).dot(n) >= 0 &&
+           (a - c).cross(f - c).dot(n) >= 0;
+  };
+  for (std::size_t q = 0; q < np; ++q) {
+    Vec3 xn(P.x[q], P.y[q], P.z[q]);
+    const Vec3& xo = old[q];
+    const double pad = hmax + (xn - xo).norm();
+    if ((xn.array() < lo.array() - pad).any() || (xn.array() > hi.array() + pad).any()) continue;
+    for (int p = 0; p < nc * ns; ++p) {
+      const std::size_t pp = static_cast<std::size_t>(p);
+      const double d_old = (xo - k_old.centroid[pp]).dot(k_old.normal[pp]);
+      const double d_new = (xn - k_new.centroid[pp]).dot(k_new.normal[pp]);
+      if (!(d_old * d_new < 0.0)) continue;
+      const int i = p / ns, j = p % ns;
+      const Vec3& n = k_new.normal[pp];
+      const Vec3 f = xn - d_new * n;
+      const auto& N = k_new.nodes;
+      const Vec3 &a = N[idn(i, j)], &b = N[idn(i + 1, j)], &c = N[idn(i + 1, j + 1)], &d = N[idn(i, j + 1)];
+      // panel corners a(i,j) b(i+1,j) c(i+1,j+1) d(i,j+1) wind counter-clockwise about +n
+      if (!(in_tri(f, a, b, c, n) || in_tri(f, a, c, d, n))) continue;
+      xn -= 2.0 * d_new * n;
+      P.x[q] = xn.x();
+      P.y[q] = xn.y();
+      P.z[q] = xn.z();
+      ++s.particles_reflected;
+      break;
+    }
+  }
+}
+
+void UvlmModel::convert_last_row(UvlmState& s) const {
+  const int ns = grid_.ns;
+  const int m = s.wake_rows;  // node rows 0..m, panel rows 0..m-1; convert row m-1
+  auto N = [&](int r, int j) -> const Vec3& { return s.wake_nodes[static_cast<std::size_t>(r * (ns + 1) + j)]; };
+  auto G = [&](int j) -> double {
+    return (j < 0 || j >= ns) ? 0.0 : s.wake_gamma[static_cast<std::size_t>((m - 1) * ns + j)];
+  };
+  std::vector<Vec3> alpha(static_cast<std::size_t>(ns), Vec3::Zero());
+  for (int j = 0; j < ns; ++j) {  // back-edge line, along +y, net Gamma_conv - Gamma_last
+    alpha[static_cast<std::size_t>(j)] +=
+        (s.gamma_converted[static_cast<std::size_t>(j)] - G(j)) * (N(m, j + 1) - N(m, j));
+  }
+  for (int c = 0; c <= ns; ++c) {  // side lines, along +x (front to back), net G(c-1) - G(c)
+    const Vec3 a = (G(c - 1) - G(c)) * (N(m, c) - N(m - 1, c));
+    if (c == 0 || c == ns) {
+      if (c == 0 && grid_.symmetric) continue;
+      const Vec3 x = 0.5 * (N(m, c) + N(m - 1, c));
+      s.particles.add(x.x(), x.y(), x.z(), a.x(), a.y(), a.z(), sigma_);
+      ++s.particles_created;
+      continue;
+    }
+    alpha[static_cast<std::size_t>(c - 1)] += 0.5 * a;
+    alpha[static_cast<std::size_t>(c)] += 0.5 * a;
+  }
+  for (int j = 0; j < ns; ++j) {
+    const Vec3 x = 0.25 * (N(m - 1, j) + N(m - 1, j + 1) + N(m, j) + N(m, j + 1));
+    const Vec3& a = alpha[static_cast<std::size_t>(j)];
+    s.particles.add(x.x(), x.y(), x.z(), a.x(), a.y(), a.z(), sigma_);
+    ++s.particles_created;
+  }
+  for (int j = 0; j < ns; ++j) s.gamma_converted[static_cast<std::size_t>(j)] = G(j);
+  const std::size_t w = static_cast<std::size_t>(ns + 1);
+  s.wake_nodes.resize(static_cast<std::size_t>(m) * w);
+  s.wake_u_prev.resize(static_cast<std::size_t>(m) * w);
+  s.wake_has_prev.resize(static_cast<std::size_t>(m) * w);
+  s.wake_gamma.resize(static_cast<std::size_t>((m - 1) * ns));
+  s.wake_rows = m - 1;
+}
+
+SteadySolution UvlmModel::solve_steady(const FrameMotion& m) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  std::vector<Vec3> vel;
+  const auto nodes = frame_nodes(m, vel);
+  const Kin k = kinematics(nodes, vel);
+  Eigen::MatrixXd A = influence(k);
+  const Vec3 e = opt_.freestream_G.normalized();
+  const double span = std::fabs(grid_.node(0, ns).y() - grid_.node(0, 0).y());
+  const double Lw = 1000.0 * (span + cref_);
+  UvlmState s;
+  s.particles = ParticleSet(0);
+  s.wake_rows = 1;
+  s.wake_nodes.resize(static_cast<std::size_t>(2 * (ns + 1)));
+  for (int j = 0; j <= ns; ++j) {
+    const Vec3 te = k.ring[static_cast<std::size_t>(nc * (ns + 1) + j)];
+    s.wake_nodes[static_cast<std::size_t>(j)] = te;
+    s.wake_nodes[static_cast<std::size_t>(ns + 1 + j)] = te + Lw * e;
+  }
+  // the frozen wake row of strip j carries Gamma of the trailing-edge panel (nc-1, j)
+  for (int j = 0; j < ns; ++j) {
+    Lines one;
+    std::vector<double> g(static_cast<std::size_t>(ns), 0.0);
+    g[static_cast<std::size_t>(j)] = 1.0;
+    add_lattice(one, 1, ns, s.wake_nodes.data(), g.data(), nullptr, grid_.symmetric);
+    const auto u = induced(*eval_, one, guard_, nullptr, grid_.symmetric, k.colloc);
+    for (int p = 0; p < nc * ns; ++p)
+      A(p, (nc - 1) * ns + j) += u[static_cast<std::size_t>(p)].dot(k.normal[static_cast<std::size_t>(p)]);
+  }
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(A);
+  if (!(lu.rcond() > 1e-14)) throw GeometryError("wing.aero_mesh", "steady influence matrix is singular");
+  Eigen::VectorXd rhs(nc * ns);
+  for (int p = 0; p < nc * ns; ++p) {
+    const std::size_t q = static_cast<std::size_t>(p);
+    rhs(p) = -(opt_.freestream_G - k.colloc_vel[q]).dot(k.normal[q]);
+  }
+  s.gamma = lu.solve(rhs);
+  s.wake_gamma.resize(static_cast<std::size_t>(ns));
+  for (int j = 0; j < ns; ++j) s.wake_gamma[static_cast<std::size_t>(j)] = s.gamma((nc - 1) * ns + j);
+  s.gamma_converted.assign(static_cast<std::size_t>(ns), 0.0);
+  s.gamma_history = 0;
+  compute_loads(s, k, opt_.dt);
+  return SteadySolution{s.gamma, s.loads};
+}
+
+std::vector<StripLoad> UvlmModel::strip_loads(const Loads& l) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  std::vector<StripLoad> out(static_cast<std::size_t>(ns));
+  for (int j = 0; j < ns; ++j) {
+    StripLoad& s = out[static_cast<std::size_t>(j)];
+    const double y0 = grid_.node(0, j).y(), y1 = grid_.node(0, j + 1).y();
+    s.y = 0.5 * (y0 + y1);
+    s.width = std::fabs(y1 - y0);
+    s.chord = 0.5 * ((grid_.node(nc, j) - grid_.node(0, j)).norm() +
+                     (grid_.node(nc, j + 1) - grid_.node(0, j + 1)).norm());
+    for (int i = 0; i < nc; ++i) {
+      s.force_per_span += l.panel_force[static_cast<std::size_t>(i * ns + j)];
+      s.moment0_per_span += l.panel_moment0[static_cast<std::size_t>(i * ns + j)];
+    }
+    s.force_per_span /= s.width;
+    s.moment0_per_span /= s.width;
+  }
+  return out;
+}
+
+std::vector<Vec3> UvlmModel::velocity_at(const UvlmState& s, const std::vector<Vec3>& pts) const {
+  const Kin k = kinematics(s.nodes, s.node_velocity);
+  Lines all;
+  add_lattice(all, grid_.nc, grid_.ns, k.ring.data(), s.gamma.data(), nullptr, grid_.symmetric);
+  if (s.wake_rows > 0)
+    add_lattice(all, s.wake_rows, grid_.ns, s.wake_nodes.data(), s.wake_gamma.data(),
+                s.gamma_converted.data(), grid_.symmetric);
+  auto u = induced(*eval_, all, sigma_, &s.particles, grid_.symmetric, pts);
+  for (auto& v : u) v += opt_.freestream_G;
+  return u;
+}
+
+void advance_particles(ParticleSet& p, const InducedVelocity& ev, const ParticleStep& o) {
+  std::vector<Vec3> u, da;
+  particle_rates(ev, nullptr, 0.0, p, o.mirror_y, o.freestream, u, da);
+  update_particles(p, u, da, o.dt, o.kinematic_viscosity);
+  check_particles(p, -1, 0.0);
+}
+
+}  // namespace swirl::aero

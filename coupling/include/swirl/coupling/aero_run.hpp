@@ -1,0 +1,32 @@
+#pragma once
+// `swirl run` for aero-only cases: a wing with the vortex lattice and its particle wake, at rest
+// or in prescribed pitch and plunge, no structure and no propellers.
+//
+// Writes into output.dir:
+//   history.csv  one row per step: time, forces and moments (G frame; moments about the root
+//                quarter-chord point), lift / drag / side force relative to the free stream,
+//                coefficients on the modelled half's planform area, particle count, motion
+//   loads.csv    sectional loads of the last step, one row per strip
+//   run.json     resolved case, version, wall time, threads, and the run's own facts
+// A non-finite value stops the run with RunError (exit 1) after writing the output of the last
+// good step.
+#include <string>
+
+namespace swirl::caseio {
+class Case;
+}
+
+namespace swirl {
+
+struct AeroRunSettings {
+  bool quiet = false;
+  std::string command_line;
+};
+
+/// Empty when `swirl run` can run this case aero-only; otherwise what the build lacks for it.
+std::string aero_run_missing(const caseio::Case& c);
+
+/// Runs the case. Throws InputError (bad geometry, named by key) or RunError.
+int run_aero(const caseio::Case& c, const AeroRunSettings& settings);
+
+}  // namespace swirl

@@ -1,0 +1,257 @@
+#include "swirl/coupling/aero_run.hpp"
+
+#include "swirl/aero/uvlm.hpp"
+#include "swirl/aero/wing.hpp"
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/output.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+namespace swirl {
+
+namespace aero = swirl::aero;
+using aero::Vec3;
+
+std::string aero_run_missing(const caseio::Case& c) {
+  if (c.has("wing.structure")) return "the structural model (this case has wing.structure)";
+  if (c.count("propellers") > 0) return "the propeller aerodynamics (this case has propellers)";
+  if (!c.has("wing")) return "a wing (isolated propellers need the propeller aerodynamics)";
+  const std::string& model = c.text("wing.aero_mesh.model");
+  if (model != "vortex_lattice")
+    return fmt::format("wing.aero_mesh.model: {} (only vortex_lattice is implemented; thick surface "
+                       "panels and lifting lines come later)",
+                       model);
+  return {};
+}
+
+namespace {
+
+aero::Spacing spacing_of(const std::string& s) {
+  if (s == "uniform") return aero::Spacing::uniform;
+  if (s == "half-cosine") return aero::Spacing::half_cosine;
+  return aero::Spacing::cosine;
+}
+
+aero::WingSpec wing_spec(const caseio::Case& c) {
+  aero::WingSpec w;
+  w.semi_span = c.real("wing.semi_span");
+  w.symmetric = c.text("wing.root") == "symmetry";
+  w.elliptic = c.text("wing.planform") == "elliptic";
+  w.incidence_rad = c.radians("wing.incidence");
+  w.twist_rad = c.radians("wing.twist");
+  w.sweep_rad = c.radians("wing.sweep");
+  w.dihedral_rad = c.radians("wing.dihedral");
+  w.x_le = c.real("wing.x_le");
+  const std::size_t ns = c.count("wing.sections");
+  if (ns > 0) {
+    for (std::size_t k = 0; k < ns; ++k) {
+      const std::string p = fmt::format("wing.sections.{}.", k);
+      aero::WingSection s;
+      s.y = c.real(p + "y");
+      s.chord = c.real(p + "chord");
+      s.twist_rad = c.radians(p + "twist");
+      s.x_le = c.real(p + "x_le");
+      s.z_le = c.real(p + "z_le");
+      w.sections.push_back(s);
+    }
+  } else {
+    if (!c.has("wing.chord")) c.fail("wing", "give wing.chord or wing.sections");
+    w.chord = c.real("wing.chord");
+  }
+  try {
+    w.airfoil = aero::Airfoil::parse(c.text("wing.airfoil"));
+  } catch (const std::invalid_argument& e) {
+    c.fail("wing.airfoil", e.what());
+  }
+  w.spanwise = static_cast<int>(c.integer("wing.aero_mesh.spanwise"));
+  w.chordwise = static_cast<int>(c.integer("wing.aero_mesh.chordwise"));
+  w.span_spacing = spacing_of(c.text("wing.aero_mesh.spacing"));
+  w.chord_spacing = spacing_of(c.text("wing.aero_mesh.chordwise_spacing"));
+  return w;
+}
+
+std::string csv_num(double x) { return fmt::format("{:.10g}", x); }
+
+}  // namespace
+
+int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const aero::WingSpec spec = wing_spec(c);
+  aero::SurfaceGrid grid;
+  try {
+    grid = aero::build_surface(spec);
+  } catch (const aero::GeometryError& e) {
+    const std::string key = c.has(e.key()) || e.key() == "wing.sections" ? e.key() : "wing";
+    c.fail(key, e.what());
+  }
+
+  const double U = c.real("flow.speed");
+  if (!(U > 0.0)) c.fail("flow.speed", "an aerodynamic run needs a positive free-stream speed");
+  const double alpha = c.radians("flow.alpha");
+  const double rho = c.real("flow.density");
+  const double dt = c.real("time.dt");
+  const long steps = c.has("time.steps") ? c.integer("time.steps")
+                                         : std::lround(c.real("time.duration") / dt);
+  if (steps < 1) c.fail("time.duration", "shorter than one time step");
+
+  aero::UvlmOptions o;
+  o.freestream_G = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  o.density = rho;
+  o.dt = dt;
+  o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+  o.particles = c.boolean("wake.particles");
+  o.box_length = c.real("wake.box_length");
+  if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
+  o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+  o.particle_capacity = static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(spec.spanwise + 2) + 16;
+
+  const double c_root = spec.sections.empty() ? spec.chord : spec.sections.front().chord;
+  const double x_root = spec.sections.empty() ? spec.x_le : spec.sections.front().x_le;
+  aero::PrescribedMotion motion;
+  if (c.has("wing.motion.pitch")) {
+    motion.pitch_amplitude_rad = c.radians("wing.motion.pitch.amplitude");
+    motion.pitch_frequency_hz = c.real("wing.motion.pitch.frequency");
+    motion.pitch_phase_rad = c.radians("wing.motion.pitch.phase");
+    motion.axis_x = x_root + c.real("wing.motion.pitch.axis") * c_root;
+  }
+  if (c.has("wing.motion.plunge")) {
+    motion.plunge_amplitude_m = c.real("wing.motion.plunge.amplitude");
+    motion.plunge_frequency_hz = c.real("wing.motion.plunge.frequency");
+    motion.plunge_phase_rad = c.radians("wing.motion.plunge.phase");
+  }
+
+  std::optional<aero::UvlmModel> model;
+  try {
+    model.emplace(grid, o);
+  } catch (const aero::GeometryError& e) {
+    c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
+  }
+  const aero::UvlmModel& m = *model;
+
+  const std::filesystem::path dir = c.text("output.dir");
+  const Vec3 eD = o.freestream_G.normalized();
+  const Vec3 eL = eD.cross(Vec3::UnitY()).normalized();
+  const Vec3 eS = eL.cross(eD);
+  const double q = 0.5 * rho * U * U;
+  const double S = m.reference_area();
+  const Vec3 p_ref(x_root + 0.25 * c_root, 0.0, 0.0);  // root quarter chord (B = G at rest)
+
+  std::ostringstream hist;
+  hist << "time_s,lift_N,drag_N,side_N,force_x_N,force_y_N,force_z_N,moment_x_Nm,moment_y_Nm,"
+          "moment_z_Nm,CL,CD,CY,particles,wake_panel_rows,tip_heave_m,tip_pitch_rad\n";
+  auto record = [&](const aero::UvlmState& s) {
+    const auto& F = s.loads.force;
+    const aero::FrameMotion fm = motion.at(s.t);
+    const Vec3 M = s.loads.moment_about(fm.R_GB * p_ref + fm.p_GB);
+    const double th = motion.pitch_amplitude_rad *
+                      std::sin(2.0 * std::numbers::pi * motion.pitch_frequency_hz * s.t + motion.pitch_phase_rad);
+    const double h = motion.plunge_amplitude_m *
+                     std::sin(2.0 * std::numbers::pi * motion.plunge_frequency_hz * s.t + motion.plunge_phase_rad);
+    hist << csv_num(s.t) << ',' << csv_num(F.dot(eL)) << ',' << csv_num(F.dot(eD)) << ','
+         << csv_num(F.dot(eS)) << ',' << csv_num(F.x()) << ',' << csv_num(F.y()) << ','
+         << csv_num(F.z()) << ',' << csv_num(M.x()) << ',' << csv_num(M.y()) << ',' << csv_num(M.z())
+         << ',' << csv_num(F.dot(eL) / (q * S)) << ',' << csv_num(F.dot(eD) / (q * S)) << ','
+         << csv_num(F.dot(eS) / (q * S)) << ',' << s.particles.size() << ',' << s.wake_rows << ','
+         << csv_num(h) << ',' << csv_num(th) << '\n';
+  };
+  auto loads_csv = [&](const aero::UvlmState& s) {
+    std::ostringstream l;
+    l << "y_m,chord_m,width_m,lift_per_span_N_per_m,drag_per_span_N_per_m,side_per_span_N_per_m,"
+         "pitch_moment_per_span_Nm_per_m,cl,cd,cm_c4\n";
+    const auto strips = m.strip_loads(s.loads);
+    const int nc = grid.nc, ns = grid.ns;
+    for (int j = 0; j < ns; ++j) {
+      const auto& sl = strips[static_cast<std::size_t>(j)];
+      auto node = [&](int i, int jj) { return s.nodes[static_cast<std::size_t>(i * (ns + 1) + jj)]; };
+      const Vec3 le = 0.5 * (node(0, j) + node(0, j + 1));
+      const Vec3 te = 0.5 * (node(nc, j) + node(nc, j + 1));
+      const Vec3 qc = le + 0.25 * (te - le);
+      const Vec3 Mq = sl.moment0_per_span - qc.cross(sl.force_per_span);
+      const double lift = sl.force_per_span.dot(eL), drag = sl.force_per_span.dot(eD);
+      l << csv_num(sl.y) << ',' << csv_num(sl.chord) << ',' << csv_num(sl.width) << ','
+        << csv_num(lift) << ',' << csv_num(drag) << ',' << csv_num(sl.force_per_span.dot(eS)) << ','
+        << csv_num(Mq.y()) << ',' << csv_num(lift / (q * sl.chord)) << ','
+        << csv_num(drag / (q * sl.chord)) << ',' << csv_num(Mq.y() / (q * sl.chord * sl.chord)) << '\n';
+    }
+    return l.str();
+  };
+
+  const int threads = omp_get_max_threads();
+  auto write_all = [&](const aero::UvlmState& s, const std::string& status) {
+    output::write_file_atomic(dir / "history.csv", hist.str());
+    output::write_file_atomic(dir / "loads.csv", loads_csv(s));
+    output::RunInfo info;
+    info.command_line = st.command_line;
+    info.threads = threads;
+    info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    info.extra["status"] = status;
+    info.extra["steps"] = s.step;
+    info.extra["simulated_time_s"] = s.t;
+    info.extra["particles"] = s.particles.size();
+    info.extra["particles_created"] = s.particles_created;
+    info.extra["particles_deleted"] = s.particles_deleted;
+    info.extra["particles_reflected"] = s.particles_reflected;
+    info.extra["CL"] = s.loads.force.dot(eL) / (q * S);
+    info.extra["reference_area_m2"] = S;
+    info.extra["moment_reference_point_m"] = {p_ref.x(), p_ref.y(), p_ref.z()};
+    info.extra["wake_core_radius_m"] = m.core_radius();
+    info.extra["schemes"] = {
+        {"model", "vortex-lattice rings (Katz & Plotkin), Neumann at 3/4 chord, KJ loads + rho dGamma/dt A n"},
+        {"kernel", "Winckelmans-Leonard high-order algebraic, core = wake_core_radius_m"},
+        {"time_integration", "Adams-Bashforth 2 (Euler on a particle's first step)"},
+        {"stretching", "transpose scheme"},
+        {"diffusion", "core spreading d(sigma^2)/dt = 2 nu"},
+        {"surface_protection", "particles crossing a panel are reflected across its plane"}};
+    output::write_run_json(dir, c, info);
+  };
+
+  aero::UvlmState s = m.start(motion.at(0.0), 0.0);
+  record(s);
+  aero::UvlmState good = s;
+  auto last_print = std::chrono::steady_clock::now();
+  try {
+    for (long k = 1; k <= steps; ++k) {
+      m.advance(s, motion.at(static_cast<double>(k) * dt));
+      record(s);
+      good = s;
+      const auto now = std::chrono::steady_clock::now();
+      if (!st.quiet && (std::chrono::duration<double>(now - last_print).count() > 1.0 || k == steps)) {
+        last_print = now;
+        const double el = std::chrono::duration<double>(now - wall0).count();
+        // particle count grows linearly and the direct sum is quadratic: the remaining time is
+        // estimated from the elapsed time by a cubic law in the step count
+        const double frac = static_cast<double>(k) / static_cast<double>(steps);
+        const double rem = el * (1.0 / (frac * frac * frac) - 1.0);
+        std::cerr << fmt::format("step {}/{}  t = {:.4g} s  particles {}  elapsed {:.1f} s  remaining ~{:.0f} s\n",
+                                 k, steps, s.t, s.particles.size(), el, std::min(rem, 1e7));
+      }
+    }
+  } catch (const aero::NonFiniteError& e) {
+    write_all(good, "stopped: non-finite value");
+    throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}",
+                               e.what(), good.step, good.t, dir.string()));
+  } catch (const aero::CapacityError& e) {
+    write_all(good, "stopped: particle capacity");
+    throw RunError(fmt::format("{} at step {} (t = {} s); the output of the last good step is in {}",
+                               e.what(), good.step + 1, good.t + dt, dir.string()));
+  }
+  write_all(s, "completed");
+  if (!st.quiet)
+    std::cerr << fmt::format("done: {} steps, {} particles, CL = {:.5f}, wall {:.2f} s ({} threads)\n",
+                             s.step, s.particles.size(), s.loads.force.dot(eL) / (q * S),
+                             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
+                             threads);
+  return 0;
+}
+
+}  // namespace swirl
