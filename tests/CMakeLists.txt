@@ -19,6 +19,7 @@ function(swirl_test name)
 endfunction()
 
 swirl_test(test_aero SOURCES test_airfoil.cpp LIBS swirl_aero)
+swirl_test(test_vlm SOURCES test_vlm.cpp LIBS swirl_aero)
 
 # Module direction: aero never sees Simbody, multibody or coupling; multibody never sees aero or
 # coupling. The targets enforce it at link time; this test also checks every #include.

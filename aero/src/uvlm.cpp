@@ -217,7 +217,8 @@ UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const Induced
       area_ += 0.5 * std::fabs(d1.cross(d2).z());
     }
   guard_ = 1e-6 * cref_;
-  const double span = std::fabs(grid_.node(0, ns).y() - grid_.node(0, 0).y());
+  double span = 0.0;  // leading-edge length, frame-invariant
+  for (int j = 0; j < ns; ++j) span += (grid_.node(0, j + 1) - grid_.node(0, j)).norm();
   sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius
                                   : std::max(opt_.freestream_G.norm() * opt_.dt, span / ns);
   const std::vector<Vec3> zero(grid_.nodes.size(), Vec3::Zero());

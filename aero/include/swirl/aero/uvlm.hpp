@@ -90,7 +90,7 @@ struct UvlmOptions {
   int panel_rows = 1;                      ///< wake panel rows before particles
   bool particles = true;                   ///< false: the panel wake grows without end
   double box_length = 10.0;                ///< m downstream of the surface
-  double core_radius = 0.0;                ///< m; 0: max(|V_inf| dt, mean strip width)
+  double core_radius = 0.0;                ///< m; 0: max(|V_inf| dt, leading-edge length / ns)
   double kinematic_viscosity = 1.5e-5;     ///< m^2/s
   std::size_t particle_capacity = 100000;
 };
