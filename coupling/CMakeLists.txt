@@ -2,6 +2,7 @@
 # and multibody. The `swirl` program is built here too.
 add_library(swirl_coupling
   src/acceleration.cpp
+  src/aero_run.cpp
   src/case.cpp
   src/matrix_pencil.cpp
   src/modes_command.cpp

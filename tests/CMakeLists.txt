@@ -32,6 +32,7 @@ endfunction()
 swirl_test(test_aero SOURCES test_airfoil.cpp LIBS swirl_aero TIERS unit)
 swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody TIERS unit regression validation)
 swirl_test(test_structure_case SOURCES test_structure_case.cpp LIBS swirl_coupling TIERS regression validation)
+swirl_test(test_vlm SOURCES test_vlm.cpp LIBS swirl_aero TIERS unit regression validation slow)
 
 # Module direction: aero never sees Simbody, multibody or coupling; multibody never sees aero or
 # coupling. The targets enforce it at link time; this test also checks every #include.
