@@ -2,11 +2,8 @@
 //   exit 0  success
 //   exit 2  bad input (case file, command line, data file); nothing computed or written
 //   exit 1  failure during the run, with what, when and where; or an internal error
-<<<<<<< HEAD
 #include "bench.hpp"
-=======
 #include "swirl/coupling/aero_run.hpp"
->>>>>>> aero
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
@@ -261,7 +258,7 @@ int run(int argc, char** argv) {
     if (!missing.empty()) not_available("run", missing);
     swirl::AeroRunSettings settings;
     settings.quiet = run_a.quiet;
-    for (int i = 0; i < argc; ++i) settings.command_line += (i ? " " : "") + std::string(argv[i]);
+    settings.command_line = command_line;
     return swirl::run_aero(c, settings);
   }
   if (*modes_cmd) {
