@@ -4,6 +4,7 @@ add_library(swirl_coupling
   src/acceleration.cpp
   src/aero_run.cpp
   src/case.cpp
+  src/coupled_run.cpp
   src/matrix_pencil.cpp
   src/modes_command.cpp
   src/output.cpp
@@ -14,6 +15,7 @@ add_library(swirl_coupling
   src/schema.cpp
   src/strip_theory.cpp
   src/structure_from_case.cpp
+  src/sweep_command.cpp
   src/time_history.cpp
   src/transfer.cpp
   ${SWIRL_VERSION_CPP}

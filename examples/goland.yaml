@@ -15,7 +15,7 @@
 #   at the tip a quarter chord ahead of the elastic axis excites bending and torsion.
 case: goland
 flow: {speed: 150.0, density: 1.02, alpha: 0.0}
-time: {dt: 0.0005, duration: 1.0}
+time: {dt: 0.0015, duration: 0.6}
 wing:
   semi_span: 6.096
   root: symmetry

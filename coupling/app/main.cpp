@@ -5,11 +5,13 @@
 #include "bench.hpp"
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
+#include "swirl/coupling/coupled_run.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/modes_command.hpp"
 #include "swirl/coupling/pk_command.hpp"
 #include "swirl/coupling/schema.hpp"
+#include "swirl/coupling/sweep_command.hpp"
 #include "swirl/coupling/time_history.hpp"
 #include "swirl/coupling/version.hpp"
 
@@ -254,6 +256,14 @@ int run(int argc, char** argv) {
   if (*bench_cmd) return swirl::app::run_bench(bench_json, bench_case);
   if (*run_cmd) {
     const auto c = run_a.load();
+    if (c.has("wing.structure")) {
+      swirl::coupling::CoupledRunSettings cs;
+      cs.quiet = run_a.quiet;
+      cs.command_line = command_line;
+      const std::string why = swirl::coupling::coupled_run_missing(c);
+      if (!why.empty()) not_available("run", why);
+      return swirl::coupling::run_coupled(c, cs);
+    }
     const std::string missing = swirl::aero_run_missing(c);
     if (!missing.empty()) not_available("run", missing);
     swirl::AeroRunSettings settings;
@@ -270,8 +280,15 @@ int run(int argc, char** argv) {
     not_available("trim", "the propeller aerodynamics");
   }
   if (*sweep_cmd) {
-    sweep_a.load();
-    not_available("sweep", "the coupled time marching");
+    const auto c = sweep_a.load();
+    swirl::coupling::SweepSettings ss;
+    ss.jobs = jobs;
+    ss.case_file = sweep_a.file;
+    ss.sets = sweep_a.sets;
+    if (!sweep_a.out.empty()) ss.sets.push_back("output.dir=" + sweep_a.out);
+    ss.command_line = command_line;
+    ss.quiet = sweep_a.quiet;
+    return swirl::coupling::run_sweep(c, ss);
   }
   if (*pk_cmd) {
     const auto c = pk_a.load();

@@ -42,6 +42,8 @@ aero::Spacing spacing_of(const std::string& s) {
   return aero::Spacing::cosine;
 }
 
+}  // namespace
+
 aero::WingSpec wing_spec(const caseio::Case& c) {
   aero::WingSpec w;
   w.semi_span = c.real("wing.semi_span");
@@ -80,6 +82,41 @@ aero::WingSpec wing_spec(const caseio::Case& c) {
   return w;
 }
 
+aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec) {
+  try {
+    return aero::build_surface(spec);
+  } catch (const aero::GeometryError& e) {
+    const std::string key = c.has(e.key()) || e.key() == "wing.sections" ? e.key() : "wing";
+    c.fail(key, e.what());
+  }
+}
+
+long step_count(const caseio::Case& c) {
+  const double dt = c.real("time.dt");
+  const long steps = c.has("time.steps") ? c.integer("time.steps") : std::lround(c.real("time.duration") / dt);
+  if (steps < 1) c.fail("time.duration", "shorter than one time step");
+  return steps;
+}
+
+aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise) {
+  const double U = c.real("flow.speed");
+  if (!(U > 0.0)) c.fail("flow.speed", "an aerodynamic run needs a positive free-stream speed");
+  const double alpha = c.radians("flow.alpha");
+  aero::UvlmOptions o;
+  o.freestream_G = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  o.density = c.real("flow.density");
+  o.dt = c.real("time.dt");
+  o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+  o.particles = c.boolean("wake.particles");
+  o.box_length = c.real("wake.box_length");
+  if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
+  o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+  o.particle_capacity = static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(spanwise + 2) + 16;
+  return o;
+}
+
+namespace {
+
 std::string csv_num(double x) { return fmt::format("{:.10g}", x); }
 
 }  // namespace
@@ -87,33 +124,10 @@ std::string csv_num(double x) { return fmt::format("{:.10g}", x); }
 int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
   const auto wall0 = std::chrono::steady_clock::now();
   const aero::WingSpec spec = wing_spec(c);
-  aero::SurfaceGrid grid;
-  try {
-    grid = aero::build_surface(spec);
-  } catch (const aero::GeometryError& e) {
-    const std::string key = c.has(e.key()) || e.key() == "wing.sections" ? e.key() : "wing";
-    c.fail(key, e.what());
-  }
-
-  const double U = c.real("flow.speed");
-  if (!(U > 0.0)) c.fail("flow.speed", "an aerodynamic run needs a positive free-stream speed");
-  const double alpha = c.radians("flow.alpha");
-  const double rho = c.real("flow.density");
-  const double dt = c.real("time.dt");
-  const long steps = c.has("time.steps") ? c.integer("time.steps")
-                                         : std::lround(c.real("time.duration") / dt);
-  if (steps < 1) c.fail("time.duration", "shorter than one time step");
-
-  aero::UvlmOptions o;
-  o.freestream_G = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
-  o.density = rho;
-  o.dt = dt;
-  o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
-  o.particles = c.boolean("wake.particles");
-  o.box_length = c.real("wake.box_length");
-  if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
-  o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
-  o.particle_capacity = static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(spec.spanwise + 2) + 16;
+  const aero::SurfaceGrid grid = wing_grid(c, spec);
+  const long steps = step_count(c);
+  const aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
+  const double U = c.real("flow.speed"), rho = c.real("flow.density"), dt = c.real("time.dt");
 
   const double c_root = spec.sections.empty() ? spec.chord : spec.sections.front().chord;
   const double x_root = spec.sections.empty() ? spec.x_le : spec.sections.front().x_le;

@@ -442,6 +442,12 @@ void apply_override(YAML::Node& root, const std::string& spec, std::map<std::str
     throw InputError(fmt::format("--set {}: key '{}': its parent is not a section", spec, path));
   }
   origins[path] = "--set " + spec;
+  // time.duration and time.steps exclude each other: setting one on the command line replaces
+  // the other given in the file
+  if ((path == "time.steps" || path == "time.duration") && root["time"] && root["time"].IsMap()) {
+    const std::string other = path == "time.steps" ? "duration" : "steps";
+    if (!origins.count("time." + other)) root["time"].remove(other);
+  }
 }
 
 // Rules that involve more than one key.

@@ -10,6 +10,9 @@
 //   run.json     resolved case, version, wall time, threads, and the run's own facts
 // A non-finite value stops the run with RunError (exit 1) after writing the output of the last
 // good step.
+#include "swirl/aero/uvlm.hpp"
+#include "swirl/aero/wing.hpp"
+
 #include <string>
 
 namespace swirl::caseio {
@@ -25,6 +28,12 @@ struct AeroRunSettings {
 
 /// Empty when `swirl run` can run this case aero-only; otherwise what the build lacks for it.
 std::string aero_run_missing(const caseio::Case& c);
+
+/// The wing geometry and the lattice options of a case (shared with the coupled run).
+aero::WingSpec wing_spec(const caseio::Case& c);
+aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec);
+aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise);
+long step_count(const caseio::Case& c);
 
 /// Runs the case. Throws InputError (bad geometry, named by key) or RunError.
 int run_aero(const caseio::Case& c, const AeroRunSettings& settings);

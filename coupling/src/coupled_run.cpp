@@ -1,0 +1,340 @@
+#include "swirl/coupling/coupled_run.hpp"
+
+#include "swirl/coupling/acceleration.hpp"
+#include "swirl/coupling/aero_run.hpp"
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/output.hpp"
+#include "swirl/coupling/structure_from_case.hpp"
+#include "swirl/coupling/transfer.hpp"
+#include "swirl/multibody/structure.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+namespace swirl::coupling {
+
+std::string coupled_run_missing(const caseio::Case& c) {
+  if (!c.has("wing.structure")) return "";
+  if (c.text("interaction") != "none")
+    return fmt::format("interaction: {} (the propeller aerodynamics and their coupling come later; "
+                       "interaction: none runs the wing with the propellers' mass)", c.text("interaction"));
+  if (c.text("trim.condition") != "none") return "propeller trim (it needs the propeller aerodynamics)";
+  if (c.text("wing.aero_mesh.model") != "vortex_lattice")
+    return fmt::format("wing.aero_mesh.model: {} (only vortex_lattice is implemented)", c.text("wing.aero_mesh.model"));
+  return "";
+}
+
+namespace {
+
+using aero::Vec3;
+
+std::string num(double x) { return fmt::format("{:.10g}", x); }
+
+Vec3 rotation_vector(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+Eigen::Matrix3d from_rotation_vector(const Vec3& phi) {
+  const double a = phi.norm();
+  if (a < 1e-300) return Eigen::Matrix3d::Identity();
+  return Eigen::AngleAxisd(a, phi / a).toRotationMatrix();
+}
+
+// Interface vector: 12 per node, [p, phi, v, w].
+Eigen::VectorXd pack(const std::vector<NodeFrame>& f, const std::vector<NodeFrame>& rest) {
+  Eigen::VectorXd z(12 * static_cast<Eigen::Index>(f.size()));
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const auto o = static_cast<Eigen::Index>(12 * k);
+    z.segment<3>(o) = f[k].p;
+    z.segment<3>(o + 3) = rotation_vector(f[k].R * rest[k].R.transpose());
+    z.segment<3>(o + 6) = f[k].v;
+    z.segment<3>(o + 9) = f[k].w;
+  }
+  return z;
+}
+
+std::vector<NodeFrame> unpack(const Eigen::VectorXd& z, const std::vector<NodeFrame>& rest) {
+  std::vector<NodeFrame> f(rest.size());
+  for (std::size_t k = 0; k < f.size(); ++k) {
+    const auto o = static_cast<Eigen::Index>(12 * k);
+    f[k].p = z.segment<3>(o);
+    f[k].R = from_rotation_vector(z.segment<3>(o + 3)) * rest[k].R;
+    f[k].v = z.segment<3>(o + 6);
+    f[k].w = z.segment<3>(o + 9);
+  }
+  return f;
+}
+
+}  // namespace
+
+int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string missing = coupled_run_missing(c);
+  if (!missing.empty()) throw InputError(fmt::format("'swirl run' cannot run this case yet: it needs {}", missing));
+  double t_aero = 0, t_struct = 0;
+  using clock = std::chrono::steady_clock;
+  auto since = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
+
+  // --- the two models
+  const aero::WingSpec spec = wing_spec(c);
+  const aero::SurfaceGrid grid = wing_grid(c, spec);
+  const long steps = step_count(c);
+  const aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
+  std::optional<aero::UvlmModel> am;
+  try {
+    am.emplace(grid, o);
+  } catch (const aero::GeometryError& e) {
+    c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
+  }
+  const aero::UvlmModel& aero_model = *am;
+  const auto structure_model = build_structure(c);
+  multibody::Structure structure(*structure_model);
+  const int ne = static_cast<int>(c.integer("wing.structure.elements"));
+  std::vector<int> node_marker;
+  for (int k = 0; k <= ne; ++k) node_marker.push_back(structure_model->marker("node" + std::to_string(k)));
+  auto frames = [&]() {
+    std::vector<NodeFrame> f;
+    for (int m : node_marker) {
+      const multibody::MarkerState ms = structure.marker(m);
+      NodeFrame n;
+      n.p = ms.p_G;
+      n.R = ms.R_GM;
+      n.v = ms.v_G;
+      n.w = ms.w_G;
+      f.push_back(n);
+    }
+    return f;
+  };
+  const std::vector<NodeFrame> rest = frames();
+  // pylons: hub marker and the beam node it hangs from, for the pylon angles
+  struct PylonRef { int hub, node; Eigen::Matrix3d R0; };
+  std::vector<PylonRef> pylons;
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    PylonRef pr;
+    pr.hub = structure_model->marker("hub" + std::to_string(i));
+    const double y = c.real(fmt::format("propellers.{}.span_fraction", i)) * c.real("wing.semi_span");
+    int best = 0;
+    for (int k = 0; k <= ne; ++k)
+      if (std::fabs(rest[static_cast<std::size_t>(k)].p.y() - y) < std::fabs(rest[static_cast<std::size_t>(best)].p.y() - y)) best = k;
+    pr.node = best;
+    pr.R0 = rest[static_cast<std::size_t>(best)].R.transpose() * structure.marker(pr.hub).R_GM;
+    pylons.push_back(pr);
+  }
+
+  // --- the transfer: every lattice node, then the excitation point
+  const double chord = c.real("wing.chord"), dt = c.real("time.dt");
+  const double x_ea = c.real("wing.x_le") + c.real("wing.structure.elastic_axis") * chord;
+  std::vector<Vec3> X = grid.nodes;
+  const bool excite = c.has("excitation");
+  double F0 = 0, T_imp = 1, t0_imp = 0;
+  if (excite) {
+    const double y = c.is_choice("excitation.station", "tip") ? c.real("wing.semi_span") : c.real("excitation.station");
+    X.emplace_back(x_ea + c.real("excitation.chord_offset") * chord, y, 0.0);
+    F0 = c.real("excitation.force");
+    T_imp = c.real("excitation.duration");
+    t0_imp = c.real("excitation.start");
+  }
+  const WingTransfer transfer(X, rest);
+  const std::size_t n_aero = grid.node_count();
+  auto impulse = [&](double t) {
+    if (!excite || t < t0_imp || t > t0_imp + T_imp) return 0.0;
+    return 0.5 * F0 * (1.0 - std::cos(2.0 * std::numbers::pi * (t - t0_imp) / T_imp));
+  };
+  // point loads: panel forces shared by their four corners (same resultant and moment)
+  auto node_loads = [&](const aero::UvlmState& s, const std::vector<NodeFrame>& f, double t) {
+    std::vector<Vec3> F(X.size(), Vec3::Zero()), C(X.size(), Vec3::Zero());
+    const int ns = grid.ns;
+    for (int i = 0; i < grid.nc; ++i)
+      for (int j = 0; j < ns; ++j) {
+        const std::size_t p = static_cast<std::size_t>(i * ns + j);
+        const std::size_t corner[4] = {static_cast<std::size_t>(i * (ns + 1) + j), static_cast<std::size_t>(i * (ns + 1) + j + 1),
+                                       static_cast<std::size_t>((i + 1) * (ns + 1) + j), static_cast<std::size_t>((i + 1) * (ns + 1) + j + 1)};
+        Vec3 cen = Vec3::Zero();
+        for (std::size_t q : corner) cen += 0.25 * s.nodes[q];
+        const Vec3 Fp = s.loads.panel_force[p];
+        const Vec3 Cp = s.loads.panel_moment0[p] - cen.cross(Fp);
+        for (std::size_t q : corner) {
+          F[q] += 0.25 * Fp;
+          C[q] += 0.25 * Cp;
+        }
+      }
+    if (excite) F[n_aero] = Vec3(0.0, 0.0, impulse(t));
+    std::vector<Vec3> Fn, Mn;
+    transfer.loads(f, F, C, Fn, Mn);
+    std::vector<multibody::MarkerLoad> loads(structure_model->markers().size());
+    for (std::size_t k = 0; k < node_marker.size(); ++k) {
+      loads[static_cast<std::size_t>(node_marker[k])].F_G = Fn[k];
+      loads[static_cast<std::size_t>(node_marker[k])].M_G = Mn[k];
+    }
+    return loads;
+  };
+  auto average = [](const std::vector<multibody::MarkerLoad>& a, const std::vector<multibody::MarkerLoad>& b) {
+    std::vector<multibody::MarkerLoad> m(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      m[i].F_G = 0.5 * (a[i].F_G + b[i].F_G);
+      m[i].M_G = 0.5 * (a[i].M_G + b[i].M_G);
+    }
+    return m;
+  };
+  // residual scaling: lengths
+  auto scaled = [&](const Eigen::VectorXd& z) {
+    Eigen::VectorXd s = z;
+    for (Eigen::Index k = 0; k < z.size() / 12; ++k) {
+      s.segment<3>(12 * k + 3) *= chord;
+      s.segment<3>(12 * k + 6) *= dt;
+      s.segment<3>(12 * k + 9) *= dt * chord;
+    }
+    return s;
+  };
+  const Eigen::VectorXd z_rest = pack(rest, rest);
+
+  // --- outputs
+  const std::filesystem::path dir = c.text("output.dir");
+  const Vec3 eD = o.freestream_G.normalized(), eL = eD.cross(Vec3::UnitY()).normalized();
+  std::ostringstream hist;
+  hist << "time_s,tip_heave_m,tip_pitch_rad,lift_N,drag_N,excitation_N,particles,coupling_iterations,"
+          "coupling_residual";
+  for (std::size_t i = 0; i < pylons.size(); ++i)
+    hist << (i == 0 ? std::string(",pylon_pitch_rad,pylon_yaw_rad") : fmt::format(",pylon{}_pitch_rad,pylon{}_yaw_rad", i, i));
+  hist << "\n";
+  auto record = [&](double t, const std::vector<NodeFrame>& f, const aero::UvlmState& s, int it, double res) {
+    const NodeFrame& tip = f.back();
+    const Vec3 rot = rotation_vector(tip.R * rest.back().R.transpose());
+    hist << num(t) << ',' << num(tip.p.z() - rest.back().p.z()) << ',' << num(rot.y()) << ','
+         << num(s.loads.force.dot(eL)) << ',' << num(s.loads.force.dot(eD)) << ',' << num(impulse(t)) << ','
+         << s.particles.size() << ',' << it << ',' << num(res);
+    // pylon angles: the hub's rotation relative to its wing node (pitch about +y, yaw nose
+    // toward +y = about -z)
+    for (const auto& pr : pylons) {
+      const Eigen::Matrix3d Rrel = f[static_cast<std::size_t>(pr.node)].R.transpose() * structure.marker(pr.hub).R_GM * pr.R0.transpose();
+      const Vec3 r = rotation_vector(Rrel);
+      hist << ',' << num(r.y()) << ',' << num(-r.z());
+    }
+    hist << '\n';
+  };
+  const Acceleration scheme = parse_acceleration(c.text("coupling.acceleration"));
+  const double tol = c.real("coupling.tolerance");
+  const int max_it = static_cast<int>(c.integer("coupling.max_iterations"));
+  long total_iterations = 0;
+  int worst_iterations = 0;
+  auto write_all = [&](const aero::UvlmState& s, const std::string& status, long done) {
+    output::write_file_atomic(dir / "history.csv", hist.str());
+    std::ostringstream l;
+    l << "y_m,chord_m,width_m,lift_per_span_N_per_m,drag_per_span_N_per_m\n";
+    for (const auto& sl : aero_model.strip_loads(s.loads))
+      l << num(sl.y) << ',' << num(sl.chord) << ',' << num(sl.width) << ',' << num(sl.force_per_span.dot(eL)) << ','
+        << num(sl.force_per_span.dot(eD)) << '\n';
+    output::write_file_atomic(dir / "loads.csv", l.str());
+    output::RunInfo info;
+    info.command_line = st.command_line;
+    info.wall_time_s = since(wall0);
+    info.extra["status"] = status;
+    info.extra["steps"] = done;
+    info.extra["particles"] = s.particles.size();
+    info.extra["coupling"] = {{"acceleration", c.text("coupling.acceleration")},
+                              {"mean_iterations", done > 0 ? double(total_iterations) / double(done) : 0.0},
+                              {"max_iterations_in_a_step", worst_iterations}};
+    info.extra["structure_substeps_per_step"] = structure_model->substeps(dt);
+    info.extra["time_breakdown_s"] = {{"aerodynamics", t_aero}, {"structure", t_struct}};
+    output::write_run_json(dir, c, info);
+  };
+
+  // --- march
+  aero::UvlmState aero_state = aero_model.start(aero::FrameMotion{}, 0.0);
+  std::vector<NodeFrame> f_now = rest, f_prev = rest;
+  std::vector<multibody::MarkerLoad> loads_now = node_loads(aero_state, f_now, 0.0);
+  record(0.0, f_now, aero_state, 0, 0.0);
+  Accelerator acc(scheme, c.real("coupling.relaxation"));
+  auto last_print = clock::now();
+  for (long n = 0; n < steps; ++n) {
+    const double t1 = static_cast<double>(n + 1) * dt;
+    const aero::UvlmState aero_chk = aero_state;
+    const multibody::StructureState struct_chk = structure.checkpoint();
+    Eigen::VectorXd x = 2.0 * pack(f_now, rest) - pack(f_prev, rest);
+    if (n == 0) x = pack(f_now, rest);
+    acc.begin_step();
+    int it = 0;
+    double res = 0;
+    std::vector<NodeFrame> f_new;
+    std::vector<multibody::MarkerLoad> loads_new;
+    while (true) {
+      ++it;
+      const std::vector<NodeFrame> f_guess = unpack(x, rest);
+      std::vector<Vec3> xa, va;
+      transfer.motion(f_guess, xa, va);
+      xa.resize(n_aero);
+      va.resize(n_aero);
+      aero_state = aero_chk;
+      auto ta = clock::now();
+      try {
+        aero_model.advance(aero_state, xa, va);
+      } catch (const aero::NonFiniteError& e) {
+        write_all(aero_chk, "stopped: non-finite aerodynamics", n);
+        throw RunError(fmt::format("{} (coupled step {}, t = {} s, coupling iteration {}); the output of the last "
+                                   "good step is in {}", e.what(), n + 1, t1, it, dir.string()));
+      } catch (const aero::CapacityError& e) {
+        write_all(aero_chk, "stopped: particle capacity", n);
+        throw RunError(fmt::format("{} at step {} (t = {} s)", e.what(), n + 1, t1));
+      }
+      t_aero += since(ta);
+      loads_new = node_loads(aero_state, f_guess, t1);
+      structure.restore(struct_chk);
+      structure.set_loads(average(loads_now, loads_new));
+      auto ts = clock::now();
+      structure.step(dt);
+      t_struct += since(ts);
+      f_new = frames();
+      const Eigen::VectorXd Hx = pack(f_new, rest);
+      if (!Hx.allFinite()) {
+        write_all(aero_chk, "stopped: non-finite structure", n);
+        throw RunError(fmt::format("the structure became non-finite at step {} (t = {} s, coupling iteration {}); "
+                                   "the output of the last good step is in {}", n + 1, t1, it, dir.string()));
+      }
+      const double scale = std::max(scaled(Hx - z_rest).norm(), 1e-9 * chord);
+      res = scaled(Hx - x).norm() / scale;
+      if (res <= tol) break;
+      if (it >= max_it) {
+        write_all(aero_chk, "stopped: coupling did not converge", n);
+        throw RunError(fmt::format("the coupling did not converge at step {} (t = {} s): relative residual {:.3e} "
+                                   "after {} iterations (coupling.tolerance {:.1e}, acceleration {}); the output of "
+                                   "the last good step is in {}", n + 1, t1, res, it, tol,
+                                   c.text("coupling.acceleration"), dir.string()));
+      }
+      x = acc.next(x, Hx);
+    }
+    acc.end_step();
+    total_iterations += it;
+    worst_iterations = std::max(worst_iterations, it);
+    f_prev = f_now;
+    f_now = f_new;
+    loads_now = loads_new;
+    record(t1, f_now, aero_state, it, res);
+    if (!st.quiet && (since(last_print) > 1.0 || n + 1 == steps)) {
+      last_print = clock::now();
+      const double el = since(wall0), frac = double(n + 1) / double(steps);
+      std::cerr << fmt::format("step {}/{}  t = {:.4g} s  particles {}  coupling iterations {} (mean {:.2f})  "
+                               "elapsed {:.1f} s  remaining ~{:.0f} s\n",
+                               n + 1, steps, t1, aero_state.particles.size(), it,
+                               double(total_iterations) / double(n + 1), el, el * (1.0 / frac - 1.0));
+    }
+  }
+  write_all(aero_state, "completed", steps);
+  if (!st.quiet)
+    std::cerr << fmt::format("done: {} steps, {} particles, {:.2f} coupling iterations per step, wall {:.1f} s "
+                             "(aerodynamics {:.1f} s, structure {:.1f} s)\n", steps, aero_state.particles.size(),
+                             double(total_iterations) / double(steps), since(wall0), t_aero, t_struct);
+  return 0;
+}
+
+}  // namespace swirl::coupling

@@ -1,0 +1,213 @@
+#include "swirl/coupling/sweep_command.hpp"
+
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/matrix_pencil.hpp"
+#include "swirl/coupling/output.hpp"
+#include "swirl/coupling/time_history.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace swirl::coupling {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string column_of(const std::string& monitor) {
+  if (monitor == "tip_heave") return "tip_heave_m";
+  if (monitor == "tip_pitch") return "tip_pitch_rad";
+  if (monitor == "pylon_pitch") return "pylon_pitch_rad";
+  return "pylon_yaw_rad";
+}
+
+bool completed(const fs::path& dir) {
+  std::ifstream in(dir / "run.json");
+  if (!in || !fs::exists(dir / "history.csv")) return false;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    return j.value("status", "") == "completed";
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// Starts `swirl run` for one speed; returns the child's pid.
+pid_t launch(const SweepSettings& s, double speed, const fs::path& dir) {
+  std::vector<std::string> args = {"swirl", "run", s.case_file};
+  for (const auto& o : s.sets) {
+    args.push_back("--set");
+    args.push_back(o);
+  }
+  args.push_back("--set");
+  args.push_back(fmt::format("flow.speed={:.17g}", speed));
+  args.push_back("--out");
+  args.push_back(dir.string());
+  args.push_back("-q");
+  fs::create_directories(dir);
+  const pid_t pid = fork();
+  if (pid < 0) throw RunError("sweep: cannot start a process");
+  if (pid == 0) {
+    // the child's messages go to the speed's own log
+    const std::string log = (dir / "swirl.log").string();
+    FILE* f = std::freopen(log.c_str(), "w", stderr);
+    (void)f;
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv("/proc/self/exe", argv.data());
+    std::_Exit(127);
+  }
+  return pid;
+}
+
+}  // namespace
+
+int run_sweep(const caseio::Case& c, const SweepSettings& s) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (!c.has("sweep")) c.fail("sweep", "swirl sweep needs a 'sweep' section (speeds, monitor, t_start)");
+  if (!c.has("wing.structure")) c.fail("wing", "a time-domain flutter sweep needs a flexible wing ('wing.structure')");
+  if (!c.has("excitation")) c.fail("excitation", "a sweep needs an excitation to start the response");
+  const std::vector<double>& speeds = c.reals("sweep.speeds");
+  std::vector<std::string> cols;
+  for (const auto& m : c.texts("sweep.monitor")) cols.push_back(column_of(m));
+  const fs::path dir = c.text("output.dir");
+  auto folder = [&](double v) { return dir / fmt::format("speed_{:g}", v); };
+
+  // --- the runs
+  std::map<pid_t, double> running;
+  std::map<double, int> exit_code;
+  std::size_t next = 0;
+  while (next < speeds.size() || !running.empty()) {
+    while (next < speeds.size() && static_cast<int>(running.size()) < s.jobs) {
+      const double v = speeds[next++];
+      if (completed(folder(v))) {
+        exit_code[v] = 0;
+        if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s already done in {}\n", v, folder(v).string());
+        continue;
+      }
+      if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s started\n", v);
+      running[launch(s, v, folder(v))] = v;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) throw RunError("sweep: waiting for a run failed");
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const double v = it->second;
+    running.erase(it);
+    exit_code[v] = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    if (!s.quiet) {
+      if (exit_code[v] == 0)
+        std::cerr << fmt::format("sweep: {} m/s done\n", v);
+      else
+        std::cerr << fmt::format("sweep: {} m/s FAILED (exit {}); see {}\n", v, exit_code[v],
+                                 (folder(v) / "swirl.log").string());
+    }
+  }
+
+  // --- the matrix pencil on every completed speed
+  std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical\n";
+  struct Crit { double v, f, z; };
+  std::vector<Crit> crit;
+  nlohmann::json failed = nlohmann::json::array();
+  for (double v : speeds) {
+    if (exit_code[v] != 0) {
+      failed.push_back({{"speed_mps", v}, {"exit_code", exit_code[v]}});
+      continue;
+    }
+    const TimeHistory h = read_csv((folder(v) / "history.csv").string());
+    const int tcol = h.column("time_s", (folder(v) / "history.csv").string());
+    Eigen::Index first = 0;
+    while (first < h.data.rows() && h.data(first, tcol) < c.real("sweep.t_start") - 1e-12) ++first;
+    const Eigen::Index n = h.data.rows() - first;
+    if (n < 16) c.fail("sweep.t_start", fmt::format("leaves {} samples of the {} m/s run; at least 16 are needed", n, v));
+    Eigen::MatrixXd y(n, static_cast<Eigen::Index>(cols.size()));
+    for (std::size_t k = 0; k < cols.size(); ++k)
+      y.col(static_cast<Eigen::Index>(k)) = h.data.col(h.column(cols[k], (folder(v) / "history.csv").string())).segment(first, n);
+    const double dt = uniform_step(h.data.col(tcol).segment(first, n), (folder(v) / "history.csv").string());
+    stability::PencilOptions opt;
+    opt.band = c.has("sweep.band") ? std::make_pair(c.reals("sweep.band")[0], c.reals("sweep.band")[1])
+                                   : std::make_pair(0.5, 0.4 / dt);
+    const stability::PencilResult r = stability::matrix_pencil(y, dt, opt);
+    // amplitude of a mode: the rms over channels of its amplitudes, each channel scaled by its rms
+    std::vector<double> amp;
+    double amax = 0;
+    for (const auto& m : r.modes) {
+      double a = 0;
+      for (std::size_t k = 0; k < cols.size(); ++k) {
+        const double rms = std::sqrt(y.col(static_cast<Eigen::Index>(k)).squaredNorm() / double(n));
+        a += std::pow(m.amplitude[k] / std::max(rms, 1e-300), 2);
+      }
+      amp.push_back(std::sqrt(a / double(cols.size())));
+      amax = std::max(amax, amp.back());
+    }
+    int pick = -1;
+    for (std::size_t i = 0; i < r.modes.size(); ++i)
+      if (amp[i] >= 0.01 * amax && (pick < 0 || r.modes[i].damping_ratio < r.modes[static_cast<std::size_t>(pick)].damping_ratio))
+        pick = static_cast<int>(i);
+    for (std::size_t i = 0; i < r.modes.size(); ++i)
+      csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{:.6g},{}\n", v, i + 1, r.modes[i].frequency_hz,
+                         r.modes[i].damping_ratio, r.modes[i].amplitude[0], r.fit_residual, int(i) == pick ? 1 : 0);
+    if (pick >= 0) crit.push_back({v, r.modes[static_cast<std::size_t>(pick)].frequency_hz, r.modes[static_cast<std::size_t>(pick)].damping_ratio});
+  }
+  output::write_file_atomic(dir / "sweep.csv", csv);
+
+  nlohmann::json fl;
+  std::optional<std::size_t> cross;
+  for (std::size_t i = 1; i < crit.size(); ++i)
+    if (crit[i - 1].z >= 0 && crit[i].z < 0) {
+      cross = i;
+      break;
+    }
+  if (cross) {
+    const Crit &a = crit[*cross - 1], &b = crit[*cross];
+    const double w = a.z / (a.z - b.z);
+    fl["flutter_speed_mps"] = a.v + w * (b.v - a.v);
+    fl["flutter_frequency_hz"] = a.f + w * (b.f - a.f);
+    fl["bracket"] = {a.v, b.v};
+    fl["mode"] = fmt::format("the critical mode, {:.3f} Hz at {} m/s and {:.3f} Hz at {} m/s", a.f, a.v, b.f, b.v);
+  } else {
+    fl["flutter_speed_mps"] = nullptr;
+    fl["flutter_frequency_hz"] = nullptr;
+    fl["reason"] = crit.empty() ? std::string("no speed gave a usable history")
+                   : crit.front().z < 0 ? fmt::format("already unstable at the lowest speed, {} m/s", crit.front().v)
+                                        : fmt::format("the critical mode stays damped up to {} m/s", crit.back().v);
+  }
+  fl["critical"] = nlohmann::json::array();
+  for (const auto& k : crit) fl["critical"].push_back({{"speed_mps", k.v}, {"frequency_hz", k.f}, {"damping_ratio", k.z}});
+  fl["failed_speeds"] = failed;
+  output::write_file_atomic(dir / "flutter.json", fl.dump(2) + "\n");
+
+  fmt::print("# time-domain flutter sweep of {} (matrix pencil on {} after t = {} s)\n", c.file(),
+             fmt::join(cols, ", "), c.real("sweep.t_start"));
+  fmt::print("{:>10} {:>14} {:>14}\n", "speed_mps", "frequency_hz", "damping_ratio");
+  for (const auto& k : crit) fmt::print("{:>10.2f} {:>14.4f} {:>14.5f}\n", k.v, k.f, k.z);
+  if (cross)
+    fmt::print("flutter: {:.2f} m/s at {:.3f} Hz\n", fl["flutter_speed_mps"].get<double>(), fl["flutter_frequency_hz"].get<double>());
+  else
+    fmt::print("flutter: none ({})\n", fl["reason"].get<std::string>());
+  output::RunInfo info;
+  info.command_line = s.command_line;
+  info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  info.extra["jobs"] = s.jobs;
+  info.extra["flutter"] = fl;
+  output::write_run_json(dir, c, info);
+  if (!failed.empty())
+    throw RunError(fmt::format("{} of {} speeds failed (see flutter.json and each speed's swirl.log)", failed.size(), speeds.size()));
+  return 0;
+}
+
+}  // namespace swirl::coupling
