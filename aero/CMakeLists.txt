@@ -3,6 +3,7 @@
 add_library(swirl_aero
   src/airfoil.cpp
   src/polar.cpp
+  src/rotor.cpp
 )
 target_include_directories(swirl_aero PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(swirl_aero PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -1,0 +1,441 @@
+#include "swirl/aero/rotor.hpp"
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace swirl::aero {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+constexpr double air_viscosity = 1.81e-5;  // Pa s, for the Reynolds number of polar blocks
+
+double interp(const std::vector<double>& x, const std::vector<double>& y, double xi) {
+  if (xi <= x.front()) return y.front();
+  if (xi >= x.back()) return y.back();
+  std::size_t i = 1;
+  while (x[i] < xi) ++i;
+  const double t = (xi - x[i - 1]) / (x[i] - x[i - 1]);
+  return y[i - 1] + t * (y[i] - y[i - 1]);
+}
+
+void check_table(const std::vector<double>& x, const std::vector<double>& y, const char* what) {
+  if (x.empty() || x.size() != y.size())
+    throw std::invalid_argument(std::string("rotor: ") + what +
+                                " table needs r/R stations and as many values");
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
+      throw std::invalid_argument(std::string("rotor: ") + what + " table has a non-finite value");
+    if (i > 0 && !(x[i] > x[i - 1]))
+      throw std::invalid_argument(std::string("rotor: ") + what +
+                                  " table: r/R must increase strictly");
+  }
+}
+
+// One element's loads. u_p, u_t in m/s; returns dT, dF per unit radius (N/m) and alpha.
+struct ElementLoads {
+  double dT, dF, alpha;
+};
+ElementLoads element_loads(const Polar& polar, double rho, double c, double beta, double u_p,
+                           double u_t) {
+  const double W2 = u_p * u_p + u_t * u_t, W = std::sqrt(W2);
+  const double phi = std::atan2(u_p, u_t), alpha = beta - phi;
+  const PolarCoefficients k = polar.at(alpha, rho * W * c / air_viscosity);
+  const double q = 0.5 * rho * W2 * c;
+  const double cp = W > 0 ? u_t / W : 1.0, sp = W > 0 ? u_p / W : 0.0;
+  return {q * (k.cl * cp - k.cd * sp), q * (k.cl * sp + k.cd * cp), alpha};
+}
+
+}  // namespace
+
+Rotor::Rotor(RotorSpec spec, std::shared_ptr<const Polar> polar)
+    : spec_(std::move(spec)), polar_(std::move(polar)) {
+  if (!polar_) throw std::invalid_argument("rotor: no polar");
+  if (spec_.blades < 1) throw std::invalid_argument("rotor: blades must be >= 1");
+  if (!(spec_.radius > 0)) throw std::invalid_argument("rotor: radius must be > 0");
+  if (!(spec_.hub_radius >= 0 && spec_.hub_radius < spec_.radius))
+    throw std::invalid_argument("rotor: hub_radius must be in [0, radius)");
+  if (spec_.radial_elements < 2) throw std::invalid_argument("rotor: radial_elements must be >= 2");
+  check_table(spec_.chord_r_over_R, spec_.chord_m, "chord");
+  check_table(spec_.twist_r_over_R, spec_.twist_rad, "twist");
+  for (double c : spec_.chord_m)
+    if (!(c > 0)) throw std::invalid_argument("rotor: chord values must be > 0");
+  sense_ = spec_.rotation == RotationSense::clockwise ? 1 : -1;
+  const int n = spec_.radial_elements;
+  const double w = (spec_.radius - spec_.hub_radius) / n;
+  const double tw75 = interp(spec_.twist_r_over_R, spec_.twist_rad, 0.75);
+  for (int i = 0; i < n; ++i) {
+    const double r = spec_.hub_radius + (i + 0.5) * w;
+    r_.push_back(r);
+    dr_.push_back(w);
+    c_.push_back(interp(spec_.chord_r_over_R, spec_.chord_m, r / spec_.radius));
+    tw_.push_back(interp(spec_.twist_r_over_R, spec_.twist_rad, r / spec_.radius) - tw75);
+  }
+}
+
+double Rotor::disc_area() const { return pi * spec_.radius * spec_.radius; }
+
+// Loads: see the header for the element kinematics and the hub-load sums.
+RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const RotorInputs& in,
+                            const RotorOptions& opt) {
+  if (!(in.omega > 0)) throw std::invalid_argument("rotor loads: rotor speed must be > 0");
+  if (!(in.density > 0)) throw std::invalid_argument("rotor loads: density must be > 0");
+  const double s = rotor.sense(), R = rotor.radius(), Om = in.omega, OmR = Om * R;
+  const Eigen::Vector3d Va = in.R_GH.transpose() * in.freestream_G - in.hub_velocity_H;
+  const Eigen::Vector3d& w = in.hub_angular_velocity_H;
+  const int N = rotor.blades();
+  const bool avg = opt.sampling == BladeSampling::revolution_average;
+  if (avg && opt.azimuths < 3) throw std::invalid_argument("rotor loads: azimuths must be >= 3");
+  const int nb = avg ? 1 : N;        // blades evaluated
+  const int naz = avg ? opt.azimuths : 1;
+  const double weight = avg ? double(N) / naz : 1.0;
+  const std::size_t ne = rotor.r().size();
+  RotorLoads out;
+  out.blades.resize(static_cast<std::size_t>(nb));
+  for (int b = 0; b < nb; ++b) {
+    BladeLoads& bl = out.blades[static_cast<std::size_t>(b)];
+    bl.azimuth = avg ? 0.0 : st.azimuth + s * 2.0 * pi * b / N;
+    bl.alpha.assign(ne, 0.0);
+    bl.dT_dr.assign(ne, 0.0);
+    bl.dF_dr.assign(ne, 0.0);
+    for (int k = 0; k < naz; ++k) {
+      const double th = avg ? 2.0 * pi * (k + 0.5) / naz : bl.azimuth;
+      const double sn = std::sin(th), cs = std::cos(th);
+      const Eigen::Vector3d er(0, cs, sn), eth(0, -sn, cs);
+      for (std::size_t i = 0; i < ne; ++i) {
+        const double r = rotor.r()[i];
+        const Eigen::Vector3d rel = Va - w.cross(r * er);
+        const double vi = OmR * (st.lambda(0) + r / R * (st.lambda(1) * sn + st.lambda(2) * cs));
+        const double up = rel.x() + vi;
+        const double ut = Om * r - s * rel.dot(eth);
+        const ElementLoads e = element_loads(rotor.polar(), in.density, rotor.chord()[i],
+                                             rotor.pitch(i, in.collective), up, ut);
+        const double dr = rotor.dr()[i] * weight;
+        out.thrust += e.dT * dr;
+        out.torque += r * e.dF * dr;
+        const Eigen::Vector3d f = (-e.dT * Eigen::Vector3d::UnitX() - s * e.dF * eth) * dr;
+        out.force_H += f;
+        out.moment_H += (r * er).cross(f);
+        bl.alpha[i] += e.alpha / naz;
+        bl.dT_dr[i] += e.dT / naz;
+        bl.dF_dr[i] += e.dF / naz;
+      }
+    }
+  }
+  out.power = out.torque * Om;
+  out.force_G = in.R_GH * out.force_H;
+  out.moment_G = in.R_GH * out.moment_H;
+  const double norm = in.density * rotor.disc_area() * OmR * OmR;
+  out.forcing = Eigen::Vector3d(out.thrust / norm, -out.moment_H(1) / (norm * R),
+                                out.moment_H(2) / (norm * R));
+  return out;
+}
+
+PittPeters calc_pitt_peters(const Rotor& rotor, const RotorState& st, const RotorInputs& in) {
+  const double OmR = in.omega * rotor.radius();
+  const Eigen::Vector3d Va = in.R_GH.transpose() * in.freestream_G - in.hub_velocity_H;
+  const double mu_z = Va.x() / OmR, mu = std::hypot(Va.y(), Va.z()) / OmR;
+  const double l0 = st.lambda(0), lam = mu_z + l0;
+  PittPeters pp;
+  pp.V_T = std::sqrt(mu * mu + lam * lam);
+  pp.V = pp.V_T > 0 ? (mu * mu + lam * (lam + l0)) / pp.V_T : 0.0;
+  pp.chi = std::atan2(mu, std::abs(lam));
+  const double X = std::tan(pp.chi / 2), cchi = std::cos(pp.chi);
+  pp.M = Eigen::Vector3d(8.0 / (3 * pi), 16.0 / (45 * pi), 16.0 / (45 * pi)).asDiagonal();
+  // wind axes (l0, l_perp, l_par): L^-1 = diag(V_T, V, V) Lt^-1
+  Eigen::Matrix3d Lt;
+  Lt << 0.5, 0, 15 * pi * X / 64, 0, 4 / (1 + cchi), 0, 15 * pi * X / 64, 0, 4 * cchi / (1 + cchi);
+  const Eigen::Matrix3d Linv_w = Eigen::Vector3d(pp.V_T, pp.V, pp.V).asDiagonal() * Lt.inverse();
+  // hub (l0, ls, lc) -> wind: l_par = lc cos(tw) + ls sin(tw), l_perp = ls cos(tw) - lc sin(tw),
+  // tw the direction of the in-plane air velocity from +y_H toward +z_H
+  const double tw = mu > 0 ? std::atan2(Va.z(), Va.y()) : 0.0;
+  Eigen::Matrix3d T;
+  T << 1, 0, 0, 0, std::cos(tw), -std::sin(tw), 0, std::sin(tw), std::cos(tw);
+  pp.L_inv = T.transpose() * Linv_w * T;
+  return pp;
+}
+
+Eigen::Vector3d calc_inflow_rate(const Rotor& rotor, const RotorState& st, const RotorInputs& in,
+                                 const RotorOptions& opt) {
+  const RotorLoads l = calc_rotor_loads(rotor, st, in, opt);
+  const PittPeters pp = calc_pitt_peters(rotor, st, in);
+  return in.omega * pp.M.diagonal().cwiseInverse().cwiseProduct(l.forcing - pp.L_inv * st.lambda);
+}
+
+RotorLoads step_rotor(const Rotor& rotor, RotorState& st, const RotorInputs& in, double dt,
+                      const RotorOptions& opt) {
+  if (!(dt > 0)) throw std::invalid_argument("rotor step: dt must be > 0");
+  const double spin = rotor.sense() * in.omega;  // d(theta_0)/dt
+  auto at = [&](const RotorState& base, const Eigen::Vector3d& dl, double h) {
+    RotorState x = base;
+    x.lambda += dl;
+    x.azimuth += spin * h;
+    return x;
+  };
+  const Eigen::Vector3d k1 = calc_inflow_rate(rotor, st, in, opt);
+  const Eigen::Vector3d k2 = calc_inflow_rate(rotor, at(st, 0.5 * dt * k1, 0.5 * dt), in, opt);
+  const Eigen::Vector3d k3 = calc_inflow_rate(rotor, at(st, 0.5 * dt * k2, 0.5 * dt), in, opt);
+  const Eigen::Vector3d k4 = calc_inflow_rate(rotor, at(st, dt * k3, dt), in, opt);
+  st.lambda += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  st.azimuth = std::remainder(st.azimuth + spin * dt, 2 * pi);
+  st.time += dt;
+  if (!st.lambda.allFinite()) {
+    std::ostringstream m;
+    m << "rotor step: the inflow became non-finite at t = " << st.time << " s (dt = " << dt << " s)";
+    throw std::runtime_error(m.str());
+  }
+  return calc_rotor_loads(rotor, st, in, opt);
+}
+
+MeanLoads march_revolutions(const Rotor& rotor, RotorState& st, const RotorInputs& in,
+                            int revolutions, int steps, const RotorOptions& opt) {
+  if (revolutions < 1 || steps < 4)
+    throw std::invalid_argument("march_revolutions: revolutions >= 1 and steps >= 4 needed");
+  const double dt = 2 * pi / in.omega / steps;
+  MeanLoads m;
+  RotorLoads prev = calc_rotor_loads(rotor, st, in, opt);
+  for (int rev = 0; rev < revolutions; ++rev) {
+    m = MeanLoads{};
+    for (int k = 0; k < steps; ++k) {
+      const RotorLoads l = step_rotor(rotor, st, in, dt, opt);
+      // trapezoidal mean over the revolution
+      m.thrust += 0.5 * (prev.thrust + l.thrust) / steps;
+      m.torque += 0.5 * (prev.torque + l.torque) / steps;
+      m.force_H += 0.5 * (prev.force_H + l.force_H) / steps;
+      m.moment_H += 0.5 * (prev.moment_H + l.moment_H) / steps;
+      prev = l;
+    }
+  }
+  m.power = m.torque * in.omega;
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+BemResult solve_bem(const Rotor& rotor, double V, double omega, double rho, double collective,
+                    const BemOptions& opt) {
+  if (!(omega > 0) || !(rho > 0) || !std::isfinite(V) || V < 0)
+    throw std::invalid_argument("BEM: needs omega > 0, density > 0 and axial speed >= 0");
+  const int N = rotor.blades();
+  const double R = rotor.radius(), rh = rotor.hub_radius();
+  const std::size_t ne = rotor.r().size();
+  BemResult res;
+  for (auto* v : {&res.v, &res.u_t, &res.phi, &res.alpha, &res.F, &res.dT_dr, &res.dQ_dr})
+    v->assign(ne, 0.0);
+  double area = 0;
+  for (std::size_t i = 0; i < ne; ++i) {
+    const double r = rotor.r()[i], c = rotor.chord()[i], beta = rotor.pitch(i, collective);
+    const double Or = omega * r;
+    // loss factor, C_n, C_t at flow angle phi
+    auto loss = [&](double phi) {
+      const double sp = std::abs(std::sin(phi));
+      double F = 1.0;
+      if (opt.tip_loss) F *= 2 / pi * std::acos(std::exp(-N * (R - r) / (2 * r * sp)));
+      if (opt.hub_loss && rh > 0) F *= 2 / pi * std::acos(std::exp(-N * (r - rh) / (2 * rh * sp)));
+      return F;
+    };
+    auto coeffs = [&](double phi, double W, double& Cn, double& Ct) {
+      const PolarCoefficients k = rotor.polar().at(beta - phi, rho * W * c / air_viscosity);
+      Cn = k.cl * std::cos(phi) - k.cd * std::sin(phi);
+      Ct = k.cl * std::sin(phi) + k.cd * std::cos(phi);
+    };
+    // The Reynolds number needs W; use the geometric W = sqrt(V^2 + (Omega r)^2) for the polar
+    // lookup in the residual (exact for single-block polars, which ignore it).
+    const double Wg = std::hypot(V, Or);
+    auto residual = [&](double phi) {
+      double Cn, Ct;
+      coeffs(phi, Wg, Cn, Ct);
+      const double kappa = N * c / (8 * pi * r * loss(phi));
+      const double swirl = opt.swirl ? kappa * Ct : 0.0;
+      return Or * (std::sin(phi) * std::sin(phi) - kappa * Cn) -
+             V * (std::sin(phi) * std::cos(phi) + swirl);
+    };
+    // bracket: the first sign change on a grid over (0, pi/2]
+    const int ng = 400;
+    double a = 1e-6, fa = residual(a), b = a, fb = fa;
+    bool found = false;
+    for (int k = 1; k <= ng; ++k) {
+      b = 1e-6 + (pi / 2 - 1e-6) * k / ng;
+      fb = residual(b);
+      if ((fa <= 0) != (fb <= 0)) {
+        found = true;
+        break;
+      }
+      a = b;
+      fa = fb;
+    }
+    if (!found) {
+      std::ostringstream m;
+      m << "BEM: no flow angle in (0, 90] deg balances element " << i << " (r = " << r
+        << " m) at collective " << collective * 180 / pi << " deg, V = " << V << " m/s";
+      throw std::runtime_error(m.str());
+    }
+    for (int it = 0; it < 200 && b - a > 1e-13; ++it) {
+      const double m = 0.5 * (a + b), fm = residual(m);
+      if ((fa <= 0) == (fm <= 0)) {
+        a = m;
+        fa = fm;
+      } else {
+        b = m;
+      }
+    }
+    const double phi = 0.5 * (a + b), F = loss(phi);
+    double Cn, Ct;
+    coeffs(phi, Wg, Cn, Ct);
+    const double kappa = N * c / (8 * pi * r * F);
+    const double swirl = opt.swirl ? kappa * Ct / std::sin(phi) : 0.0;
+    const double up = Or * std::sin(phi) / (std::cos(phi) + swirl);
+    const double ut = up / std::tan(phi);
+    const double W2 = up * up + ut * ut;
+    res.phi[i] = phi;
+    res.alpha[i] = beta - phi;
+    res.F[i] = F;
+    res.v[i] = up - V;
+    res.u_t[i] = Or - ut;
+    if (V > 0 && res.v[i] / V < -0.4) {
+      std::ostringstream m;
+      m << "BEM: element " << i << " (r = " << r << " m) is beyond the momentum region (v/V = "
+        << res.v[i] / V << " < -0.4, turbulent windmill state) at collective "
+        << collective * 180 / pi << " deg";
+      throw std::runtime_error(m.str());
+    }
+    res.dT_dr[i] = N * 0.5 * rho * W2 * c * Cn;
+    res.dQ_dr[i] = N * 0.5 * rho * W2 * c * Ct * r;
+    res.thrust += res.dT_dr[i] * rotor.dr()[i];
+    res.torque += res.dQ_dr[i] * rotor.dr()[i];
+    res.mean_v += res.v[i] * r * rotor.dr()[i];
+    area += r * rotor.dr()[i];
+  }
+  res.mean_v /= area;
+  res.power = res.torque * omega;
+  return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+namespace {
+
+struct Eval {
+  double f, thrust, torque, power;
+};
+
+// Finds the collective where f = 0: a bracket from the start point outwards in scan_step steps,
+// then the Illinois variant of regula falsi until |f| <= tol.
+TrimResult find_collective(const std::function<Eval(double)>& eval, double start, double tol,
+                           const TrimOptions& o, const char* what) {
+  if (!(o.collective_max > o.collective_min) || !(o.scan_step > 0) || !(tol > 0))
+    throw std::invalid_argument("trim: needs collective_max > collective_min, scan_step > 0, tolerance > 0");
+  int n = 0;
+  auto ev = [&](double x) {
+    ++n;
+    return eval(x);
+  };
+  double x0 = std::min(std::max(start, o.collective_min), o.collective_max);
+  Eval e0 = ev(x0);
+  double fmin = e0.f, fmax = e0.f;
+  if (std::abs(e0.f) <= tol) return {x0, e0.thrust, e0.torque, e0.power, n};
+  double a = x0, b = x0;
+  Eval ea = e0, eb = e0;
+  bool found = false;
+  // walk both ways alternately until the sign changes
+  double lo = x0, hi = x0;
+  Eval elo = e0, ehi = e0;
+  while (!found && (lo > o.collective_min || hi < o.collective_max)) {
+    if (hi < o.collective_max) {
+      const double x = std::min(hi + o.scan_step, o.collective_max);
+      const Eval e = ev(x);
+      fmin = std::min(fmin, e.f);
+      fmax = std::max(fmax, e.f);
+      if ((e.f <= 0) != (ehi.f <= 0)) {
+        a = hi, ea = ehi, b = x, eb = e, found = true;
+        break;
+      }
+      hi = x, ehi = e;
+    }
+    if (lo > o.collective_min) {
+      const double x = std::max(lo - o.scan_step, o.collective_min);
+      const Eval e = ev(x);
+      fmin = std::min(fmin, e.f);
+      fmax = std::max(fmax, e.f);
+      if ((e.f <= 0) != (elo.f <= 0)) {
+        a = x, ea = e, b = lo, eb = elo, found = true;
+        break;
+      }
+      lo = x, elo = e;
+    }
+  }
+  if (!found) {
+    std::ostringstream m;
+    m << "trim: no collective in [" << o.collective_min * 180 / pi << ", "
+      << o.collective_max * 180 / pi << "] deg reaches the target " << what << " (the residual "
+      << "ranges from " << fmin << " to " << fmax << ")";
+    throw std::runtime_error(m.str());
+  }
+  int side = 0;
+  for (int it = 0; it < o.max_iterations; ++it) {
+    const double x = (a * eb.f - b * ea.f) / (eb.f - ea.f);
+    const Eval e = ev(x);
+    if (std::abs(e.f) <= tol) return {x, e.thrust, e.torque, e.power, n};
+    if ((e.f <= 0) == (eb.f <= 0)) {
+      b = x, eb = e;
+      if (side == -1) ea.f *= 0.5;
+      side = -1;
+    } else {
+      a = x, ea = e;
+      if (side == +1) eb.f *= 0.5;
+      side = +1;
+    }
+  }
+  std::ostringstream m;
+  m << "trim: did not converge in " << o.max_iterations << " iterations (collective bracket ["
+    << a * 180 / pi << ", " << b * 180 / pi << "] deg, residuals " << ea.f << ", " << eb.f
+    << ", tolerance " << tol << ")";
+  throw std::runtime_error(m.str());
+}
+
+}  // namespace
+
+TrimResult trim_collective_bem(const Rotor& rotor, double V, double omega, double rho,
+                               const TrimTarget& target, const BemOptions& bem,
+                               const TrimOptions& opt) {
+  const bool wm = target.kind == TrimTarget::Kind::windmilling;
+  auto eval = [&](double x) {
+    const BemResult r = solve_bem(rotor, V, omega, rho, x, bem);
+    return Eval{wm ? r.torque : r.thrust - target.thrust, r.thrust, r.torque, r.power};
+  };
+  const double start = 0.5 * (opt.collective_min + opt.collective_max);
+  return find_collective(eval, start, wm ? opt.torque_tolerance : opt.thrust_tolerance, opt,
+                         wm ? "torque 0" : "thrust");
+}
+
+TrimResult trim_collective(const Rotor& rotor, RotorState& state, const RotorInputs& in,
+                           const TrimTarget& target, const RotorOptions& ro,
+                           const TrimOptions& opt) {
+  const bool wm = target.kind == TrimTarget::Kind::windmilling;
+  const double tol = wm ? opt.torque_tolerance : opt.thrust_tolerance;
+  RotorState settled = state;
+  auto eval = [&](double x) {
+    RotorInputs ix = in;
+    ix.collective = x;
+    RotorState s = state;
+    MeanLoads prev = march_revolutions(rotor, s, ix, 1, opt.steps_per_revolution, ro);
+    for (int rev = 1; rev < opt.max_revolutions; ++rev) {
+      const MeanLoads m = march_revolutions(rotor, s, ix, 1, opt.steps_per_revolution, ro);
+      const double change = wm ? std::abs(m.torque - prev.torque) : std::abs(m.thrust - prev.thrust);
+      prev = m;
+      if (change < opt.settle_fraction * tol) {
+        settled = s;
+        return Eval{wm ? m.torque : m.thrust - target.thrust, m.thrust, m.torque, m.power};
+      }
+    }
+    std::ostringstream msg;
+    msg << "trim: the revolution means did not settle in " << opt.max_revolutions
+        << " revolutions at collective " << x * 180 / pi << " deg";
+    throw std::runtime_error(msg.str());
+  };
+  const TrimResult r = find_collective(eval, in.collective, tol, opt, wm ? "torque 0" : "thrust");
+  state = settled;
+  return r;
+}
+
+}  // namespace swirl::aero
