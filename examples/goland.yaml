@@ -33,4 +33,4 @@ wing:
     GJ: 0.99e6
     damping: {stiffness_proportional: 0.0}
 excitation: {type: blended_impulse, station: tip, force: 1000, duration: 0.002, chord_offset: -0.25}
-sweep: {speeds: [140, 150, 160, 170, 180], monitor: [tip_heave, tip_pitch], t_start: 0.05}
+sweep: {speeds: [150, 160, 170, 180], monitor: [tip_heave, tip_pitch], t_start: 0.05}

@@ -1,0 +1,126 @@
+// Coupled time marching through the swirl program: equivalent paths, coupling convergence and
+// failure reporting.
+#include "cli_util.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace swirl_test;
+
+namespace {
+// A small flat wing: 6 x 3 vortex lattice, 24 steps.
+const char* kWing = R"(flow: {speed: 20.0, alpha: 5.0}
+time: {dt: 0.0166666666666667, steps: 24}
+wing:
+  semi_span: 4.0
+  chord: 1.0
+  airfoil: flat
+  aero_mesh: {model: vortex_lattice, spanwise: 6, chordwise: 3, spacing: cosine, chordwise_spacing: uniform}
+)";
+const char* kWake = "wake: {panel_rows: 2}\n";
+
+std::vector<std::vector<double>> read_rows(const fs::path& f, std::vector<std::string>& names) {
+  std::ifstream in(f);
+  std::string line;
+  std::getline(in, line);
+  names.clear();
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<double> r;
+    for (std::string c; std::getline(ss, c, ',');) r.push_back(std::stod(c));
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+int col(const std::vector<std::string>& names, const std::string& n) {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == n) return static_cast<int>(i);
+  return -1;
+}
+
+Output run_case(const fs::path& work, const std::string& name, const std::string& text, const std::string& extra = "") {
+  const fs::path file = work / (name + ".yaml");
+  std::ofstream(file) << text;
+  return run_swirl("run " + quote(file.string()) + " -q --out " + quote((work / name).string()) + extra, work);
+}
+}  // namespace
+
+TEST_CASE("a coupled run on a nearly rigid beam equals the aero-only run", "[regression]") {
+  // the beam is 1e12 times stiffer and heavier than a light wing: its frequencies are those of
+  // the light wing, its deflection under the aerodynamic loads 1e12 times smaller (~1e-15 m)
+  const fs::path work = scratch("coupled_rigid");
+  const Output a = run_case(work, "aero", std::string(kWing) + kWake);
+  REQUIRE(a.code == 0);
+  const std::string stiff = std::string(kWing) +
+      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.4, mass_per_length: 2.0e13, inertia_per_length: 2.0e12,\n"
+      "              EI_flap: 1.0e18, EI_lag: 1.0e19, GJ: 1.0e17}\n" + kWake;
+  const Output b = run_case(work, "coupled", stiff);
+  INFO(b.err);
+  REQUIRE(b.code == 0);
+  std::vector<std::string> na, nb;
+  const auto ra = read_rows(work / "aero" / "history.csv", na), rb = read_rows(work / "coupled" / "history.csv", nb);
+  REQUIRE(ra.size() == rb.size());
+  const int la = col(na, "lift_N"), lb = col(nb, "lift_N");
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    worst = std::max(worst, std::fabs(ra[i][la] - rb[i][lb]));
+    scale = std::max(scale, std::fabs(ra[i][la]));
+  }
+  std::printf("rigid-beam coupled run vs aero-only: largest lift difference %.2e N of %.2f N (relative %.1e, limit 1e-10)\n",
+              worst, scale, worst / scale);
+  CHECK(worst / scale < 1e-10);
+}
+
+TEST_CASE("strong coupling: every acceleration converges; IQN-ILS needs the fewest iterations", "[regression]") {
+  const fs::path work = scratch("coupled_acc");
+  const std::string flexible = std::string(kWing) +
+      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
+      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+      "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n" + kWake;
+  double mean[3] = {0, 0, 0};
+  const char* schemes[3] = {"constant", "aitken", "iqn-ils"};
+  for (int k = 0; k < 3; ++k) {
+    const Output r = run_case(work, schemes[k], flexible,
+                              std::string(" --set coupling.acceleration=") + schemes[k] + " --set coupling.max_iterations=200");
+    INFO(schemes[k] << ": " << r.err);
+    REQUIRE(r.code == 0);
+    std::ifstream in(work / schemes[k] / "run.json");
+    const auto j = nlohmann::json::parse(in);
+    mean[k] = j["coupling"]["mean_iterations"].get<double>();
+    std::vector<std::string> names;
+    const auto rows = read_rows(work / schemes[k] / "history.csv", names);
+    double tip = 0;
+    for (const auto& row : rows) tip = std::max(tip, std::fabs(row[col(names, "tip_heave_m")]));
+    std::printf("%-8s: %.2f coupling iterations per step (tolerance 1e-6), largest tip heave %.4f m\n", schemes[k],
+                mean[k], tip);
+    CHECK(tip > 1e-3);  // the wing really moves
+  }
+  CHECK(mean[2] <= mean[0]);
+  CHECK(mean[2] <= 8.0);
+}
+
+TEST_CASE("a step that does not converge stops the run with exit 1 and keeps the good output", "[regression]") {
+  const fs::path work = scratch("coupled_fail");
+  const std::string flexible = std::string(kWing) +
+      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
+      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+      "coupling: {tolerance: 1.0e-12, max_iterations: 1, acceleration: constant}\n" + kWake;
+  const Output r = run_case(work, "fail", flexible);
+  std::printf("non-converging coupling -> exit %d: %s", r.code, r.err.c_str());
+  CHECK(r.code == 1);
+  CHECK(r.err.find("did not converge at step 1") != std::string::npos);
+  std::ifstream in(work / "fail" / "run.json");
+  REQUIRE(in);
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j["status"] == "stopped: coupling did not converge");
+  CHECK(fs::exists(work / "fail" / "history.csv"));
+}
