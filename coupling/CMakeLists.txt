@@ -18,6 +18,7 @@ add_library(swirl_coupling
   src/sweep_command.cpp
   src/time_history.cpp
   src/transfer.cpp
+  src/trim_command.cpp
   ${SWIRL_VERSION_CPP}
 )
 add_dependencies(swirl_coupling swirl_version_info)

@@ -124,3 +124,29 @@ TEST_CASE("a step that does not converge stops the run with exit 1 and keeps the
   CHECK(j["status"] == "stopped: coupling did not converge");
   CHECK(fs::exists(work / "fail" / "history.csv"));
 }
+
+TEST_CASE("swirl trim: windmilling and thrusting collectives of the seed propeller at 133 m/s", "[regression]") {
+  const fs::path work = scratch("trim");
+  const std::string file = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml");
+  struct Case { std::string sets, name; };
+  for (const auto& k : {Case{"", "windmilling"}, Case{" --set trim.condition=thrusting --set trim.thrust=750", "thrusting"}}) {
+    const Output r = run_swirl("trim " + file + k.sets + " --out " + quote((work / k.name).string()), work);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    std::ifstream in(work / k.name / "trim.json");
+    const auto j = nlohmann::json::parse(in)["propellers"][0];
+    std::printf("trim %-11s: collective %.3f deg (steady BEM %.3f deg; the seed's DUST windmilling value 38.2 deg), "
+                "thrust %.2f N, torque %.4f N m\n", k.name.c_str(), j["collective_deg"].get<double>(),
+                j["bem_collective_deg"].get<double>(), j["thrust_N"].get<double>(), j["torque_Nm"].get<double>());
+    if (k.name == "windmilling") CHECK(std::fabs(j["torque_Nm"].get<double>()) <= 0.01);
+    else CHECK(std::fabs(j["thrust_N"].get<double>() - 750.0) <= 0.05);
+    CHECK(std::fabs(j["collective_deg"].get<double>() - j["bem_collective_deg"].get<double>()) < 1.0);
+  }
+  const Output r = run_swirl("trim " + file + " --set interaction=fully_coupled --out " + quote((work / "fc").string()), work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("fully_coupled") != std::string::npos);
+  const Output none = run_swirl("trim " + file + " --set trim.condition=none --set propellers.0.collective=30 --out " +
+                                    quote((work / "none").string()), work);
+  CHECK(none.code == 2);
+  CHECK(none.err.find("key 'trim.condition'") != std::string::npos);
+}

@@ -12,6 +12,7 @@
 #include "swirl/coupling/pk_command.hpp"
 #include "swirl/coupling/schema.hpp"
 #include "swirl/coupling/sweep_command.hpp"
+#include "swirl/coupling/trim_command.hpp"
 #include "swirl/coupling/time_history.hpp"
 #include "swirl/coupling/version.hpp"
 
@@ -276,8 +277,8 @@ int run(int argc, char** argv) {
     return swirl::coupling::run_modes(c, rpm_range, command_line, modes_a.quiet);
   }
   if (*trim_cmd) {
-    trim_a.load();
-    not_available("trim", "the propeller aerodynamics");
+    const auto c = trim_a.load();
+    return swirl::coupling::run_trim(c, command_line, trim_a.quiet);
   }
   if (*sweep_cmd) {
     const auto c = sweep_a.load();

@@ -1,0 +1,21 @@
+#pragma once
+// `swirl trim CASE`: the collective at 0.75 R of every propeller for the case's trim condition
+// (windmilling: zero mean torque; thrusting: the given mean thrust) at the case's speed and rpm.
+// interaction: hybrid trims the blade elements with Pitt-Peters dynamic inflow (means over whole
+// revolutions of the marched rotor, polar: the shipped NACA 0012 table), with the steady
+// blade-element-momentum result (Prandtl tip and hub losses, swirl) beside it; the wing is not
+// seen (no aerodynamic interaction in hybrid). Writes trim.json and run.json.
+#include <string>
+
+namespace swirl::caseio {
+class Case;
+}
+
+namespace swirl::coupling {
+
+/// Empty when this build can trim the case; otherwise what is missing.
+std::string trim_missing(const caseio::Case& c);
+
+int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet);
+
+}  // namespace swirl::coupling

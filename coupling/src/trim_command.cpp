@@ -1,0 +1,129 @@
+#include "swirl/coupling/trim_command.hpp"
+
+#include "swirl/aero/polar.hpp"
+#include "swirl/aero/rotor.hpp"
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/output.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+namespace swirl::coupling {
+
+std::string trim_missing(const caseio::Case& c) {
+  if (c.text("interaction") == "fully_coupled")
+    return "interaction: fully_coupled (the lifting-line propeller in the shared particle wake comes later; "
+           "--set interaction=hybrid trims the blade elements with dynamic inflow)";
+  return "";
+}
+
+namespace {
+
+std::shared_ptr<const aero::Polar> polar_for(const caseio::Case& c, const std::string& key) {
+  std::string name;
+  for (char ch : c.text(key)) name += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  if (name != "NACA0012")
+    c.fail(key, fmt::format("no polar table ships for '{}' (only NACA0012 so far)", c.text(key)));
+  try {
+    return std::make_shared<const aero::Polar>(aero::Polar::read_csv(aero::shipped_naca0012_polar_path()));
+  } catch (const std::exception& e) {
+    throw RunError(fmt::format("cannot read the shipped NACA 0012 polar: {}", e.what()));
+  }
+}
+
+aero::Rotor rotor_of(const caseio::Case& c, std::size_t i) {
+  const std::string p = fmt::format("propellers.{}", i);
+  aero::RotorSpec s;
+  s.blades = static_cast<int>(c.integer(p + ".blades"));
+  s.radius = c.real(p + ".radius");
+  s.hub_radius = c.real(p + ".hub_radius");
+  for (const auto& r : c.table(p + ".chord")) {
+    s.chord_r_over_R.push_back(r[0]);
+    s.chord_m.push_back(r[1]);
+  }
+  for (const auto& r : c.table(p + ".twist")) {
+    s.twist_r_over_R.push_back(r[0]);
+    s.twist_rad.push_back(r[1] * std::numbers::pi / 180.0);
+  }
+  s.rotation = c.text(p + ".rotation") == "clockwise" ? aero::RotationSense::clockwise
+                                                       : aero::RotationSense::counterclockwise;
+  s.radial_elements = static_cast<int>(c.integer(p + ".aero_mesh.radial"));
+  try {
+    return aero::Rotor(s, polar_for(c, p + ".airfoil"));
+  } catch (const std::invalid_argument& e) {
+    c.fail(p, e.what());
+  }
+}
+
+}  // namespace
+
+int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string cond = c.text("trim.condition");
+  if (cond == "none") c.fail("trim.condition", "is none: there is nothing to trim (windmilling or thrusting)");
+  const std::string why = trim_missing(c);
+  if (!why.empty()) throw InputError(fmt::format("'swirl trim' is not available for this case yet: it needs {}", why));
+  const double U = c.real("flow.speed"), rho = c.real("flow.density");
+  if (!(U > 0)) c.fail("flow.speed", "trim needs a freestream speed > 0");
+  aero::TrimTarget target;
+  if (cond == "thrusting") {
+    target.kind = aero::TrimTarget::Kind::thrust;
+    target.thrust = c.real("trim.thrust");
+  }
+  nlohmann::json out;
+  out["condition"] = cond;
+  out["speed_mps"] = U;
+  out["density_kg_m3"] = rho;
+  out["method"] = "blade elements with Pitt-Peters 3-state dynamic inflow, means over whole revolutions";
+  out["propellers"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    const aero::Rotor rotor = rotor_of(c, i);
+    const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
+    if (!(omega > 0)) c.fail(fmt::format("propellers.{}.rpm", i), "trim needs a spinning rotor");
+    aero::TrimResult bem, pp;
+    try {
+      bem = aero::trim_collective_bem(rotor, U, omega, rho, target);
+      aero::RotorState st;
+      aero::RotorInputs in;
+      in.freestream_G = Eigen::Vector3d(U, 0, 0);
+      in.omega = omega;
+      in.density = rho;
+      in.collective = bem.collective;
+      pp = aero::trim_collective(rotor, st, in, target);
+    } catch (const std::runtime_error& e) {
+      if (cond == "thrusting" && std::string(e.what()).find("reach") != std::string::npos)
+        c.fail("trim.thrust", fmt::format("propeller {}: {}", i, e.what()));
+      throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
+    }
+    const double deg = 180.0 / std::numbers::pi;
+    out["propellers"].push_back({{"propeller", i},
+                                 {"collective_deg", pp.collective * deg},
+                                 {"thrust_N", pp.thrust},
+                                 {"torque_Nm", pp.torque},
+                                 {"power_W", pp.power},
+                                 {"bem_collective_deg", bem.collective * deg},
+                                 {"bem_thrust_N", bem.thrust},
+                                 {"bem_torque_Nm", bem.torque}});
+    (void)quiet;  // the result is the command's output
+    fmt::print("propeller {}: {} at {} m/s, {} rpm: collective {:.3f} deg at 0.75 R (thrust {:.1f} N, torque "
+                 "{:.3f} N m); steady BEM with losses and swirl: {:.3f} deg\n",
+                 i, cond, U, c.real(fmt::format("propellers.{}.rpm", i)), pp.collective * deg, pp.thrust, pp.torque,
+                 bem.collective * deg);
+  }
+  const std::filesystem::path dir = c.text("output.dir");
+  output::write_file_atomic(dir / "trim.json", out.dump(2) + "\n");
+  output::RunInfo info;
+  info.command_line = command_line;
+  info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  info.extra["trim"] = out;
+  output::write_run_json(dir, c, info);
+  return 0;
+}
+
+}  // namespace swirl::coupling
