@@ -4,7 +4,8 @@
 #   1. its structural modes with the rotor spinning (swirl modes) and a Campbell diagram;
 #   2. frequency-domain flutter (swirl pk): the wing alone, then with the windmilling propeller,
 #      and the v-g / v-f plots;
-#   3. the standalone propeller's whirl-stability map (required pylon stiffness);
+#   3. the standalone propeller's windmilling trim (blade elements with Pitt-Peters inflow) and its
+#      whirl-stability map (required pylon stiffness);
 #   4. the matrix pencil on a noisy wing-tip response, the way a sweep reads its histories.
 # Outputs go to out/demo/.
 set -euo pipefail
@@ -26,6 +27,10 @@ echo
 echo "== swirl pk examples/wing_propeller.yaml --speeds 60:160:2   (windmilling propeller)"
 "$swirl" pk examples/wing_propeller.yaml --speeds 60:160:2 --out "$out/pk_wing_propeller" | tail -n 3
 python3 scripts/plot_sweep.py "$out/pk_wing_propeller"
+
+echo
+echo "== swirl trim examples/propeller_whirl.yaml   (windmilling collective at 133 m/s; the seed's: 38.2 deg)"
+"$swirl" trim examples/propeller_whirl.yaml --out "$out/trim"
 
 echo
 echo "== swirl pk examples/propeller_whirl.yaml --whirl-map --ratios 0.5:2.0:0.5"
