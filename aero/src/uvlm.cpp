@@ -352,9 +352,9 @@ void UvlmModel::advance(UvlmState& s, const FrameMotion& m_next) const {
   std::vector<Vec3> vel;
   const auto nodes = frame_nodes(m_next, vel);
   if (mirror_compatible(m_next)) {
-    step_impl(s, nodes, vel, &lu_B_);
+    step_impl(s, nodes, vel, &lu_B_, nullptr);
   } else {
-    step_impl(s, nodes, vel, nullptr);
+    step_impl(s, nodes, vel, nullptr, nullptr);
   }
 }
 
@@ -369,18 +369,28 @@ void UvlmModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G,
     if (!vel_G[i].allFinite())
       throw NonFiniteError("non-finite surface node velocity " + std::to_string(i) + " " +
                            where(s.step + 1, s.t + opt_.dt));
-  step_impl(s, nodes_G, vel_G, nullptr);
+  step_impl(s, nodes_G, vel_G, nullptr, nullptr);
 }
 
 void UvlmModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,
-                          const Eigen::PartialPivLU<Eigen::MatrixXd>* lu) const {
+                          const Eigen::PartialPivLU<Eigen::MatrixXd>* lu, const ConvectedWake* cw) const {
   const int nc = grid_.nc, ns = grid_.ns;
   const Kin k_old = kinematics(s.nodes, s.node_velocity);
   const Kin k_new = kinematics(nodes, vel);
   const long step = s.step + 1;
   const double t = s.t + opt_.dt;
 
-  convect(s, k_old, k_new);
+  if (cw) {
+    if (cw->step != s.step || cw->t != s.t)
+      throw std::logic_error("UvlmModel::advance: the convected wake belongs to another step");
+    s.wake_nodes = cw->wake_nodes;
+    s.wake_u_prev = cw->wake_u_prev;
+    s.wake_has_prev = cw->wake_has_prev;
+    s.particles = cw->particles;
+    protect(s, cw->old_positions, k_old, k_new);
+  } else {
+    convect(s, k_old, k_new);
+  }
 
   // the body moves; the trailing edge sheds a new wake row carrying Gamma_TE(t_n)
   place(s, nodes, vel);
@@ -533,6 +543,14 @@ void UvlmModel::compute_loads(UvlmState& s, const Kin& k, double dt) const {
 }
 
 void UvlmModel::convect(UvlmState& s, const Kin& k_old, const Kin& k_new) const {
+  std::vector<Vec3> old;
+  convect_free(s, k_old, old);
+  protect(s, old, k_old, k_new);
+}
+
+// The wake and the particles from t_n to t_n+1 by the velocities at t_n: depends on the state at
+// t_n only (k_old), not on where the surface goes.
+void UvlmModel::convect_free(UvlmState& s, const Kin& k_old, std::vector<Vec3>& old) const {
   const int nc = grid_.nc, ns = grid_.ns;
   const bool sym = grid_.symmetric;
   const double dt = opt_.dt;
@@ -566,15 +584,24 @@ void UvlmModel::convect(UvlmState& s, const Kin& k_old, const Kin& k_new) const 
   // particles
   ParticleSet& P = s.particles;
   const std::size_t np = P.size();
+  old.clear();
   if (np == 0) return;
   std::vector<Vec3> up, da;
   particle_rates(*eval_, &all, sigma_, P, sym, opt_.freestream_G, up, da);
-  std::vector<Vec3> old(np);
+  old.resize(np);
   for (std::size_t i = 0; i < np; ++i) old[i] = Vec3(P.x[i], P.y[i], P.z[i]);
   update_particles(P, up, da, dt, opt_.kinematic_viscosity);
   check_particles(P, s.step + 1, s.t + dt);
 
-  // surface protection: reflect particles whose step crosses a surface panel
+}
+
+// Surface protection for the step just convected: old are the particles' positions at t_n.
+void UvlmModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Kin& k_old, const Kin& k_new) const {
+  const int nc = grid_.nc, ns = grid_.ns;
+  ParticleSet& P = s.particles;
+  const std::size_t np = P.size();
+  if (np == 0) return;
+  // reflect particles whose step crosses a surface panel
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   double hmax = 0.0;
   for (const Kin* k : {&k_old, &k_new})
@@ -740,6 +767,29 @@ void advance_particles(ParticleSet& p, const InducedVelocity& ev, const Particle
   particle_rates(ev, nullptr, 0.0, p, o.mirror_y, o.freestream, u, da);
   update_particles(p, u, da, o.dt, o.kinematic_viscosity);
   check_particles(p, -1, 0.0);
+}
+
+}  // namespace swirl::aero
+
+namespace swirl::aero {
+
+ConvectedWake UvlmModel::convect_wake(const UvlmState& s) const {
+  UvlmState tmp = s;
+  const Kin k_old = kinematics(s.nodes, s.node_velocity);
+  ConvectedWake w;
+  convect_free(tmp, k_old, w.old_positions);
+  w.step = s.step;
+  w.t = s.t;
+  w.wake_nodes = std::move(tmp.wake_nodes);
+  w.wake_u_prev = std::move(tmp.wake_u_prev);
+  w.wake_has_prev = std::move(tmp.wake_has_prev);
+  w.particles = std::move(tmp.particles);
+  return w;
+}
+
+void UvlmModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& vel_G,
+                        const ConvectedWake& wake) const {
+  step_impl(s, nodes_G, vel_G, nullptr, &wake);
 }
 
 }  // namespace swirl::aero

@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace swirl::coupling {
@@ -263,6 +264,17 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     const multibody::StructureState struct_chk = structure.checkpoint();
     Eigen::VectorXd x = 2.0 * pack(f_now, rest) - pack(f_prev, rest);
     if (n == 0) x = pack(f_now, rest);
+    // the wake's convection over this step depends on t_n alone: once for all sub-iterations
+    auto tc = clock::now();
+    std::optional<aero::ConvectedWake> wake;
+    try {
+      wake.emplace(aero_model.convect_wake(aero_chk));
+    } catch (const aero::NonFiniteError& e) {
+      write_all(aero_chk, "stopped: non-finite aerodynamics", n);
+      throw RunError(fmt::format("{} (coupled step {}, t = {} s); the output of the last good step is in {}",
+                                 e.what(), n + 1, t1, dir.string()));
+    }
+    t_aero += since(tc);
     acc.begin_step();
     int it = 0;
     double res = 0;
@@ -278,7 +290,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
       aero_state = aero_chk;
       auto ta = clock::now();
       try {
-        aero_model.advance(aero_state, xa, va);
+        aero_model.advance(aero_state, xa, va, *wake);
       } catch (const aero::NonFiniteError& e) {
         write_all(aero_chk, "stopped: non-finite aerodynamics", n);
         throw RunError(fmt::format("{} (coupled step {}, t = {} s, coupling iteration {}); the output of the last "

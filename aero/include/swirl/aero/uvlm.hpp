@@ -122,6 +122,19 @@ struct UvlmState {
   long particles_created = 0, particles_deleted = 0, particles_reflected = 0;
 };
 
+/// The wake and particles advanced from t_n to t_n+1 by the velocities at t_n: the costly part
+/// of a step, which depends on the state at t_n alone, so the sub-iterations of a coupled step
+/// compute it once (UvlmModel::convect_wake) and reuse it. Surface protection is applied per
+/// sub-iteration, since it depends on where the surface goes.
+struct ConvectedWake {
+  long step = -1;
+  double t = 0.0;
+  std::vector<Vec3> wake_nodes, wake_u_prev;
+  std::vector<char> wake_has_prev;
+  ParticleSet particles;
+  std::vector<Vec3> old_positions;  ///< particles at t_n, for the surface protection
+};
+
 /// Steady solution with a frozen straight wake (one long row along V_inf carrying Gamma_TE).
 struct SteadySolution {
   Eigen::VectorXd gamma;
@@ -157,6 +170,13 @@ public:
   void advance(UvlmState& s, const std::vector<Vec3>& nodes_G,
                const std::vector<Vec3>& velocities_G) const;
 
+  /// The convected wake of the step that starts from s (see ConvectedWake).
+  ConvectedWake convect_wake(const UvlmState& s) const;
+  /// As advance(s, nodes, velocities), with the step's wake convected beforehand; equal to it
+  /// bit for bit.
+  void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G,
+               const ConvectedWake& wake) const;
+
   SteadySolution solve_steady(const FrameMotion& m = FrameMotion{}) const;
 
   std::vector<StripLoad> strip_loads(const Loads& l) const;
@@ -171,10 +191,12 @@ private:
   Eigen::MatrixXd influence(const Kin& k) const;
   void place(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const;
   void step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,
-                 const Eigen::PartialPivLU<Eigen::MatrixXd>* lu) const;
+                 const Eigen::PartialPivLU<Eigen::MatrixXd>* lu, const ConvectedWake* cw) const;
   void solve(UvlmState& s, const Kin& k, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) const;
   void compute_loads(UvlmState& s, const Kin& k, double dt_for_rate) const;
   void convect(UvlmState& s, const Kin& k_old, const Kin& k_new) const;
+  void convect_free(UvlmState& s, const Kin& k_old, std::vector<Vec3>& old) const;
+  void protect(UvlmState& s, const std::vector<Vec3>& old, const Kin& k_old, const Kin& k_new) const;
   void convert_last_row(UvlmState& s) const;
   bool mirror_compatible(const FrameMotion& m) const;
   std::vector<Vec3> frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const;
