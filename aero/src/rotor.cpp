@@ -1,4 +1,5 @@
 #include "swirl/aero/rotor.hpp"
+#include "swirl/aero/table.hpp"
 
 #include <cmath>
 #include <functional>
@@ -11,15 +12,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 constexpr double air_viscosity = 1.81e-5;  // Pa s, for the Reynolds number of polar blocks
-
-double interp(const std::vector<double>& x, const std::vector<double>& y, double xi) {
-  if (xi <= x.front()) return y.front();
-  if (xi >= x.back()) return y.back();
-  std::size_t i = 1;
-  while (x[i] < xi) ++i;
-  const double t = (xi - x[i - 1]) / (x[i] - x[i - 1]);
-  return y[i - 1] + t * (y[i] - y[i - 1]);
-}
 
 void check_table(const std::vector<double>& x, const std::vector<double>& y, const char* what) {
   if (x.empty() || x.size() != y.size())
@@ -65,13 +57,13 @@ Rotor::Rotor(RotorSpec spec, std::shared_ptr<const Polar> polar)
   sense_ = spec_.rotation == RotationSense::clockwise ? 1 : -1;
   const int n = spec_.radial_elements;
   const double w = (spec_.radius - spec_.hub_radius) / n;
-  const double tw75 = interp(spec_.twist_r_over_R, spec_.twist_rad, 0.75);
+  const double tw75 = interpolate_clamped(spec_.twist_r_over_R, spec_.twist_rad, 0.75);
   for (int i = 0; i < n; ++i) {
     const double r = spec_.hub_radius + (i + 0.5) * w;
     r_.push_back(r);
     dr_.push_back(w);
-    c_.push_back(interp(spec_.chord_r_over_R, spec_.chord_m, r / spec_.radius));
-    tw_.push_back(interp(spec_.twist_r_over_R, spec_.twist_rad, r / spec_.radius) - tw75);
+    c_.push_back(interpolate_clamped(spec_.chord_r_over_R, spec_.chord_m, r / spec_.radius));
+    tw_.push_back(interpolate_clamped(spec_.twist_r_over_R, spec_.twist_rad, r / spec_.radius) - tw75);
   }
 }
 

@@ -1,4 +1,5 @@
 #include "swirl/coupling/pk_command.hpp"
+#include "swirl/aero/table.hpp"
 
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
@@ -46,14 +47,6 @@ struct Linear {
   std::vector<multibody::Mode> structural_modes;  // for the descriptions
 };
 
-double interp(const std::vector<double>& x, const std::vector<double>& y, double xi) {
-  if (xi <= x.front()) return y.front();
-  if (xi >= x.back()) return y.back();
-  std::size_t i = 1;
-  while (x[i] < xi) ++i;
-  return y[i - 1] + (xi - x[i - 1]) / (x[i] - x[i - 1]) * (y[i] - y[i - 1]);
-}
-
 Linear linearise(const caseio::Case& c, const PkArgs& a) {
   StructureOptions so;
   so.propellers = !a.wing_alone;
@@ -99,7 +92,7 @@ Linear linearise(const caseio::Case& c, const PkArgs& a) {
         tx.push_back(r[0]);
         tv.push_back(r[1]);
       }
-      const double t75 = interp(tx, tv, 0.75);
+      const double t75 = aero::interpolate_clamped(tx, tv, 0.75);
       std::vector<double> cx, cv;
       for (const auto& r : chord) {
         cx.push_back(r[0]);
@@ -108,8 +101,8 @@ Linear linearise(const caseio::Case& c, const PkArgs& a) {
       for (int k = 0; k <= 40; ++k) {
         const double x = c.real(p + ".hub_radius") / g.radius + (1.0 - c.real(p + ".hub_radius") / g.radius) * k / 40.0;
         g.r_over_R.push_back(x);
-        g.chord.push_back(interp(cx, cv, x));
-        g.pitch_rad.push_back((interp(tx, tv, x) - t75) * kPi / 180.0);
+        g.chord.push_back(aero::interpolate_clamped(cx, cv, x));
+        g.pitch_rad.push_back((aero::interpolate_clamped(tx, tv, x) - t75) * kPi / 180.0);
       }
       g.rotation_sign = c.text(p + ".rotation") == "counterclockwise" ? -1 : 1;
       pr.omega = c.real(p + ".rpm") * 2 * kPi / 60.0;

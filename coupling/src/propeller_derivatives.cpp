@@ -1,4 +1,5 @@
 #include "swirl/coupling/propeller_derivatives.hpp"
+#include "swirl/aero/table.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -6,15 +7,6 @@
 
 namespace swirl::flutter {
 namespace {
-
-double interp(const std::vector<double>& x, const std::vector<double>& y, double xi) {
-  if (xi <= x.front()) return y.front();
-  if (xi >= x.back()) return y.back();
-  std::size_t i = 1;
-  while (x[i] < xi) ++i;
-  const double t = (xi - x[i - 1]) / (x[i] - x[i - 1]);
-  return y[i - 1] + t * (y[i] - y[i - 1]);
-}
 
 struct Element {
   double r, dr, c, beta;
@@ -28,7 +20,7 @@ std::vector<Element> elements(const PropellerGeometry& g, int n) {
   const double dr = (g.radius - g.hub_radius) / n;
   for (int i = 0; i < n; ++i) {
     const double r = g.hub_radius + (i + 0.5) * dr;
-    e.push_back({r, dr, interp(g.r_over_R, g.chord, r / g.radius), interp(g.r_over_R, g.pitch_rad, r / g.radius)});
+    e.push_back({r, dr, aero::interpolate_clamped(g.r_over_R, g.chord, r / g.radius), aero::interpolate_clamped(g.r_over_R, g.pitch_rad, r / g.radius)});
   }
   return e;
 }
