@@ -150,3 +150,33 @@ TEST_CASE("swirl trim: windmilling and thrusting collectives of the seed propell
   CHECK(none.code == 2);
   CHECK(none.err.find("key 'trim.condition'") != std::string::npos);
 }
+
+TEST_CASE("hybrid: the coupled run trims and flies the propeller by blade elements with Pitt-Peters inflow", "[regression]") {
+  const fs::path work = scratch("hybrid");
+  const std::string seed = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_propeller.yaml");
+  const std::string sets = " --set interaction=hybrid --set wing.aero_mesh.model=vortex_lattice"
+                           " --set wing.aero_mesh.spanwise=8 --set wing.aero_mesh.chordwise=4 --set time.steps=40";
+  const Output r = run_swirl("run " + seed + sets + " -q --out " + quote((work / "run").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const Output t = run_swirl("trim " + seed + " --set interaction=hybrid --out " + quote((work / "trim").string()), work);
+  REQUIRE(t.code == 0);
+  std::ifstream rj(work / "run" / "run.json"), tj(work / "trim" / "trim.json");
+  const double run_col = nlohmann::json::parse(rj)["propellers"][0]["collective_deg"];
+  const double trim_col = nlohmann::json::parse(tj)["propellers"][0]["collective_deg"];
+  std::vector<std::string> names;
+  const auto rows = read_rows(work / "run" / "history.csv", names);
+  const double q0 = rows.front()[col(names, "torque_Nm")];
+  double pylon = 0;
+  for (const auto& row : rows) pylon = std::max(pylon, std::fabs(row[col(names, "pylon_pitch_rad")]));
+  std::printf("hybrid run: collective %.4f deg (swirl trim %.4f deg), torque at the start %.4f N m, largest pylon "
+              "pitch %.2e rad\n", run_col, trim_col, q0, pylon);
+  CHECK(run_col == Approx(trim_col).epsilon(1e-9));
+  CHECK(std::fabs(q0) < 0.05);
+  CHECK(pylon > 0.0);
+  const Output fc = run_swirl("run " + seed + " --set interaction=fully_coupled --set wing.aero_mesh.model=vortex_lattice -q --out " +
+                                  quote((work / "fc").string()), work);
+  CHECK(fc.code == 2);
+  CHECK(fc.err.find("fully_coupled") != std::string::npos);
+  CHECK(!fs::exists(work / "fc" / "history.csv"));
+}

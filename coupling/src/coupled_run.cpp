@@ -7,9 +7,11 @@
 #include "swirl/coupling/output.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
 #include "swirl/coupling/transfer.hpp"
+#include "swirl/coupling/trim_command.hpp"
 #include "swirl/multibody/structure.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <omp.h>
 
 #include <Eigen/Geometry>
@@ -26,10 +28,14 @@ namespace swirl::coupling {
 
 std::string coupled_run_missing(const caseio::Case& c) {
   if (!c.has("wing.structure")) return "";
-  if (c.text("interaction") != "none")
-    return fmt::format("interaction: {} (the propeller aerodynamics and their coupling come later; "
-                       "interaction: none runs the wing with the propellers' mass)", c.text("interaction"));
-  if (c.text("trim.condition") != "none") return "propeller trim (it needs the propeller aerodynamics)";
+  if (c.text("interaction") == "fully_coupled")
+    return "interaction: fully_coupled (lifting-line propellers in the shared particle wake come later; "
+           "interaction: hybrid runs the propellers by blade elements with Pitt-Peters inflow)";
+  if (c.text("interaction") == "none" && c.text("trim.condition") != "none")
+    return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid)";
+  for (std::size_t i = 0; i < c.count("propellers"); ++i)
+    if (c.text("interaction") == "hybrid" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
+      return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: hybrid", i);
   if (c.text("wing.aero_mesh.model") != "vortex_lattice")
     return fmt::format("wing.aero_mesh.model: {} (only vortex_lattice is implemented)", c.text("wing.aero_mesh.model"));
   return "";
@@ -104,6 +110,20 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   const int ne = static_cast<int>(c.integer("wing.structure.elements"));
   std::vector<int> node_marker;
   for (int k = 0; k <= ne; ++k) node_marker.push_back(structure_model->marker("node" + std::to_string(k)));
+  // hybrid: a blade-element rotor with Pitt-Peters inflow at every hub, driven by the hub's motion
+  const bool hybrid = c.text("interaction") == "hybrid";
+  std::vector<aero::Rotor> rotors;
+  std::vector<aero::RotorState> rotor_state;
+  std::vector<double> collective, rotor_omega;
+  if (hybrid)
+    for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+      rotors.push_back(rotor_from_case(c, i));
+      rotor_state.emplace_back();
+      collective.push_back(trimmed_collective(c, i, rotors.back(), rotor_state.back()));
+      rotor_omega.push_back(c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0);
+      node_marker.push_back(structure_model->marker("hub" + std::to_string(i)));
+    }
+  const std::size_t nb = static_cast<std::size_t>(ne + 1);  // beam nodes; hubs follow in the frames
   auto frames = [&]() {
     std::vector<NodeFrame> f;
     for (int m : node_marker) {
@@ -146,14 +166,16 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     T_imp = c.real("excitation.duration");
     t0_imp = c.real("excitation.start");
   }
-  const WingTransfer transfer(X, rest);
+  const std::vector<NodeFrame> rest_beam(rest.begin(), rest.begin() + static_cast<long>(nb));
+  const WingTransfer transfer(X, rest_beam);
   const std::size_t n_aero = grid.node_count();
   auto impulse = [&](double t) {
     if (!excite || t < t0_imp || t > t0_imp + T_imp) return 0.0;
     return 0.5 * F0 * (1.0 - std::cos(2.0 * std::numbers::pi * (t - t0_imp) / T_imp));
   };
   // point loads: panel forces shared by their four corners (same resultant and moment)
-  auto node_loads = [&](const aero::UvlmState& s, const std::vector<NodeFrame>& f, double t) {
+  auto node_loads = [&](const aero::UvlmState& s, const std::vector<NodeFrame>& f_all, double t) {
+    const std::vector<NodeFrame> f(f_all.begin(), f_all.begin() + static_cast<long>(nb));
     std::vector<Vec3> F(X.size(), Vec3::Zero()), C(X.size(), Vec3::Zero());
     const int ns = grid.ns;
     for (int i = 0; i < grid.nc; ++i)
@@ -174,11 +196,41 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     std::vector<Vec3> Fn, Mn;
     transfer.loads(f, F, C, Fn, Mn);
     std::vector<multibody::MarkerLoad> loads(structure_model->markers().size());
-    for (std::size_t k = 0; k < node_marker.size(); ++k) {
+    for (std::size_t k = 0; k < nb; ++k) {
       loads[static_cast<std::size_t>(node_marker[k])].F_G = Fn[k];
       loads[static_cast<std::size_t>(node_marker[k])].M_G = Mn[k];
     }
     return loads;
+  };
+  // rotor loads at the hubs for hub frames f (beam nodes first), from the rotor checkpoints
+  const Vec3 V_inf = o.freestream_G;
+  std::vector<aero::RotorLoads> rotor_now(rotors.size());
+  auto rotor_step = [&](const std::vector<aero::RotorState>& chk, const std::vector<NodeFrame>& f,
+                        std::vector<aero::RotorState>& out, std::vector<aero::RotorLoads>& loads) {
+    out = chk;
+    loads.resize(rotors.size());
+    for (std::size_t i = 0; i < rotors.size(); ++i) {
+      const NodeFrame& h = f[nb + i];
+      aero::RotorInputs in;
+      in.freestream_G = V_inf;
+      in.R_GH = h.R;
+      in.hub_velocity_H = h.R.transpose() * h.v;
+      in.hub_angular_velocity_H = h.R.transpose() * h.w;
+      in.omega = rotor_omega[i];
+      in.density = o.density;
+      in.collective = collective[i];
+      loads[i] = aero::step_rotor(rotors[i], out[i], in, dt);
+      if (!loads[i].force_G.allFinite() || !loads[i].moment_G.allFinite())
+        throw RunError(fmt::format("the loads of propeller {} became non-finite at t = {} s", i, out[i].time));
+    }
+  };
+  auto add_rotor = [&](std::vector<multibody::MarkerLoad>& loads, const std::vector<aero::RotorLoads>& a,
+                       const std::vector<aero::RotorLoads>& b) {
+    for (std::size_t i = 0; i < rotors.size(); ++i) {
+      auto& L = loads[static_cast<std::size_t>(node_marker[nb + i])];
+      L.F_G += 0.5 * (a[i].force_G + b[i].force_G);
+      L.M_G += 0.5 * (a[i].moment_G + b[i].moment_G);
+    }
   };
   auto average = [](const std::vector<multibody::MarkerLoad>& a, const std::vector<multibody::MarkerLoad>& b) {
     std::vector<multibody::MarkerLoad> m(a.size());
@@ -208,11 +260,13 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
           "coupling_residual";
   for (std::size_t i = 0; i < pylons.size(); ++i)
     hist << (i == 0 ? std::string(",pylon_pitch_rad,pylon_yaw_rad") : fmt::format(",pylon{}_pitch_rad,pylon{}_yaw_rad", i, i));
+  for (std::size_t i = 0; i < rotors.size(); ++i)
+    hist << (i == 0 ? std::string(",thrust_N,torque_Nm") : fmt::format(",thrust{}_N,torque{}_Nm", i, i));
   hist << "\n";
   auto record = [&](double t, const std::vector<NodeFrame>& f, const aero::UvlmState& s, int it, double res) {
-    const NodeFrame& tip = f.back();
-    const Vec3 rot = rotation_vector(tip.R * rest.back().R.transpose());
-    hist << num(t) << ',' << num(tip.p.z() - rest.back().p.z()) << ',' << num(rot.y()) << ','
+    const NodeFrame& tip = f[nb - 1];
+    const Vec3 rot = rotation_vector(tip.R * rest[nb - 1].R.transpose());
+    hist << num(t) << ',' << num(tip.p.z() - rest[nb - 1].p.z()) << ',' << num(rot.y()) << ','
          << num(s.loads.force.dot(eL)) << ',' << num(s.loads.force.dot(eD)) << ',' << num(impulse(t)) << ','
          << s.particles.size() << ',' << it << ',' << num(res);
     // pylon angles: the hub's rotation relative to its wing node (pitch about +y, yaw nose
@@ -222,6 +276,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
       const Vec3 r = rotation_vector(Rrel);
       hist << ',' << num(r.y()) << ',' << num(-r.z());
     }
+    for (const auto& rl : rotor_now) hist << ',' << num(rl.thrust) << ',' << num(rl.torque);
     hist << '\n';
   };
   const Acceleration scheme = parse_acceleration(c.text("coupling.acceleration"));
@@ -247,6 +302,13 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
                               {"mean_iterations", done > 0 ? double(total_iterations) / double(done) : 0.0},
                               {"max_iterations_in_a_step", worst_iterations}};
     info.extra["structure_substeps_per_step"] = structure_model->substeps(dt);
+    if (!rotors.empty()) {
+      info.extra["propellers"] = nlohmann::json::array();
+      for (std::size_t i = 0; i < rotors.size(); ++i)
+        info.extra["propellers"].push_back({{"model", "blade elements with Pitt-Peters 3-state inflow (hybrid)"},
+                                            {"collective_deg", collective[i] * 180.0 / std::numbers::pi},
+                                            {"trim", c.text("trim.condition")}});
+    }
     info.extra["time_breakdown_s"] = {{"aerodynamics", t_aero}, {"structure", t_struct}};
     output::write_run_json(dir, c, info);
   };
@@ -255,6 +317,14 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   aero::UvlmState aero_state = aero_model.start(aero::FrameMotion{}, 0.0);
   std::vector<NodeFrame> f_now = rest, f_prev = rest;
   std::vector<multibody::MarkerLoad> loads_now = node_loads(aero_state, f_now, 0.0);
+  for (std::size_t i = 0; i < rotors.size(); ++i) {
+    aero::RotorInputs in;
+    in.freestream_G = V_inf;
+    in.omega = rotor_omega[i];
+    in.density = o.density;
+    in.collective = collective[i];
+    rotor_now[i] = aero::calc_rotor_loads(rotors[i], rotor_state[i], in);
+  }
   record(0.0, f_now, aero_state, 0, 0.0);
   Accelerator acc(scheme, c.real("coupling.relaxation"));
   auto last_print = clock::now();
@@ -262,6 +332,9 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     const double t1 = static_cast<double>(n + 1) * dt;
     const aero::UvlmState aero_chk = aero_state;
     const multibody::StructureState struct_chk = structure.checkpoint();
+    const std::vector<aero::RotorState> rotor_chk = rotor_state;
+    std::vector<aero::RotorState> rotor_trial;
+    std::vector<aero::RotorLoads> rotor_new;
     Eigen::VectorXd x = 2.0 * pack(f_now, rest) - pack(f_prev, rest);
     if (n == 0) x = pack(f_now, rest);
     // the wake's convection over this step depends on t_n alone: once for all sub-iterations
@@ -301,8 +374,11 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
       }
       t_aero += since(ta);
       loads_new = node_loads(aero_state, f_guess, t1);
+      rotor_step(rotor_chk, f_guess, rotor_trial, rotor_new);
+      std::vector<multibody::MarkerLoad> step_loads = average(loads_now, loads_new);
+      add_rotor(step_loads, rotor_now, rotor_new);
       structure.restore(struct_chk);
-      structure.set_loads(average(loads_now, loads_new));
+      structure.set_loads(step_loads);
       auto ts = clock::now();
       structure.step(dt);
       t_struct += since(ts);
@@ -331,6 +407,8 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     f_prev = f_now;
     f_now = f_new;
     loads_now = loads_new;
+    rotor_state = rotor_trial;
+    rotor_now = rotor_new;
     record(t1, f_now, aero_state, it, res);
     if (!st.quiet && (since(last_print) > 1.0 || n + 1 == steps)) {
       last_print = clock::now();

@@ -37,7 +37,9 @@ std::shared_ptr<const aero::Polar> polar_for(const caseio::Case& c, const std::s
   }
 }
 
-aero::Rotor rotor_of(const caseio::Case& c, std::size_t i) {
+}  // namespace
+
+aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
   const std::string p = fmt::format("propellers.{}", i);
   aero::RotorSpec s;
   s.blades = static_cast<int>(c.integer(p + ".blades"));
@@ -61,7 +63,31 @@ aero::Rotor rotor_of(const caseio::Case& c, std::size_t i) {
   }
 }
 
-}  // namespace
+double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state) {
+  const double U = c.real("flow.speed"), rho = c.real("flow.density");
+  const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
+  aero::RotorInputs in;
+  in.freestream_G = Eigen::Vector3d(U, 0, 0);
+  in.omega = omega;
+  in.density = rho;
+  const std::string cond = c.text("trim.condition");
+  if (cond == "none") {
+    in.collective = c.radians(fmt::format("propellers.{}.collective", i));
+    aero::march_revolutions(rotor, state, in, 10, 72);
+    return in.collective;
+  }
+  aero::TrimTarget target;
+  if (cond == "thrusting") {
+    target.kind = aero::TrimTarget::Kind::thrust;
+    target.thrust = c.real("trim.thrust");
+  }
+  try {
+    in.collective = aero::trim_collective_bem(rotor, U, omega, rho, target).collective;
+    return aero::trim_collective(rotor, state, in, target).collective;
+  } catch (const std::runtime_error& e) {
+    throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
+  }
+}
 
 int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -83,7 +109,7 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
   out["method"] = "blade elements with Pitt-Peters 3-state dynamic inflow, means over whole revolutions";
   out["propellers"] = nlohmann::json::array();
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
-    const aero::Rotor rotor = rotor_of(c, i);
+    const aero::Rotor rotor = rotor_from_case(c, i);
     const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
     if (!(omega > 0)) c.fail(fmt::format("propellers.{}.rpm", i), "trim needs a spinning rotor");
     aero::TrimResult bem, pp;

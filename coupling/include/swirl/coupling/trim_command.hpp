@@ -5,6 +5,8 @@
 // revolutions of the marched rotor, polar: the shipped NACA 0012 table), with the steady
 // blade-element-momentum result (Prandtl tip and hub losses, swirl) beside it; the wing is not
 // seen (no aerodynamic interaction in hybrid). Writes trim.json and run.json.
+#include "swirl/aero/rotor.hpp"
+
 #include <string>
 
 namespace swirl::caseio {
@@ -12,6 +14,14 @@ class Case;
 }
 
 namespace swirl::coupling {
+
+/// The blade-element rotor of propellers.<i> (geometry, rotation sense, the shipped polar).
+aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i);
+
+/// Collective (rad, at 0.75 R) of propellers.<i> for the case's trim condition at the case
+/// speed, by blade elements with Pitt-Peters inflow in axial flow; the case's collective when
+/// trim.condition is none. `state` ends settled at that collective.
+double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state);
 
 /// Empty when this build can trim the case; otherwise what is missing.
 std::string trim_missing(const caseio::Case& c);
