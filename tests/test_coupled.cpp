@@ -180,3 +180,41 @@ TEST_CASE("hybrid: the coupled run trims and flies the propeller by blade elemen
   CHECK(fc.err.find("fully_coupled") != std::string::npos);
   CHECK(!fs::exists(work / "fc" / "history.csv"));
 }
+
+TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, flutter.json", "[regression]") {
+  const fs::path work = scratch("sweep");
+  const std::string text = std::string(kWing) +
+      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
+      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+      "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
+      "sweep: {speeds: [10, 15, 20], monitor: [tip_heave, tip_pitch], t_start: 0.05}\n" + kWake;
+  const fs::path file = work / "light.yaml";
+  std::ofstream(file) << text;
+  const std::string cmd = "sweep " + quote(file.string()) + " -j 2 --set time.steps=48 --out " + quote((work / "out").string());
+  const Output r = run_swirl(cmd, work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  for (const char* v : {"10", "15", "20"}) CHECK(fs::exists(work / "out" / (std::string("speed_") + v) / "history.csv"));
+  std::ifstream in(work / "out" / "flutter.json");
+  const auto j = nlohmann::json::parse(in);
+  CHECK(j.contains("flutter_speed_mps"));
+  CHECK(j["critical"].size() == 3);
+  std::vector<std::string> names;
+  const auto rows = read_rows(work / "out" / "sweep.csv", names);
+  int critical = 0;
+  for (const auto& row : rows) critical += row[col(names, "critical")] == 1.0;
+  std::printf("sweep of the light wing: %zu modes in sweep.csv, %d critical; flutter %s\n", rows.size(), critical,
+              j["flutter_speed_mps"].dump().c_str());
+  CHECK(critical == 3);
+  const Output again = run_swirl(cmd, work);
+  CHECK(again.code == 0);
+  CHECK(again.err.find("already done") != std::string::npos);
+  // a sweep needs an excitation
+  std::ofstream(work / "noexc.yaml") << std::string(kWing) +
+      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
+      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+      "sweep: {speeds: [10, 15]}\n";
+  const Output bad = run_swirl("sweep " + quote((work / "noexc.yaml").string()) + " --out " + quote((work / "bad").string()), work);
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("key 'excitation'") != std::string::npos);
+}

@@ -119,30 +119,32 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   }
 
   // --- the matrix pencil on every completed speed
-  std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical\n";
-  struct Crit { double v, f, z; };
-  std::vector<Crit> crit;
+  struct Found { double f, z, amp; };
+  std::vector<double> done_speeds;
+  std::vector<std::vector<Found>> modes_at;     // modes above 1 % of the largest amplitude
+  std::vector<stability::PencilResult> results;
   nlohmann::json failed = nlohmann::json::array();
   for (double v : speeds) {
     if (exit_code[v] != 0) {
       failed.push_back({{"speed_mps", v}, {"exit_code", exit_code[v]}});
       continue;
     }
-    const TimeHistory h = read_csv((folder(v) / "history.csv").string());
-    const int tcol = h.column("time_s", (folder(v) / "history.csv").string());
+    const std::string hist = (folder(v) / "history.csv").string();
+    const TimeHistory h = read_csv(hist);
+    const int tcol = h.column("time_s", hist);
     Eigen::Index first = 0;
     while (first < h.data.rows() && h.data(first, tcol) < c.real("sweep.t_start") - 1e-12) ++first;
     const Eigen::Index n = h.data.rows() - first;
     if (n < 16) c.fail("sweep.t_start", fmt::format("leaves {} samples of the {} m/s run; at least 16 are needed", n, v));
     Eigen::MatrixXd y(n, static_cast<Eigen::Index>(cols.size()));
     for (std::size_t k = 0; k < cols.size(); ++k)
-      y.col(static_cast<Eigen::Index>(k)) = h.data.col(h.column(cols[k], (folder(v) / "history.csv").string())).segment(first, n);
-    const double dt = uniform_step(h.data.col(tcol).segment(first, n), (folder(v) / "history.csv").string());
+      y.col(static_cast<Eigen::Index>(k)) = h.data.col(h.column(cols[k], hist)).segment(first, n);
+    const double dt = uniform_step(h.data.col(tcol).segment(first, n), hist);
     stability::PencilOptions opt;
     opt.band = c.has("sweep.band") ? std::make_pair(c.reals("sweep.band")[0], c.reals("sweep.band")[1])
                                    : std::make_pair(0.5, 0.4 / dt);
     const stability::PencilResult r = stability::matrix_pencil(y, dt, opt);
-    // amplitude of a mode: the rms over channels of its amplitudes, each channel scaled by its rms
+    // a mode's size: the rms over channels of its amplitude relative to the channel's rms
     std::vector<double> amp;
     double amax = 0;
     for (const auto& m : r.modes) {
@@ -154,37 +156,74 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
       amp.push_back(std::sqrt(a / double(cols.size())));
       amax = std::max(amax, amp.back());
     }
+    std::vector<Found> kept;
+    for (std::size_t i = 0; i < r.modes.size(); ++i)
+      if (amp[i] >= 0.01 * amax) kept.push_back({r.modes[i].frequency_hz, r.modes[i].damping_ratio, amp[i]});
+    done_speeds.push_back(v);
+    modes_at.push_back(kept);
+    results.push_back(r);
+  }
+  // flutter: the lowest pair of speeds where a mode (followed by its frequency, within 20 %)
+  // goes from damped to growing
+  std::optional<std::size_t> cross;
+  Found fa{}, fb{};
+  for (std::size_t i = 1; i < done_speeds.size() && !cross; ++i)
+    for (const Found& b : modes_at[i]) {
+      if (!(b.z < 0)) continue;
+      const Found* a = nullptr;
+      for (const Found& m : modes_at[i - 1])
+        if (std::fabs(m.f - b.f) <= 0.2 * b.f && (!a || std::fabs(m.f - b.f) < std::fabs(a->f - b.f))) a = &m;
+      if (a && a->z >= 0 && (!cross || b.z < fb.z)) {
+        cross = i;
+        fa = *a;
+        fb = b;
+      }
+    }
+  // the critical mode of each speed: the one nearest the flutter mode's frequency, or else the
+  // least damped
+  std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical\n";
+  struct Crit { double v, f, z; };
+  std::vector<Crit> crit;
+  for (std::size_t s_i = 0; s_i < done_speeds.size(); ++s_i) {
+    const auto& r = results[s_i];
     int pick = -1;
+    for (std::size_t i = 0; i < r.modes.size(); ++i) {
+      bool kept = false;
+      for (const Found& k : modes_at[s_i]) kept |= k.f == r.modes[i].frequency_hz;
+      if (!kept) continue;
+      const auto better = [&](std::size_t cand, int cur) {
+        if (cur < 0) return true;
+        const auto& A = r.modes[cand];
+        const auto& B = r.modes[static_cast<std::size_t>(cur)];
+        if (cross) return std::fabs(A.frequency_hz - fb.f) < std::fabs(B.frequency_hz - fb.f);
+        return A.damping_ratio < B.damping_ratio;
+      };
+      if (better(i, pick)) pick = static_cast<int>(i);
+    }
     for (std::size_t i = 0; i < r.modes.size(); ++i)
-      if (amp[i] >= 0.01 * amax && (pick < 0 || r.modes[i].damping_ratio < r.modes[static_cast<std::size_t>(pick)].damping_ratio))
-        pick = static_cast<int>(i);
-    for (std::size_t i = 0; i < r.modes.size(); ++i)
-      csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{:.6g},{}\n", v, i + 1, r.modes[i].frequency_hz,
+      csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{:.6g},{}\n", done_speeds[s_i], i + 1, r.modes[i].frequency_hz,
                          r.modes[i].damping_ratio, r.modes[i].amplitude[0], r.fit_residual, int(i) == pick ? 1 : 0);
-    if (pick >= 0) crit.push_back({v, r.modes[static_cast<std::size_t>(pick)].frequency_hz, r.modes[static_cast<std::size_t>(pick)].damping_ratio});
+    if (pick >= 0)
+      crit.push_back({done_speeds[s_i], r.modes[static_cast<std::size_t>(pick)].frequency_hz,
+                      r.modes[static_cast<std::size_t>(pick)].damping_ratio});
   }
   output::write_file_atomic(dir / "sweep.csv", csv);
 
   nlohmann::json fl;
-  std::optional<std::size_t> cross;
-  for (std::size_t i = 1; i < crit.size(); ++i)
-    if (crit[i - 1].z >= 0 && crit[i].z < 0) {
-      cross = i;
-      break;
-    }
   if (cross) {
-    const Crit &a = crit[*cross - 1], &b = crit[*cross];
-    const double w = a.z / (a.z - b.z);
-    fl["flutter_speed_mps"] = a.v + w * (b.v - a.v);
-    fl["flutter_frequency_hz"] = a.f + w * (b.f - a.f);
-    fl["bracket"] = {a.v, b.v};
-    fl["mode"] = fmt::format("the critical mode, {:.3f} Hz at {} m/s and {:.3f} Hz at {} m/s", a.f, a.v, b.f, b.v);
+    const double va = done_speeds[*cross - 1], vb = done_speeds[*cross];
+    const double w = fa.z / (fa.z - fb.z);
+    fl["flutter_speed_mps"] = va + w * (vb - va);
+    fl["flutter_frequency_hz"] = fa.f + w * (fb.f - fa.f);
+    fl["bracket"] = {va, vb};
+    fl["mode"] = fmt::format("{:.3f} Hz (damping ratio {:.5f}) at {} m/s -> {:.3f} Hz ({:.5f}) at {} m/s", fa.f, fa.z,
+                             va, fb.f, fb.z, vb);
   } else {
     fl["flutter_speed_mps"] = nullptr;
     fl["flutter_frequency_hz"] = nullptr;
     fl["reason"] = crit.empty() ? std::string("no speed gave a usable history")
                    : crit.front().z < 0 ? fmt::format("already unstable at the lowest speed, {} m/s", crit.front().v)
-                                        : fmt::format("the critical mode stays damped up to {} m/s", crit.back().v);
+                                        : fmt::format("no mode's damping turns negative up to {} m/s", crit.back().v);
   }
   fl["critical"] = nlohmann::json::array();
   for (const auto& k : crit) fl["critical"].push_back({{"speed_mps", k.v}, {"frequency_hz", k.f}, {"damping_ratio", k.z}});

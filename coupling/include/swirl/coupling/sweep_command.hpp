@@ -5,11 +5,13 @@
 // N at once) and folder OUT/speed_<V>; a speed whose folder already holds a completed run is not
 // run again; a failed speed is reported and the others go on (exit 1 at the end if any failed).
 // Then the matrix pencil reads the monitored channels (sweep.monitor) of each history after
-// sweep.t_start; the critical mode of a speed is the least damped mode within sweep.band (default
-// 0.5 Hz .. 80 % of Nyquist) whose amplitude is at least 1 % of the largest (a smaller one is
-// noise, not a mode). Writes sweep.csv (every mode of every speed, the critical one flagged) and
-// flutter.json: the speed where the critical mode's damping ratio crosses zero, by linear
-// interpolation between the two speeds that bracket it, or null with the reason.
+// sweep.t_start, within sweep.band (default 0.5 Hz .. 80 % of Nyquist); modes below 1 % of the
+// largest amplitude are noise, not modes. Flutter: the lowest pair of speeds where a mode,
+// followed by its frequency (within 20 %), goes from damped to growing; its speed and frequency
+// by linear interpolation of the damping ratio to zero. The critical mode of each speed is the
+// one nearest the flutter mode's frequency (without flutter: the least damped). Writes sweep.csv
+// (every mode of every speed, the critical one flagged) and flutter.json (null with the reason
+// when no mode crosses).
 #include <string>
 #include <vector>
 
