@@ -162,3 +162,23 @@ TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regr
     CHECK(r.err.find(b.message) != std::string::npos);
   }
 }
+
+TEST_CASE("every example validates, and swirl bench prints its figures", "[regression]") {
+  const fs::path work = scratch("examples");
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(SWIRL_SOURCE_DIR) / "examples")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    const Output r = run_swirl("check " + quote(e.path().string()), work);
+    INFO(e.path().filename().string() << ": " << r.err);
+    CHECK(r.code == 0);
+  }
+  std::printf("%d examples validate\n", n);
+  CHECK(n >= 4);
+  const Output b = run_swirl("bench --json", work);
+  INFO(b.err);
+  REQUIRE(b.code == 0);
+  const auto j = nlohmann::json::parse(b.out);
+  CHECK(j["structure_stepping"]["cpu_s_per_simulated_s"].get<double>() > 0);
+  CHECK(j["matrix_pencil"]["modes_found"].get<int>() == 2);
+}
