@@ -3,6 +3,7 @@
 add_library(swirl_aero
   src/airfoil.cpp
   src/induced.cpp
+  src/lifting_line.cpp
   src/polar.cpp
   src/rotor.cpp
   src/uvlm.cpp

@@ -32,6 +32,7 @@ function(swirl_test name)
 endfunction()
 
 swirl_test(test_aero SOURCES test_airfoil.cpp test_polar.cpp LIBS swirl_aero TIERS unit validation)
+swirl_test(test_lifting_line SOURCES test_lifting_line.cpp LIBS swirl_aero TIERS unit validation)
 swirl_test(test_rotor SOURCES test_rotor.cpp LIBS swirl_aero TIERS unit validation)
 swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody TIERS unit regression validation)
 swirl_test(test_structure_case SOURCES test_structure_case.cpp LIBS swirl_coupling TIERS regression validation)

@@ -1,7 +1,7 @@
 // Vortex lattice, particle wake and induced-velocity kernels: closed forms, the scalar twin,
 // equivalent paths and the validation cases A2, A4, A6 of VALIDATION.md. (A1 is a lifting-line
-// case: the converged lattice gives the lifting-surface value 4.807 /rad on the elliptic AR 8
-// wing, 4.4 % below lifting-line theory's 5.027; it waits for the lifting-line element.)
+// case, in test_lifting_line.cpp: the converged lattice gives the lifting-surface value
+// 4.807 /rad on the elliptic AR 8 wing, 4.4 % below lifting-line theory's 5.027.)
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
 #include "swirl/aero/uvlm.hpp"
