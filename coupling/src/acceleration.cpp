@@ -50,19 +50,35 @@ Eigen::VectorXd Accelerator::next(const Eigen::VectorXd& x, const Eigen::VectorX
     if (V_.empty()) {
       out = x + omega0_ * r;
     } else {
-      // least squares with filtering of nearly dependent columns
+      // at most n - 1 columns (the oldest go first), then least squares with filtering of
+      // nearly dependent columns
+      while (static_cast<Eigen::Index>(V_.size()) >= r.size()) {
+        V_.pop_back();
+        W_.pop_back();
+        owner_.pop_back();
+      }
       while (true) {
         const Eigen::Index n = r.size(), m = static_cast<Eigen::Index>(V_.size());
+        if (m == 0) {
+          out = x + omega0_ * r;
+          break;
+        }
         Eigen::MatrixXd V(n, m);
         for (Eigen::Index j = 0; j < m; ++j) V.col(j) = V_[static_cast<std::size_t>(j)];
         Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
         const Eigen::MatrixXd R = qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
         double rmax = 0;
         for (Eigen::Index j = 0; j < m; ++j) rmax = std::max(rmax, std::abs(R(j, j)));
+        if (!(rmax > 0.0)) {  // no information in the columns: start them afresh
+          V_.clear();
+          W_.clear();
+          owner_.clear();
+          continue;
+        }
         Eigen::Index drop = -1;
         for (Eigen::Index j = 0; j < m; ++j)
           if (std::abs(R(j, j)) < 1e-10 * rmax) drop = j;
-        if (drop >= 0 && m > 1) {
+        if (drop >= 0) {
           V_.erase(V_.begin() + drop);
           W_.erase(W_.begin() + drop);
           owner_.erase(owner_.begin() + drop);

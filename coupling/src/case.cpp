@@ -115,8 +115,9 @@ public:
         c_.where_[sub] = kloc;
         c_.given_[sub] = true;
         value(*opt, child, sub, kloc);
-      } else if (found && opt->kind != Kind::Section) {
-        fail(where(sub, key_node), sub, "has no value");
+      } else if (found) {
+        fail(where(sub, key_node), sub,
+             opt->kind == Kind::Section ? "has no value (give its keys, or leave the section out)" : "has no value");
       } else if (opt->required) {
         fail(loc, sub, fmt::format("missing (required{}: {})",
                                    path.empty() ? "" : " in '" + path + "'", opt->meaning));
@@ -217,6 +218,7 @@ public:
         double x = 0;
         if (!parse_real(s, x))
           fail(loc, path, fmt::format("must be a number or one of: {}; got '{}'", join(o.choices), s));
+        if (!std::isfinite(x)) fail(loc, path, fmt::format("must be a finite number, got '{}'", s));
         c_.values_[path] = ranged(o, x, path, loc);
         return;
       }

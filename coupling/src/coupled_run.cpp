@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -144,12 +145,13 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     PylonRef pr;
     pr.hub = structure_model->marker("hub" + std::to_string(i));
+    // the pylon hangs from segment floor(y / l) (as the structure attaches it), whose frame is
+    // node marker segment + 1
     const double y = c.real(fmt::format("propellers.{}.span_fraction", i)) * c.real("wing.semi_span");
-    int best = 0;
-    for (int k = 0; k <= ne; ++k)
-      if (std::fabs(rest[static_cast<std::size_t>(k)].p.y() - y) < std::fabs(rest[static_cast<std::size_t>(best)].p.y() - y)) best = k;
-    pr.node = best;
-    pr.R0 = rest[static_cast<std::size_t>(best)].R.transpose() * structure.marker(pr.hub).R_GM;
+    const double l = c.real("wing.semi_span") / ne;
+    const int seg = std::clamp(static_cast<int>(std::floor(y / l + 1e-9)), 0, ne - 1);
+    pr.node = seg + 1;
+    pr.R0 = rest[static_cast<std::size_t>(pr.node)].R.transpose() * structure.marker(pr.hub).R_GM;
     pylons.push_back(pr);
   }
 
@@ -221,7 +223,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
       in.collective = collective[i];
       loads[i] = aero::step_rotor(rotors[i], out[i], in, dt);
       if (!loads[i].force_G.allFinite() || !loads[i].moment_G.allFinite())
-        throw RunError(fmt::format("the loads of propeller {} became non-finite at t = {} s", i, out[i].time));
+        throw aero::NonFiniteError(fmt::format("the loads of propeller {} became non-finite", i));
     }
   };
   auto add_rotor = [&](std::vector<multibody::MarkerLoad>& loads, const std::vector<aero::RotorLoads>& a,
@@ -374,7 +376,13 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
       }
       t_aero += since(ta);
       loads_new = node_loads(aero_state, f_guess, t1);
-      rotor_step(rotor_chk, f_guess, rotor_trial, rotor_new);
+      try {
+        rotor_step(rotor_chk, f_guess, rotor_trial, rotor_new);
+      } catch (const aero::NonFiniteError& e) {
+        write_all(aero_chk, "stopped: non-finite propeller loads", n);
+        throw RunError(fmt::format("{} at step {} (t = {} s, coupling iteration {}); the output of the last good "
+                                   "step is in {}", e.what(), n + 1, t1, it, dir.string()));
+      }
       std::vector<multibody::MarkerLoad> step_loads = average(loads_now, loads_new);
       add_rotor(step_loads, rotor_now, rotor_new);
       structure.restore(struct_chk);

@@ -294,7 +294,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
   const Linear L = linearise(c, a);
   const double rho = c.real("flow.density");
   double lift_slope = 2.0 * kPi;
-  if (a.finite_span && c.has("wing")) {
+  if (a.finite_span && !L.wing.strips.empty()) {
     // full-span aspect ratio of the planform the half wing stands for
     const double s = c.real("wing.semi_span"), chord = c.real("wing.chord");
     const double AR = c.text("wing.root") == "symmetry" ? 2.0 * s / chord : s / chord;

@@ -17,6 +17,9 @@
 #include <map>
 #include <optional>
 
+#include <cerrno>
+#include <csignal>
+
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -56,16 +59,16 @@ pid_t launch(const SweepSettings& s, double speed, const fs::path& dir) {
   args.push_back(dir.string());
   args.push_back("-q");
   fs::create_directories(dir);
+  const std::string log = (dir / "swirl.log").string();
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
   const pid_t pid = fork();
   if (pid < 0) throw RunError("sweep: cannot start a process");
   if (pid == 0) {
     // the child's messages go to the speed's own log
-    const std::string log = (dir / "swirl.log").string();
     FILE* f = std::freopen(log.c_str(), "w", stderr);
     (void)f;
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
     execv("/proc/self/exe", argv.data());
     std::_Exit(127);
   }
@@ -83,7 +86,13 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   std::vector<std::string> cols;
   for (const auto& m : c.texts("sweep.monitor")) cols.push_back(column_of(m));
   const fs::path dir = c.text("output.dir");
-  auto folder = [&](double v) { return dir / fmt::format("speed_{:g}", v); };
+  auto folder = [&](double v) { return dir / fmt::format("speed_{}", v); };  // shortest exact form
+  // the matrix pencil's window must lie inside every run
+  {
+    const double T = c.has("time.steps") ? c.real("time.dt") * double(c.integer("time.steps")) : c.real("time.duration");
+    if (!(c.real("sweep.t_start") < T))
+      c.fail("sweep.t_start", fmt::format("must be less than the simulated time, {} s", T));
+  }
 
   // --- the runs
   std::map<pid_t, double> running;
@@ -98,17 +107,29 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
         continue;
       }
       if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s started\n", v);
-      running[launch(s, v, folder(v))] = v;
+      try {
+        running[launch(s, v, folder(v))] = v;
+      } catch (...) {
+        for (const auto& [p, sp] : running) kill(p, SIGTERM);
+        for (const auto& [p, sp] : running) waitpid(p, nullptr, 0);
+        throw;
+      }
     }
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) throw RunError("sweep: waiting for a run failed");
+    pid_t pid = -1;
+    do {
+      pid = waitpid(-1, &status, 0);
+    } while (pid < 0 && errno == EINTR);
+    if (pid < 0) {
+      for (const auto& [p, v] : running) kill(p, SIGTERM);
+      throw RunError("sweep: waiting for a run failed");
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     const double v = it->second;
     running.erase(it);
-    exit_code[v] = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    exit_code[v] = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
     if (!s.quiet) {
       if (exit_code[v] == 0)
         std::cerr << fmt::format("sweep: {} m/s done\n", v);
@@ -130,12 +151,13 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
       continue;
     }
     const std::string hist = (folder(v) / "history.csv").string();
+    try {
     const TimeHistory h = read_csv(hist);
     const int tcol = h.column("time_s", hist);
     Eigen::Index first = 0;
     while (first < h.data.rows() && h.data(first, tcol) < c.real("sweep.t_start") - 1e-12) ++first;
     const Eigen::Index n = h.data.rows() - first;
-    if (n < 16) c.fail("sweep.t_start", fmt::format("leaves {} samples of the {} m/s run; at least 16 are needed", n, v));
+    if (n < 16) throw InputError(fmt::format("sweep.t_start leaves {} samples of the run; at least 16 are needed", n));
     Eigen::MatrixXd y(n, static_cast<Eigen::Index>(cols.size()));
     for (std::size_t k = 0; k < cols.size(); ++k)
       y.col(static_cast<Eigen::Index>(k)) = h.data.col(h.column(cols[k], hist)).segment(first, n);
@@ -162,6 +184,10 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
     done_speeds.push_back(v);
     modes_at.push_back(kept);
     results.push_back(r);
+    } catch (const std::exception& e) {  // a history the matrix pencil cannot read
+      failed.push_back({{"speed_mps", v}, {"error", e.what()}});
+      if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s: the matrix pencil failed: {}\n", v, e.what());
+    }
   }
   // flutter: the lowest pair of speeds where a mode (followed by its frequency, within 20 %)
   // goes from damped to growing
