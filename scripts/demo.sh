@@ -6,7 +6,12 @@
 #      and the v-g / v-f plots;
 #   3. the standalone propeller's windmilling trim (blade elements with Pitt-Peters inflow) and its
 #      whirl-stability map (required pylon stiffness);
-#   4. the matrix pencil on a noisy wing-tip response, the way a sweep reads its histories.
+#   4. the matrix pencil on a noisy wing-tip response, the way a sweep reads its histories;
+#   5. the time-domain flutter sweep of the seed system at 100-140 m/s with the propeller by
+#      blade elements and Pitt-Peters inflow (interaction: hybrid, windmilling trim at every
+#      speed), on a coarse vortex lattice (12 x 6, dt 2 ms, 1.2 s per speed: about 4 minutes on
+#      two cores; the example's own panel mesh and fully coupled interaction come later), with
+#      the v-g / v-f plot beside the p-k curves.
 # Outputs go to out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -54,3 +59,13 @@ echo
 echo "== swirl mpe $out/response.csv --column tip_heave_m --column tip_pitch_rad"
 echo "   (reference: 8.5 Hz at zeta 0.012, 13.8 Hz at zeta 0.020)"
 "$swirl" mpe "$out/response.csv" --column tip_heave_m --column tip_pitch_rad
+
+echo
+echo "== swirl sweep examples/wing_propeller.yaml -j 2 (hybrid, windmilling, coarse lattice; a few minutes)"
+"$swirl" sweep examples/wing_propeller.yaml -j 2 -q --out "$out/sweep_hybrid" \
+  --set interaction=hybrid --set wing.aero_mesh.model=vortex_lattice \
+  --set wing.aero_mesh.spanwise=12 --set wing.aero_mesh.chordwise=6 \
+  --set time.dt=0.002 --set time.duration=1.2 --set "sweep.speeds=[100, 110, 120, 130, 140]" \
+  --set "sweep.monitor=[tip_heave, tip_pitch, pylon_pitch, pylon_yaw]"
+"$swirl" pk examples/wing_propeller.yaml --speeds 100:140:2 --set interaction=hybrid -q --out "$out/pk_hybrid" > /dev/null
+python3 scripts/plot_sweep.py "$out/sweep_hybrid" --pk "$out/pk_hybrid/pk.csv"
