@@ -153,3 +153,41 @@ TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]"
     CHECK(!fs::exists(work / "out" / "pk.json"));
   }
 }
+
+TEST_CASE("identified propeller derivatives agree in sign and within 25 % with the quasi-steady ones at low k", "[validation]") {
+  const fs::path work = scratch("derivatives");
+  const Output r = run_swirl("derivatives " + quote(kExamples + "propeller_whirl.yaml") + " --k 0.05:0.05:1 --out " +
+                                 quote((work / "out").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream in(work / "out" / "derivatives.csv");
+  std::string line;
+  std::getline(in, line);
+  struct Row { std::string motion, load; double k, c, qk, qc; };
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<std::string> f;
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    rows.push_back({f[2], f[3], std::stod(f[4]), std::stod(f[5]), std::stod(f[7]), std::stod(f[8])});
+  }
+  REQUIRE(rows.size() == 16);
+  double kmax = 0, cmax = 0;
+  for (const auto& w : rows) {
+    kmax = std::max(kmax, std::fabs(w.qk));
+    cmax = std::max(cmax, std::fabs(w.qc));
+  }
+  int compared = 0;
+  for (const auto& w : rows)
+    for (int part = 0; part < 2; ++part) {
+      const double id = part ? w.c : w.k, qs = part ? w.qc : w.qk, big = part ? cmax : kmax;
+      if (std::fabs(qs) < 0.01 * big) continue;  // zero by symmetry in the quasi-steady model
+      ++compared;
+      std::printf("  %s from %-5s: identified %12.4f, quasi-steady %12.4f (%+.1f %%)\n", w.load.c_str(), w.motion.c_str(),
+                  id, qs, 100 * (id / qs - 1));
+      CHECK(id * qs > 0);
+      CHECK(std::fabs(id / qs - 1) <= 0.25);
+    }
+  std::printf("%d derivatives compared at k = 0.05 (limit: same sign, 25 %%)\n", compared);
+  CHECK(compared >= 12);
+}

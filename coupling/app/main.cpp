@@ -6,6 +6,7 @@
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/coupled_run.hpp"
+#include "swirl/coupling/derivatives_command.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/modes_command.hpp"
@@ -203,6 +204,11 @@ int run(int argc, char** argv) {
   pk_cmd->add_flag("--wing-alone", pk.wing_alone, "leave the propellers out (mass and aerodynamics)");
   pk_cmd->add_flag("--whirl-map", pk.whirl_map, "pylon stiffness for neutral whirl stability -> whirl_map.csv");
   pk_cmd->add_option("--ratios", pk.ratios, "A:B:STEP yaw/pitch stiffness ratios for --whirl-map (default 0.2:2.0:0.1)");
+  CaseArgs der_a;
+  auto* der_cmd = app.add_subcommand("derivatives", "propeller whirl derivatives identified by forced harmonic motion -> derivatives.csv");
+  der_a.attach(der_cmd);
+  std::string der_k = "0.05:0.45:0.2";
+  der_cmd->add_option("--k", der_k, "A:B:STEP reduced frequencies w R / U (default 0.05:0.45:0.2)");
   auto* check_cmd = app.add_subcommand("check", "validate a case file and print the resolved case (JSON)");
   check_a.attach(check_cmd);
 
@@ -255,6 +261,10 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (*bench_cmd) return swirl::app::run_bench(bench_json, bench_case);
+  if (*der_cmd) {
+    const auto c = der_a.load();
+    return swirl::coupling::run_derivatives(c, der_k, command_line);
+  }
   if (*run_cmd) {
     const auto c = run_a.load();
     if (c.has("wing.structure")) {

@@ -1,0 +1,25 @@
+#pragma once
+// `swirl derivatives CASE [--k A:B:STEP]`: whirl-flutter derivatives of the first propeller,
+// identified from the mid-fidelity rotor model by forced harmonic motion, the way the seed's
+// toolchain obtained them from its solver.
+//
+// The rotor: blade elements with Pitt-Peters dynamic inflow (aero/rotor.hpp), trimmed for the
+// case's condition at the case speed, loads averaged over the azimuth (no blade-passage ripple).
+// For each reduced frequency k = w R / U and each hub motion x_m in [y_h, z_h, theta_y, theta_z]
+// (amplitude 1e-3 m or 0.5 deg), the hub moves as x_m = A sin(w t) for 4 settling and 4
+// measured periods; every hub load f in [F_y, F_z, M_y, M_z] (global axes, moments about the hub
+// centre) is fitted over the measured periods by least squares as
+//   f = f0 + A (K_fm sin(w t) + w C_fm cos(w t)),
+// so f = K x + C x' as in the quasi-steady model (propeller_derivatives.hpp), which is written
+// beside it. Writes derivatives.csv and run.json.
+#include <string>
+
+namespace swirl::caseio {
+class Case;
+}
+
+namespace swirl::coupling {
+
+int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line);
+
+}  // namespace swirl::coupling

@@ -1,0 +1,138 @@
+#include "swirl/coupling/derivatives_command.hpp"
+
+#include "swirl/aero/rotor.hpp"
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/output.hpp"
+#include "swirl/coupling/propeller_derivatives.hpp"
+#include "swirl/coupling/ranges.hpp"
+#include "swirl/coupling/trim_command.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+namespace swirl::coupling {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+// The quasi-steady derivatives of the same propeller (coupling/propeller_derivatives.cpp).
+flutter::PropellerDerivatives quasi_steady(const aero::Rotor& r, double collective, double rho, double U, double omega) {
+  flutter::PropellerGeometry g;
+  g.blades = r.blades();
+  g.radius = r.radius();
+  g.hub_radius = r.hub_radius();
+  for (std::size_t i = 0; i < r.r().size(); ++i) {
+    g.r_over_R.push_back(r.r()[i] / r.radius());
+    g.chord.push_back(r.chord()[i]);
+    g.pitch_rad.push_back(r.pitch(i, collective));
+  }
+  g.rotation_sign = r.sense();
+  return flutter::propeller_derivatives(g, rho, U, omega);
+}
+
+}  // namespace
+
+int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (c.count("propellers") == 0) c.fail("propellers", "swirl derivatives needs a propeller");
+  const double U = c.real("flow.speed"), rho = c.real("flow.density");
+  if (!(U > 0)) c.fail("flow.speed", "derivatives need a freestream speed > 0");
+  const double omega = c.real("propellers.0.rpm") * 2 * kPi / 60.0;
+  if (!(omega > 0)) c.fail("propellers.0.rpm", "derivatives need a spinning rotor (rpm > 0)");
+  const std::vector<double> ks = parse_range(k_range, "--k", "reduced frequency w R / U", true);
+  if (ks.front() <= 0) throw InputError(fmt::format("--k {}: reduced frequencies must be > 0", k_range));
+
+  const aero::Rotor rotor = rotor_from_case(c, 0);
+  aero::RotorState settled;
+  const double collective = trimmed_collective(c, 0, rotor, settled);
+  const flutter::PropellerDerivatives qs = quasi_steady(rotor, collective, rho, U, omega);
+  aero::RotorOptions ro;
+  ro.sampling = aero::BladeSampling::revolution_average;
+  ro.azimuths = 36;
+
+  const char* motion[4] = {"y_hub", "z_hub", "pitch", "yaw"};
+  const char* load[4] = {"F_y", "F_z", "M_y", "M_z"};
+  const char* units_k[4][4] = {{"N/m", "N/m", "N/rad", "N/rad"}, {"N/m", "N/m", "N/rad", "N/rad"},
+                               {"N m/m", "N m/m", "N m/rad", "N m/rad"}, {"N m/m", "N m/m", "N m/rad", "N m/rad"}};
+  std::string csv = "reduced_frequency,frequency_hz,motion,load,stiffness,damping,stiffness_unit,"
+                    "quasi_steady_stiffness,quasi_steady_damping\n";
+  nlohmann::json j = nlohmann::json::array();
+  for (double k : ks) {
+    const double w = k * U / rotor.radius(), T = 2 * kPi / w;
+    const int per_period = std::max(200, static_cast<int>(std::ceil(T / 5e-4)));
+    const double dt = T / per_period;
+    Eigen::Matrix4d K = Eigen::Matrix4d::Zero(), C = Eigen::Matrix4d::Zero();
+    for (int m = 0; m < 4; ++m) {
+      const double A = m < 2 ? 1e-3 : 0.5 * kPi / 180.0;
+      aero::RotorState st = settled;
+      // least squares of f = f0 + a sin + b cos over the measured periods
+      Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+      Eigen::Matrix<double, 3, 4> B = Eigen::Matrix<double, 3, 4>::Zero();
+      for (int n = 0; n < 8 * per_period; ++n) {
+        const double t = (n + 0.5) * dt;  // the inputs are held over the step: its mid-point
+        const double x = A * std::sin(w * t), xd = A * w * std::cos(w * t);
+        aero::RotorInputs in;
+        in.freestream_G = Eigen::Vector3d(U, 0, 0);
+        in.omega = omega;
+        in.density = rho;
+        in.collective = collective;
+        if (m == 0) in.hub_velocity_H = Eigen::Vector3d(0, xd, 0);
+        if (m == 1) in.hub_velocity_H = Eigen::Vector3d(0, 0, xd);
+        if (m == 2) {
+          in.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitY()).toRotationMatrix();
+          in.hub_angular_velocity_H = Eigen::Vector3d(0, xd, 0);
+        }
+        if (m == 3) {
+          in.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          in.hub_angular_velocity_H = Eigen::Vector3d(0, 0, xd);
+        }
+        in.hub_velocity_H = in.R_GH.transpose() * in.hub_velocity_H;
+        const aero::RotorLoads L = aero::step_rotor(rotor, st, in, dt, ro);
+        if (n < 4 * per_period) continue;
+        const double te = (n + 1) * dt;  // the loads are at the end of the step
+        const double xe = A * std::sin(w * te);
+        (void)xe;
+        const Eigen::Vector3d phi(1.0, std::sin(w * te), std::cos(w * te));
+        const Eigen::Vector4d f(L.force_G.y(), L.force_G.z(), L.moment_G.y(), L.moment_G.z());
+        if (!f.allFinite()) throw RunError(fmt::format("derivatives: non-finite rotor loads at k = {}", k));
+        N += phi * phi.transpose();
+        B += phi * f.transpose();
+      }
+      const Eigen::Matrix<double, 3, 4> sol = N.ldlt().solve(B);
+      for (int l = 0; l < 4; ++l) {
+        K(l, m) = sol(1, l) / A;
+        C(l, m) = sol(2, l) / (A * w);
+      }
+    }
+    nlohmann::json jk;
+    jk["reduced_frequency"] = k;
+    for (int l = 0; l < 4; ++l)
+      for (int m = 0; m < 4; ++m) {
+        csv += fmt::format("{:.6g},{:.6g},{},{},{:.8g},{:.8g},{},{:.8g},{:.8g}\n", k, w / (2 * kPi), motion[m], load[l],
+                           K(l, m), C(l, m), units_k[l][m], qs.K(l, m), qs.C(l, m));
+        jk["stiffness"].push_back(K(l, m));
+        jk["damping"].push_back(C(l, m));
+      }
+    j.push_back(jk);
+    fmt::print("k = {:.3f}: dM_y/dtheta_z {:.1f} N m/rad (quasi-steady {:.1f}), dF_z/dtheta_y {:.1f} N/rad ({:.1f}), "
+               "dM_y/dtheta_y' {:.2f} N m s/rad ({:.2f})\n", k, K(2, 3), qs.K(2, 3), K(1, 2), qs.K(1, 2), C(2, 2), qs.C(2, 2));
+  }
+  const std::filesystem::path dir = c.text("output.dir");
+  output::write_file_atomic(dir / "derivatives.csv", csv);
+  output::RunInfo info;
+  info.command_line = command_line;
+  info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  info.extra["derivatives"] = {{"collective_deg", collective * 180 / kPi}, {"rows_columns", "[F_y, F_z, M_y, M_z] x [y_h, z_h, theta_y, theta_z]"}, {"by_k", j}};
+  output::write_run_json(dir, c, info);
+  return 0;
+}
+
+}  // namespace swirl::coupling
