@@ -145,6 +145,12 @@ TEST_CASE("swirl trim: windmilling and thrusting collectives of the seed propell
   const Output r = run_swirl("trim " + file + " --set interaction=fully_coupled --out " + quote((work / "fc").string()), work);
   CHECK(r.code == 2);
   CHECK(r.err.find("fully_coupled") != std::string::npos);
+  const Output far = run_swirl("trim " + file + " --set trim.condition=thrusting --set trim.thrust=1e6 --out " +
+                                   quote((work / "far").string()), work);
+  std::printf("unreachable thrust -> exit %d: %s", far.code, far.err.c_str());
+  CHECK(far.code == 2);
+  CHECK(far.err.find("key 'trim.thrust'") != std::string::npos);
+  CHECK(!fs::exists(work / "far" / "trim.json"));
   const Output none = run_swirl("trim " + file + " --set trim.condition=none --set propellers.0.collective=30 --out " +
                                     quote((work / "none").string()), work);
   CHECK(none.code == 2);

@@ -37,6 +37,26 @@ std::shared_ptr<const aero::Polar> polar_for(const caseio::Case& c, const std::s
   }
 }
 
+// A thrust the blade elements cannot give is bad input: the largest steady BEM thrust over the
+// collectives from the inflow angle at 0.75 R to 30 deg above it (past stall of the shipped
+// polar) is compared with the target before any trim starts.
+void check_thrust_reachable(const caseio::Case& c, const aero::Rotor& rotor, double U, double omega, double rho) {
+  if (c.text("trim.condition") != "thrusting") return;
+  const double phi = std::atan2(U, omega * 0.75 * rotor.radius());
+  double tmax = -1e300;
+  for (int k = 0; k <= 30; ++k) {
+    try {
+      tmax = std::max(tmax, aero::solve_bem(rotor, U, omega, rho, phi + k * std::numbers::pi / 180.0).thrust);
+    } catch (const std::runtime_error&) {
+      // outside the momentum region at this collective: no thrust figure there
+    }
+  }
+  if (tmax < c.real("trim.thrust"))
+    c.fail("trim.thrust", fmt::format("{} N is out of reach at {} m/s and {} rpm: the blade elements give at most "
+                                      "{:.0f} N (steady BEM, collectives up to 30 deg above the inflow angle)",
+                                      c.real("trim.thrust"), U, omega * 60 / (2 * std::numbers::pi), tmax));
+}
+
 }  // namespace
 
 aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
@@ -81,6 +101,7 @@ double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Roto
     target.kind = aero::TrimTarget::Kind::thrust;
     target.thrust = c.real("trim.thrust");
   }
+  check_thrust_reachable(c, rotor, U, omega, rho);
   try {
     in.collective = aero::trim_collective_bem(rotor, U, omega, rho, target).collective;
     return aero::trim_collective(rotor, state, in, target).collective;
@@ -113,6 +134,7 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
     const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
     if (!(omega > 0)) c.fail(fmt::format("propellers.{}.rpm", i), "trim needs a spinning rotor");
     aero::TrimResult bem, pp;
+    check_thrust_reachable(c, rotor, U, omega, rho);
     try {
       bem = aero::trim_collective_bem(rotor, U, omega, rho, target);
       aero::RotorState st;
