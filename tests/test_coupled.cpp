@@ -23,6 +23,10 @@ wing:
   aero_mesh: {model: vortex_lattice, spanwise: 6, chordwise: 3, spacing: cosine, chordwise_spacing: uniform}
 )";
 const char* kWake = "wake: {panel_rows: 2}\n";
+// a light flexible beam under kWing: tip heave of centimetres to decimetres
+const char* kLightBeam =
+    "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
+    "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n";
 
 std::vector<std::vector<double>> read_rows(const fs::path& f, std::vector<std::string>& names) {
   std::ifstream in(f);
@@ -82,9 +86,7 @@ TEST_CASE("a coupled run on a nearly rigid beam equals the aero-only run", "[reg
 
 TEST_CASE("strong coupling: every acceleration converges; IQN-ILS needs the fewest iterations", "[regression]") {
   const fs::path work = scratch("coupled_acc");
-  const std::string flexible = std::string(kWing) +
-      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
-      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+  const std::string flexible = std::string(kWing) + kLightBeam +
       "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n" + kWake;
   double mean[3] = {0, 0, 0};
   const char* schemes[3] = {"constant", "aitken", "iqn-ils"};
@@ -110,9 +112,7 @@ TEST_CASE("strong coupling: every acceleration converges; IQN-ILS needs the fewe
 
 TEST_CASE("a step that does not converge stops the run with exit 1 and keeps the good output", "[regression]") {
   const fs::path work = scratch("coupled_fail");
-  const std::string flexible = std::string(kWing) +
-      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
-      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+  const std::string flexible = std::string(kWing) + kLightBeam +
       "coupling: {tolerance: 1.0e-12, max_iterations: 1, acceleration: constant}\n" + kWake;
   const Output r = run_case(work, "fail", flexible);
   std::printf("non-converging coupling -> exit %d: %s", r.code, r.err.c_str());
@@ -189,9 +189,7 @@ TEST_CASE("hybrid: the coupled run trims and flies the propeller by blade elemen
 
 TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, flutter.json", "[regression]") {
   const fs::path work = scratch("sweep");
-  const std::string text = std::string(kWing) +
-      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
-      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+  const std::string text = std::string(kWing) + kLightBeam +
       "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
       "sweep: {speeds: [10, 15, 20], monitor: [tip_heave, tip_pitch], t_start: 0.05}\n" + kWake;
   const fs::path file = work / "light.yaml";
@@ -216,9 +214,7 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   CHECK(again.code == 0);
   CHECK(again.err.find("already done") != std::string::npos);
   // a sweep needs an excitation
-  std::ofstream(work / "noexc.yaml") << std::string(kWing) +
-      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.42, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
-      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+  std::ofstream(work / "noexc.yaml") << std::string(kWing) + kLightBeam +
       "sweep: {speeds: [10, 15]}\n";
   const Output bad = run_swirl("sweep " + quote((work / "noexc.yaml").string()) + " --out " + quote((work / "bad").string()), work);
   CHECK(bad.code == 2);

@@ -115,6 +115,14 @@ aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise) 
   return o;
 }
 
+aero::UvlmModel uvlm_model(const caseio::Case& c, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o) {
+  try {
+    return aero::UvlmModel(grid, o);
+  } catch (const aero::GeometryError& e) {
+    c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
+  }
+}
+
 namespace {
 
 std::string csv_num(double x) { return fmt::format("{:.10g}", x); }
@@ -144,13 +152,7 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
     motion.plunge_phase_rad = c.radians("wing.motion.plunge.phase");
   }
 
-  std::optional<aero::UvlmModel> model;
-  try {
-    model.emplace(grid, o);
-  } catch (const aero::GeometryError& e) {
-    c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
-  }
-  const aero::UvlmModel& m = *model;
+  const aero::UvlmModel m = uvlm_model(c, grid, o);
 
   const std::filesystem::path dir = c.text("output.dir");
   const Vec3 eD = o.freestream_G.normalized();

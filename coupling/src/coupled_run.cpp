@@ -99,13 +99,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   const aero::SurfaceGrid grid = wing_grid(c, spec);
   const long steps = step_count(c);
   const aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
-  std::optional<aero::UvlmModel> am;
-  try {
-    am.emplace(grid, o);
-  } catch (const aero::GeometryError& e) {
-    c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
-  }
-  const aero::UvlmModel& aero_model = *am;
+  const aero::UvlmModel aero_model = uvlm_model(c, grid, o);
   const auto structure_model = build_structure(c);
   multibody::Structure structure(*structure_model);
   const int ne = static_cast<int>(c.integer("wing.structure.elements"));

@@ -34,6 +34,8 @@ aero::WingSpec wing_spec(const caseio::Case& c);
 aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec);
 aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise);
 long step_count(const caseio::Case& c);
+/// The lattice model; a geometry it cannot use becomes an InputError naming the key.
+aero::UvlmModel uvlm_model(const caseio::Case& c, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o);
 
 /// Runs the case. Throws InputError (bad geometry, named by key) or RunError.
 int run_aero(const caseio::Case& c, const AeroRunSettings& settings);
