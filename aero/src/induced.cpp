@@ -1,4 +1,5 @@
 #include "swirl/aero/induced.hpp"
+#include "swirl/aero/kernels.hpp"
 #include "swirl/aero/particles.hpp"
 
 #include <Eigen/Dense>
@@ -116,30 +117,22 @@ namespace {
 inline void one_target(const SourceSpan& S, const double P[3], double u[3], double* g) {
   const SegmentSpan& sg = S.segments;
   const std::size_t ns = sg.size();
-  for (std::size_t k = 0; k < ns; ++k) {
-    const double A[3] = {sg.ax[k], sg.ay[k], sg.az[k]};
-    const double B[3] = {sg.bx[k], sg.by[k], sg.bz[k]};
-    segment_velocity(P, A, B, sg.gamma[k], sg.eps, u);
+  if (ns > 0) {
+    kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
+                      sg.bz.data(), sg.gamma.data(), ns, sg.eps, false, P, u, g);
+    if (S.mirror_y)
+      kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
+                        sg.bz.data(), sg.gamma.data(), ns, sg.eps, true, P, u, g);
   }
-  if (S.mirror_y)
-    for (std::size_t k = 0; k < ns; ++k) {
-      const double A[3] = {sg.bx[k], -sg.by[k], sg.bz[k]};
-      const double B[3] = {sg.ax[k], -sg.ay[k], sg.az[k]};
-      segment_velocity(P, A, B, sg.gamma[k], sg.eps, u);
-    }
   const ParticleSpan& pp = S.particles;
   const std::size_t np = pp.size();
-  for (std::size_t k = 0; k < np; ++k) {
-    const double X[3] = {pp.x[k], pp.y[k], pp.z[k]};
-    const double a[3] = {pp.ax[k], pp.ay[k], pp.az[k]};
-    particle_velocity(P, X, a, pp.sigma[k], u, g);
+  if (np > 0) {
+    kernels::particles(pp.x.data(), pp.y.data(), pp.z.data(), pp.ax.data(), pp.ay.data(),
+                       pp.az.data(), pp.sigma.data(), np, false, P, u, g);
+    if (S.mirror_y)
+      kernels::particles(pp.x.data(), pp.y.data(), pp.z.data(), pp.ax.data(), pp.ay.data(),
+                         pp.az.data(), pp.sigma.data(), np, true, P, u, g);
   }
-  if (S.mirror_y)
-    for (std::size_t k = 0; k < np; ++k) {
-      const double X[3] = {pp.x[k], -pp.y[k], pp.z[k]};
-      const double a[3] = {-pp.ax[k], pp.ay[k], -pp.az[k]};
-      particle_velocity(P, X, a, pp.sigma[k], u, g);
-    }
 }
 
 void check_sizes(const TargetSpan& T) {
@@ -174,12 +167,28 @@ void ScalarReferenceEvaluator::evaluate(const SourceSpan& S, const TargetSpan& T
   using V = Eigen::Vector3d;
   check_sizes(T);
   const bool want_grad = !T.gradient.empty();
-  auto seg = [](const V& p, const V& a, const V& b, double gam, double eps) -> V {
+  // u = k(P) c(P), k = Gamma/(4 pi) (r0 . (r1/|r1| - r2/|r2|)) / den, c = r1 x r2:
+  // du/dP_j = c dk/dP_j + k (r0 x e_j), dk/dP_j from the quotient rule.
+  auto seg = [](const V& p, const V& a, const V& b, double gam, double eps, Eigen::Matrix3d* G) -> V {
     const V r0 = b - a, r1 = p - a, r2 = p - b;
     const V c = r1.cross(r2);
     const double den = c.squaredNorm() + eps * eps * r0.squaredNorm();
     if (r1.norm() < tiny || r2.norm() < tiny || den < tiny) return V::Zero();
-    return gam / (4.0 * std::numbers::pi) * r0.dot(r1.normalized() - r2.normalized()) / den * c;
+    const double l1 = r1.norm(), l2 = r2.norm();
+    const double num = r0.dot(r1 / l1 - r2 / l2);
+    const double k = gam / (4.0 * std::numbers::pi) * num / den;
+    if (G) {
+      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d J1 = (I - r1 * r1.transpose() / (l1 * l1)) / l1;  // d(r1/|r1|)/dP
+      const Eigen::Matrix3d J2 = (I - r2 * r2.transpose() / (l2 * l2)) / l2;
+      const V dnum = (J1 - J2).transpose() * r0;
+      Eigen::Matrix3d dc;  // dc/dP_j = r0 x e_j
+      for (int j = 0; j < 3; ++j) dc.col(j) = r0.cross(V::Unit(j));
+      const V dden = 2.0 * dc.transpose() * c;
+      const V dk = gam / (4.0 * std::numbers::pi) * (dnum / den - num * dden / (den * den));
+      *G += c * dk.transpose() + k * dc;
+    }
+    return k * c;
   };
   auto part = [](const V& p, const V& x, const V& al, double sig, Eigen::Matrix3d* G) -> V {
     const V r = p - x;
@@ -203,11 +212,12 @@ void ScalarReferenceEvaluator::evaluate(const SourceSpan& S, const TargetSpan& T
     V u = V::Zero();
     Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
     for (std::size_t k = 0; k < sg.size(); ++k)
-      u += seg(p, V(sg.ax[k], sg.ay[k], sg.az[k]), V(sg.bx[k], sg.by[k], sg.bz[k]), sg.gamma[k], sg.eps);
+      u += seg(p, V(sg.ax[k], sg.ay[k], sg.az[k]), V(sg.bx[k], sg.by[k], sg.bz[k]), sg.gamma[k], sg.eps,
+               want_grad ? &G : nullptr);
     if (S.mirror_y)
       for (std::size_t k = 0; k < sg.size(); ++k)
         u += seg(p, V(sg.bx[k], -sg.by[k], sg.bz[k]), V(sg.ax[k], -sg.ay[k], sg.az[k]), sg.gamma[k],
-                 sg.eps);
+                 sg.eps, want_grad ? &G : nullptr);
     for (std::size_t k = 0; k < pp.size(); ++k)
       u += part(p, V(pp.x[k], pp.y[k], pp.z[k]), V(pp.ax[k], pp.ay[k], pp.az[k]), pp.sigma[k],
                 want_grad ? &G : nullptr);

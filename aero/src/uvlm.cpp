@@ -87,8 +87,8 @@ std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, double eps,
   return out;
 }
 
-// Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme.
-// Segment part of the gradient by central differences with h = 1e-3 sigma_p.
+// Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme,
+// from the analytic velocity gradient of every source (particles and lattice lines).
 void particle_rates(const InducedVelocity& ev, const Lines* L, double eps, const ParticleSet& p,
                     bool mirror, const Vec3& vinf, std::vector<Vec3>& u, std::vector<Vec3>& da) {
   const std::size_t n = p.size();
@@ -102,30 +102,6 @@ void particle_rates(const InducedVelocity& ev, const Lines* L, double eps, const
   S.mirror_y = mirror;
   ev.evaluate(S, TargetSpan{std::span<const double>(p.x.data(), n), std::span<const double>(p.y.data(), n),
                             std::span<const double>(p.z.data(), n), U, V, W, grad});
-  if (L && !L->g.empty()) {
-    std::vector<double> fx(6 * n), fy(6 * n), fz(6 * n), fu(6 * n), fv(6 * n), fw(6 * n);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < 3; ++k)
-        for (int sgn = 0; sgn < 2; ++sgn) {
-          const std::size_t q = 6 * i + 2 * k + sgn;
-          const double h = (sgn ? -1.0 : 1.0) * 1e-3 * p.sigma[i];
-          fx[q] = p.x[i] + (k == 0 ? h : 0.0);
-          fy[q] = p.y[i] + (k == 1 ? h : 0.0);
-          fz[q] = p.z[i] + (k == 2 ? h : 0.0);
-        }
-    SourceSpan Sg;
-    Sg.segments = L->span(eps);
-    Sg.mirror_y = mirror;
-    ev.evaluate(Sg, TargetSpan{fx, fy, fz, fu, fv, fw, {}});
-    for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < 3; ++k) {
-        const std::size_t q = 6 * i + 2 * k;
-        const double h2 = 2e-3 * p.sigma[i];
-        grad[9 * i + 0 * 3 + k] += (fu[q] - fu[q + 1]) / h2;
-        grad[9 * i + 1 * 3 + k] += (fv[q] - fv[q + 1]) / h2;
-        grad[9 * i + 2 * 3 + k] += (fw[q] - fw[q + 1]) / h2;
-      }
-  }
   for (std::size_t i = 0; i < n; ++i) {
     u[i] = vinf + Vec3(U[i], V[i], W[i]);
     const double* G = &grad[9 * i];

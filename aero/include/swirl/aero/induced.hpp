@@ -9,6 +9,9 @@
 //    with r0 = B - A, r1 = P - A, r2 = P - B (Katz & Plotkin eq. 10.115, with the Rosenhead-type
 //    smoothing eps^2 |r0|^2: at distance h from a long segment u = Gamma/(2 pi) h/(h^2 + eps^2)).
 //    u = 0 when |r1|, |r2| or |r1 x r2|^2 + eps^2 |r0|^2 is below 1e-300 (a point on the line).
+//    Gradient: u = k c with c = r1 x r2, k = Gamma/(4 pi) r0.(r1/|r1| - r2/|r2|) / den;
+//      dc/dP_j = r0 x e_j,  d den/dP_j = 2 (c x r0)_j,
+//      d(r/|r|)/dP_j = (e_j - r r_j/|r|^2)/|r|,  du_i/dP_j = c_i dk/dP_j + k (r0 x e_j)_i.
 //  * vortex particles (particles.hpp) with the high-order algebraic kernel of Winckelmans &
 //    Leonard (1993):
 //      zeta(rho) = 15/(8 pi) (rho^2 + 1)^(-7/2),   rho = |r| / sigma,
@@ -54,8 +57,8 @@ struct TargetSpan {
   std::size_t size() const { return x.size(); }
 };
 
-/// The one induced-velocity interface. The gradient covers the particle sources only (the
-/// segments' contribution is added by the caller by central differences where needed).
+/// The one induced-velocity interface. The gradient covers every source (particles and the
+/// segments, whose analytic gradient is in kernels.cpp and in the scalar twin).
 class InducedVelocity {
 public:
   virtual ~InducedVelocity() = default;

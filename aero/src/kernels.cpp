@@ -1,0 +1,170 @@
+#include "swirl/aero/kernels.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace swirl::aero::kernels {
+
+namespace {
+constexpr double inv4pi = 0.25 / std::numbers::pi;
+constexpr double tiny = 1e-300;
+
+// One target against n particles; SY = +1 for the particles, -1 for their images (y and the
+// x, z strength components change sign). The sums are the 15 accumulators of
+//   u_i = sum F c_i,   g_ij = sum G r_j c_i + eps_ikj sum F a_k,   c = a x r,
+//   F = (r^2 + 5/2 s^2) D^(-5/2) / (4 pi),  G = dF/dx_j / r_j = -(3 r^2 + 21/2 s^2) D^(-7/2) / (4 pi).
+template <bool Grad, bool OneCore>
+inline void particle_sum(const double* x, const double* y, const double* z, const double* ax,
+                         const double* ay, const double* az, const double* sigma, double sig1,
+                         std::size_t n, double sy, const double P[3], double u[3], double* g) {
+  const double px = P[0], py = P[1], pz = P[2];
+  double u0 = 0, u1 = 0, u2 = 0;
+  double g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
+  double fa0 = 0, fa1 = 0, fa2 = 0;
+#pragma omp simd reduction(+ : u0, u1, u2, g00, g01, g02, g10, g11, g12, g20, g21, g22, fa0, fa1, fa2)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double rx = px - x[k], ry = py - sy * y[k], rz = pz - z[k];
+    const double a0 = sy * ax[k], a1 = ay[k], a2 = sy * az[k];
+    const double s2 = OneCore ? sig1 * sig1 : sigma[k] * sigma[k];
+    const double r2 = rx * rx + ry * ry + rz * rz;
+    const double t = 1.0 / std::sqrt(r2 + s2);
+    const double t2 = t * t;
+    const double t5 = t2 * t2 * t;
+    const double F = inv4pi * (r2 + 2.5 * s2) * t5;
+    const double c0 = a1 * rz - a2 * ry;
+    const double c1 = a2 * rx - a0 * rz;
+    const double c2 = a0 * ry - a1 * rx;
+    u0 += F * c0;
+    u1 += F * c1;
+    u2 += F * c2;
+    if constexpr (Grad) {
+      const double G = -inv4pi * (3.0 * r2 + 10.5 * s2) * t5 * t2;
+      const double gx = G * rx, gy = G * ry, gz = G * rz;
+      g00 += gx * c0; g01 += gy * c0; g02 += gz * c0;
+      g10 += gx * c1; g11 += gy * c1; g12 += gz * c1;
+      g20 += gx * c2; g21 += gy * c2; g22 += gz * c2;
+      fa0 += F * a0; fa1 += F * a1; fa2 += F * a2;
+    }
+  }
+  u[0] += u0;
+  u[1] += u1;
+  u[2] += u2;
+  if constexpr (Grad) {
+    // eps_ikj a_k: (alpha x e_j)_i
+    g[0] += g00;        g[1] += g01 - fa2; g[2] += g02 + fa1;
+    g[3] += g10 + fa2;  g[4] += g11;       g[5] += g12 - fa0;
+    g[6] += g20 - fa1;  g[7] += g21 + fa0; g[8] += g22;
+  }
+}
+
+// One target against n segments; images: A' = (B_x, -B_y, B_z), B' = (A_x, -A_y, A_z).
+template <bool Grad, bool mirror>
+inline void segment_sum(const double* Ax, const double* Ay, const double* Az, const double* Bx,
+                        const double* By, const double* Bz, const double* gam, std::size_t n,
+                        double eps, const double P[3], double u[3], double* g) {
+  const double px = P[0], py = P[1], pz = P[2];
+  constexpr double sy = mirror ? -1.0 : 1.0;
+  const double e2 = eps * eps;
+  double u0 = 0, u1 = 0, u2 = 0;
+  double g00 = 0, g01 = 0, g02 = 0, g10 = 0, g11 = 0, g12 = 0, g20 = 0, g21 = 0, g22 = 0;
+  double k0 = 0, k1 = 0, k2 = 0;
+#pragma omp simd reduction(+ : u0, u1, u2, g00, g01, g02, g10, g11, g12, g20, g21, g22, k0, k1, k2)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double ax = mirror ? Bx[k] : Ax[k], ay = sy * (mirror ? By[k] : Ay[k]), az = mirror ? Bz[k] : Az[k];
+    const double bx = mirror ? Ax[k] : Bx[k], by = sy * (mirror ? Ay[k] : By[k]), bz = mirror ? Az[k] : Bz[k];
+    const double r1x = px - ax, r1y = py - ay, r1z = pz - az;
+    const double r2x = px - bx, r2y = py - by, r2z = pz - bz;
+    const double r0x = bx - ax, r0y = by - ay, r0z = bz - az;
+    const double cx = r1y * r2z - r1z * r2y;
+    const double cy = r1z * r2x - r1x * r2z;
+    const double cz = r1x * r2y - r1y * r2x;
+    const double l1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
+    const double l2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
+    const double den = cx * cx + cy * cy + cz * cz + e2 * (r0x * r0x + r0y * r0y + r0z * r0z);
+    const bool ok = l1 >= tiny && l2 >= tiny && den >= tiny;
+    const double i1 = ok ? 1.0 / l1 : 0.0, i2 = ok ? 1.0 / l2 : 0.0, iden = ok ? 1.0 / den : 0.0;
+    const double h1x = r1x * i1, h1y = r1y * i1, h1z = r1z * i1;  // r1 / |r1|
+    const double h2x = r2x * i2, h2y = r2y * i2, h2z = r2z * i2;
+    const double dot = r0x * (h1x - h2x) + r0y * (h1y - h2y) + r0z * (h1z - h2z);
+    const double K = gam[k] * inv4pi * iden;  // Gamma / (4 pi den)
+    const double kd = K * dot;
+    u0 += kd * cx;
+    u1 += kd * cy;
+    u2 += kd * cz;
+    if constexpr (Grad) {
+      // d dot/dP_j = (r0_j - (r0.h1) h1_j)/|r1| - (r0_j - (r0.h2) h2_j)/|r2|
+      const double p1 = r0x * h1x + r0y * h1y + r0z * h1z;
+      const double p2 = r0x * h2x + r0y * h2y + r0z * h2z;
+      const double dx = (r0x - p1 * h1x) * i1 - (r0x - p2 * h2x) * i2;
+      const double dy = (r0y - p1 * h1y) * i1 - (r0y - p2 * h2y) * i2;
+      const double dz = (r0z - p1 * h1z) * i1 - (r0z - p2 * h2z) * i2;
+      // d den/dP_j = 2 (c x r0)_j
+      const double ex = 2.0 * (cy * r0z - cz * r0y);
+      const double ey = 2.0 * (cz * r0x - cx * r0z);
+      const double ez = 2.0 * (cx * r0y - cy * r0x);
+      const double q = dot * iden;
+      const double Ax_ = K * (dx - q * ex), Ay_ = K * (dy - q * ey), Az_ = K * (dz - q * ez);
+      g00 += Ax_ * cx; g01 += Ay_ * cx; g02 += Az_ * cx;
+      g10 += Ax_ * cy; g11 += Ay_ * cy; g12 += Az_ * cy;
+      g20 += Ax_ * cz; g21 += Ay_ * cz; g22 += Az_ * cz;
+      k0 += kd * r0x; k1 += kd * r0y; k2 += kd * r0z;
+    }
+  }
+  u[0] += u0;
+  u[1] += u1;
+  u[2] += u2;
+  if constexpr (Grad) {
+    // d c/dP_j = r0 x e_j: e_x -> (0, r0z, -r0y), e_y -> (-r0z, 0, r0x), e_z -> (r0y, -r0x, 0)
+    g[0] += g00;       g[1] += g01 - k2; g[2] += g02 + k1;
+    g[3] += g10 + k2;  g[4] += g11;      g[5] += g12 - k0;
+    g[6] += g20 - k1;  g[7] += g21 + k0; g[8] += g22;
+  }
+}
+
+}  // namespace
+
+void particles(const double* x, const double* y, const double* z, const double* ax,
+               const double* ay, const double* az, const double* sigma, std::size_t n,
+               bool mirror, const double P[3], double u[3], double* g) {
+  const double sy = mirror ? -1.0 : 1.0;
+  if (g)
+    particle_sum<true, false>(x, y, z, ax, ay, az, sigma, 0.0, n, sy, P, u, g);
+  else
+    particle_sum<false, false>(x, y, z, ax, ay, az, sigma, 0.0, n, sy, P, u, g);
+}
+
+void particles_one_core(const double* x, const double* y, const double* z, const double* ax,
+                        const double* ay, const double* az, double sigma, std::size_t n,
+                        const double P[3], double u[3], double* g) {
+  if (g)
+    particle_sum<true, true>(x, y, z, ax, ay, az, nullptr, sigma, n, 1.0, P, u, g);
+  else
+    particle_sum<false, true>(x, y, z, ax, ay, az, nullptr, sigma, n, 1.0, P, u, g);
+}
+
+void segments(const double* ax, const double* ay, const double* az, const double* bx,
+              const double* by, const double* bz, const double* gamma, std::size_t n, double eps,
+              bool mirror, const double P[3], double u[3], double* g) {
+  if (g) {
+    if (mirror) segment_sum<true, true>(ax, ay, az, bx, by, bz, gamma, n, eps, P, u, g);
+    else segment_sum<true, false>(ax, ay, az, bx, by, bz, gamma, n, eps, P, u, g);
+  } else {
+    if (mirror) segment_sum<false, true>(ax, ay, az, bx, by, bz, gamma, n, eps, P, u, g);
+    else segment_sum<false, false>(ax, ay, az, bx, by, bz, gamma, n, eps, P, u, g);
+  }
+}
+
+double fma_peak_loop(long iterations, double seed) {
+  double acc[fma_peak_lanes];
+  for (int l = 0; l < fma_peak_lanes; ++l) acc[l] = seed + 1e-3 * l;
+  const double a = 0.999999, b = 1e-7;
+  for (long it = 0; it < iterations; ++it) {
+#pragma omp simd
+    for (int l = 0; l < fma_peak_lanes; ++l) acc[l] = std::fma(acc[l], a, b);
+  }
+  double s = 0.0;
+  for (int l = 0; l < fma_peak_lanes; ++l) s += acc[l];
+  return s;
+}
+
+}  // namespace swirl::aero::kernels
