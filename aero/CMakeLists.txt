@@ -3,9 +3,11 @@
 add_library(swirl_aero
   src/airfoil.cpp
   src/induced.cpp
+  src/kernels.cpp
   src/lifting_line.cpp
   src/polar.cpp
   src/rotor.cpp
+  src/fmm.cpp
   src/uvlm.cpp
   src/wing.cpp
 )
@@ -14,3 +16,19 @@ target_link_libraries(swirl_aero PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
 swirl_warnings(swirl_aero)
 # the shipped polar tables (aero/data), found by shipped_naca0012_polar_path()
 target_compile_definitions(swirl_aero PRIVATE SWIRL_AERO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# The induced-velocity kernels and the treecode are built for the host's vector instructions
+# (SWIRL_NATIVE, on by default: the build runs where it is used). The rest of the library keeps
+# the portable baseline so that its numbers do not depend on the machine's instruction set.
+option(SWIRL_NATIVE "build the induced-velocity kernels with -march=native" ON)
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag(-march=native SWIRL_HAS_MARCH_NATIVE)
+if(SWIRL_NATIVE AND SWIRL_HAS_MARCH_NATIVE)
+  set_source_files_properties(src/kernels.cpp src/fmm.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-fno-math-errno")
+else()
+  set_source_files_properties(src/kernels.cpp src/fmm.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+endif()
+# scripts/vectorisation_report.sh asks for the compiler's report on these two files
+if(SWIRL_VEC_REPORT)
+  set_property(SOURCE src/kernels.cpp src/fmm.cpp APPEND PROPERTY COMPILE_OPTIONS "-fopt-info-vec-optimized")
+endif()

@@ -37,6 +37,7 @@ swirl_test(test_rotor SOURCES test_rotor.cpp LIBS swirl_aero TIERS unit validati
 swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody TIERS unit regression validation)
 swirl_test(test_structure_case SOURCES test_structure_case.cpp LIBS swirl_coupling TIERS regression validation)
 swirl_test(test_vlm SOURCES test_vlm.cpp LIBS swirl_aero TIERS unit regression validation slow)
+swirl_test(test_fmm SOURCES test_fmm.cpp LIBS swirl_aero TIERS unit regression validation)
 
 # Module direction: aero never sees Simbody, multibody or coupling; multibody never sees aero or
 # coupling. The targets enforce it at link time; this test also checks every #include.

@@ -1,5 +1,9 @@
 #include "bench.hpp"
 
+#include "swirl/aero/fmm.hpp"
+#include "swirl/aero/induced.hpp"
+#include "swirl/aero/kernels.hpp"
+#include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
@@ -10,6 +14,10 @@
 #include <omp.h>
 
 #include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
 #include <cmath>
 #include <ctime>
 #include <iostream>
@@ -72,15 +80,159 @@ nlohmann::json bench_pencil() {
   return j;
 }
 
+// Random particles: uniform in the unit cube, or a wavy sheet 4 x 1 m (a wake); strengths of
+// order h^2, cores 1.5 h (h: the mean spacing).
+struct Cloud {
+  std::vector<double> x, y, z, ax, ay, az, s;
+  Cloud(std::size_t n, bool sheet, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> U(0.0, 1.0), A(-1.0, 1.0);
+    const double h = sheet ? 2.0 / std::sqrt(double(n)) : 1.0 / std::cbrt(double(n));
+    x.resize(n); y.resize(n); z.resize(n); ax.resize(n); ay.resize(n); az.resize(n); s.assign(n, 1.5 * h);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (sheet) {
+        x[i] = 4.0 * U(rng);
+        y[i] = U(rng);
+        z[i] = 0.05 * std::sin(1.5 * x[i]) + 1e-3 * A(rng);
+      } else {
+        x[i] = U(rng);
+        y[i] = U(rng);
+        z[i] = U(rng);
+      }
+      ax[i] = h * h * A(rng);
+      ay[i] = h * h * A(rng);
+      az[i] = h * h * A(rng);
+    }
+  }
+  aero::ParticleSpan span() const { return aero::ParticleSpan{x, y, z, ax, ay, az, s}; }
+};
+
+// (1) The direct kernel beside the machine's multiply-add peak, both on all threads.
+nlohmann::json bench_direct() {
+  nlohmann::json j;
+  const std::size_t n = 16384;
+  const Cloud c(n, false, 1u);
+  aero::SourceSpan S;
+  S.particles = c.span();
+  std::vector<double> u(n), v(n), w(n), g(9 * n);
+  const aero::DirectEvaluator d;
+  d.evaluate(S, aero::TargetSpan{c.x, c.y, c.z, u, v, w, g});  // warm-up
+  const double inter = double(n) * double(n);
+  for (bool grad : {false, true}) {
+    double best = 1e300;
+    for (int rep = 0; rep < 3; ++rep) {
+      const Timer t;
+      d.evaluate(S, aero::TargetSpan{c.x, c.y, c.z, u, v, w, grad ? std::span<double>(g) : std::span<double>()});
+      best = std::min(best, t.wall());
+    }
+    const int flops = grad ? aero::kernels::particle_flops_gradient : aero::kernels::particle_flops_velocity;
+    j[grad ? "with_gradient" : "velocity"] = {
+        {"interactions", inter}, {"wall_s", best}, {"interactions_per_s", inter / best},
+        {"flops_per_interaction", flops}, {"gflop_per_s", inter * flops / best / 1e9}};
+  }
+  // the peak: independent multiply-add chains on every thread
+  const long it = 20000000;
+  double best = 1e300, sink = 0.0;
+  for (int rep = 0; rep < 3; ++rep) {
+    const Timer t;
+    double r = 0.0;
+#pragma omp parallel reduction(+ : r)
+    r += aero::kernels::fma_peak_loop(it, 1.0 + omp_get_thread_num());
+    best = std::min(best, t.wall());
+    sink += r;
+  }
+  const double peak = 2.0 * aero::kernels::fma_peak_lanes * double(it) * omp_get_max_threads() / best / 1e9;
+  j["peak_gflop_per_s"] = peak;
+  j["peak_loop"] = fmt::format("{} independent fused multiply-adds per iteration per thread (checksum {:.3g})",
+                               aero::kernels::fma_peak_lanes, sink);
+  j["with_gradient"]["fraction_of_peak"] = j["with_gradient"]["gflop_per_s"].get<double>() / peak;
+  j["velocity"]["fraction_of_peak"] = j["velocity"]["gflop_per_s"].get<double>() / peak;
+  j["particles"] = n;
+  return j;
+}
+
+// (2) The fast multipole method: velocity and gradient at every particle; the error against
+// direct summation at 1000 sampled particles.
+nlohmann::json bench_fmm(std::size_t max_n) {
+  nlohmann::json rows = nlohmann::json::array();
+  const aero::FmmOptions o;
+  for (std::size_t n : {std::size_t(10000), std::size_t(30000), std::size_t(100000), std::size_t(300000),
+                        std::size_t(1000000)}) {
+    if (n > max_n) break;
+    for (bool sheet : {false, true}) {
+      const Cloud c(n, sheet, 42u + static_cast<unsigned>(n));
+      aero::SourceSpan S;
+      S.particles = c.span();
+      std::vector<double> u(n), v(n), w(n), g(9 * n);
+      const aero::FmmEvaluator f(o);
+      const Timer t;
+      f.evaluate(S, aero::TargetSpan{c.x, c.y, c.z, u, v, w, g});
+      const double wall = t.wall();
+      const aero::FmmStats st = f.stats();
+      const std::size_t k = 1000;
+      std::vector<double> x(k), y(k), z(k), ud(k), vd(k), wd(k);
+      std::vector<std::size_t> idx(k);
+      for (std::size_t q = 0; q < k; ++q) {
+        idx[q] = q * n / k;
+        x[q] = c.x[idx[q]]; y[q] = c.y[idx[q]]; z[q] = c.z[idx[q]];
+      }
+      aero::DirectEvaluator().evaluate(S, aero::TargetSpan{x, y, z, ud, vd, wd, {}});
+      double e2 = 0.0, r2 = 0.0;
+      for (std::size_t q = 0; q < k; ++q) {
+        const std::size_t i = idx[q];
+        e2 += std::pow(u[i] - ud[q], 2) + std::pow(v[i] - vd[q], 2) + std::pow(w[i] - wd[q], 2);
+        r2 += ud[q] * ud[q] + vd[q] * vd[q] + wd[q] * wd[q];
+      }
+      rows.push_back({{"particles", n}, {"distribution", sheet ? "sheet" : "cube"}, {"wall_s", wall},
+                      {"s_per_particle", wall / double(n)}, {"rms_relative_error", std::sqrt(e2 / r2)},
+                      {"memory_bytes_per_particle", double(st.bytes) / double(n)},
+                      {"m2l", st.m2l}, {"direct_chosen", st.direct}, {"tree_build_s", st.build_s}});
+    }
+  }
+  nlohmann::json j;
+  j["order"] = o.order;
+  j["theta"] = o.theta;
+  j["leaf_size"] = o.leaf_size;
+  j["rows"] = rows;
+  return j;
+}
+
+// (3) examples/wing_ar8.yaml end to end, with the fast multipole method and with direct summation.
+nlohmann::json bench_wing(const std::string& file) {
+  nlohmann::json j;
+  j["case"] = file;
+  const auto tmp = std::filesystem::temp_directory_path() / fmt::format("swirl-bench-{}", ::getpid());
+  for (const char* method : {"fmm", "direct"}) {
+    const auto dir = tmp / method;
+    const auto c = caseio::Case::load(file, {std::string("wake.summation=") + method, "output.dir=" + dir.string()});
+    AeroRunSettings st;
+    st.quiet = true;
+    st.command_line = "swirl bench";
+    const Timer t;
+    run_aero(c, st);
+    const double wall = t.wall();
+    std::ifstream in(dir / "run.json");
+    const auto r = nlohmann::json::parse(in);
+    j[method] = {{"wall_s", wall}, {"particles", r["particles"]}, {"CL", r["CL"]}};
+  }
+  std::filesystem::remove_all(tmp);
+  j["CL_relative_difference"] = j["fmm"]["CL"].get<double>() / j["direct"]["CL"].get<double>() - 1.0;
+  return j;
+}
+
 }  // namespace
 
-int run_bench(bool json, const std::string& seed_case) {
+int run_bench(bool json, const std::string& seed_case, std::size_t max_particles, bool end_to_end) {
   nlohmann::json out;
   out["threads"] = omp_get_max_threads();
   out["structure_stepping"] = bench_structure(seed_case);
   out["matrix_pencil"] = bench_pencil();
-  out["not_available"] = {"direct induced-velocity kernel and fast summation (fast-summation issue)",
-                          "examples/wing_ar8.yaml end to end (aerodynamics core)"};
+  out["direct_kernel"] = bench_direct();
+  out["fast_summation"] = bench_fmm(max_particles);
+  if (end_to_end) out["wing_ar8"] = bench_wing(SWIRL_SOURCE_DIR "/examples/wing_ar8.yaml");
+  out["units"] = {{"wall_s", "s"}, {"s_per_particle", "s"}, {"gflop_per_s", "1e9 flop/s"},
+                  {"interactions_per_s", "1/s"}, {"memory_bytes_per_particle", "byte"},
+                  {"cpu_s_per_simulated_s", "s/s"}, {"wall_s_per_simulated_s", "s/s"}};
   if (json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -94,7 +246,32 @@ int run_bench(bool json, const std::string& seed_case) {
   const auto& p = out["matrix_pencil"];
   fmt::print("matrix pencil ({} samples x {} channels): {:.3f} s wall, {} modes\n", p["samples"].get<int>(),
              p["channels"].get<int>(), p["wall_s"].get<double>(), p["modes_found"].get<std::size_t>());
-  for (const auto& na : out["not_available"]) fmt::print("not available yet: {}\n", na.get<std::string>());
+  const auto& d = out["direct_kernel"];
+  fmt::print("direct kernel ({} x {} particles, {} threads; peak by a multiply-add loop: {:.1f} GFLOP/s):\n",
+             d["particles"].get<std::size_t>(), d["particles"].get<std::size_t>(), out["threads"].get<int>(),
+             d["peak_gflop_per_s"].get<double>());
+  for (const char* k : {"velocity", "with_gradient"})
+    fmt::print("  {:<14} {:.3g} interactions/s, {} flop each: {:.1f} GFLOP/s = {:.0f} % of peak\n", k,
+               d[k]["interactions_per_s"].get<double>(), d[k]["flops_per_interaction"].get<int>(),
+               d[k]["gflop_per_s"].get<double>(), 100.0 * d[k]["fraction_of_peak"].get<double>());
+  const auto& f = out["fast_summation"];
+  fmt::print("fast multipole method (order {}, theta {}, leaf {}), velocity and gradient at every particle:\n",
+             f["order"].get<int>(), f["theta"].get<double>(), f["leaf_size"].get<int>());
+  fmt::print("  {:>9} {:<6} {:>9} {:>13} {:>11} {:>12} {:>8}\n", "particles", "cloud", "wall s", "us/particle",
+             "rms error", "bytes/part.", "M2L");
+  for (const auto& r : f["rows"])
+    fmt::print("  {:>9} {:<6} {:>9.3f} {:>13.2f} {:>11.2e} {:>12.0f} {:>8}{}\n", r["particles"].get<std::size_t>(),
+               r["distribution"].get<std::string>(), r["wall_s"].get<double>(),
+               1e6 * r["s_per_particle"].get<double>(), r["rms_relative_error"].get<double>(),
+               r["memory_bytes_per_particle"].get<double>(), r["m2l"].get<std::size_t>(),
+               r["direct_chosen"].get<bool>() ? " (direct)" : "");
+  if (out.contains("wing_ar8")) {
+    const auto& e = out["wing_ar8"];
+    for (const char* m : {"fmm", "direct"})
+      fmt::print("examples/wing_ar8.yaml, {:<6}: {:.2f} s wall, {} particles at the end, C_L = {:.7f}\n", m,
+                 e[m]["wall_s"].get<double>(), e[m]["particles"].get<std::size_t>(), e[m]["CL"].get<double>());
+    fmt::print("  C_L fmm against direct: {:+.2e} relative\n", e["CL_relative_difference"].get<double>());
+  }
   return 0;
 }
 

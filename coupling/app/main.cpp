@@ -185,6 +185,10 @@ int run(int argc, char** argv) {
   CaseArgs run_a, modes_a, trim_a, sweep_a, pk_a, check_a;
   auto* run_cmd = app.add_subcommand("run", "one time-domain simulation -> history.csv, loads.csv, run.json");
   run_a.attach(run_cmd);
+  bool check_fast = false;
+  run_cmd->add_flag("--check-fast", check_fast,
+                    "also sum 64 targets of every fast-summation evaluation directly and report the "
+                    "rms and largest error (sets wake.fmm_check = 64)");
   auto* modes_cmd = app.add_subcommand("modes", "structural modes with rotor spin -> modes.csv");
   modes_a.attach(modes_cmd);
   std::string rpm_range;
@@ -240,6 +244,11 @@ int run(int argc, char** argv) {
   bench_cmd->add_flag("--json", bench_json, "print JSON");
   std::string bench_case = SWIRL_SOURCE_DIR "/examples/wing_propeller.yaml";
   bench_cmd->add_option("--case", bench_case, "case for the structure benchmark (default: the seed example)");
+  std::size_t bench_max = 1000000;
+  bench_cmd->add_option("--max-particles", bench_max, "largest fast-summation case (default 1e6)")
+      ->check(CLI::Range(std::size_t(10000), std::size_t(100000000)));
+  bool bench_no_e2e = false;
+  bench_cmd->add_flag("--no-end-to-end", bench_no_e2e, "skip the examples/wing_ar8.yaml run");
 
   try {
     app.parse(argc, argv);
@@ -260,12 +269,13 @@ int run(int argc, char** argv) {
     std::cout << c.to_json().dump(2) << "\n";
     return 0;
   }
-  if (*bench_cmd) return swirl::app::run_bench(bench_json, bench_case);
+  if (*bench_cmd) return swirl::app::run_bench(bench_json, bench_case, bench_max, !bench_no_e2e);
   if (*der_cmd) {
     const auto c = der_a.load();
     return swirl::coupling::run_derivatives(c, der_k, command_line);
   }
   if (*run_cmd) {
+    if (check_fast) run_a.sets.push_back("wake.fmm_check=64");
     const auto c = run_a.load();
     if (c.has("wing.structure")) {
       swirl::coupling::CoupledRunSettings cs;

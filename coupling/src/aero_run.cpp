@@ -115,9 +115,48 @@ aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise) 
   return o;
 }
 
+std::shared_ptr<const aero::InducedVelocity> induced_evaluator(const caseio::Case& c) {
+  if (c.text("wake.summation") == "direct") return std::make_shared<aero::DirectEvaluator>();
+  aero::FmmOptions f;
+  f.order = static_cast<int>(c.integer("wake.fmm_order"));
+  f.check_samples = static_cast<std::size_t>(c.integer("wake.fmm_check"));
+  return std::make_shared<aero::FmmEvaluator>(f);
+}
+
+nlohmann::json fast_summation_facts(const aero::InducedVelocity& ev) {
+  nlohmann::json j;
+  const auto* f = dynamic_cast<const aero::FmmEvaluator*>(&ev);
+  if (!f) {
+    j["method"] = "direct";
+    return j;
+  }
+  const aero::FmmStats st = f->stats();
+  j["method"] = "fmm";
+  j["order"] = f->options().order;
+  j["theta"] = f->options().theta;
+  j["leaf_size"] = f->options().leaf_size;
+  j["last_evaluation"] = {{"particles", st.sources}, {"targets", st.targets},
+                          {"direct_chosen", st.direct}, {"m2l", st.m2l},
+                          {"memory_bytes", st.bytes}, {"wall_s", st.evaluate_s}};
+  if (st.checked > 0)
+    j["check"] = {{"sampled_targets", st.checked},
+                  {"rms_relative_error", st.rms_relative()},
+                  {"max_error_relative_to_rms_velocity", st.max_relative()}};
+  return j;
+}
+
+void report_fast_check(const aero::InducedVelocity& ev, bool quiet) {
+  const auto* f = dynamic_cast<const aero::FmmEvaluator*>(&ev);
+  if (!f || f->options().check_samples == 0 || quiet) return;
+  const aero::FmmStats st = f->stats();
+  std::cerr << fmt::format("fast summation check: {} sampled targets summed directly: rms relative "
+                           "error {:.2e}, largest error {:.2e} of the rms velocity (order {})\n",
+                           st.checked, st.rms_relative(), st.max_relative(), f->options().order);
+}
+
 aero::UvlmModel uvlm_model(const caseio::Case& c, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o) {
   try {
-    return aero::UvlmModel(grid, o);
+    return aero::UvlmModel(grid, o, induced_evaluator(c));
   } catch (const aero::GeometryError& e) {
     c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
   }
@@ -221,6 +260,7 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
     info.extra["reference_area_m2"] = S;
     info.extra["moment_reference_point_m"] = {p_ref.x(), p_ref.y(), p_ref.z()};
     info.extra["wake_core_radius_m"] = m.core_radius();
+    info.extra["fast_summation"] = fast_summation_facts(m.evaluator());
     info.extra["schemes"] = {
         {"model", "vortex-lattice rings (Katz & Plotkin), Neumann at 3/4 chord, KJ loads + rho dGamma/dt A n"},
         {"kernel", "Winckelmans-Leonard high-order algebraic, core = wake_core_radius_m"},
@@ -262,6 +302,7 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
                                e.what(), good.step + 1, good.t + dt, dir.string()));
   }
   write_all(s, "completed");
+  report_fast_check(m.evaluator(), st.quiet);
   if (!st.quiet)
     std::cerr << fmt::format("done: {} steps, {} particles, CL = {:.5f}, wall {:.2f} s ({} threads)\n",
                              s.step, s.particles.size(), s.loads.force.dot(eL) / (q * S),

@@ -306,6 +306,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
                                             {"trim", c.text("trim.condition")}});
     }
     info.extra["time_breakdown_s"] = {{"aerodynamics", t_aero}, {"structure", t_struct}};
+    info.extra["fast_summation"] = fast_summation_facts(aero_model.evaluator());
     output::write_run_json(dir, c, info);
   };
 
@@ -422,6 +423,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     }
   }
   write_all(aero_state, "completed", steps);
+  swirl::report_fast_check(aero_model.evaluator(), st.quiet);
   if (!st.quiet)
     std::cerr << fmt::format("done: {} steps, {} particles, {:.2f} coupling iterations per step, wall {:.1f} s "
                              "(aerodynamics {:.1f} s, structure {:.1f} s)\n", steps, aero_state.particles.size(),

@@ -217,6 +217,16 @@ std::vector<Option> build() {
            "vortex-particle core radius (high-order algebraic kernel); also smooths the lattice "
            "lines seen from the wake")
           .computed("max(flow.speed * time.dt, semi_span / spanwise)").gt(0.0));
+  add(choice("wake.summation", {"fmm", "direct"},
+             "induced velocity of the particles: fmm (fast multipole method; direct when that is "
+             "cheaper) or direct summation")
+          .def("fmm"));
+  add(integer("wake.fmm_order", "expansion order of the fast multipole method: its one accuracy "
+                                "setting (8: rms velocity error about 1e-4 or less)")
+          .def("8").ge(2).le(16));
+  add(integer("wake.fmm_check", "targets per evaluation also summed directly, to report the fast "
+                                "summation's error (0: none; --check-fast sets 64)")
+          .def("0").ge(0).le(100000));
 
   add(section("coupling", "strong aero-structure coupling per time step").implicit());
   add(real("coupling.tolerance", "-", "relative interface residual that ends the sub-iterations")

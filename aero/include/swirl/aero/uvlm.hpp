@@ -204,6 +204,10 @@ private:
   SurfaceGrid grid_;
   UvlmOptions opt_;
   std::shared_ptr<const InducedVelocity> eval_;
+
+public:
+  /// the induced-velocity evaluator the model sums with
+  const InducedVelocity& evaluator() const { return *eval_; }
   double sigma_ = 0.0, area_ = 0.0, cref_ = 1.0, guard_ = 1e-6;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_B_;
 };

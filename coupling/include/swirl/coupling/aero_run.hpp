@@ -12,6 +12,11 @@
 // good step.
 #include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/wing.hpp"
+#include "swirl/aero/fmm.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
 
 #include <string>
 
@@ -34,6 +39,12 @@ aero::WingSpec wing_spec(const caseio::Case& c);
 aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec);
 aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise);
 long step_count(const caseio::Case& c);
+/// The induced-velocity evaluator of a case (wake.summation, wake.fmm_order, wake.fmm_check).
+std::shared_ptr<const aero::InducedVelocity> induced_evaluator(const caseio::Case& c);
+/// What run.json says of the evaluator: method, settings, last evaluation, sampled check.
+nlohmann::json fast_summation_facts(const aero::InducedVelocity& ev);
+/// With wake.fmm_check > 0: the sampled error on stderr (unless quiet).
+void report_fast_check(const aero::InducedVelocity& ev, bool quiet);
 /// The lattice model; a geometry it cannot use becomes an InputError naming the key.
 aero::UvlmModel uvlm_model(const caseio::Case& c, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o);
 

@@ -1,0 +1,93 @@
+#pragma once
+// Fast induced velocity of vortex particles: a Cartesian fast multipole method with dual tree
+// traversal, behind the InducedVelocity interface.
+//
+// Why an FMM, and why Cartesian: an FMM costs O(N) (a treecode O(N log N)), and in Cartesian
+// Taylor form the expansions are those of any smooth radial kernel, so the far field is the
+// regularised kernel of the particles (not the singular Biot-Savart law): the velocity of the
+// high-order algebraic kernel is the curl of the vector potential
+//   psi(x) = sum_j alpha_j G(x - x_j),  G(r) = [(r^2 + s)^(-1/2) + s/2 (r^2 + s)^(-3/2)] / (4 pi),
+// s = sigma^2 (check: -G'(r)/r is the F(r) of induced.hpp), and the Taylor coefficients of each
+// power (r^2 + s)^(-nu) follow from one recurrence, derived from (r^2 + s) grad phi = -2 nu r phi:
+//   (|R|^2 + s) a_k = -[ sum_{j != i} (2 R_j a_{k-e_j} + a_{k-2e_j})
+//                        + (2 k_i - 2 + 2 nu)/k_i R_i a_{k-e_i} + (k_i - 2 + 2 nu)/k_i a_{k-2e_i} ],
+// a_k = D^k phi(R) / k!, i any direction with k_i >= 1. The far field uses one core s = sigma_f^2,
+// the rms core of all particles; a cluster whose cores differ from sigma_f (by at most
+// d4 = max |sigma_j^4 - sigma_f^4|) is accepted only where the kernel mismatch,
+// 15/8 d4 / r_min^4 relative, is below 1e-5 (r_min: the gap between the two boxes). Uniform cores
+// (a wake: core spreading adds the same 2 nu dt to every sigma^2) put no condition; cores that
+// differ by tens of per cent keep dense clouds in the near field, where the cost model then
+// chooses direct summation (a first-order expansion in sigma^2 would lift this; not done).
+//
+// The method: particles and targets are sorted into adaptive binary trees (a cluster splits in two
+// at the middle of the longest side of its tight box, so sheets and lines stay well shaped;
+// leaves hold at most `leaf_size`). Multipoles (order p, total degree) come from the
+// particles of the leaves (P2M) and the children (M2M); a dual traversal pairs target and source
+// clusters: a pair is well separated when (r_t + r_s) < theta d (r: half diagonal, d: distance
+// of the centres) and then becomes a multipole-to-local translation (M2L); two leaves that are not
+// become a direct sum (P2P, the vectorised kernel of kernels.hpp); otherwise the larger cluster is
+// split. Locals pass down (L2L) and are evaluated with their first and second derivatives at the
+// targets (L2P): u = curl psi, grad u from the Hessian of psi. Images in y = 0 (mirror_y): the
+// images' velocity at P is M u(M P) and their gradient M grad(M P) M, M = diag(1, -1, 1), so the
+// reflected targets are evaluated against the one tree. Segments (lattice and lifting lines, a few
+// thousand, fixed by the surface) are summed directly with the vectorised kernel: their Rosenhead
+// smoothing has no compact far field.
+//
+// Cost: before any expansion is formed, the plan (P2P interactions and M2L count) is costed in
+// flops against direct summation; when direct is cheaper (a few thousand particles) the particles
+// are summed directly. Binary trees measured 1.5 to 2 times faster than octrees here (their
+// leaves stay near leaf_size; an octree's fall to an eighth).
+//
+// Accuracy: one parameter, the expansion order p (default 8; theta = 0.55 and leaf size 128 were
+// chosen by measurement, see swirl bench): rms relative velocity error 6e-5 on 1e5 random particles
+// in a cube (the hardest case), 2e-5 to 4e-5 on sheets. Results do not depend on the thread count:
+// every sum has a fixed order.
+#include "swirl/aero/induced.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <mutex>
+
+namespace swirl::aero {
+
+struct FmmOptions {
+  int order = 8;              ///< expansion order p (total degree of multipoles and locals)
+  double theta = 0.55;        ///< opening ratio of the multipole acceptance criterion
+  int leaf_size = 128;        ///< most particles in a leaf
+  std::size_t check_samples = 0;  ///< > 0: every evaluation also sums this many targets directly
+};
+
+/// Figures of the last evaluation and, with check_samples, the running error against direct.
+struct FmmStats {
+  std::size_t sources = 0, targets = 0, source_clusters = 0, target_clusters = 0;
+  std::size_t m2l = 0, p2p_pairs = 0;
+  double p2p_interactions = 0.0;
+  int source_depth = 0, leaf_size = 0, order = 0;
+  bool direct = false;         ///< the cost model chose direct summation (few particles)
+  std::size_t bytes = 0;       ///< trees, sorted particles, expansions, lists of the last call
+  double build_s = 0.0, evaluate_s = 0.0;
+  // check (accumulated over all evaluations since construction)
+  std::size_t checked = 0;     ///< sampled targets compared with direct summation
+  double sum_err2 = 0.0, sum_ref2 = 0.0;  ///< sum |u_fast - u_direct|^2, sum |u_direct|^2
+  double max_err = 0.0;        ///< largest |u_fast - u_direct| of one target, m/s
+  double rms_relative() const { return sum_ref2 > 0 ? std::sqrt(sum_err2 / sum_ref2) : 0.0; }
+  /// the largest error of one target relative to the rms sampled velocity
+  double max_relative() const {
+    return sum_ref2 > 0 ? max_err / std::sqrt(sum_ref2 / static_cast<double>(checked)) : 0.0;
+  }
+};
+
+class FmmEvaluator final : public InducedVelocity {
+public:
+  explicit FmmEvaluator(FmmOptions o = {});
+  void evaluate(const SourceSpan& sources, const TargetSpan& targets) const override;
+  const FmmOptions& options() const { return opt_; }
+  FmmStats stats() const;
+
+private:
+  FmmOptions opt_;
+  mutable std::mutex mu_;
+  mutable FmmStats stats_;
+};
+
+}  // namespace swirl::aero

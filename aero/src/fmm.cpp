@@ -1,0 +1,780 @@
+#include "swirl/aero/fmm.hpp"
+#include "swirl/aero/kernels.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <numbers>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace swirl::aero {
+
+namespace {
+
+constexpr double inv4pi = 0.25 / std::numbers::pi;
+
+// ---- adaptive trees ------------------------------------------------------------------------------
+
+struct Cluster {
+  double lo[3], hi[3];  // tight bounding box, m
+  double c[3];          // centre of the box: the expansion centre
+  double R2;            // squared half diagonal
+  std::uint32_t begin, end;
+  std::int32_t first_child = -1, nchild = 0, parent = -1;
+  std::uint32_t size() const { return end - begin; }
+  bool leaf() const { return nchild == 0; }
+};
+
+struct Points {
+  std::span<const double> x, y, z;
+  std::size_t size() const { return x.size(); }
+};
+
+void tight_box(const Points& P, const std::vector<std::uint32_t>& perm, Cluster& c) {
+  for (int d = 0; d < 3; ++d) {
+    c.lo[d] = INFINITY;
+    c.hi[d] = -INFINITY;
+  }
+  for (std::uint32_t k = c.begin; k < c.end; ++k) {
+    const std::uint32_t i = perm[k];
+    const double v[3] = {P.x[i], P.y[i], P.z[i]};
+    for (int d = 0; d < 3; ++d) {
+      c.lo[d] = std::min(c.lo[d], v[d]);
+      c.hi[d] = std::max(c.hi[d], v[d]);
+    }
+  }
+  c.R2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    c.c[d] = 0.5 * (c.lo[d] + c.hi[d]);
+    const double h = 0.5 * (c.hi[d] - c.lo[d]);
+    c.R2 += h * h;
+  }
+}
+
+// The adaptive tree over points: clusters in breadth-first order (root first) and the permutation
+// that sorts the points into tree order.
+struct Clusters {
+  std::vector<Cluster> cl;
+  std::vector<std::uint32_t> perm;
+  std::vector<int> level;
+  int depth = 0;
+  std::size_t leaves = 0;
+};
+
+Clusters build_clusters(const Points& P, int leaf_size) {
+  const std::size_t n = P.size();
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("treecode: too many particles (" + std::to_string(n) + ")");
+  Clusters T;
+  T.perm.resize(n);
+  std::vector<std::uint32_t>& perm = T.perm;
+  std::vector<std::uint32_t> tmp(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>(i);
+  T.cl.reserve(4 * (n / std::max(leaf_size, 1)) + 16);
+  Cluster root;
+  root.begin = 0;
+  root.end = static_cast<std::uint32_t>(n);
+  tight_box(P, perm, root);
+  T.cl.push_back(root);
+  T.level.assign(1, 0);
+  std::vector<int>& level = T.level;
+  for (std::size_t k = 0; k < T.cl.size(); ++k) {
+    const Cluster c = T.cl[k];
+    T.depth = std::max(T.depth, level[k]);
+    const std::uint32_t m = c.end - c.begin;
+    double side[3], longest = 0.0;
+    for (int d = 0; d < 3; ++d) {
+      side[d] = c.hi[d] - c.lo[d];
+      longest = std::max(longest, side[d]);
+    }
+    if (m <= static_cast<std::uint32_t>(leaf_size) || !(longest > 0.0)) {
+      ++T.leaves;
+      continue;
+    }
+    bool split[3];
+    int dmax = 0;
+    for (int d = 1; d < 3; ++d)
+      if (side[d] > side[dmax]) dmax = d;
+    for (int d = 0; d < 3; ++d) split[d] = (d == dmax);
+    // counting sort of the range into the two children (the code allows up to 8)
+    std::array<std::uint32_t, 8> count{};
+    auto code = [&](std::uint32_t i) {
+      const double v[3] = {P.x[i], P.y[i], P.z[i]};
+      int q = 0;
+      for (int d = 0; d < 3; ++d)
+        if (split[d] && v[d] > c.c[d]) q |= 1 << d;
+      return q;
+    };
+    for (std::uint32_t k2 = c.begin; k2 < c.end; ++k2) ++count[code(perm[k2])];
+    std::array<std::uint32_t, 8> start{};
+    std::uint32_t acc = c.begin;
+    for (int q = 0; q < 8; ++q) {
+      start[q] = acc;
+      acc += count[q];
+    }
+    std::array<std::uint32_t, 8> pos = start;
+    for (std::uint32_t k2 = c.begin; k2 < c.end; ++k2) tmp[pos[code(perm[k2])]++] = perm[k2];
+    std::copy(tmp.begin() + c.begin, tmp.begin() + c.end, perm.begin() + c.begin);
+    const std::int32_t first = static_cast<std::int32_t>(T.cl.size());
+    std::int32_t nchild = 0;
+    for (int q = 0; q < 8; ++q) {
+      if (count[q] == 0) continue;
+      Cluster ch;
+      ch.begin = start[q];
+      ch.end = start[q] + count[q];
+      ch.parent = static_cast<std::int32_t>(k);
+      tight_box(P, perm, ch);
+      T.cl.push_back(ch);
+      level.push_back(level[k] + 1);
+      ++nchild;
+    }
+    T.cl[k].first_child = first;
+    T.cl[k].nchild = nchild;
+  }
+  return T;
+}
+
+// ---- multi-indices ---------------------------------------------------------------------------------
+// All k = (k1, k2, k3) with |k| <= p in graded order, and the tables of the translations.
+
+struct Shift {
+  int hi, lo, diff;  // indices of k, m (m <= k) and k - m
+  double coef;       // C(k, m) = prod_d k_d! / (m_d! (k_d - m_d)!)
+};
+struct M2LTerm {
+  int k, n, kn;      // indices of k, n and k + n, |k| + |n| <= p
+  double coef;       // C(k + n, n)
+};
+
+double binom(int n, int k) {
+  double r = 1.0;
+  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+  return r;
+}
+
+struct Indices {
+  int p = 0, nt = 0;
+  std::vector<std::array<int, 3>> k;
+  std::vector<int> lut;
+  std::vector<int> dir;                     // recurrence direction i (k_i >= 1)
+  std::vector<std::array<int, 3>> m1, m2;   // index of k - e_j and k - 2 e_j, or -1
+  std::vector<double> c1h, c2h, c1t, c2t;   // (2k_i - 2 + 2nu)/k_i, (k_i - 2 + 2nu)/k_i, nu = 1/2, 3/2
+  // the recurrence without branches: the own direction i and the two others j1, j2, with
+  // missing neighbours pointing at the zero entry nt of the work arrays
+  std::vector<std::array<int, 8>> rec;      // i, j1, j2, a_i, b_i, a_j1, b_j1, a_j2 ... see taylor()
+  std::vector<int> rec_b2;
+  std::vector<double> sign;                 // (-1)^|k|
+  std::vector<Shift> shift;
+  std::vector<M2LTerm> m2l;
+  // M2L by rows: multipole k feeds the locals n that are the first row_len[k] indices (graded
+  // order); row_coef / row_kn hold C(k + n, n) and the index of k + n, row-major from row_start[k]
+  // (the table is symmetric in k and n, so it is built with the roles named the other way)
+  std::vector<int> row_start, row_len, row_kn;
+  std::vector<double> row_coef;
+
+  int at(int a, int b, int c) const {
+    if (a < 0 || b < 0 || c < 0 || a + b + c > p) return -1;
+    return lut[static_cast<std::size_t>((a * (p + 1) + b) * (p + 1) + c)];
+  }
+
+  explicit Indices(int order) : p(order) {
+    lut.assign(static_cast<std::size_t>((p + 1) * (p + 1) * (p + 1)), -1);
+    for (int n = 0; n <= p; ++n)
+      for (int a = n; a >= 0; --a)
+        for (int b = n - a; b >= 0; --b) {
+          const int c = n - a - b;
+          lut[static_cast<std::size_t>((a * (p + 1) + b) * (p + 1) + c)] = static_cast<int>(k.size());
+          k.push_back({a, b, c});
+        }
+    nt = static_cast<int>(k.size());
+    dir.resize(k.size());
+    m1.resize(k.size());
+    m2.resize(k.size());
+    c1h.resize(k.size()); c2h.resize(k.size()); c1t.resize(k.size()); c2t.resize(k.size());
+    sign.resize(k.size());
+    for (std::size_t q = 0; q < k.size(); ++q) {
+      const auto& v = k[q];
+      sign[q] = ((v[0] + v[1] + v[2]) % 2) ? -1.0 : 1.0;
+      int i = 0;
+      while (i < 3 && v[static_cast<std::size_t>(i)] == 0) ++i;
+      dir[q] = i;
+      for (int j = 0; j < 3; ++j) {
+        std::array<int, 3> a = v, b = v;
+        a[static_cast<std::size_t>(j)] -= 1;
+        b[static_cast<std::size_t>(j)] -= 2;
+        m1[q][static_cast<std::size_t>(j)] = at(a[0], a[1], a[2]);
+        m2[q][static_cast<std::size_t>(j)] = at(b[0], b[1], b[2]);
+      }
+      if (i < 3) {
+        const double ki = v[static_cast<std::size_t>(i)];
+        c1h[q] = (2 * ki - 2 + 1.0) / ki;
+        c2h[q] = (ki - 2 + 1.0) / ki;
+        c1t[q] = (2 * ki - 2 + 3.0) / ki;
+        c2t[q] = (ki - 2 + 3.0) / ki;
+      }
+    }
+    rec.resize(k.size());
+    rec_b2.resize(k.size());
+    for (std::size_t q = 1; q < k.size(); ++q) {
+      const int i = dir[q], j1 = (i + 1) % 3, j2 = (i + 2) % 3;
+      auto z = [&](int v) { return v < 0 ? nt : v; };
+      rec[q] = {i, j1, j2, z(m1[q][static_cast<std::size_t>(i)]), z(m2[q][static_cast<std::size_t>(i)]),
+                z(m1[q][static_cast<std::size_t>(j1)]), z(m2[q][static_cast<std::size_t>(j1)]),
+                z(m1[q][static_cast<std::size_t>(j2)])};
+      rec_b2[q] = z(m2[q][static_cast<std::size_t>(j2)]);
+    }
+    for (int hi = 0; hi < nt; ++hi)
+      for (int lo = 0; lo < nt; ++lo) {
+        const auto& K = k[static_cast<std::size_t>(hi)];
+        const auto& M = k[static_cast<std::size_t>(lo)];
+        if (M[0] > K[0] || M[1] > K[1] || M[2] > K[2]) continue;
+        const double c = binom(K[0], M[0]) * binom(K[1], M[1]) * binom(K[2], M[2]);
+        shift.push_back({hi, lo, at(K[0] - M[0], K[1] - M[1], K[2] - M[2]), c});
+      }
+    for (int n = 0; n < nt; ++n)
+      for (int kk = 0; kk < nt; ++kk) {
+        const auto& N = k[static_cast<std::size_t>(n)];
+        const auto& K = k[static_cast<std::size_t>(kk)];
+        const int kn = at(K[0] + N[0], K[1] + N[1], K[2] + N[2]);
+        if (kn < 0) continue;
+        const double c = binom(K[0] + N[0], N[0]) * binom(K[1] + N[1], N[1]) * binom(K[2] + N[2], N[2]);
+        m2l.push_back({kk, n, kn, c});
+      }
+    row_start.resize(k.size());
+    row_len.resize(k.size());
+    for (int n = 0; n < nt; ++n) {
+      const auto& N = k[static_cast<std::size_t>(n)];
+      row_start[static_cast<std::size_t>(n)] = static_cast<int>(row_kn.size());
+      int len = 0;
+      for (int kk = 0; kk < nt; ++kk) {
+        const auto& K = k[static_cast<std::size_t>(kk)];
+        const int kn = at(K[0] + N[0], K[1] + N[1], K[2] + N[2]);
+        if (kn < 0) break;  // graded order: every later k is of higher degree
+        row_kn.push_back(kn);
+        row_coef.push_back(binom(K[0] + N[0], N[0]) * binom(K[1] + N[1], N[1]) * binom(K[2] + N[2], N[2]));
+        ++len;
+      }
+      row_len[static_cast<std::size_t>(n)] = len;
+    }
+  }
+
+  /// powers d^k for all k
+  void powers(const double d[3], double* pw) const {
+    pw[0] = 1.0;
+    for (int q = 1; q < nt; ++q) {
+      const int i = dir[static_cast<std::size_t>(q)];
+      pw[q] = pw[m1[static_cast<std::size_t>(q)][static_cast<std::size_t>(i)]] * d[i];
+    }
+  }
+
+  /// Taylor coefficients T_k = D^k G(R)/k! of the vector-potential kernel with core s = sigma^2.
+  /// h, t: work arrays of nt + 1 entries (the last one stays zero).
+  void taylor(const double R[3], double s, double* T, double* h, double* t) const {
+    const double q = R[0] * R[0] + R[1] * R[1] + R[2] * R[2] + s;
+    const double iq = 1.0 / q;
+    h[0] = 1.0 / std::sqrt(q);
+    t[0] = h[0] * iq;
+    h[nt] = t[nt] = 0.0;
+    for (int idx = 1; idx < nt; ++idx) {
+      const std::size_t u = static_cast<std::size_t>(idx);
+      const auto& r = rec[u];
+      const double Ri = R[r[0]], R1 = 2.0 * R[r[1]], R2 = 2.0 * R[r[2]];
+      const int b2 = rec_b2[u];
+      const double sh = c1h[u] * Ri * h[r[3]] + c2h[u] * h[r[4]] + R1 * h[r[5]] + h[r[6]] + R2 * h[r[7]] + h[b2];
+      const double st = c1t[u] * Ri * t[r[3]] + c2t[u] * t[r[4]] + R1 * t[r[5]] + t[r[6]] + R2 * t[r[7]] + t[b2];
+      h[idx] = -sh * iq;
+      t[idx] = -st * iq;
+    }
+    const double hs = 0.5 * s;
+    for (int idx = 0; idx < nt; ++idx) T[idx] = inv4pi * (h[idx] + hs * t[idx]);
+  }
+};
+
+// ---- the evaluation ---------------------------------------------------------------------------------
+
+struct Sources {
+  Clusters C;
+  std::vector<double> x, y, z, ax, ay, az, s;  // particles in tree order
+  std::vector<double> M;                       // 3 nt per cluster: multipoles (-1)^|k| sum alpha (x - c)^k
+  std::vector<double> d4;                      // per cluster: max |sigma_j^4 - sigma_f^4|
+  std::vector<char> need;                      // the cluster or an ancestor is an M2L source
+  double sf2 = 0.0;                            // far-field core squared
+};
+
+struct Targets {
+  Clusters C;
+  std::vector<double> x, y, z;                 // targets in tree order
+  std::vector<double> L;                       // 3 nt per cluster: locals
+  std::vector<std::vector<std::int32_t>> m2l, p2p;  // per target cluster
+  std::vector<char> has_local;                 // the cluster or an ancestor receives an M2L
+  std::size_t n_m2l = 0, n_p2p = 0;
+  double p2p_interactions = 0.0;
+};
+
+struct Traversal {
+  Targets& T;
+  const Sources& S;
+  double theta2, small_pair;
+  void pair(std::int32_t t, std::int32_t s) {
+    const Cluster& ct = T.C.cl[static_cast<std::size_t>(t)];
+    const Cluster& cs = S.C.cl[static_cast<std::size_t>(s)];
+    const double dx = ct.c[0] - cs.c[0], dy = ct.c[1] - cs.c[1], dz = ct.c[2] - cs.c[2];
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double rt = std::sqrt(ct.R2), rs = std::sqrt(cs.R2);
+    bool far = (rt + rs) * (rt + rs) < theta2 * d2;
+    if (far && S.d4[static_cast<std::size_t>(s)] > 0.0) {
+      const double gap = std::sqrt(d2) - rt - rs;
+      far = 1.875 * S.d4[static_cast<std::size_t>(s)] <= 1e-5 * gap * gap * gap * gap;
+    }
+    const double work = static_cast<double>(ct.size()) * cs.size();
+    if (ct.leaf() && (cs.leaf() || (far && work < small_pair))) {
+      if (far && work >= small_pair) {
+        T.m2l[static_cast<std::size_t>(t)].push_back(s);
+        ++T.n_m2l;
+      } else {
+        T.p2p[static_cast<std::size_t>(t)].push_back(s);
+        ++T.n_p2p;
+        T.p2p_interactions += work;
+      }
+      return;
+    }
+    if (far) {
+      T.m2l[static_cast<std::size_t>(t)].push_back(s);
+      ++T.n_m2l;
+      return;
+    }
+    if (!cs.leaf() && (ct.leaf() || cs.R2 >= ct.R2)) {
+      for (int q = 0; q < cs.nchild; ++q) pair(t, cs.first_child + q);
+    } else {
+      for (int q = 0; q < ct.nchild; ++q) pair(ct.first_child + q, s);
+    }
+  }
+};
+
+// levels of a tree: cluster indices grouped by depth (BFS order keeps each level contiguous)
+std::vector<std::vector<std::int32_t>> by_level(const Clusters& C) {
+  std::vector<std::vector<std::int32_t>> lv(static_cast<std::size_t>(C.depth + 1));
+  for (std::size_t k = 0; k < C.cl.size(); ++k)
+    lv[static_cast<std::size_t>(C.level[k])].push_back(static_cast<std::int32_t>(k));
+  return lv;
+}
+
+void upward(const Indices& I, Sources& S) {
+  const std::size_t nt = static_cast<std::size_t>(I.nt);
+  S.M.assign(3 * nt * S.C.cl.size(), 0.0);
+  const long nc = static_cast<long>(S.C.cl.size());
+#pragma omp parallel for schedule(dynamic, 4)
+  for (long k = 0; k < nc; ++k) {  // P2M at the leaves
+    const Cluster& c = S.C.cl[static_cast<std::size_t>(k)];
+    if (!c.leaf() || !S.need[static_cast<std::size_t>(k)]) continue;
+    double* M = &S.M[3 * nt * static_cast<std::size_t>(k)];
+    std::vector<double> pw(nt);
+    for (std::uint32_t j = c.begin; j < c.end; ++j) {
+      const double d[3] = {S.x[j] - c.c[0], S.y[j] - c.c[1], S.z[j] - c.c[2]};
+      I.powers(d, pw.data());
+      for (std::size_t q = 0; q < nt; ++q) {
+        const double w = I.sign[q] * pw[q];
+        M[q] += w * S.ax[j];
+        M[nt + q] += w * S.ay[j];
+        M[2 * nt + q] += w * S.az[j];
+      }
+    }
+  }
+  const auto lv = by_level(S.C);
+  for (std::size_t l = lv.size(); l-- > 0;) {  // M2M, deepest level first
+    const long nl = static_cast<long>(lv[l].size());
+#pragma omp parallel for schedule(dynamic, 4)
+    for (long q = 0; q < nl; ++q) {
+      const std::size_t k = static_cast<std::size_t>(lv[l][static_cast<std::size_t>(q)]);
+      const Cluster& c = S.C.cl[k];
+      if (c.leaf() || !S.need[k]) continue;
+      double* M = &S.M[3 * nt * k];
+      std::vector<double> pw(nt);
+      for (int ch = 0; ch < c.nchild; ++ch) {
+        const std::size_t kc = static_cast<std::size_t>(c.first_child + ch);
+        const Cluster& cc = S.C.cl[kc];
+        const double d[3] = {-(cc.c[0] - c.c[0]), -(cc.c[1] - c.c[1]), -(cc.c[2] - c.c[2])};
+        I.powers(d, pw.data());
+        const double* Mc = &S.M[3 * nt * kc];
+        for (const Shift& sh : I.shift) {
+          const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
+          for (std::size_t r = 0; r < 3; ++r) M[r * nt + static_cast<std::size_t>(sh.hi)] += w * Mc[r * nt + static_cast<std::size_t>(sh.lo)];
+        }
+      }
+    }
+  }
+}
+
+void downward(const Indices& I, const Sources& S, Targets& T) {
+  const std::size_t nt = static_cast<std::size_t>(I.nt);
+  T.L.assign(3 * nt * T.C.cl.size(), 0.0);
+  const long nc = static_cast<long>(T.C.cl.size());
+#pragma omp parallel for schedule(dynamic, 2)
+  for (long k = 0; k < nc; ++k) {  // M2L
+    const std::size_t kt = static_cast<std::size_t>(k);
+    if (T.m2l[kt].empty()) continue;
+    const Cluster& ct = T.C.cl[kt];
+    double* L = &T.L[3 * nt * kt];
+    std::vector<double> Tk(nt), h(nt + 1), t(nt + 1);
+    for (std::int32_t s : T.m2l[kt]) {
+      const Cluster& cs = S.C.cl[static_cast<std::size_t>(s)];
+      const double R[3] = {ct.c[0] - cs.c[0], ct.c[1] - cs.c[1], ct.c[2] - cs.c[2]};
+      I.taylor(R, S.sf2, Tk.data(), h.data(), t.data());
+      const double* M = &S.M[3 * nt * static_cast<std::size_t>(s)];
+      const double* Mx = M;
+      const double* My = M + nt;
+      const double* Mz = M + 2 * nt;
+      const double* Tp = Tk.data();
+      double* Lx = L;
+      double* Ly = L + nt;
+      double* Lz = L + 2 * nt;
+      // by multipole k: the locals n it feeds are the first row_len[k] (graded order), an axpy
+      for (std::size_t kk = 0; kk < nt; ++kk) {
+        const int len = I.row_len[kk];
+        const double* cf = &I.row_coef[static_cast<std::size_t>(I.row_start[kk])];
+        const int* kn = &I.row_kn[static_cast<std::size_t>(I.row_start[kk])];
+        const double mx = Mx[kk], my = My[kk], mz = Mz[kk];
+#pragma omp simd
+        for (int j = 0; j < len; ++j) {
+          const double w = cf[j] * Tp[kn[j]];
+          Lx[j] += w * mx;
+          Ly[j] += w * my;
+          Lz[j] += w * mz;
+        }
+      }
+    }
+  }
+  const auto lv = by_level(T.C);
+  for (std::size_t l = 1; l < lv.size(); ++l) {  // L2L, root first
+    const long nl = static_cast<long>(lv[l].size());
+#pragma omp parallel for schedule(dynamic, 4)
+    for (long q = 0; q < nl; ++q) {
+      const std::size_t k = static_cast<std::size_t>(lv[l][static_cast<std::size_t>(q)]);
+      const Cluster& c = T.C.cl[k];
+      const std::size_t kp = static_cast<std::size_t>(c.parent);
+      if (!T.has_local[kp]) continue;
+      const Cluster& cp = T.C.cl[kp];
+      const double d[3] = {c.c[0] - cp.c[0], c.c[1] - cp.c[1], c.c[2] - cp.c[2]};
+      std::vector<double> pw(nt);
+      I.powers(d, pw.data());
+      double* L = &T.L[3 * nt * k];
+      const double* Lp = &T.L[3 * nt * kp];
+      for (const Shift& sh : I.shift) {
+        const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
+        for (std::size_t r = 0; r < 3; ++r) L[r * nt + static_cast<std::size_t>(sh.lo)] += w * Lp[r * nt + static_cast<std::size_t>(sh.hi)];
+      }
+    }
+  }
+}
+
+// velocity and gradient at x of the local expansion L about c: u = curl psi, grad u from the
+// Hessian of psi
+void l2p(const Indices& I, const double* L, const double c[3], const double x[3], double u[3], double* g) {
+  const std::size_t nt = static_cast<std::size_t>(I.nt);
+  double pw[1024];
+  const double d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
+  I.powers(d, pw);
+  double D[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};      // D[comp][l] = d psi_comp / dx_l
+  double H[3][3][3] = {};                                  // H[comp][l][m]
+  for (std::size_t q = 1; q < nt; ++q) {
+    const auto& k = I.k[q];
+    for (int l = 0; l < 3; ++l) {
+      if (k[static_cast<std::size_t>(l)] == 0) continue;
+      const int a = I.m1[q][static_cast<std::size_t>(l)];
+      const double f = k[static_cast<std::size_t>(l)] * pw[a];
+      for (std::size_t r = 0; r < 3; ++r) D[r][l] += f * L[r * nt + q];
+      if (!g) continue;
+      for (int m = 0; m < 3; ++m) {
+        const int km = k[static_cast<std::size_t>(m)] - (m == l ? 1 : 0);
+        if (km <= 0) continue;
+        const int b = I.m1[static_cast<std::size_t>(a)][static_cast<std::size_t>(m)];
+        const double f2 = k[static_cast<std::size_t>(l)] * km * pw[b];
+        for (std::size_t r = 0; r < 3; ++r) H[r][l][m] += f2 * L[r * nt + q];
+      }
+    }
+  }
+  u[0] += D[2][1] - D[1][2];
+  u[1] += D[0][2] - D[2][0];
+  u[2] += D[1][0] - D[0][1];
+  if (g)
+    for (int m = 0; m < 3; ++m) {
+      g[0 * 3 + m] += H[2][1][m] - H[1][2][m];
+      g[1 * 3 + m] += H[0][2][m] - H[2][0][m];
+      g[2 * 3 + m] += H[1][0][m] - H[0][1][m];
+    }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Velocities (and gradients) of the particles P at the points q (tree-independent order).
+void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, const std::vector<double>& qx,
+         const std::vector<double>& qy, const std::vector<double>& qz, bool want_grad,
+         std::vector<double>& qu, std::vector<double>& qv, std::vector<double>& qw,
+         std::vector<double>& qg, FmmStats& st) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = P.size(), nq = qx.size(), nt = static_cast<std::size_t>(I.nt);
+  Sources S;
+  S.C = build_clusters(Points{P.x, P.y, P.z}, o.leaf_size);
+  S.x.resize(n); S.y.resize(n); S.z.resize(n); S.ax.resize(n); S.ay.resize(n); S.az.resize(n); S.s.resize(n);
+  double s2sum = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::uint32_t i = S.C.perm[k];
+    S.x[k] = P.x[i]; S.y[k] = P.y[i]; S.z[k] = P.z[i];
+    S.ax[k] = P.ax[i]; S.ay[k] = P.ay[i]; S.az[k] = P.az[i];
+    S.s[k] = P.sigma[i];
+    s2sum += P.sigma[i] * P.sigma[i];
+  }
+  S.sf2 = s2sum / static_cast<double>(n);
+  const double sf4 = S.sf2 * S.sf2;
+  S.d4.assign(S.C.cl.size(), 0.0);
+  for (std::size_t k = S.C.cl.size(); k-- > 0;) {
+    const Cluster& c = S.C.cl[k];
+    double d4 = 0.0;
+    if (c.leaf()) {
+      for (std::uint32_t j = c.begin; j < c.end; ++j) {
+        const double s4 = S.s[j] * S.s[j] * S.s[j] * S.s[j];
+        d4 = std::max(d4, std::fabs(s4 - sf4));
+      }
+    } else {
+      for (int q = 0; q < c.nchild; ++q) d4 = std::max(d4, S.d4[static_cast<std::size_t>(c.first_child + q)]);
+    }
+    // below round-off of the cores: uniform
+    S.d4[k] = d4 > 1e-12 * sf4 ? d4 : 0.0;
+  }
+
+  Targets T;
+  T.C = build_clusters(Points{qx, qy, qz}, o.leaf_size);
+  T.x.resize(nq); T.y.resize(nq); T.z.resize(nq);
+  for (std::size_t k = 0; k < nq; ++k) {
+    const std::uint32_t i = T.C.perm[k];
+    T.x[k] = qx[i]; T.y[k] = qy[i]; T.z[k] = qz[i];
+  }
+  T.m2l.resize(T.C.cl.size());
+  T.p2p.resize(T.C.cl.size());
+  // The cost model, in units of one direct interaction with gradient (about 1.2 ns on one core
+  // here), measured by profiling swirl bench's fast-summation case: an M2L costs 0.8 per entry of
+  // its table (2300 at p = 8), an L2P 5 per expansion term at each target, a P2M 1 per term at
+  // each particle. A pair of leaves cheaper than one M2L is summed directly.
+  const double m2l_cost = 0.8 * static_cast<double>(I.m2l.size());
+  Traversal{T, S, o.theta * o.theta, m2l_cost}.pair(0, 0);
+  // which expansions are needed: multipoles of M2L sources and everything below them (M2M),
+  // locals of M2L targets and everything below them (L2L, L2P); BFS order puts parents first
+  S.need.assign(S.C.cl.size(), 0);
+  for (const auto& v : T.m2l)
+    for (std::int32_t s : v) S.need[static_cast<std::size_t>(s)] = 1;
+  for (std::size_t k = 1; k < S.C.cl.size(); ++k)
+    if (S.need[static_cast<std::size_t>(S.C.cl[k].parent)]) S.need[k] = 1;
+  T.has_local.assign(T.C.cl.size(), 0);
+  for (std::size_t k = 0; k < T.C.cl.size(); ++k)
+    T.has_local[k] = !T.m2l[k].empty() || (k > 0 && T.has_local[static_cast<std::size_t>(T.C.cl[k].parent)]);
+  st.build_s = seconds_since(t0);
+  // when the plan costs more than summing everything directly (few particles), sum directly (in
+  // tree order, so still independent of the thread count)
+  const double direct_cost = static_cast<double>(n) * static_cast<double>(nq);
+  const double fmm_cost = T.p2p_interactions + static_cast<double>(T.n_m2l) * m2l_cost +
+                          static_cast<double>(nq) * 5.0 * static_cast<double>(nt) +
+                          static_cast<double>(n) * static_cast<double>(nt);
+  st.direct = fmm_cost >= direct_cost;
+  if (st.direct) {
+    const long nql = static_cast<long>(nq);
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < nql; ++i) {
+      const double X[3] = {qx[static_cast<std::size_t>(i)], qy[static_cast<std::size_t>(i)], qz[static_cast<std::size_t>(i)]};
+      double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      kernels::particles(S.x.data(), S.y.data(), S.z.data(), S.ax.data(), S.ay.data(), S.az.data(),
+                         S.s.data(), n, false, X, u, want_grad ? g : nullptr);
+      const std::size_t a = static_cast<std::size_t>(i);
+      qu[a] = u[0];
+      qv[a] = u[1];
+      qw[a] = u[2];
+      if (want_grad)
+        for (std::size_t r = 0; r < 9; ++r) qg[9 * a + r] = g[r];
+    }
+    st.source_clusters = S.C.cl.size();
+    st.target_clusters = T.C.cl.size();
+    st.source_depth = S.C.depth;
+    st.bytes = 7 * S.x.capacity() * 8 + S.C.cl.capacity() * sizeof(Cluster) + T.C.cl.capacity() * sizeof(Cluster);
+    return;
+  }
+  upward(I, S);
+  downward(I, S, T);
+
+  const long nc = static_cast<long>(T.C.cl.size());
+#pragma omp parallel for schedule(dynamic, 4)
+  for (long k = 0; k < nc; ++k) {  // L2P and P2P at the target leaves
+    const std::size_t kt = static_cast<std::size_t>(k);
+    const Cluster& c = T.C.cl[kt];
+    if (!c.leaf()) continue;
+    const double* L = &T.L[3 * nt * kt];
+    // the direct sources as ranges of the sorted particles, neighbours merged (fewer, longer loops)
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+    for (std::int32_t s : T.p2p[kt]) {
+      const Cluster& cs = S.C.cl[static_cast<std::size_t>(s)];
+      ranges.emplace_back(cs.begin, cs.end);
+    }
+    std::sort(ranges.begin(), ranges.end());
+    std::size_t nr = 0;
+    for (std::size_t r = 0; r < ranges.size(); ++r) {
+      if (nr > 0 && ranges[nr - 1].second == ranges[r].first)
+        ranges[nr - 1].second = ranges[r].second;
+      else
+        ranges[nr++] = ranges[r];
+    }
+    ranges.resize(nr);
+    for (std::uint32_t j = c.begin; j < c.end; ++j) {
+      const double X[3] = {T.x[j], T.y[j], T.z[j]};
+      double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      double* gp = want_grad ? g : nullptr;
+      if (T.has_local[kt]) l2p(I, L, c.c, X, u, gp);
+      for (const auto& [b, e] : ranges)
+        kernels::particles(&S.x[b], &S.y[b], &S.z[b], &S.ax[b], &S.ay[b], &S.az[b], &S.s[b],
+                           e - b, false, X, u, gp);
+      const std::size_t i = T.C.perm[j];
+      qu[i] = u[0];
+      qv[i] = u[1];
+      qw[i] = u[2];
+      if (want_grad)
+        for (int r = 0; r < 9; ++r) qg[9 * i + static_cast<std::size_t>(r)] = g[r];
+    }
+  }
+  st.source_clusters = S.C.cl.size();
+  st.target_clusters = T.C.cl.size();
+  st.source_depth = S.C.depth;
+  st.m2l = T.n_m2l;
+  st.p2p_pairs = T.n_p2p;
+  st.p2p_interactions = T.p2p_interactions;
+  std::size_t lists = 0;
+  for (const auto& v : T.m2l) lists += v.capacity() * 4 + sizeof(v);
+  for (const auto& v : T.p2p) lists += v.capacity() * 4 + sizeof(v);
+  st.bytes = 7 * S.x.capacity() * 8 + S.C.perm.capacity() * 4 + S.C.cl.capacity() * sizeof(Cluster) +
+             S.M.capacity() * 8 + S.d4.capacity() * 8 + 3 * T.x.capacity() * 8 +
+             T.C.perm.capacity() * 4 + T.C.cl.capacity() * sizeof(Cluster) + T.L.capacity() * 8 + lists +
+             (S.C.level.capacity() + T.C.level.capacity()) * sizeof(int);
+}
+
+}  // namespace
+
+FmmEvaluator::FmmEvaluator(FmmOptions o) : opt_(o) {
+  if (opt_.order < 2 || opt_.order > 16)
+    throw std::invalid_argument("fmm: order must be 2..16 (got " + std::to_string(opt_.order) + ")");
+  if (!(opt_.theta > 0.0 && opt_.theta < 1.0)) throw std::invalid_argument("fmm: theta must be in (0, 1)");
+  if (opt_.leaf_size < 1) throw std::invalid_argument("fmm: leaf_size must be positive");
+}
+
+FmmStats FmmEvaluator::stats() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return stats_;
+}
+
+void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
+  const std::size_t n = Tg.size();
+  if (Tg.y.size() != n || Tg.z.size() != n || Tg.u.size() != n || Tg.v.size() != n ||
+      Tg.w.size() != n || (!Tg.gradient.empty() && Tg.gradient.size() != 9 * n))
+    throw std::logic_error("induced velocity: target arrays of different lengths");
+  const auto t0 = std::chrono::steady_clock::now();
+  const bool want_grad = !Tg.gradient.empty();
+  const bool have_particles = S.particles.size() > 0;
+  FmmStats st;
+  // the targets and, with mirror_y, their reflections
+  const std::size_t nq = S.mirror_y ? 2 * n : n;
+  std::vector<double> qu, qv, qw, qg;
+  if (have_particles && n > 0) {
+    static thread_local std::unique_ptr<Indices> cache;
+    if (!cache || cache->p != opt_.order) cache = std::make_unique<Indices>(opt_.order);
+    std::vector<double> qx(nq), qy(nq), qz(nq);
+    for (std::size_t i = 0; i < n; ++i) {
+      qx[i] = Tg.x[i]; qy[i] = Tg.y[i]; qz[i] = Tg.z[i];
+      if (S.mirror_y) {
+        qx[n + i] = Tg.x[i]; qy[n + i] = -Tg.y[i]; qz[n + i] = Tg.z[i];
+      }
+    }
+    qu.assign(nq, 0.0); qv.assign(nq, 0.0); qw.assign(nq, 0.0);
+    if (want_grad) qg.assign(9 * nq, 0.0);
+    fmm(*cache, opt_, S.particles, qx, qy, qz, want_grad, qu, qv, qw, qg, st);
+  }
+  const SegmentSpan& sg = S.segments;
+  const std::size_t ns = sg.size();
+  const long nt = static_cast<long>(n);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < nt; ++i) {
+    const double P[3] = {Tg.x[i], Tg.y[i], Tg.z[i]};
+    double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    double* gp = want_grad ? g : nullptr;
+    if (ns > 0) {
+      kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
+                        sg.bz.data(), sg.gamma.data(), ns, sg.eps, false, P, u, gp);
+      if (S.mirror_y)
+        kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
+                          sg.bz.data(), sg.gamma.data(), ns, sg.eps, true, P, u, gp);
+    }
+    if (have_particles) {
+      const std::size_t a = static_cast<std::size_t>(i);
+      u[0] += qu[a]; u[1] += qv[a]; u[2] += qw[a];
+      if (want_grad)
+        for (std::size_t k = 0; k < 9; ++k) g[k] += qg[9 * a + k];
+      if (S.mirror_y) {
+        const std::size_t b = n + a;
+        u[0] += qu[b]; u[1] -= qv[b]; u[2] += qw[b];
+        if (want_grad) {
+          const double sgn[3] = {1.0, -1.0, 1.0};
+          for (std::size_t r = 0; r < 3; ++r)
+            for (std::size_t c = 0; c < 3; ++c) g[3 * r + c] += sgn[r] * sgn[c] * qg[9 * b + 3 * r + c];
+        }
+      }
+    }
+    Tg.u[i] = u[0];
+    Tg.v[i] = u[1];
+    Tg.w[i] = u[2];
+    if (want_grad)
+      for (int k = 0; k < 9; ++k) Tg.gradient[9 * i + k] = g[k];
+  }
+  st.evaluate_s = seconds_since(t0);
+
+  // the sampled check against direct summation
+  double e2 = 0.0, r2 = 0.0, emax = 0.0;
+  std::size_t checked = 0;
+  if (opt_.check_samples > 0 && n > 0) {
+    const std::size_t k = std::min(opt_.check_samples, n);
+    std::vector<double> x(k), y(k), z(k), u(k), v(k), w(k);
+    std::vector<std::size_t> idx(k);
+    for (std::size_t s = 0; s < k; ++s) {
+      idx[s] = std::min(n - 1, (s * n) / k + (n / k) / 2);
+      x[s] = Tg.x[idx[s]];
+      y[s] = Tg.y[idx[s]];
+      z[s] = Tg.z[idx[s]];
+    }
+    DirectEvaluator().evaluate(S, TargetSpan{x, y, z, u, v, w, {}});
+    for (std::size_t s = 0; s < k; ++s) {
+      const double du = Tg.u[idx[s]] - u[s], dv = Tg.v[idx[s]] - v[s], dw = Tg.w[idx[s]] - w[s];
+      const double e = du * du + dv * dv + dw * dw;
+      e2 += e;
+      r2 += u[s] * u[s] + v[s] * v[s] + w[s] * w[s];
+      emax = std::max(emax, std::sqrt(e));
+    }
+    checked = k;
+  }
+
+  std::lock_guard<std::mutex> lock(mu_);
+  const std::size_t prev_checked = stats_.checked;
+  const double pe = stats_.sum_err2, pr = stats_.sum_ref2, pm = stats_.max_err;
+  stats_ = st;
+  stats_.sources = S.particles.size();
+  stats_.targets = n;
+  stats_.leaf_size = opt_.leaf_size;
+  stats_.order = opt_.order;
+  stats_.checked = prev_checked + checked;
+  stats_.sum_err2 = pe + e2;
+  stats_.sum_ref2 = pr + r2;
+  stats_.max_err = std::max(pm, emax);
+}
+
+}  // namespace swirl::aero

@@ -1,0 +1,259 @@
+// The fast multipole method against direct summation (VALIDATION.md A7), its convergence with the
+// expansion order, the segment kernel's analytic gradient, thread-count independence, and the
+// case options that choose and check it.
+#include "cli_util.hpp"
+#include "swirl/aero/fmm.hpp"
+#include "swirl/aero/induced.hpp"
+#include "swirl/aero/kernels.hpp"
+
+#include <catch2/catch.hpp>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+using namespace swirl::aero;
+
+namespace {
+
+// Particles with a fixed seed: uniform in the unit cube (the hardest case for a multipole method)
+// or on a wavy sheet 4 x 1 m (a wake). Strengths of order h^2 in random directions, cores
+// 1.5 h (the overlap of a vortex-particle wake) times (1 + spread U(-1, 1)).
+struct Cloud {
+  std::vector<double> x, y, z, ax, ay, az, s;
+  Cloud(std::size_t n, bool sheet, double spread, unsigned seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> U(0.0, 1.0), A(-1.0, 1.0);
+    const double h = sheet ? 2.0 / std::sqrt(double(n)) : 1.0 / std::cbrt(double(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (sheet) {
+        x.push_back(4.0 * U(rng));
+        y.push_back(U(rng));
+        z.push_back(0.05 * std::sin(1.5 * x.back()) + 1e-3 * A(rng));
+      } else {
+        x.push_back(U(rng));
+        y.push_back(U(rng));
+        z.push_back(U(rng));
+      }
+      ax.push_back(h * h * A(rng));
+      ay.push_back(h * h * A(rng));
+      az.push_back(h * h * A(rng));
+      s.push_back(1.5 * h * (1.0 + spread * A(rng)));
+    }
+  }
+  ParticleSpan span() const { return ParticleSpan{x, y, z, ax, ay, az, s}; }
+};
+
+struct Errors {
+  double vel = 0.0, grad = 0.0;  // rms relative: sqrt(sum |d|^2 / sum |ref|^2)
+};
+
+// The fast evaluator at every particle, direct summation at `samples` of them.
+Errors fast_vs_direct(const Cloud& c, bool mirror, std::size_t samples, const FmmOptions& o,
+                      FmmStats* stats = nullptr) {
+  const std::size_t n = c.x.size();
+  SourceSpan S;
+  S.particles = c.span();
+  S.mirror_y = mirror;
+  std::vector<double> u(n), v(n), w(n), g(9 * n);
+  const FmmEvaluator fmm(o);
+  fmm.evaluate(S, TargetSpan{c.x, c.y, c.z, u, v, w, g});
+  if (stats) *stats = fmm.stats();
+  const std::size_t k = std::min(samples, n);
+  std::vector<double> x(k), y(k), z(k), ud(k), vd(k), wd(k), gd(9 * k);
+  std::vector<std::size_t> idx(k);
+  for (std::size_t q = 0; q < k; ++q) {
+    idx[q] = q * n / k;
+    x[q] = c.x[idx[q]];
+    y[q] = c.y[idx[q]];
+    z[q] = c.z[idx[q]];
+  }
+  DirectEvaluator().evaluate(S, TargetSpan{x, y, z, ud, vd, wd, gd});
+  double e2 = 0, r2 = 0, ge2 = 0, gr2 = 0;
+  for (std::size_t q = 0; q < k; ++q) {
+    const std::size_t i = idx[q];
+    e2 += std::pow(u[i] - ud[q], 2) + std::pow(v[i] - vd[q], 2) + std::pow(w[i] - wd[q], 2);
+    r2 += ud[q] * ud[q] + vd[q] * vd[q] + wd[q] * wd[q];
+    for (int r = 0; r < 9; ++r) {
+      ge2 += std::pow(g[9 * i + r] - gd[9 * q + r], 2);
+      gr2 += gd[9 * q + r] * gd[9 * q + r];
+    }
+  }
+  return Errors{std::sqrt(e2 / r2), std::sqrt(ge2 / gr2)};
+}
+
+}  // namespace
+
+TEST_CASE("A7: fast multipole method against direct summation, 1e4 and 1e5 random particles, "
+          "default order: rms relative velocity error <= 1e-4", "[validation]") {
+  const FmmOptions def;
+  struct Row { std::size_t n; bool sheet; double spread; bool mirror; const char* what; };
+  const Row rows[] = {
+      {10000, false, 0.0, false, "cube, one core"},
+      {100000, false, 0.0, false, "cube, one core"},
+      {100000, false, 0.01, false, "cube, cores +-1 %"},
+      {10000, false, 0.2, false, "cube, cores +-20 %"},
+      {10000, true, 0.0, true, "sheet with its mirror image"},
+      {100000, true, 0.0, false, "sheet, one core"},
+  };
+  std::printf("A7 (order %d, theta %.2f, leaf %d; reference: direct summation, limit 1e-4)\n",
+              def.order, def.theta, def.leaf_size);
+  for (const Row& r : rows) {
+    const Cloud c(r.n, r.sheet, r.spread, 20261212u + static_cast<unsigned>(r.n));
+    FmmStats st;
+    const Errors e = fast_vs_direct(c, r.mirror, 2000, def, &st);
+    std::printf("  N = %6zu %-28s velocity rms rel %.2e, gradient rms rel %.2e (%zu M2L%s)\n", r.n,
+                r.what, e.vel, e.grad, st.m2l, st.direct ? ", direct chosen" : "");
+    // cores that differ by 20 % keep the far field out of reach (its one core would be wrong):
+    // the cost model then sums directly, which is right; every other row must use the FMM
+    if (r.spread < 0.1) CHECK(!st.direct);
+    CHECK(e.vel <= 1e-4);
+    // the stretching term uses the gradient: our own limit, ten times the velocity's
+    CHECK(e.grad <= 1e-3);
+  }
+}
+
+TEST_CASE("fmm: the error falls with the expansion order (the expansions converge)", "[unit]") {
+  const Cloud c(20000, false, 0.0, 7u);
+  double prev = 1.0;
+  for (int p : {4, 6, 8, 10, 12}) {
+    FmmOptions o;
+    o.order = p;
+    FmmStats st;
+    const Errors e = fast_vs_direct(c, false, 500, o, &st);
+    std::printf("order %2d: velocity rms rel %.2e, gradient %.2e (%zu M2L)\n", p, e.vel, e.grad, st.m2l);
+    REQUIRE(st.m2l > 0);
+    CHECK(e.vel < prev);
+    prev = e.vel;
+  }
+  CHECK(prev < 1e-6);  // order 12
+}
+
+TEST_CASE("fmm: bit-identical for the same thread count, independent of it, mirror and segments "
+          "included", "[regression]") {
+  const Cloud c(30000, true, 0.1, 99u);
+  std::vector<double> sax, say, saz, sbx, sby, sbz, sg;
+  for (int k = 0; k < 50; ++k) {
+    sax.push_back(0.02 * k); say.push_back(0.3); saz.push_back(0.0);
+    sbx.push_back(0.02 * k + 0.02); sby.push_back(0.31); sbz.push_back(0.01);
+    sg.push_back(0.1 * std::sin(k));
+  }
+  SourceSpan S;
+  S.particles = c.span();
+  S.segments = SegmentSpan{sax, say, saz, sbx, sby, sbz, sg, 0.02};
+  S.mirror_y = true;
+  const std::size_t n = c.x.size();
+  auto run = [&](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    std::vector<double> u(n), v(n), w(n), g(9 * n);
+    FmmEvaluator().evaluate(S, TargetSpan{c.x, c.y, c.z, u, v, w, g});
+    omp_set_num_threads(saved);
+    u.insert(u.end(), v.begin(), v.end());
+    u.insert(u.end(), w.begin(), w.end());
+    u.insert(u.end(), g.begin(), g.end());
+    return u;
+  };
+  const auto a = run(2), b = run(2), one = run(1);
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) differ += a[i] != one[i];
+  std::printf("2 threads twice: %s; 1 thread against 2: %zu of %zu values differ\n",
+              a == b ? "bit-identical" : "DIFFERENT", differ, a.size());
+  CHECK(a == b);
+  CHECK(differ == 0);
+}
+
+TEST_CASE("fmm: few particles are summed directly (the cost model) and equal direct to 1e-12",
+          "[regression]") {
+  const Cloud c(800, false, 0.3, 5u);
+  SourceSpan S;
+  S.particles = c.span();
+  const std::size_t n = c.x.size();
+  std::vector<double> u1(n), v1(n), w1(n), g1(9 * n), u2(n), v2(n), w2(n), g2(9 * n);
+  const FmmEvaluator f;
+  f.evaluate(S, TargetSpan{c.x, c.y, c.z, u1, v1, w1, g1});
+  DirectEvaluator().evaluate(S, TargetSpan{c.x, c.y, c.z, u2, v2, w2, g2});
+  double worst = 0, scale = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    worst = std::max({worst, std::fabs(u1[i] - u2[i]), std::fabs(v1[i] - v2[i]), std::fabs(w1[i] - w2[i])});
+    scale = std::max({scale, std::fabs(u2[i]), std::fabs(v2[i]), std::fabs(w2[i])});
+  }
+  std::printf("800 particles: direct chosen %d, largest difference %.2e of %.2e\n", f.stats().direct, worst, scale);
+  CHECK(f.stats().direct);
+  CHECK(worst <= 1e-12 * scale);
+}
+
+TEST_CASE("fmm: bad settings are refused", "[unit]") {
+  FmmOptions o;
+  o.order = 1;
+  CHECK_THROWS_AS(FmmEvaluator(o), std::invalid_argument);
+  o = FmmOptions{};
+  o.theta = 1.0;
+  CHECK_THROWS_AS(FmmEvaluator(o), std::invalid_argument);
+}
+
+TEST_CASE("segment kernel: the analytic gradient equals central differences", "[unit]") {
+  const double A[3] = {0.1, -0.2, 0.05}, B[3] = {0.7, 0.3, -0.1};
+  const double ax[] = {A[0]}, ay[] = {A[1]}, az[] = {A[2]}, bx[] = {B[0]}, by[] = {B[1]}, bz[] = {B[2]};
+  const double gam[] = {1.3};
+  double worst = 0, scale = 0;
+  for (bool mirror : {false, true})
+    for (double eps : {0.0, 0.05}) {
+      const double P[3] = {0.35, 0.4, 0.2};
+      double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      kernels::segments(ax, ay, az, bx, by, bz, gam, 1, eps, mirror, P, u, g);
+      for (int j = 0; j < 3; ++j) {
+        const double h = 1e-6;
+        double qp[3] = {P[0], P[1], P[2]}, qm[3] = {P[0], P[1], P[2]};
+        qp[j] += h;
+        qm[j] -= h;
+        double up[3] = {0, 0, 0}, um[3] = {0, 0, 0};
+        kernels::segments(ax, ay, az, bx, by, bz, gam, 1, eps, mirror, qp, up, nullptr);
+        kernels::segments(ax, ay, az, bx, by, bz, gam, 1, eps, mirror, qm, um, nullptr);
+        for (int i = 0; i < 3; ++i) {
+          const double fd = (up[i] - um[i]) / (2 * h);
+          worst = std::max(worst, std::fabs(fd - g[3 * i + j]));
+          scale = std::max(scale, std::fabs(fd));
+        }
+      }
+    }
+  std::printf("segment gradient: max |analytic - central difference| = %.2e (scale %.2e)\n", worst, scale);
+  CHECK(worst < 1e-6 * scale);
+}
+
+TEST_CASE("swirl run: --check-fast reports the sampled error, and the two summations give the "
+          "same lift", "[regression]") {
+  using namespace swirl_test;
+  const auto dir = scratch("fmm_cli");
+  const std::string base = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_ar8.yaml") +
+                           " --set time.steps=150 -q --threads 2";
+  const auto fast = run_swirl("run " + base + " --check-fast --out " + quote((dir / "fmm").string()), dir);
+  REQUIRE(fast.code == 0);
+  // quiet: nothing on stderr; the check is in run.json
+  const std::string json = slurp(dir / "fmm" / "run.json");
+  CHECK(json.find("\"rms_relative_error\"") != std::string::npos);
+  const auto direct = run_swirl("run " + base + " --set wake.summation=direct --out " +
+                                    quote((dir / "direct").string()), dir);
+  REQUIRE(direct.code == 0);
+  auto last_cl = [](const std::string& csv) {
+    const auto end = csv.find_last_not_of('\n');
+    const auto start = csv.rfind('\n', end) + 1;
+    std::stringstream row(csv.substr(start, end - start + 1));
+    std::string cell;
+    for (int k = 0; k <= 10; ++k) std::getline(row, cell, ',');
+    return std::stod(cell);
+  };
+  const double cl_f = last_cl(slurp(dir / "fmm" / "history.csv"));
+  const double cl_d = last_cl(slurp(dir / "direct" / "history.csv"));
+  std::printf("wing_ar8, 150 steps: C_L %.8f (fmm) against %.8f (direct): %.2e relative (limit 0.5 %%)\n",
+              cl_f, cl_d, std::fabs(cl_f / cl_d - 1.0));
+  CHECK(std::fabs(cl_f / cl_d - 1.0) < 0.005);
+  const auto loud = run_swirl("run " + quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_ar8.yaml") +
+                                  " --set time.steps=40 --threads 2 --check-fast --out " +
+                                  quote((dir / "loud").string()), dir);
+  REQUIRE(loud.code == 0);
+  CHECK(loud.err.find("fast summation check:") != std::string::npos);
+}
