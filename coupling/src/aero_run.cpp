@@ -284,10 +284,11 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
       if (!st.quiet && (std::chrono::duration<double>(now - last_print).count() > 1.0 || k == steps)) {
         last_print = now;
         const double el = std::chrono::duration<double>(now - wall0).count();
-        // particle count grows linearly and the direct sum is quadratic: the remaining time is
-        // estimated from the elapsed time by a cubic law in the step count
+        // the particle count grows linearly with the step and a step's cost with the count
+        // (fast summation; direct summation is quadratic but chosen only while it is cheaper):
+        // the remaining time by a quadratic law in the step count
         const double frac = static_cast<double>(k) / static_cast<double>(steps);
-        const double rem = el * (1.0 / (frac * frac * frac) - 1.0);
+        const double rem = el * (1.0 / (frac * frac) - 1.0);
         std::cerr << fmt::format("step {}/{}  t = {:.4g} s  particles {}  elapsed {:.1f} s  remaining ~{:.0f} s\n",
                                  k, steps, s.t, s.particles.size(), el, std::min(rem, 1e7));
       }
