@@ -702,20 +702,13 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
     fmm(*cache, opt_, S.particles, qx, qy, qz, want_grad, qu, qv, qw, qg, st);
   }
   const SegmentSpan& sg = S.segments;
-  const std::size_t ns = sg.size();
   const long nt = static_cast<long>(n);
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < nt; ++i) {
     const double P[3] = {Tg.x[i], Tg.y[i], Tg.z[i]};
     double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     double* gp = want_grad ? g : nullptr;
-    if (ns > 0) {
-      kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
-                        sg.bz.data(), sg.gamma.data(), ns, sg.eps, false, P, u, gp);
-      if (S.mirror_y)
-        kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
-                          sg.bz.data(), sg.gamma.data(), ns, sg.eps, true, P, u, gp);
-    }
+    add_segments(sg, S.mirror_y, P, u, gp);
     if (have_particles) {
       const std::size_t a = static_cast<std::size_t>(i);
       u[0] += qu[a]; u[1] += qv[a]; u[2] += qw[a];

@@ -111,19 +111,21 @@ void particle_velocity(const double P[3], const double X[3], const double alpha[
 
 // ---- evaluators ----------------------------------------------------------------------------------
 
+void add_segments(const SegmentSpan& sg, bool mirror_y, const double P[3], double u[3], double* g) {
+  const std::size_t ns = sg.size();
+  if (ns == 0) return;
+  kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
+                    sg.bz.data(), sg.gamma.data(), ns, sg.eps, false, P, u, g);
+  if (mirror_y)
+    kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
+                      sg.bz.data(), sg.gamma.data(), ns, sg.eps, true, P, u, g);
+}
+
 namespace {
 
 // All sources at one target, in a fixed order: segments, their images, particles, their images.
 inline void one_target(const SourceSpan& S, const double P[3], double u[3], double* g) {
-  const SegmentSpan& sg = S.segments;
-  const std::size_t ns = sg.size();
-  if (ns > 0) {
-    kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
-                      sg.bz.data(), sg.gamma.data(), ns, sg.eps, false, P, u, g);
-    if (S.mirror_y)
-      kernels::segments(sg.ax.data(), sg.ay.data(), sg.az.data(), sg.bx.data(), sg.by.data(),
-                        sg.bz.data(), sg.gamma.data(), ns, sg.eps, true, P, u, g);
-  }
+  add_segments(S.segments, S.mirror_y, P, u, g);
   const ParticleSpan& pp = S.particles;
   const std::size_t np = pp.size();
   if (np > 0) {

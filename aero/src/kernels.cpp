@@ -9,6 +9,14 @@ namespace {
 constexpr double inv4pi = 0.25 / std::numbers::pi;
 constexpr double tiny = 1e-300;
 
+// g_ij += S_ij + (v x e_j)_i: the gradient of both kernels is a sum of outer products S plus the
+// cross-product matrix of a vector v (particles: sum F alpha; segments: sum k r0)
+inline void add_gradient(double* g, const double S[9], double v0, double v1, double v2) {
+  g[0] += S[0];      g[1] += S[1] - v2; g[2] += S[2] + v1;
+  g[3] += S[3] + v2; g[4] += S[4];      g[5] += S[5] - v0;
+  g[6] += S[6] - v1; g[7] += S[7] + v0; g[8] += S[8];
+}
+
 // One target against n particles; SY = +1 for the particles, -1 for their images (y and the
 // x, z strength components change sign). The sums are the 15 accumulators of
 //   u_i = sum F c_i,   g_ij = sum G r_j c_i + eps_ikj sum F a_k,   c = a x r,
@@ -50,10 +58,8 @@ inline void particle_sum(const double* x, const double* y, const double* z, cons
   u[1] += u1;
   u[2] += u2;
   if constexpr (Grad) {
-    // eps_ikj a_k: (alpha x e_j)_i
-    g[0] += g00;        g[1] += g01 - fa2; g[2] += g02 + fa1;
-    g[3] += g10 + fa2;  g[4] += g11;       g[5] += g12 - fa0;
-    g[6] += g20 - fa1;  g[7] += g21 + fa0; g[8] += g22;
+    const double S[9] = {g00, g01, g02, g10, g11, g12, g20, g21, g22};
+    add_gradient(g, S, fa0, fa1, fa2);  // F eps_ikj alpha_k = F (alpha x e_j)_i
   }
 }
 
@@ -114,10 +120,8 @@ inline void segment_sum(const double* Ax, const double* Ay, const double* Az, co
   u[1] += u1;
   u[2] += u2;
   if constexpr (Grad) {
-    // d c/dP_j = r0 x e_j: e_x -> (0, r0z, -r0y), e_y -> (-r0z, 0, r0x), e_z -> (r0y, -r0x, 0)
-    g[0] += g00;       g[1] += g01 - k2; g[2] += g02 + k1;
-    g[3] += g10 + k2;  g[4] += g11;      g[5] += g12 - k0;
-    g[6] += g20 - k1;  g[7] += g21 + k0; g[8] += g22;
+    const double S[9] = {g00, g01, g02, g10, g11, g12, g20, g21, g22};
+    add_gradient(g, S, k0, k1, k2);  // k dc/dP_j = k (r0 x e_j)
   }
 }
 

@@ -78,6 +78,9 @@ public:
   void evaluate(const SourceSpan& sources, const TargetSpan& targets) const override;
 };
 
+/// Every segment of s and, with mirror_y, their images at P: adds into u[3] and (g not null) g[9].
+void add_segments(const SegmentSpan& s, bool mirror_y, const double P[3], double u[3], double* g);
+
 // ---- single-interaction kernels (exposed for tests) -------------------------------------------
 
 /// Velocity at P of the segment A -> B (equation above). Adds into u[3].
