@@ -63,6 +63,34 @@ inline void particle_sum(const double* x, const double* y, const double* z, cons
   }
 }
 
+// The geometry of one segment A -> B seen from P (induced.hpp): c = r1 x r2, r0, the unit vectors
+// h1, h2 along r1, r2, their inverse lengths, 1/den and r0 . (h1 - h2); everything 0 on the line.
+struct SegGeom {
+  double cx, cy, cz, r0x, r0y, r0z, h1x, h1y, h1z, h2x, h2y, h2z, i1, i2, iden, dot;
+};
+inline SegGeom seg_geom(double px, double py, double pz, double ax, double ay, double az,
+                        double bx, double by, double bz, double e2) {
+  SegGeom g;
+  const double r1x = px - ax, r1y = py - ay, r1z = pz - az;
+  const double r2x = px - bx, r2y = py - by, r2z = pz - bz;
+  g.r0x = bx - ax; g.r0y = by - ay; g.r0z = bz - az;
+  g.cx = r1y * r2z - r1z * r2y;
+  g.cy = r1z * r2x - r1x * r2z;
+  g.cz = r1x * r2y - r1y * r2x;
+  const double l1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
+  const double l2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
+  const double den = g.cx * g.cx + g.cy * g.cy + g.cz * g.cz +
+                     e2 * (g.r0x * g.r0x + g.r0y * g.r0y + g.r0z * g.r0z);
+  const bool ok = l1 >= tiny && l2 >= tiny && den >= tiny;
+  g.i1 = ok ? 1.0 / l1 : 0.0;
+  g.i2 = ok ? 1.0 / l2 : 0.0;
+  g.iden = ok ? 1.0 / den : 0.0;
+  g.h1x = r1x * g.i1; g.h1y = r1y * g.i1; g.h1z = r1z * g.i1;
+  g.h2x = r2x * g.i2; g.h2y = r2y * g.i2; g.h2z = r2z * g.i2;
+  g.dot = g.r0x * (g.h1x - g.h2x) + g.r0y * (g.h1y - g.h2y) + g.r0z * (g.h1z - g.h2z);
+  return g;
+}
+
 // One target against n segments; images: A' = (B_x, -B_y, B_z), B' = (A_x, -A_y, A_z).
 template <bool Grad, bool mirror>
 inline void segment_sum(const double* Ax, const double* Ay, const double* Az, const double* Bx,
@@ -78,20 +106,10 @@ inline void segment_sum(const double* Ax, const double* Ay, const double* Az, co
   for (std::size_t k = 0; k < n; ++k) {
     const double ax = mirror ? Bx[k] : Ax[k], ay = sy * (mirror ? By[k] : Ay[k]), az = mirror ? Bz[k] : Az[k];
     const double bx = mirror ? Ax[k] : Bx[k], by = sy * (mirror ? Ay[k] : By[k]), bz = mirror ? Az[k] : Bz[k];
-    const double r1x = px - ax, r1y = py - ay, r1z = pz - az;
-    const double r2x = px - bx, r2y = py - by, r2z = pz - bz;
-    const double r0x = bx - ax, r0y = by - ay, r0z = bz - az;
-    const double cx = r1y * r2z - r1z * r2y;
-    const double cy = r1z * r2x - r1x * r2z;
-    const double cz = r1x * r2y - r1y * r2x;
-    const double l1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
-    const double l2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
-    const double den = cx * cx + cy * cy + cz * cz + e2 * (r0x * r0x + r0y * r0y + r0z * r0z);
-    const bool ok = l1 >= tiny && l2 >= tiny && den >= tiny;
-    const double i1 = ok ? 1.0 / l1 : 0.0, i2 = ok ? 1.0 / l2 : 0.0, iden = ok ? 1.0 / den : 0.0;
-    const double h1x = r1x * i1, h1y = r1y * i1, h1z = r1z * i1;  // r1 / |r1|
-    const double h2x = r2x * i2, h2y = r2y * i2, h2z = r2z * i2;
-    const double dot = r0x * (h1x - h2x) + r0y * (h1y - h2y) + r0z * (h1z - h2z);
+    const SegGeom sg = seg_geom(px, py, pz, ax, ay, az, bx, by, bz, e2);
+    const double cx = sg.cx, cy = sg.cy, cz = sg.cz, r0x = sg.r0x, r0y = sg.r0y, r0z = sg.r0z;
+    const double h1x = sg.h1x, h1y = sg.h1y, h1z = sg.h1z, h2x = sg.h2x, h2y = sg.h2y, h2z = sg.h2z;
+    const double i1 = sg.i1, i2 = sg.i2, iden = sg.iden, dot = sg.dot;
     const double K = gam[k] * inv4pi * iden;  // Gamma / (4 pi den)
     const double kd = K * dot;
     u0 += kd * cx;
@@ -155,6 +173,28 @@ void segments(const double* ax, const double* ay, const double* az, const double
   } else {
     if (mirror) segment_sum<false, true>(ax, ay, az, bx, by, bz, gamma, n, eps, P, u, g);
     else segment_sum<false, false>(ax, ay, az, bx, by, bz, gamma, n, eps, P, u, g);
+  }
+}
+
+void segments_each(const double* ax, const double* ay, const double* az, const double* bx,
+                   const double* by, const double* bz, std::size_t n, double eps, bool mirror,
+                   const double P[3], double* vx, double* vy, double* vz) {
+  const double px = P[0], py = P[1], pz = P[2], e2 = eps * eps;
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    const SegGeom a = seg_geom(px, py, pz, ax[k], ay[k], az[k], bx[k], by[k], bz[k], e2);
+    double f = inv4pi * a.dot * a.iden;
+    double ux = f * a.cx, uy = f * a.cy, uz = f * a.cz;
+    if (mirror) {  // the image runs from B' to A'
+      const SegGeom b = seg_geom(px, py, pz, bx[k], -by[k], bz[k], ax[k], -ay[k], az[k], e2);
+      f = inv4pi * b.dot * b.iden;
+      ux += f * b.cx;
+      uy += f * b.cy;
+      uz += f * b.cz;
+    }
+    vx[k] = ux;
+    vy[k] = uy;
+    vz[k] = uz;
   }
 }
 

@@ -1,4 +1,5 @@
 #include "swirl/aero/uvlm.hpp"
+#include "swirl/aero/kernels.hpp"
 
 #include <Eigen/Geometry>
 
@@ -246,31 +247,46 @@ UvlmModel::Kin UvlmModel::kinematics(const std::vector<Vec3>& P, const std::vect
   return k;
 }
 
+// The lattice's influence matrix: A(row, ring) = normal_row . (velocity of the unit ring at
+// collocation point row, with its image). Each ring edge is one of the lattice's unique lines
+// (spanwise lines (i, j)->(i, j+1), chordwise lines (i, j)->(i+1, j)); per collocation point the
+// unit velocity of every line comes from one vectorised loop, and ring (i, j) is then
+// spanwise(i, j) + chordwise(i, j+1) - spanwise(i+1, j) - chordwise(i, j).
 Eigen::MatrixXd UvlmModel::influence(const Kin& k) const {
   const int nc = grid_.nc, ns = grid_.ns;
   const int n = nc * ns;
-  const bool sym = grid_.symmetric;
   auto id = [ns](int i, int j) { return static_cast<std::size_t>(i * (ns + 1) + j); };
+  const std::size_t nsp = static_cast<std::size_t>((nc + 1) * ns);  // spanwise lines
+  const std::size_t nl = nsp + static_cast<std::size_t>(nc * (ns + 1));
+  std::vector<double> ax(nl), ay(nl), az(nl), bx(nl), by(nl), bz(nl);
+  auto put = [&](std::size_t q, const Vec3& a, const Vec3& b) {
+    ax[q] = a.x(); ay[q] = a.y(); az[q] = a.z();
+    bx[q] = b.x(); by[q] = b.y(); bz[q] = b.z();
+  };
+  for (int i = 0; i <= nc; ++i)
+    for (int j = 0; j < ns; ++j) put(static_cast<std::size_t>(i * ns + j), k.ring[id(i, j)], k.ring[id(i, j + 1)]);
+  for (int i = 0; i < nc; ++i)
+    for (int j = 0; j <= ns; ++j)
+      put(nsp + static_cast<std::size_t>(i * (ns + 1) + j), k.ring[id(i, j)], k.ring[id(i + 1, j)]);
   Eigen::MatrixXd A(n, n);
   const double eps = guard_;
-#pragma omp parallel for schedule(static)
-  for (int col = 0; col < n; ++col) {
-    const int i = col / ns, j = col % ns;
-    const Vec3 c[4] = {k.ring[id(i, j)], k.ring[id(i, j + 1)], k.ring[id(i + 1, j + 1)],
-                       k.ring[id(i + 1, j)]};
+  const bool sym = grid_.symmetric;
+#pragma omp parallel
+  {
+    std::vector<double> vx(nl), vy(nl), vz(nl);
+#pragma omp for schedule(static)
     for (int row = 0; row < n; ++row) {
       const Vec3& P = k.colloc[static_cast<std::size_t>(row)];
-      double u[3] = {0, 0, 0};
-      for (int e = 0; e < 4; ++e) {
-        const Vec3& a = c[e];
-        const Vec3& b = c[(e + 1) % 4];
-        segment_velocity(P.data(), a.data(), b.data(), 1.0, eps, u);
-        if (sym) {
-          const double am[3] = {b.x(), -b.y(), b.z()}, bm[3] = {a.x(), -a.y(), a.z()};
-          segment_velocity(P.data(), am, bm, 1.0, eps, u);
+      kernels::segments_each(ax.data(), ay.data(), az.data(), bx.data(), by.data(), bz.data(), nl, eps,
+                             sym, P.data(), vx.data(), vy.data(), vz.data());
+      const Vec3& nr = k.normal[static_cast<std::size_t>(row)];
+      auto w = [&](std::size_t q) { return nr.x() * vx[q] + nr.y() * vy[q] + nr.z() * vz[q]; };
+      for (int i = 0; i < nc; ++i)
+        for (int j = 0; j < ns; ++j) {
+          const std::size_t s0 = static_cast<std::size_t>(i * ns + j), s1 = s0 + static_cast<std::size_t>(ns);
+          const std::size_t c0 = nsp + static_cast<std::size_t>(i * (ns + 1) + j);
+          A(row, i * ns + j) = w(s0) + w(c0 + 1) - w(s1) - w(c0);
         }
-      }
-      A(row, col) = Vec3(u[0], u[1], u[2]).dot(k.normal[static_cast<std::size_t>(row)]);
     }
   }
   return A;

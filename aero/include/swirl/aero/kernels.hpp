@@ -29,6 +29,12 @@ void segments(const double* ax, const double* ay, const double* az, const double
               const double* by, const double* bz, const double* gamma, std::size_t n, double eps,
               bool mirror, const double P[3], double u[3], double* g);
 
+/// The velocity at P of each of n segments with unit circulation (plus its image when mirror),
+/// written (not added) into vx, vy, vz: the influence coefficients of a lattice.
+void segments_each(const double* ax, const double* ay, const double* az, const double* bx,
+                   const double* by, const double* bz, std::size_t n, double eps, bool mirror,
+                   const double P[3], double* vx, double* vy, double* vz);
+
 /// Floating-point operations per interaction as counted for the benchmark, from the source of
 /// particle_sum in kernels.cpp: every add, subtract and multiply counts 1 (so a fused multiply-add
 /// counts 2), a division or a square root counts 1 (the conservative convention; many N-body
