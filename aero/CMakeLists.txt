@@ -20,6 +20,8 @@ target_compile_definitions(swirl_aero PRIVATE SWIRL_AERO_DATA_DIR="${CMAKE_CURRE
 # The induced-velocity kernels and the treecode are built for the host's vector instructions
 # (SWIRL_NATIVE, on by default: the build runs where it is used). The rest of the library keeps
 # the portable baseline so that its numbers do not depend on the machine's instruction set.
+# These two files must not include Eigen: its types would then have a different layout and
+# alignment in them than in the rest of the library.
 option(SWIRL_NATIVE "build the induced-velocity kernels with -march=native" ON)
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native SWIRL_HAS_MARCH_NATIVE)

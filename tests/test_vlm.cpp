@@ -1,5 +1,5 @@
 // Vortex lattice, particle wake and induced-velocity kernels: closed forms, the scalar twin,
-// equivalent paths and the validation cases A2, A4, A6 of VALIDATION.md. (A1 is a lifting-line
+// equivalent paths and the validation cases A2, A4, A5, A6 of VALIDATION.md. (A1 is a lifting-line
 // case, in test_lifting_line.cpp: the converged lattice gives the lifting-surface value
 // 4.807 /rad on the elliptic AR 8 wing, 4.4 % below lifting-line theory's 5.027.)
 #include "swirl/aero/induced.hpp"
@@ -7,11 +7,13 @@
 #include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/wing.hpp"
 
+#include <Eigen/Dense>
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 #include <omp.h>
 
 #include <cmath>
+#include <complex>
 #include <cstdio>
 #include <numbers>
 #include <random>
@@ -265,6 +267,88 @@ TEST_CASE("A4: impulsive start of an AR 80 flat wing against Wagner's function",
   }
   std::printf("A4: max |L/L_inf - phi| for s >= 1 = %.4f at s = %.2f (tolerance 0.03)\n", worst, s_worst);
   CHECK(worst <= 0.03);
+}
+
+TEST_CASE("A5: harmonic plunge and pitch of an AR 20 wing against Theodorsen, k = 0.1, 0.3, 0.5",
+          "[validation][slow]") {
+  // Flat rectangular wing, chord 1, semi-span 10 with its mirror image (AR 20), 16 half-cosine
+  // strips, 8 chordwise panels, U = 1, dt = c/(8 U); the panel wake as in A4. Motion: plunge
+  // z = 0.01 sin(w t) (positive up), or pitch 0.5 deg sin(w t) about the quarter chord, k = w b/U.
+  // The midspan strip's lift (positive up) is fitted over the last period, after 10 chords plus a
+  // quarter period of transient, by a sin + b cos + c; Theodorsen (h positive down):
+  //   L = pi rho b^2 (h'' + U alpha' - b a alpha'') + 2 pi rho U b C(k) (h' + U alpha + b (1/2 - a) alpha'),
+  //   C(k) = H1(k) / (H1(k) + i H0(k)),  H_n = J_n - i Y_n,  a = -1/2 (quarter chord).
+  using cd = std::complex<double>;
+  const double U = 1.0, c = 1.0, b = 0.5, rho = 1.225, a = -0.5;
+  const int nc = 8;
+  WingSpec w = flat_wing(10.0, c, 16, nc, Spacing::half_cosine);
+  UvlmOptions o;
+  o.freestream_G = Vec3(U, 0.0, 0.0);
+  o.density = rho;
+  o.dt = c / (nc * U);
+  o.particles = false;
+  o.core_radius = 0.5 / nc;
+  const UvlmModel m(build_surface(w), o);
+  const cd I(0.0, 1.0);
+  auto H2 = [](int n, double x) { return cd(std::cyl_bessel_j(n, x), -std::cyl_neumann(n, x)); };
+  double worst_amp = 0.0, worst_phase = 0.0;
+  for (const bool pitch : {false, true})
+    for (const double k : {0.1, 0.3, 0.5}) {
+      const double om = k * U / b, T = 2.0 * pi / om;
+      PrescribedMotion pm;
+      const double th0 = 0.5 * pi / 180.0, z0 = 0.01;
+      if (pitch) {
+        pm.pitch_amplitude_rad = th0;
+        pm.pitch_frequency_hz = 1.0 / T;
+        pm.axis_x = 0.25 * c;  // the leading edge is at x = 0
+      } else {
+        pm.plunge_amplitude_m = z0;
+        pm.plunge_frequency_hz = 1.0 / T;
+      }
+      const double t_fit = 10.0 * c / U + 0.25 * T, t_end = t_fit + T;
+      UvlmState s = m.start(pm.at(0.0));
+      std::vector<double> ts, ls;
+      for (int n = 1; n * o.dt <= t_end + 1e-9; ++n) {
+        m.advance(s, pm.at(n * o.dt));
+        if (s.t >= t_fit - 1e-9) {
+          ts.push_back(s.t);
+          ls.push_back(m.strip_loads(s.loads)[0].force_per_span.z());
+        }
+      }
+      Eigen::MatrixXd A(static_cast<Eigen::Index>(ts.size()), 3);
+      Eigen::VectorXd y(static_cast<Eigen::Index>(ts.size()));
+      for (std::size_t i = 0; i < ts.size(); ++i) {
+        const auto r = static_cast<Eigen::Index>(i);
+        A(r, 0) = std::sin(om * ts[i]);
+        A(r, 1) = std::cos(om * ts[i]);
+        A(r, 2) = 1.0;
+        y(r) = ls[i];
+      }
+      const Eigen::Vector3d fit = A.colPivHouseholderQr().solve(y);
+      const cd L_vlm(fit(1), -fit(0));  // L = Re(L_hat e^{i w t})
+      const cd C = H2(1, k) / (H2(1, k) + I * H2(0, k));
+      cd L_th;
+      if (pitch) {
+        const cd al = -I * th0;  // th0 sin(w t)
+        L_th = (pi * rho * b * b * (I * om * U + b * a * om * om) +
+                2.0 * pi * rho * U * b * C * (U + b * (0.5 - a) * I * om)) * al;
+      } else {
+        const cd h = I * z0;  // h = -z = -z0 sin(w t)
+        L_th = (-pi * rho * b * b * om * om + 2.0 * pi * rho * U * b * C * I * om) * h;
+      }
+      const double amp = std::abs(L_vlm) / std::abs(L_th) - 1.0;
+      const double phase = std::arg(L_vlm / L_th) * 180.0 / pi;
+      std::printf("A5 %-6s k = %.1f: |L| = %.5f N/m, Theodorsen %.5f (%+.2f %%), phase %+.2f deg from "
+                  "Theodorsen's (C(k) = %.4f %+.4fi)\n",
+                  pitch ? "pitch" : "plunge", k, std::abs(L_vlm), std::abs(L_th), 100.0 * amp, phase,
+                  C.real(), C.imag());
+      worst_amp = std::max(worst_amp, std::fabs(amp));
+      worst_phase = std::max(worst_phase, std::fabs(phase));
+      CHECK(std::fabs(amp) <= 0.05);
+      CHECK(std::fabs(phase) <= 5.0);
+    }
+  std::printf("A5: largest amplitude error %.2f %% (limit 5 %%), largest phase error %.2f deg (limit 5)\n",
+              100.0 * worst_amp, worst_phase);
 }
 
 TEST_CASE("A6: a thin vortex ring of particles translates at Kelvin's speed", "[validation]") {
