@@ -19,6 +19,7 @@ add_library(swirl_coupling
   src/sweep_command.cpp
   src/time_history.cpp
   src/transfer.cpp
+  src/vtk.cpp
   src/trim_command.cpp
   ${SWIRL_VERSION_CPP}
 )

@@ -175,10 +175,49 @@ TEST_CASE("every example validates, and swirl bench prints its figures", "[regre
   }
   std::printf("%d examples validate\n", n);
   CHECK(n >= 4);
-  const Output b = run_swirl("bench --json", work);
+  // the smallest fast-summation case only, no end-to-end run (the figures are not asserted: a
+  // benchmark is not a test; the error of the fast summation is, as A7 does)
+  const Output b = run_swirl("bench --json --max-particles 10000 --no-end-to-end", work);
   INFO(b.err);
   REQUIRE(b.code == 0);
   const auto j = nlohmann::json::parse(b.out);
   CHECK(j["structure_stepping"]["cpu_s_per_simulated_s"].get<double>() > 0);
   CHECK(j["matrix_pencil"]["modes_found"].get<int>() == 2);
+  CHECK(j["direct_kernel"]["with_gradient"]["flops_per_interaction"].get<int>() == 70);
+  CHECK(j["direct_kernel"]["peak_gflop_per_s"].get<double>() > 0);
+  REQUIRE(j["fast_summation"]["rows"].size() == 2);
+  for (const auto& r : j["fast_summation"]["rows"]) CHECK(r["rms_relative_error"].get<double>() <= 1e-4);
+  CHECK(!j.contains("wing_ar8"));
+}
+
+TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that match the run",
+          "[regression]") {
+  const fs::path work = scratch("vtk");
+  const Output r = run_swirl("run " + quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_ar8.yaml") +
+                                 " --set time.steps=10 --set output.vtk_every=5 -q --out " + quote(work.string()),
+                             work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // the particle count of step 10 from history.csv (column 'particles')
+  std::ifstream h(work / "history.csv");
+  std::string line, last;
+  std::getline(h, line);
+  while (std::getline(h, line))
+    if (!line.empty()) last = line;
+  std::stringstream row(last);
+  std::string cell;
+  for (int k = 0; k < 14; ++k) std::getline(row, cell, ',');
+  const long particles = std::stol(cell);
+  for (const char* step : {"000000", "000005", "000010"})
+    for (const char* part : {"surface", "wake", "particles"})
+      CHECK(fs::exists(work / "vtk" / (std::string(part) + "_" + step + ".vtk")));
+  CHECK(!fs::exists(work / "vtk" / "surface_000004.vtk"));
+  const std::string surf = slurp(work / "vtk" / "surface_000010.vtk");
+  // 16 strips x 15 chordwise panels on a 17 x 16 grid of nodes
+  CHECK(surf.find("POINTS 272 double") != std::string::npos);
+  CHECK(surf.find("POLYGONS 240 1200") != std::string::npos);
+  CHECK(surf.find("SCALARS delta_p_Pa") != std::string::npos);
+  const std::string parts = slurp(work / "vtk" / "particles_000010.vtk");
+  std::printf("step 10: %ld particles in history.csv\n", particles);
+  CHECK(parts.find("POINTS " + std::to_string(particles) + " double") != std::string::npos);
 }

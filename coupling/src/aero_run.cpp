@@ -5,6 +5,7 @@
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/vtk.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -273,12 +274,15 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
 
   aero::UvlmState s = m.start(motion.at(0.0), 0.0);
   record(s);
+  const long vtk_every = c.integer("output.vtk_every");
+  if (vtk_every > 0) output::write_vtk(dir, s, grid.nc, grid.ns);
   aero::UvlmState good = s;
   auto last_print = std::chrono::steady_clock::now();
   try {
     for (long k = 1; k <= steps; ++k) {
       m.advance(s, motion.at(static_cast<double>(k) * dt));
       record(s);
+      if (vtk_every > 0 && k % vtk_every == 0) output::write_vtk(dir, s, grid.nc, grid.ns);
       good = s;
       const auto now = std::chrono::steady_clock::now();
       if (!st.quiet && (std::chrono::duration<double>(now - last_print).count() > 1.0 || k == steps)) {

@@ -1,4 +1,5 @@
 #include "swirl/coupling/coupled_run.hpp"
+#include "swirl/coupling/vtk.hpp"
 
 #include "swirl/coupling/acceleration.hpp"
 #include "swirl/coupling/aero_run.hpp"
@@ -323,6 +324,8 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     rotor_now[i] = aero::calc_rotor_loads(rotors[i], rotor_state[i], in);
   }
   record(0.0, f_now, aero_state, 0, 0.0);
+  const long vtk_every = c.integer("output.vtk_every");
+  if (vtk_every > 0) output::write_vtk(dir, aero_state, grid.nc, grid.ns);
   Accelerator acc(scheme, c.real("coupling.relaxation"));
   auto last_print = clock::now();
   for (long n = 0; n < steps; ++n) {
@@ -413,6 +416,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
     rotor_state = rotor_trial;
     rotor_now = rotor_new;
     record(t1, f_now, aero_state, it, res);
+    if (vtk_every > 0 && (n + 1) % vtk_every == 0) output::write_vtk(dir, aero_state, grid.nc, grid.ns);
     if (!st.quiet && (since(last_print) > 1.0 || n + 1 == steps)) {
       last_print = clock::now();
       const double el = since(wall0), frac = double(n + 1) / double(steps);

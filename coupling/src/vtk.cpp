@@ -1,0 +1,89 @@
+#include "swirl/coupling/vtk.hpp"
+#include "swirl/coupling/output.hpp"
+
+#include <fmt/format.h>
+
+#include <sstream>
+#include <string>
+
+namespace swirl::output {
+
+namespace {
+
+using aero::Vec3;
+
+std::string header(const std::string& title) {
+  return "# vtk DataFile Version 3.0\n" + title + "\nASCII\nDATASET POLYDATA\n";
+}
+
+void points(std::ostringstream& o, const std::vector<Vec3>& p) {
+  o << "POINTS " << p.size() << " double\n";
+  for (const Vec3& v : p) o << fmt::format("{:.10g} {:.10g} {:.10g}\n", v.x(), v.y(), v.z());
+}
+
+// rows x cols quads on a (rows + 1) x (cols + 1) grid of points, row-major
+void quads(std::ostringstream& o, int rows, int cols) {
+  const int n = rows * cols;
+  o << "POLYGONS " << n << " " << 5 * n << "\n";
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < cols; ++j) {
+      const int a = i * (cols + 1) + j;
+      o << "4 " << a << " " << a + 1 << " " << a + cols + 2 << " " << a + cols + 1 << "\n";
+    }
+}
+
+}  // namespace
+
+void write_vtk(const std::filesystem::path& dir, const aero::UvlmState& s, int nc, int ns) {
+  const auto out = dir / "vtk";
+  const std::string step = fmt::format("{:06d}", s.step);
+  {
+    std::ostringstream o;
+    o << header(fmt::format("swirl surface, step {}, t = {:.10g} s", s.step, s.t));
+    points(o, s.nodes);
+    quads(o, nc, ns);
+    const int n = nc * ns;
+    o << "CELL_DATA " << n << "\nSCALARS gamma_m2_per_s double 1\nLOOKUP_TABLE default\n";
+    for (int p = 0; p < n; ++p) o << fmt::format("{:.10g}\n", s.gamma(p));
+    std::ostringstream dp, f;
+    for (int i = 0; i < nc; ++i)
+      for (int j = 0; j < ns; ++j) {
+        auto node = [&](int a, int b) { return s.nodes[static_cast<std::size_t>(a * (ns + 1) + b)]; };
+        const Vec3 c = (node(i + 1, j + 1) - node(i, j)).cross(node(i, j + 1) - node(i + 1, j));
+        const double area = 0.5 * c.norm();
+        const Vec3& F = s.loads.panel_force[static_cast<std::size_t>(i * ns + j)];
+        dp << fmt::format("{:.10g}\n", area > 0 ? F.dot(c.normalized()) / area : 0.0);
+        f << fmt::format("{:.10g} {:.10g} {:.10g}\n", F.x(), F.y(), F.z());
+      }
+    o << "SCALARS delta_p_Pa double 1\nLOOKUP_TABLE default\n" << dp.str();
+    o << "VECTORS force_N double\n" << f.str();
+    write_file_atomic(out / ("surface_" + step + ".vtk"), o.str());
+  }
+  {
+    std::ostringstream o;
+    o << header(fmt::format("swirl wake panels, step {}, t = {:.10g} s", s.step, s.t));
+    points(o, s.wake_nodes);
+    quads(o, s.wake_rows, ns);
+    const int n = s.wake_rows * ns;
+    o << "CELL_DATA " << n << "\nSCALARS gamma_m2_per_s double 1\nLOOKUP_TABLE default\n";
+    for (int p = 0; p < n; ++p) o << fmt::format("{:.10g}\n", s.wake_gamma[static_cast<std::size_t>(p)]);
+    write_file_atomic(out / ("wake_" + step + ".vtk"), o.str());
+  }
+  {
+    const aero::ParticleSet& P = s.particles;
+    const std::size_t n = P.size();
+    std::ostringstream o;
+    o << header(fmt::format("swirl vortex particles, step {}, t = {:.10g} s", s.step, s.t));
+    o << "POINTS " << n << " double\n";
+    for (std::size_t i = 0; i < n; ++i) o << fmt::format("{:.10g} {:.10g} {:.10g}\n", P.x[i], P.y[i], P.z[i]);
+    o << "VERTICES " << n << " " << 2 * n << "\n";
+    for (std::size_t i = 0; i < n; ++i) o << "1 " << i << "\n";
+    o << "POINT_DATA " << n << "\nVECTORS alpha_m3_per_s double\n";
+    for (std::size_t i = 0; i < n; ++i) o << fmt::format("{:.10g} {:.10g} {:.10g}\n", P.ax[i], P.ay[i], P.az[i]);
+    o << "SCALARS sigma_m double 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < n; ++i) o << fmt::format("{:.10g}\n", P.sigma[i]);
+    write_file_atomic(out / ("particles_" + step + ".vtk"), o.str());
+  }
+}
+
+}  // namespace swirl::output
