@@ -56,7 +56,7 @@ swirl_test(test_flutter SOURCES test_pk.cpp LIBS swirl_coupling TIERS unit valid
 swirl_test(test_coupling SOURCES test_coupling.cpp LIBS swirl_coupling TIERS unit)
 swirl_test(test_coupled SOURCES test_coupled.cpp LIBS swirl_coupling TIERS regression)
 add_dependencies(test_coupled swirl)
-swirl_test(test_pk_command SOURCES test_pk_command.cpp LIBS swirl_coupling TIERS regression validation)
+swirl_test(test_pk_command SOURCES test_pk_command.cpp LIBS swirl_coupling TIERS regression validation slow)
 add_dependencies(test_pk_command swirl)
 
 # Every test case belongs to a registered tier (see swirl_test).

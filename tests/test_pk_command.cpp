@@ -191,3 +191,24 @@ TEST_CASE("identified propeller derivatives agree in sign and within 25 % with t
   std::printf("%d derivatives compared at k = 0.05 (limit: same sign, 25 %%)\n", compared);
   CHECK(compared >= 12);
 }
+
+TEST_CASE("swirl pk --derivatives identified: the standalone propeller's whirl flutter with the "
+          "identified derivatives, beside the quasi-steady ones", "[validation][slow]") {
+  // The identified derivatives of this rotor are 12-18 % smaller than the quasi-steady strip
+  // formulas (test above; induced inflow and drag weaken them), so the aerodynamic
+  // destabilisation of the backward whirl mode is weaker and its flutter speed higher: the ratio
+  // must exceed 1 and, for derivatives within 25 % of each other, stay within 10 %.
+  const std::string args = quote(kExamples + "propeller_whirl.yaml") + " --speeds 130:160:30 -q";
+  const auto qs = pk_json(args, "pk_qs");
+  const auto id = pk_json(args + " --derivatives identified", "pk_id");
+  CHECK(qs["propeller_derivatives"]["kind"] == "quasi-steady");
+  CHECK(id["propeller_derivatives"]["kind"] == "identified");
+  REQUIRE(qs["flutter_speed_mps"].is_number());
+  REQUIRE(id["flutter_speed_mps"].is_number());
+  const double vq = qs["flutter_speed_mps"].get<double>(), vi = id["flutter_speed_mps"].get<double>();
+  std::printf("standalone propeller whirl flutter: %.2f m/s (identified derivatives) against %.2f m/s "
+              "(quasi-steady): ratio %.4f (expected 1 .. 1.10)\n", vi, vq, vi / vq);
+  CHECK(vi / vq > 1.0);
+  CHECK(vi / vq < 1.10);
+  CHECK(id["flutter_mode"] == qs["flutter_mode"]);
+}

@@ -40,6 +40,60 @@ flutter::PropellerDerivatives quasi_steady(const aero::Rotor& r, double collecti
 
 }  // namespace
 
+flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, const aero::RotorState& settled,
+                                                   double collective, double rho, double U, double omega, double k) {
+  aero::RotorOptions ro;
+  ro.sampling = aero::BladeSampling::revolution_average;
+  ro.azimuths = 36;
+  const double w = k * U / rotor.radius(), T = 2 * kPi / w;
+  const int per_period = std::max(200, static_cast<int>(std::ceil(T / 5e-4)));
+  const double dt = T / per_period;
+  flutter::PropellerDerivatives d;
+  d.K.setZero();
+  d.C.setZero();
+  for (int m = 0; m < 4; ++m) {
+    const double A = m < 2 ? 1e-3 : 0.5 * kPi / 180.0;
+    aero::RotorState st = settled;
+    // least squares of f = f0 + a sin + b cos over the measured periods
+    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 4> B = Eigen::Matrix<double, 3, 4>::Zero();
+    for (int n = 0; n < 8 * per_period; ++n) {
+      const double t = (n + 0.5) * dt;  // the inputs are held over the step: its mid-point
+      const double x = A * std::sin(w * t), xd = A * w * std::cos(w * t);
+      aero::RotorInputs in;
+      in.freestream_G = Eigen::Vector3d(U, 0, 0);
+      in.omega = omega;
+      in.density = rho;
+      in.collective = collective;
+      if (m == 0) in.hub_velocity_H = Eigen::Vector3d(0, xd, 0);
+      if (m == 1) in.hub_velocity_H = Eigen::Vector3d(0, 0, xd);
+      if (m == 2) {
+        in.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitY()).toRotationMatrix();
+        in.hub_angular_velocity_H = Eigen::Vector3d(0, xd, 0);
+      }
+      if (m == 3) {
+        in.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        in.hub_angular_velocity_H = Eigen::Vector3d(0, 0, xd);
+      }
+      in.hub_velocity_H = in.R_GH.transpose() * in.hub_velocity_H;
+      const aero::RotorLoads L = aero::step_rotor(rotor, st, in, dt, ro);
+      if (n < 4 * per_period) continue;
+      const double te = (n + 1) * dt;  // the loads are at the end of the step
+      const Eigen::Vector3d phi(1.0, std::sin(w * te), std::cos(w * te));
+      const Eigen::Vector4d f(L.force_G.y(), L.force_G.z(), L.moment_G.y(), L.moment_G.z());
+      if (!f.allFinite()) throw RunError(fmt::format("derivatives: non-finite rotor loads at k = {}", k));
+      N += phi * phi.transpose();
+      B += phi * f.transpose();
+    }
+    const Eigen::Matrix<double, 3, 4> sol = N.ldlt().solve(B);
+    for (int l = 0; l < 4; ++l) {
+      d.K(l, m) = sol(1, l) / A;
+      d.C(l, m) = sol(2, l) / (A * w);
+    }
+  }
+  return d;
+}
+
 int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (c.count("propellers") == 0) c.fail("propellers", "swirl derivatives needs a propeller");
@@ -54,10 +108,6 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   aero::RotorState settled;
   const double collective = trimmed_collective(c, 0, rotor, settled);
   const flutter::PropellerDerivatives qs = quasi_steady(rotor, collective, rho, U, omega);
-  aero::RotorOptions ro;
-  ro.sampling = aero::BladeSampling::revolution_average;
-  ro.azimuths = 36;
-
   const char* motion[4] = {"y_hub", "z_hub", "pitch", "yaw"};
   const char* load[4] = {"F_y", "F_z", "M_y", "M_z"};
   const char* units_k[4][4] = {{"N/m", "N/m", "N/rad", "N/rad"}, {"N/m", "N/m", "N/rad", "N/rad"},
@@ -66,52 +116,10 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
                     "quasi_steady_stiffness,quasi_steady_damping\n";
   nlohmann::json j = nlohmann::json::array();
   for (double k : ks) {
-    const double w = k * U / rotor.radius(), T = 2 * kPi / w;
-    const int per_period = std::max(200, static_cast<int>(std::ceil(T / 5e-4)));
-    const double dt = T / per_period;
-    Eigen::Matrix4d K = Eigen::Matrix4d::Zero(), C = Eigen::Matrix4d::Zero();
-    for (int m = 0; m < 4; ++m) {
-      const double A = m < 2 ? 1e-3 : 0.5 * kPi / 180.0;
-      aero::RotorState st = settled;
-      // least squares of f = f0 + a sin + b cos over the measured periods
-      Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
-      Eigen::Matrix<double, 3, 4> B = Eigen::Matrix<double, 3, 4>::Zero();
-      for (int n = 0; n < 8 * per_period; ++n) {
-        const double t = (n + 0.5) * dt;  // the inputs are held over the step: its mid-point
-        const double x = A * std::sin(w * t), xd = A * w * std::cos(w * t);
-        aero::RotorInputs in;
-        in.freestream_G = Eigen::Vector3d(U, 0, 0);
-        in.omega = omega;
-        in.density = rho;
-        in.collective = collective;
-        if (m == 0) in.hub_velocity_H = Eigen::Vector3d(0, xd, 0);
-        if (m == 1) in.hub_velocity_H = Eigen::Vector3d(0, 0, xd);
-        if (m == 2) {
-          in.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitY()).toRotationMatrix();
-          in.hub_angular_velocity_H = Eigen::Vector3d(0, xd, 0);
-        }
-        if (m == 3) {
-          in.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-          in.hub_angular_velocity_H = Eigen::Vector3d(0, 0, xd);
-        }
-        in.hub_velocity_H = in.R_GH.transpose() * in.hub_velocity_H;
-        const aero::RotorLoads L = aero::step_rotor(rotor, st, in, dt, ro);
-        if (n < 4 * per_period) continue;
-        const double te = (n + 1) * dt;  // the loads are at the end of the step
-        const double xe = A * std::sin(w * te);
-        (void)xe;
-        const Eigen::Vector3d phi(1.0, std::sin(w * te), std::cos(w * te));
-        const Eigen::Vector4d f(L.force_G.y(), L.force_G.z(), L.moment_G.y(), L.moment_G.z());
-        if (!f.allFinite()) throw RunError(fmt::format("derivatives: non-finite rotor loads at k = {}", k));
-        N += phi * phi.transpose();
-        B += phi * f.transpose();
-      }
-      const Eigen::Matrix<double, 3, 4> sol = N.ldlt().solve(B);
-      for (int l = 0; l < 4; ++l) {
-        K(l, m) = sol(1, l) / A;
-        C(l, m) = sol(2, l) / (A * w);
-      }
-    }
+    const double w = k * U / rotor.radius();
+    const flutter::PropellerDerivatives id = identify_derivatives(rotor, settled, collective, rho, U, omega, k);
+    const Eigen::Matrix4d& K = id.K;
+    const Eigen::Matrix4d& C = id.C;
     nlohmann::json jk;
     jk["reduced_frequency"] = k;
     for (int l = 0; l < 4; ++l)

@@ -4,11 +4,13 @@
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/derivatives_command.hpp"
 #include "swirl/coupling/pk.hpp"
 #include "swirl/coupling/propeller_derivatives.hpp"
 #include "swirl/coupling/ranges.hpp"
 #include "swirl/coupling/strip_theory.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
+#include "swirl/coupling/trim_command.hpp"
 #include "swirl/multibody/structure.hpp"
 
 #include <fmt/format.h>
@@ -16,9 +18,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -194,9 +198,9 @@ Reduced reduce(const Linear& L, const Eigen::MatrixXd& K, int modes) {
 }
 
 struct Aero {
-  const caseio::Case* c;
-  const Linear* L;
-  double rho, lift_slope;
+  const caseio::Case* c = nullptr;
+  const Linear* L = nullptr;
+  double rho = 0, lift_slope = 0;
   std::shared_ptr<std::map<double, std::vector<std::pair<double, PropellerDerivatives>>>> cache =
       std::make_shared<std::map<double, std::vector<std::pair<double, PropellerDerivatives>>>>();
 
@@ -215,16 +219,65 @@ struct Aero {
     return cache->emplace(U, std::move(v)).first->second;
   }
 
+  // --derivatives identified: at each speed of the sweep and for each propeller, the derivatives
+  // identified from the blade-element / Pitt-Peters rotor (trimmed at that speed) at the reduced
+  // frequencies k_id; between them linear in k and in U (the flutter refinement and the
+  // divergence search use speeds between the sweep's)
+  bool identified = false;
+  std::vector<double> id_speeds;
+  std::vector<double> k_id = {0.1, 0.5, 1.0};
+  using Table = std::vector<PropellerDerivatives>;  // one per k_id
+  std::shared_ptr<std::map<double, std::vector<Table>>> id_cache = std::make_shared<std::map<double, std::vector<Table>>>();
+
+  const std::vector<Table>& identified_at(double U) const {
+    auto it = id_cache->find(U);
+    if (it != id_cache->end()) return it->second;
+    std::vector<Table> v;
+    for (std::size_t i = 0; i < L->props.size(); ++i) {
+      const aero::Rotor rotor = rotor_from_case(*c, i);
+      aero::RotorState settled;
+      const double col = trimmed_collective(*c, i, rotor, settled, U);
+      Table t;
+      for (double k : k_id) t.push_back(identify_derivatives(rotor, settled, col, rho, U, L->props[i].omega, k));
+      v.push_back(std::move(t));
+    }
+    return id_cache->emplace(U, std::move(v)).first->second;
+  }
+
+  // K + i w C of propeller i at speed U; identified derivatives are interpolated linearly in
+  // k = w R / U between the identification points (held constant outside them)
+  Eigen::Matrix4cd hub_operator(std::size_t i, double U, double w) const {
+    const std::complex<double> iw(0.0, w);
+    if (!identified) {
+      const PropellerDerivatives& d = props(U)[i].second;
+      return d.K.cast<std::complex<double>>() + iw * d.C.cast<std::complex<double>>();
+    }
+    // between the sweep's speeds (where the rotor is trimmed and identified) linearly in U
+    std::size_t a = 0;
+    while (a + 1 < id_speeds.size() && U > id_speeds[a + 1]) ++a;
+    const std::size_t b = std::min(a + 1, id_speeds.size() - 1);
+    const double g = b == a ? 0.0 : std::clamp((U - id_speeds[a]) / (id_speeds[b] - id_speeds[a]), 0.0, 1.0);
+    const double k = std::fabs(w) * L->props[i].geometry.radius / U;
+    std::size_t j = 0;
+    while (j + 2 < k_id.size() && k > k_id[j + 1]) ++j;
+    const double f = std::clamp((k - k_id[j]) / (k_id[j + 1] - k_id[j]), 0.0, 1.0);
+    Eigen::Matrix4d K = Eigen::Matrix4d::Zero(), C = Eigen::Matrix4d::Zero();
+    for (const auto& [Us, wu] : {std::pair{id_speeds[a], 1.0 - g}, std::pair{id_speeds[b], g}}) {
+      const Table& t = identified_at(Us)[i];
+      K += wu * ((1 - f) * t[j].K + f * t[j + 1].K);
+      C += wu * ((1 - f) * t[j].C + f * t[j + 1].C);
+    }
+    return K.cast<std::complex<double>>() + iw * C.cast<std::complex<double>>();
+  }
+
   flutter::AeroOperator op(const Reduced& r) const {
     return [this, &r](double U, double w) {
       const Eigen::Index m = r.M.rows();
       Eigen::MatrixXcd Q = Eigen::MatrixXcd::Zero(m, m);
       if (U <= 0.0) return Q;
       if (!r.wing.strips.empty()) Q += flutter::strip_forces(r.wing, rho, U, w, lift_slope);
-      const auto& pd = props(U);
-      for (std::size_t i = 0; i < pd.size(); ++i) {
-        const Eigen::Matrix4cd H = pd[i].second.K.cast<std::complex<double>>() +
-                                   std::complex<double>(0.0, w) * pd[i].second.C.cast<std::complex<double>>();
+      for (std::size_t i = 0; i < L->props.size(); ++i) {
+        const Eigen::Matrix4cd H = hub_operator(i, U, w);
         Q += r.T[i].transpose() * H * r.T[i];
       }
       return Q;
@@ -300,10 +353,34 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
     const double AR = c.text("wing.root") == "symmetry" ? 2.0 * s / chord : s / chord;
     lift_slope = 2.0 * kPi * AR / (AR + 2.0);
   }
-  const Aero aero{&c, &L, rho, lift_slope};
+  Aero aero;
+  aero.c = &c;
+  aero.L = &L;
+  aero.rho = rho;
+  aero.lift_slope = lift_slope;
+  if (a.derivatives == "identified") {
+    if (L.props.empty()) c.fail("propellers", "--derivatives identified needs a propeller with its aerodynamics");
+    if (a.whirl_map) throw InputError("--derivatives identified is for --speeds (the whirl map uses quasi-steady derivatives)");
+    aero.identified = true;
+    aero.id_speeds = speeds;
+    std::sort(aero.id_speeds.begin(), aero.id_speeds.end());
+    if (!a.quiet)
+      std::cerr << fmt::format("identifying the whirl derivatives at {} speeds x {} reduced frequencies...\n",
+                               speeds.size(), aero.k_id.size());
+  } else if (a.derivatives != "quasi-steady") {
+    throw InputError(fmt::format("--derivatives {}: expected quasi-steady or identified", a.derivatives));
+  }
   const std::filesystem::path dir = c.text("output.dir");
   nlohmann::json summary;
   summary["lift_slope_per_rad"] = lift_slope;
+  if (!L.props.empty())
+    summary["propeller_derivatives"] =
+        aero.identified ? nlohmann::json{{"kind", "identified"},
+                                         {"model", "blade elements with Pitt-Peters inflow, trimmed at each speed"},
+                                         {"reduced_frequencies", aero.k_id},
+                                         {"speeds_mps", aero.id_speeds},
+                                         {"between", "linear in k = w R / U and in U, constant outside"}}
+                        : nlohmann::json{{"kind", "quasi-steady"}, {"model", "blade-element strip theory (Houbolt & Reed)"}};
   summary["structural_modes_kept"] = std::min<long>(a.modes, L.M.rows());
 
   if (!speeds.empty()) {
@@ -347,6 +424,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
       j["divergence_reason"] = fmt::format("no static divergence between {} and {} m/s", speeds.front(), speeds.back());
     }
     j["lift_slope_per_rad"] = lift_slope;
+    if (summary.contains("propeller_derivatives")) j["propeller_derivatives"] = summary["propeller_derivatives"];
     j["structural_modes_kept"] = r.M.rows();
     j["unconverged_roots"] = unconverged;
     if (!L.props.empty()) {
@@ -368,7 +446,8 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
 
     fmt::print("# p-k flutter of {}: {} structural modes, strip theory (lift slope {:.4f} /rad){}\n", c.file(),
                r.M.rows(), lift_slope,
-               L.props.empty() ? "" : ", quasi-steady blade-element whirl derivatives at the hubs");
+               L.props.empty() ? "" : aero.identified ? ", identified whirl derivatives at the hubs"
+                                                      : ", quasi-steady blade-element whirl derivatives at the hubs");
     fmt::print("{:>9} {:>5} {:>13} {:>14}  {}\n", "speed_mps", "mode", "frequency_hz", "damping_ratio",
                "least damped mode");
     for (const auto& s : res.speeds) {

@@ -84,7 +84,12 @@ aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
 }
 
 double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state) {
-  const double U = c.real("flow.speed"), rho = c.real("flow.density");
+  return trimmed_collective(c, i, rotor, state, c.real("flow.speed"));
+}
+
+double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
+                          double U) {
+  const double rho = c.real("flow.density");
   const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
   aero::RotorInputs in;
   in.freestream_G = Eigen::Vector3d(U, 0, 0);

@@ -12,6 +12,9 @@
 //   f = f0 + A (K_fm sin(w t) + w C_fm cos(w t)),
 // so f = K x + C x' as in the quasi-steady model (propeller_derivatives.hpp), which is written
 // beside it. Writes derivatives.csv and run.json.
+#include "swirl/aero/rotor.hpp"
+#include "swirl/coupling/propeller_derivatives.hpp"
+
 #include <string>
 
 namespace swirl::caseio {
@@ -19,6 +22,11 @@ class Case;
 }
 
 namespace swirl::coupling {
+
+/// The identification above at one reduced frequency k = w R / U, from a rotor state settled at
+/// the given collective (rad): K and C of f = K x + C x' (thrust and torque are left 0).
+flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, const aero::RotorState& settled,
+                                                   double collective, double rho, double U, double omega, double k);
 
 int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line);
 

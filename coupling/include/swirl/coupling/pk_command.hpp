@@ -25,6 +25,7 @@ struct PkArgs {
   bool wing_alone = false;            ///< leave the propellers out entirely
   bool whirl_map = false;
   std::string ratios = "0.2:2.0:0.1"; ///< yaw/pitch stiffness ratios for the whirl map
+  std::string derivatives = "quasi-steady";  ///< or "identified" (propeller_derivatives / swirl derivatives)
   std::string command_line;
   bool quiet = false;
 };

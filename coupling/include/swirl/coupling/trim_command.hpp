@@ -22,6 +22,9 @@ aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i);
 /// speed, by blade elements with Pitt-Peters inflow in axial flow; the case's collective when
 /// trim.condition is none. `state` ends settled at that collective.
 double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state);
+/// The same at free-stream speed U (m/s) instead of the case's flow.speed.
+double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
+                          double U);
 
 /// Empty when this build can trim the case; otherwise what is missing.
 std::string trim_missing(const caseio::Case& c);
