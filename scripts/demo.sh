@@ -9,7 +9,7 @@
 #   4. the matrix pencil on a noisy wing-tip response, the way a sweep reads its histories;
 #   5. the time-domain flutter sweep of the seed system at 100-140 m/s with the propeller by
 #      blade elements and Pitt-Peters inflow (interaction: hybrid, windmilling trim at every
-#      speed), on a coarse vortex lattice (12 x 6, dt 2 ms, 1.2 s per speed: about 4 minutes on
+#      speed), on a coarse vortex lattice (12 x 6, dt 2 ms, 1.2 s per speed: about a minute on
 #      two cores; the example's own panel mesh and fully coupled interaction come later), with
 #      the v-g / v-f plot beside the p-k curves.
 # Outputs go to out/demo/.
