@@ -33,9 +33,10 @@
 // thousand, fixed by the surface) are summed directly with the vectorised kernel: their Rosenhead
 // smoothing has no compact far field.
 //
-// Cost: before any expansion is formed, the plan (P2P interactions and M2L count) is costed in
-// flops against direct summation; when direct is cheaper (a few thousand particles) the particles
-// are summed directly. Binary trees measured 1.5 to 2 times faster than octrees here (their
+// Cost: before any expansion is formed, the plan (P2P interactions, M2L count, L2P and P2M terms)
+// is costed in units of one direct interaction (weights calibrated by profiling, in fmm.cpp)
+// against direct summation; when direct is cheaper (a few thousand particles) the particles are
+// summed directly. Binary trees measured 1.5 to 2 times faster than octrees here (their
 // leaves stay near leaf_size; an octree's fall to an eighth).
 //
 // Accuracy: one parameter, the expansion order p (default 8; theta = 0.55 and leaf size 128 were
