@@ -148,10 +148,6 @@ struct Shift {
   int hi, lo, diff;  // indices of k, m (m <= k) and k - m
   double coef;       // C(k, m) = prod_d k_d! / (m_d! (k_d - m_d)!)
 };
-struct M2LTerm {
-  int k, n, kn;      // indices of k, n and k + n, |k| + |n| <= p
-  double coef;       // C(k + n, n)
-};
 
 double binom(int n, int k) {
   double r = 1.0;
@@ -172,7 +168,6 @@ struct Indices {
   std::vector<int> rec_b2;
   std::vector<double> sign;                 // (-1)^|k|
   std::vector<Shift> shift;
-  std::vector<M2LTerm> m2l;
   // M2L by rows: multipole k feeds the locals n that are the first row_len[k] indices (graded
   // order); row_coef / row_kn hold C(k + n, n) and the index of k + n, row-major from row_start[k]
   // (the table is symmetric in k and n, so it is built with the roles named the other way)
@@ -237,15 +232,6 @@ struct Indices {
         if (M[0] > K[0] || M[1] > K[1] || M[2] > K[2]) continue;
         const double c = binom(K[0], M[0]) * binom(K[1], M[1]) * binom(K[2], M[2]);
         shift.push_back({hi, lo, at(K[0] - M[0], K[1] - M[1], K[2] - M[2]), c});
-      }
-    for (int n = 0; n < nt; ++n)
-      for (int kk = 0; kk < nt; ++kk) {
-        const auto& N = k[static_cast<std::size_t>(n)];
-        const auto& K = k[static_cast<std::size_t>(kk)];
-        const int kn = at(K[0] + N[0], K[1] + N[1], K[2] + N[2]);
-        if (kn < 0) continue;
-        const double c = binom(K[0] + N[0], N[0]) * binom(K[1] + N[1], N[1]) * binom(K[2] + N[2], N[2]);
-        m2l.push_back({kk, n, kn, c});
       }
     row_start.resize(k.size());
     row_len.resize(k.size());
@@ -564,7 +550,7 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, const std
   // here), measured by profiling swirl bench's fast-summation case: an M2L costs 0.8 per entry of
   // its table (2300 at p = 8), an L2P 5 per expansion term at each target, a P2M 1 per term at
   // each particle. A pair of leaves cheaper than one M2L is summed directly.
-  const double m2l_cost = 0.8 * static_cast<double>(I.m2l.size());
+  const double m2l_cost = 0.8 * static_cast<double>(I.row_kn.size());
   Traversal{T, S, o.theta * o.theta, m2l_cost}.pair(0, 0);
   // which expansions are needed: multipoles of M2L sources and everything below them (M2M),
   // locals of M2L targets and everything below them (L2L, L2P); BFS order puts parents first
