@@ -7,6 +7,7 @@ add_library(swirl_aero
   src/lifting_line.cpp
   src/polar.cpp
   src/rotor.cpp
+  src/rotor_wake.cpp
   src/fmm.cpp
   src/uvlm.cpp
   src/wing.cpp

@@ -1,5 +1,6 @@
 #include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/kernels.hpp"
+#include "wake_detail.hpp"
 
 #include <Eigen/Geometry>
 
@@ -10,144 +11,8 @@
 
 namespace swirl::aero {
 
-namespace {
+using namespace detail;
 
-std::string where(long step, double t) {
-  std::ostringstream s;
-  s << "at step " << step << " (t = " << t << " s)";
-  return s.str();
-}
-
-std::string vec_str(const Vec3& v) {
-  std::ostringstream s;
-  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ") m";
-  return s.str();
-}
-
-// A network of straight vortex lines, structure of arrays.
-struct Lines {
-  std::vector<double> ax, ay, az, bx, by, bz, g;
-  void add(const Vec3& a, const Vec3& b, double gam) {
-    if (gam == 0.0) return;
-    ax.push_back(a.x()); ay.push_back(a.y()); az.push_back(a.z());
-    bx.push_back(b.x()); by.push_back(b.y()); bz.push_back(b.z());
-    g.push_back(gam);
-  }
-  SegmentSpan span(double eps) const { return SegmentSpan{ax, ay, az, bx, by, bz, g, eps}; }
-};
-
-// The lines of a grid of rings: node rows 0..R (ns+1 nodes each, row-major in `nodes`), ring
-// circulations gam[r*ns + j] for r < R. Spanwise line at node row r, strip j, along +y:
-// net = G(r, j) - G(r-1, j) with G(-1, .) = 0 and G(R, .) = after (or 0). Chordwise line at
-// column c between rows r and r+1, along +x: net = G(r, c-1) - G(r, c), zero outside. With the
-// mirror image the root column's lines cancel and are left out.
-void add_lattice(Lines& L, int R, int ns, const Vec3* nodes, const double* gam, const double* after,
-                 bool symmetric, int first_spanwise_row = 0) {
-  auto N = [&](int r, int j) -> const Vec3& { return nodes[r * (ns + 1) + j]; };
-  auto G = [&](int r, int j) -> double {
-    if (j < 0 || j >= ns || r < 0) return 0.0;
-    if (r >= R) return after ? after[j] : 0.0;
-    return gam[r * ns + j];
-  };
-  for (int r = first_spanwise_row; r <= R; ++r)
-    for (int j = 0; j < ns; ++j) L.add(N(r, j), N(r, j + 1), G(r, j) - G(r - 1, j));
-  for (int r = 0; r < R; ++r)
-    for (int c = symmetric ? 1 : 0; c <= ns; ++c) L.add(N(r, c), N(r + 1, c), G(r, c - 1) - G(r, c));
-}
-
-struct SoA {
-  std::vector<double> x, y, z, u, v, w;
-  explicit SoA(const std::vector<Vec3>& p)
-      : x(p.size()), y(p.size()), z(p.size()), u(p.size()), v(p.size()), w(p.size()) {
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      x[i] = p[i].x();
-      y[i] = p[i].y();
-      z[i] = p[i].z();
-    }
-  }
-  Vec3 vel(std::size_t i) const { return Vec3(u[i], v[i], w[i]); }
-};
-
-ParticleSpan particle_span(const ParticleSet& p) {
-  const std::size_t n = p.size();
-  auto s = [n](const std::vector<double>& a) { return std::span<const double>(a.data(), n); };
-  return ParticleSpan{s(p.x), s(p.y), s(p.z), s(p.ax), s(p.ay), s(p.az), s(p.sigma)};
-}
-
-// Induced velocity (no free stream) at points from lines (core eps) and particles.
-std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, double eps,
-                          const ParticleSet* p, bool mirror, const std::vector<Vec3>& pts) {
-  SoA t(pts);
-  SourceSpan S;
-  S.segments = L.span(eps);
-  if (p) S.particles = particle_span(*p);
-  S.mirror_y = mirror;
-  ev.evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, {}});
-  std::vector<Vec3> out(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = t.vel(i);
-  return out;
-}
-
-// Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme,
-// from the analytic velocity gradient of every source (particles and lattice lines).
-void particle_rates(const InducedVelocity& ev, const Lines* L, double eps, const ParticleSet& p,
-                    bool mirror, const Vec3& vinf, std::vector<Vec3>& u, std::vector<Vec3>& da) {
-  const std::size_t n = p.size();
-  u.assign(n, Vec3::Zero());
-  da.assign(n, Vec3::Zero());
-  if (n == 0) return;
-  std::vector<double> U(n), V(n), W(n), grad(9 * n);
-  SourceSpan S;
-  if (L) S.segments = L->span(eps);
-  S.particles = particle_span(p);
-  S.mirror_y = mirror;
-  ev.evaluate(S, TargetSpan{std::span<const double>(p.x.data(), n), std::span<const double>(p.y.data(), n),
-                            std::span<const double>(p.z.data(), n), U, V, W, grad});
-  for (std::size_t i = 0; i < n; ++i) {
-    u[i] = vinf + Vec3(U[i], V[i], W[i]);
-    const double* G = &grad[9 * i];
-    const Vec3 a(p.ax[i], p.ay[i], p.az[i]);
-    // transpose scheme: (d alpha/dt)_i = sum_j (du_j/dx_i) alpha_j
-    for (int r = 0; r < 3; ++r) da[i](r) = G[0 * 3 + r] * a(0) + G[1 * 3 + r] * a(1) + G[2 * 3 + r] * a(2);
-  }
-}
-
-// AB2 (Euler without history) for positions, strengths; core spreading.
-void update_particles(ParticleSet& p, const std::vector<Vec3>& u, const std::vector<Vec3>& da,
-                      double dt, double nu) {
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    Vec3 du = u[i], dA = da[i];
-    if (p.has_prev[i]) {
-      du = 1.5 * u[i] - 0.5 * Vec3(p.ux[i], p.uy[i], p.uz[i]);
-      dA = 1.5 * da[i] - 0.5 * Vec3(p.dax[i], p.day[i], p.daz[i]);
-    }
-    p.x[i] += dt * du.x();
-    p.y[i] += dt * du.y();
-    p.z[i] += dt * du.z();
-    p.ax[i] += dt * dA.x();
-    p.ay[i] += dt * dA.y();
-    p.az[i] += dt * dA.z();
-    p.sigma[i] = std::sqrt(p.sigma[i] * p.sigma[i] + 2.0 * nu * dt);
-    p.ux[i] = u[i].x(); p.uy[i] = u[i].y(); p.uz[i] = u[i].z();
-    p.dax[i] = da[i].x(); p.day[i] = da[i].y(); p.daz[i] = da[i].z();
-    p.has_prev[i] = 1;
-  }
-}
-
-void check_particles(const ParticleSet& p, long step, double t) {
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const bool ok = std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.z[i]) &&
-                    std::isfinite(p.ax[i]) && std::isfinite(p.ay[i]) && std::isfinite(p.az[i]) &&
-                    std::isfinite(p.sigma[i]);
-    if (!ok)
-      throw NonFiniteError("non-finite particle " + std::to_string(i) + " " + where(step, t) +
-                           ": position (" + std::to_string(p.x[i]) + ", " + std::to_string(p.y[i]) +
-                           ", " + std::to_string(p.z[i]) + "), strength (" + std::to_string(p.ax[i]) +
-                           ", " + std::to_string(p.ay[i]) + ", " + std::to_string(p.az[i]) + ")");
-  }
-}
-
-}  // namespace
 
 // ---- motion ----------------------------------------------------------------------------------------
 
@@ -562,17 +427,8 @@ void UvlmModel::convect_free(UvlmState& s, const Kin& k_old, std::vector<Vec3>& 
     s.wake_has_prev.assign(w, 0);
   }
   const auto uw = induced(*eval_, all, sigma_, &s.particles, sym, s.wake_nodes);
-  for (std::size_t i = 0; i < s.wake_nodes.size(); ++i) {
-    const Vec3 u = opt_.freestream_G + uw[i];
-    const Vec3 du = s.wake_has_prev[i] ? Vec3(1.5 * u - 0.5 * s.wake_u_prev[i]) : u;
-    s.wake_nodes[i] += dt * du;
-    s.wake_u_prev[i] = u;
-    s.wake_has_prev[i] = 1;
-    if (!s.wake_nodes[i].allFinite())
-      throw NonFiniteError("non-finite wake node " + std::to_string(i) + " (row " +
-                           std::to_string(i / w) + ", column " + std::to_string(i % w) + ") " +
-                           where(s.step + 1, s.t + dt));
-  }
+  convect_nodes(s.wake_nodes, s.wake_u_prev, s.wake_has_prev, uw, opt_.freestream_G, dt, ns + 1,
+                s.step + 1, s.t + dt);
   // particles
   ParticleSet& P = s.particles;
   const std::size_t np = P.size();
@@ -640,42 +496,9 @@ void UvlmModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Kin& k
 }
 
 void UvlmModel::convert_last_row(UvlmState& s) const {
-  const int ns = grid_.ns;
-  const int m = s.wake_rows;  // node rows 0..m, panel rows 0..m-1; convert row m-1
-  auto N = [&](int r, int j) -> const Vec3& { return s.wake_nodes[static_cast<std::size_t>(r * (ns + 1) + j)]; };
-  auto G = [&](int j) -> double {
-    return (j < 0 || j >= ns) ? 0.0 : s.wake_gamma[static_cast<std::size_t>((m - 1) * ns + j)];
-  };
-  std::vector<Vec3> alpha(static_cast<std::size_t>(ns), Vec3::Zero());
-  for (int j = 0; j < ns; ++j) {  // back-edge line, along +y, net Gamma_conv - Gamma_last
-    alpha[static_cast<std::size_t>(j)] +=
-        (s.gamma_converted[static_cast<std::size_t>(j)] - G(j)) * (N(m, j + 1) - N(m, j));
-  }
-  for (int c = 0; c <= ns; ++c) {  // side lines, along +x (front to back), net G(c-1) - G(c)
-    const Vec3 a = (G(c - 1) - G(c)) * (N(m, c) - N(m - 1, c));
-    if (c == 0 || c == ns) {
-      if (c == 0 && grid_.symmetric) continue;
-      const Vec3 x = 0.5 * (N(m, c) + N(m - 1, c));
-      s.particles.add(x.x(), x.y(), x.z(), a.x(), a.y(), a.z(), sigma_);
-      ++s.particles_created;
-      continue;
-    }
-    alpha[static_cast<std::size_t>(c - 1)] += 0.5 * a;
-    alpha[static_cast<std::size_t>(c)] += 0.5 * a;
-  }
-  for (int j = 0; j < ns; ++j) {
-    const Vec3 x = 0.25 * (N(m - 1, j) + N(m - 1, j + 1) + N(m, j) + N(m, j + 1));
-    const Vec3& a = alpha[static_cast<std::size_t>(j)];
-    s.particles.add(x.x(), x.y(), x.z(), a.x(), a.y(), a.z(), sigma_);
-    ++s.particles_created;
-  }
-  for (int j = 0; j < ns; ++j) s.gamma_converted[static_cast<std::size_t>(j)] = G(j);
-  const std::size_t w = static_cast<std::size_t>(ns + 1);
-  s.wake_nodes.resize(static_cast<std::size_t>(m) * w);
-  s.wake_u_prev.resize(static_cast<std::size_t>(m) * w);
-  s.wake_has_prev.resize(static_cast<std::size_t>(m) * w);
-  s.wake_gamma.resize(static_cast<std::size_t>((m - 1) * ns));
-  s.wake_rows = m - 1;
+  s.particles_created += convert_oldest_row(grid_.ns, grid_.symmetric, sigma_, s.wake_rows, s.wake_nodes,
+                                            s.wake_u_prev, s.wake_has_prev, s.wake_gamma,
+                                            s.gamma_converted, s.particles);
 }
 
 SteadySolution UvlmModel::solve_steady(const FrameMotion& m) const {

@@ -1,0 +1,218 @@
+#pragma once
+// Internal to swirl_aero: the pieces of a vortex wake that the vortex lattice (uvlm.cpp) and the
+// lifting-line rotor (rotor_wake.cpp) share: networks of straight vortex lines, the induced
+// velocity at points, the particles' rates (velocity and transpose-scheme stretching), their
+// second-order Adams-Bashforth update with core spreading, and the non-finite check.
+// The schemes are stated in uvlm.hpp.
+#include "swirl/aero/induced.hpp"
+#include "swirl/aero/particles.hpp"
+#include "swirl/aero/uvlm.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace swirl::aero::detail {
+
+inline std::string where(long step, double t) {
+  std::ostringstream s;
+  s << "at step " << step << " (t = " << t << " s)";
+  return s.str();
+}
+
+inline std::string vec_str(const Vec3& v) {
+  std::ostringstream s;
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ") m";
+  return s.str();
+}
+
+// A network of straight vortex lines, structure of arrays.
+struct Lines {
+  std::vector<double> ax, ay, az, bx, by, bz, g;
+  void add(const Vec3& a, const Vec3& b, double gam) {
+    if (gam == 0.0) return;
+    ax.push_back(a.x()); ay.push_back(a.y()); az.push_back(a.z());
+    bx.push_back(b.x()); by.push_back(b.y()); bz.push_back(b.z());
+    g.push_back(gam);
+  }
+  SegmentSpan span(double eps) const { return SegmentSpan{ax, ay, az, bx, by, bz, g, eps}; }
+};
+
+// The lines of a grid of rings: node rows 0..R (ns+1 nodes each, row-major in `nodes`), ring
+// circulations gam[r*ns + j] for r < R. Spanwise line at node row r, strip j, along +y:
+// net = G(r, j) - G(r-1, j) with G(-1, .) = 0 and G(R, .) = after (or 0). Chordwise line at
+// column c between rows r and r+1, along +x: net = G(r, c-1) - G(r, c), zero outside. With the
+// mirror image the root column's lines cancel and are left out.
+inline void add_lattice(Lines& L, int R, int ns, const Vec3* nodes, const double* gam, const double* after,
+                 bool symmetric, int first_spanwise_row = 0) {
+  auto N = [&](int r, int j) -> const Vec3& { return nodes[r * (ns + 1) + j]; };
+  auto G = [&](int r, int j) -> double {
+    if (j < 0 || j >= ns || r < 0) return 0.0;
+    if (r >= R) return after ? after[j] : 0.0;
+    return gam[r * ns + j];
+  };
+  for (int r = first_spanwise_row; r <= R; ++r)
+    for (int j = 0; j < ns; ++j) L.add(N(r, j), N(r, j + 1), G(r, j) - G(r - 1, j));
+  for (int r = 0; r < R; ++r)
+    for (int c = symmetric ? 1 : 0; c <= ns; ++c) L.add(N(r, c), N(r + 1, c), G(r, c - 1) - G(r, c));
+}
+
+struct SoA {
+  std::vector<double> x, y, z, u, v, w;
+  explicit SoA(const std::vector<Vec3>& p)
+      : x(p.size()), y(p.size()), z(p.size()), u(p.size()), v(p.size()), w(p.size()) {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      x[i] = p[i].x();
+      y[i] = p[i].y();
+      z[i] = p[i].z();
+    }
+  }
+  Vec3 vel(std::size_t i) const { return Vec3(u[i], v[i], w[i]); }
+};
+
+inline ParticleSpan particle_span(const ParticleSet& p) {
+  const std::size_t n = p.size();
+  auto s = [n](const std::vector<double>& a) { return std::span<const double>(a.data(), n); };
+  return ParticleSpan{s(p.x), s(p.y), s(p.z), s(p.ax), s(p.ay), s(p.az), s(p.sigma)};
+}
+
+// Induced velocity (no free stream) at points from lines (core eps) and particles.
+inline std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, double eps,
+                          const ParticleSet* p, bool mirror, const std::vector<Vec3>& pts) {
+  SoA t(pts);
+  SourceSpan S;
+  S.segments = L.span(eps);
+  if (p) S.particles = particle_span(*p);
+  S.mirror_y = mirror;
+  ev.evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, {}});
+  std::vector<Vec3> out(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) out[i] = t.vel(i);
+  return out;
+}
+
+// Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme,
+// from the analytic velocity gradient of every source (particles and lattice lines).
+inline void particle_rates(const InducedVelocity& ev, const Lines* L, double eps, const ParticleSet& p,
+                    bool mirror, const Vec3& vinf, std::vector<Vec3>& u, std::vector<Vec3>& da) {
+  const std::size_t n = p.size();
+  u.assign(n, Vec3::Zero());
+  da.assign(n, Vec3::Zero());
+  if (n == 0) return;
+  std::vector<double> U(n), V(n), W(n), grad(9 * n);
+  SourceSpan S;
+  if (L) S.segments = L->span(eps);
+  S.particles = particle_span(p);
+  S.mirror_y = mirror;
+  ev.evaluate(S, TargetSpan{std::span<const double>(p.x.data(), n), std::span<const double>(p.y.data(), n),
+                            std::span<const double>(p.z.data(), n), U, V, W, grad});
+  for (std::size_t i = 0; i < n; ++i) {
+    u[i] = vinf + Vec3(U[i], V[i], W[i]);
+    const double* G = &grad[9 * i];
+    const Vec3 a(p.ax[i], p.ay[i], p.az[i]);
+    // transpose scheme: (d alpha/dt)_i = sum_j (du_j/dx_i) alpha_j
+    for (int r = 0; r < 3; ++r) da[i](r) = G[0 * 3 + r] * a(0) + G[1 * 3 + r] * a(1) + G[2 * 3 + r] * a(2);
+  }
+}
+
+// AB2 (Euler without history) for positions, strengths; core spreading.
+inline void update_particles(ParticleSet& p, const std::vector<Vec3>& u, const std::vector<Vec3>& da,
+                      double dt, double nu) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    Vec3 du = u[i], dA = da[i];
+    if (p.has_prev[i]) {
+      du = 1.5 * u[i] - 0.5 * Vec3(p.ux[i], p.uy[i], p.uz[i]);
+      dA = 1.5 * da[i] - 0.5 * Vec3(p.dax[i], p.day[i], p.daz[i]);
+    }
+    p.x[i] += dt * du.x();
+    p.y[i] += dt * du.y();
+    p.z[i] += dt * du.z();
+    p.ax[i] += dt * dA.x();
+    p.ay[i] += dt * dA.y();
+    p.az[i] += dt * dA.z();
+    p.sigma[i] = std::sqrt(p.sigma[i] * p.sigma[i] + 2.0 * nu * dt);
+    p.ux[i] = u[i].x(); p.uy[i] = u[i].y(); p.uz[i] = u[i].z();
+    p.dax[i] = da[i].x(); p.day[i] = da[i].y(); p.daz[i] = da[i].z();
+    p.has_prev[i] = 1;
+  }
+}
+
+inline void check_particles(const ParticleSet& p, long step, double t) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const bool ok = std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.z[i]) &&
+                    std::isfinite(p.ax[i]) && std::isfinite(p.ay[i]) && std::isfinite(p.az[i]) &&
+                    std::isfinite(p.sigma[i]);
+    if (!ok)
+      throw NonFiniteError("non-finite particle " + std::to_string(i) + " " + where(step, t) +
+                           ": position (" + std::to_string(p.x[i]) + ", " + std::to_string(p.y[i]) +
+                           ", " + std::to_string(p.z[i]) + "), strength (" + std::to_string(p.ax[i]) +
+                           ", " + std::to_string(p.ay[i]) + ", " + std::to_string(p.az[i]) + ")");
+  }
+}
+
+
+// Wake nodes (rows of w nodes) from t_n to t_n+1: AB2 on the total velocity vinf + uw (Euler on a
+// node's first step); a non-finite node is an error at (step, t).
+inline void convect_nodes(std::vector<Vec3>& nodes, std::vector<Vec3>& u_prev, std::vector<char>& has_prev,
+                          const std::vector<Vec3>& uw, const Vec3& vinf, double dt, std::size_t w,
+                          long step, double t) {
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const Vec3 u = vinf + uw[i];
+    const Vec3 du = has_prev[i] ? Vec3(1.5 * u - 0.5 * u_prev[i]) : u;
+    nodes[i] += dt * du;
+    u_prev[i] = u;
+    has_prev[i] = 1;
+    if (!nodes[i].allFinite())
+      throw NonFiniteError("non-finite wake node " + std::to_string(i) + " (row " +
+                           std::to_string(i / w) + ", column " + std::to_string(i % w) + ") " +
+                           where(step, t));
+  }
+}
+
+// Turns the oldest panel row (rows-1) of a wake sheet (node rows 0..rows of ns+1 nodes, panel
+// circulations gamma[r*ns + j], the row converted before: gamma_converted) into particles of core
+// sigma: one per strip at the panel centroid carrying the back-edge line and half of each interior
+// side line, one at each free edge's side-line midpoint (not the root with symmetric); the vector
+// circulation sum Gamma_net l is conserved exactly. Returns the particles created.
+inline long convert_oldest_row(int ns, bool symmetric, double sigma, int& rows, std::vector<Vec3>& nodes,
+                               std::vector<Vec3>& u_prev, std::vector<char>& has_prev,
+                               std::vector<double>& gamma, std::vector<double>& gamma_converted,
+                               ParticleSet& particles) {
+  long created = 0;
+  const int m = rows;  // node rows 0..m, panel rows 0..m-1; convert row m-1
+  auto N = [&](int r, int j) -> const Vec3& { return nodes[static_cast<std::size_t>(r * (ns + 1) + j)]; };
+  auto G = [&](int j) -> double {
+    return (j < 0 || j >= ns) ? 0.0 : gamma[static_cast<std::size_t>((m - 1) * ns + j)];
+  };
+  std::vector<Vec3> alpha(static_cast<std::size_t>(ns), Vec3::Zero());
+  for (int j = 0; j < ns; ++j)  // back-edge line, along +j, net Gamma_conv - Gamma_last
+    alpha[static_cast<std::size_t>(j)] += (gamma_converted[static_cast<std::size_t>(j)] - G(j)) * (N(m, j + 1) - N(m, j));
+  for (int c = 0; c <= ns; ++c) {  // side lines, front to back, net G(c-1) - G(c)
+    const Vec3 a = (G(c - 1) - G(c)) * (N(m, c) - N(m - 1, c));
+    if (c == 0 || c == ns) {
+      if (c == 0 && symmetric) continue;
+      const Vec3 x = 0.5 * (N(m, c) + N(m - 1, c));
+      particles.add(x.x(), x.y(), x.z(), a.x(), a.y(), a.z(), sigma);
+      ++created;
+      continue;
+    }
+    alpha[static_cast<std::size_t>(c - 1)] += 0.5 * a;
+    alpha[static_cast<std::size_t>(c)] += 0.5 * a;
+  }
+  for (int j = 0; j < ns; ++j) {
+    const Vec3 x = 0.25 * (N(m - 1, j) + N(m - 1, j + 1) + N(m, j) + N(m, j + 1));
+    const Vec3& a = alpha[static_cast<std::size_t>(j)];
+    particles.add(x.x(), x.y(), x.z(), a.x(), a.y(), a.z(), sigma);
+    ++created;
+  }
+  for (int j = 0; j < ns; ++j) gamma_converted[static_cast<std::size_t>(j)] = G(j);
+  const std::size_t w = static_cast<std::size_t>(ns + 1);
+  nodes.resize(static_cast<std::size_t>(m) * w);
+  u_prev.resize(static_cast<std::size_t>(m) * w);
+  has_prev.resize(static_cast<std::size_t>(m) * w);
+  gamma.resize(static_cast<std::size_t>((m - 1) * ns));
+  rows = m - 1;
+  return created;
+}
+
+}  // namespace swirl::aero::detail

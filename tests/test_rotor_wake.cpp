@@ -1,0 +1,141 @@
+// Lifting-line rotor with a free vortex-particle wake: against steady blade-element momentum
+// theory in axial flow (the seed propeller, thrusting and windmilling), the rotation-sense mirror,
+// and its errors.
+#include "swirl/aero/fmm.hpp"
+#include "swirl/aero/rotor_wake.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <numbers>
+
+using namespace swirl::aero;
+
+namespace {
+constexpr double pi = std::numbers::pi;
+constexpr double deg = pi / 180.0;
+constexpr double rho = 1.225;
+const double omega2500 = 2500.0 * 2 * pi / 60;
+
+// The seed propeller of VALIDATION.md (4 blades, R 0.9 m, root 0.2 R, chord 0.12 m, NACA 0012).
+std::shared_ptr<const Rotor> seed_propeller(RotationSense sense, int radial) {
+  static auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
+  RotorSpec s;
+  s.blades = 4;
+  s.radius = 0.9;
+  s.hub_radius = 0.18;
+  s.chord_r_over_R = {0.2, 1.0};
+  s.chord_m = {0.12, 0.12};
+  s.twist_r_over_R = {0.2, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0};
+  for (double t : {33.52, 25.04, 17.71, 11.50, 6.28, 0.0, -4.87, -7.53}) s.twist_rad.push_back(t * deg);
+  s.rotation = sense;
+  s.radial_elements = radial;
+  return std::make_shared<const Rotor>(s, polar);
+}
+
+RotorWakeOptions axial_options(double V, double steps_per_rev) {
+  RotorWakeOptions o;
+  o.freestream_G = Vec3(V, 0.0, 0.0);
+  o.density = rho;
+  o.dt = 2 * pi / (omega2500 * steps_per_rev);
+  o.nominal_omega = omega2500;
+  return o;
+}
+}  // namespace
+
+TEST_CASE("lifting lines and particle wake against steady BEM in axial flow: seed propeller at 133 m/s, "
+          "thrusting (750 N) and windmilling",
+          "[validation]") {
+  // Reference: steady BEM with Prandtl tip and hub loss and swirl (rotor.hpp), the same polar and
+  // the same radial elements; its trim gives the collectives. The wake model is converged here:
+  // 10 deg steps and 16 strips (5 deg or 24 strips change the thrust by < 0.3 %).
+  const auto rotor = seed_propeller(RotationSense::counterclockwise, 16);
+  const double V = 133.0;
+  const LiftingLineRotor model(rotor, axial_options(V, 36), std::make_shared<FmmEvaluator>());
+  TrimTarget thrusting;
+  thrusting.kind = TrimTarget::Kind::thrust;
+  thrusting.thrust = 750.0;
+  const TrimResult tr_t = trim_collective_bem(*rotor, V, omega2500, rho, thrusting);
+  const TrimResult tr_w = trim_collective_bem(*rotor, V, omega2500, rho, TrimTarget{});
+  RotorPose pose;
+  pose.omega = omega2500;
+  pose.collective = tr_t.collective;
+  const RotorWakeRun thrust_run = march_rotor_wake(model, pose, 5, 1);
+  pose.collective = tr_w.collective;
+  const RotorWakeRun wind_run = march_rotor_wake(model, pose, 5, 1);
+  const double Qref = tr_t.torque;  // the torque scale of the windmilling check
+  std::printf("axial flow 133 m/s, 2500 rpm (lifting lines, particle wake: %zu particles at the end; core %.3f m)\n",
+              thrust_run.state.particles.size(), model.core_radius());
+  std::printf("  thrusting, collective %.3f deg: T %.2f N (BEM %.2f, %+.2f %%), Q %.2f N m (BEM %.2f, %+.2f %%)\n",
+              tr_t.collective / deg, thrust_run.mean.thrust, tr_t.thrust,
+              100 * (thrust_run.mean.thrust / tr_t.thrust - 1), thrust_run.mean.torque, tr_t.torque,
+              100 * (thrust_run.mean.torque / tr_t.torque - 1));
+  std::printf("  windmilling, collective %.3f deg: T %.2f N (BEM %.2f, %+.2f %%), Q %.3f N m (BEM %.3f; %.2f %% of the "
+              "thrusting torque)\n",
+              tr_w.collective / deg, wind_run.mean.thrust, tr_w.thrust, 100 * (wind_run.mean.thrust / tr_w.thrust - 1),
+              wind_run.mean.torque, tr_w.torque, 100 * std::fabs(wind_run.mean.torque - tr_w.torque) / Qref);
+  CHECK(std::fabs(thrust_run.mean.thrust / tr_t.thrust - 1) < 0.05);
+  CHECK(std::fabs(thrust_run.mean.torque / tr_t.torque - 1) < 0.10);
+  CHECK(std::fabs(wind_run.mean.thrust / tr_w.thrust - 1) < 0.05);
+  CHECK(std::fabs(wind_run.mean.torque - tr_w.torque) < 0.05 * Qref);
+}
+
+TEST_CASE("lifting-line rotor: the clockwise rotor is the mirror image of the counterclockwise one", "[unit]") {
+  // Mirror in the plane y = 0 of the hub frame: a counterclockwise rotor with blade 0 at theta_0
+  // maps to a clockwise one with blade 0 at pi - theta_0. Thrust and torque are equal, the hub's
+  // side force F_y changes sign, F_z does not. Direct summation, so both runs are exact mirrors.
+  const auto ccw = seed_propeller(RotationSense::counterclockwise, 8);
+  const auto cw = seed_propeller(RotationSense::clockwise, 8);
+  RotorWakeOptions o = axial_options(60.0, 24);
+  o.freestream_G = Vec3(60.0, 0.0, 4.0);  // some inflow angle, so the in-plane loads are not zero
+  const LiftingLineRotor a(ccw, o), b(cw, o);
+  RotorPose pose;
+  pose.omega = omega2500;
+  pose.collective = 25 * deg;
+  RotorWakeState sa = a.start(pose, 0.3), sb = b.start(pose, pi - 0.3);
+  for (int n = 0; n < 30; ++n) {
+    a.advance(sa, pose);
+    b.advance(sb, pose);
+  }
+  const RotorLoads &la = sa.loads, &lb = sb.loads;
+  std::printf("mirror: T %.12g / %.12g N, Q %.12g / %.12g N m, F_y %.6g / %.6g N, F_z %.6g / %.6g N\n", la.thrust,
+              lb.thrust, la.torque, lb.torque, la.force_H.y(), lb.force_H.y(), la.force_H.z(), lb.force_H.z());
+  const double tol = 1e-12 * std::fabs(la.thrust);
+  CHECK(std::fabs(la.thrust - lb.thrust) < tol);
+  CHECK(std::fabs(la.torque - lb.torque) < 1e-12 * std::fabs(la.torque));
+  CHECK(std::fabs(la.force_H.y() + lb.force_H.y()) < tol);
+  CHECK(std::fabs(la.force_H.z() - lb.force_H.z()) < tol);
+  CHECK(std::fabs(la.force_H.z()) > 1e-3 * la.thrust);  // the in-plane load is there to compare
+  CHECK(sa.particles.size() == sb.particles.size());
+}
+
+TEST_CASE("lifting-line rotor: bad options are errors, a non-finite inflow stops with what and when", "[unit]") {
+  const auto rotor = seed_propeller(RotationSense::counterclockwise, 8);
+  RotorWakeOptions o = axial_options(60.0, 24);
+  RotorWakeOptions bad = o;
+  bad.dt = 0.0;
+  CHECK_THROWS_AS(LiftingLineRotor(rotor, bad), std::invalid_argument);
+  bad = o;
+  bad.nominal_omega = 0.0;  // no core radius and nothing to derive it from
+  CHECK_THROWS_AS(LiftingLineRotor(rotor, bad), std::invalid_argument);
+  const LiftingLineRotor model(rotor, o);
+  RotorPose pose;
+  pose.omega = omega2500;
+  pose.collective = 25 * deg;
+  RotorWakeState s = model.start(pose);
+  model.advance(s, pose);
+  RotorPose broken = pose;
+  broken.hub_velocity_G = Vec3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  try {
+    model.advance(s, broken);
+    FAIL("no error");
+  } catch (const NonFiniteError& e) {
+    std::printf("non-finite: %s\n", e.what());
+    CHECK(std::string(e.what()).find("step 2") != std::string::npos);
+  }
+  pose.omega = 0.0;
+  CHECK_THROWS_AS(model.start(pose), std::invalid_argument);
+}
