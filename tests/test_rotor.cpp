@@ -1,6 +1,7 @@
 // Blade-element rotor: steady BEM against momentum theory, Pitt-Peters dynamic inflow against
 // the steady solution and its own time constant, hub-motion derivatives, windmilling trim.
 #include "swirl/aero/rotor.hpp"
+#include "seed_propeller.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -23,19 +24,9 @@ std::shared_ptr<const Polar> naca0012() {
   return p;
 }
 
-// The seed propeller of VALIDATION.md: 4 blades, R 0.9 m, root 0.2 R, chord 0.12 m, NACA 0012.
+// The seed propeller (seed_propeller.hpp) with 24 radial elements.
 Rotor seed_rotor(RotationSense sense = RotationSense::counterclockwise) {
-  RotorSpec s;
-  s.blades = 4;
-  s.radius = 0.9;
-  s.hub_radius = 0.18;
-  s.chord_r_over_R = {0.2, 1.0};
-  s.chord_m = {0.12, 0.12};
-  s.twist_r_over_R = {0.2, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0};
-  for (double t : {33.52, 25.04, 17.71, 11.50, 6.28, 0.0, -4.87, -7.53}) s.twist_rad.push_back(t * deg);
-  s.rotation = sense;
-  s.radial_elements = 24;
-  return Rotor(s, naca0012());
+  return Rotor(seed_propeller_spec(sense, 24), naca0012());
 }
 
 RotorInputs axial(double V, double collective) {

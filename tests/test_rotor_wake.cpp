@@ -3,6 +3,7 @@
 // and its errors.
 #include "swirl/aero/fmm.hpp"
 #include "swirl/aero/rotor_wake.hpp"
+#include "seed_propeller.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -20,20 +21,10 @@ constexpr double deg = pi / 180.0;
 constexpr double rho = 1.225;
 const double omega2500 = 2500.0 * 2 * pi / 60;
 
-// The seed propeller of VALIDATION.md (4 blades, R 0.9 m, root 0.2 R, chord 0.12 m, NACA 0012).
+// The seed propeller (seed_propeller.hpp).
 std::shared_ptr<const Rotor> seed_propeller(RotationSense sense, int radial) {
   static auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
-  RotorSpec s;
-  s.blades = 4;
-  s.radius = 0.9;
-  s.hub_radius = 0.18;
-  s.chord_r_over_R = {0.2, 1.0};
-  s.chord_m = {0.12, 0.12};
-  s.twist_r_over_R = {0.2, 0.3, 0.4, 0.5, 0.6, 0.75, 0.9, 1.0};
-  for (double t : {33.52, 25.04, 17.71, 11.50, 6.28, 0.0, -4.87, -7.53}) s.twist_rad.push_back(t * deg);
-  s.rotation = sense;
-  s.radial_elements = radial;
-  return std::make_shared<const Rotor>(s, polar);
+  return std::make_shared<const Rotor>(seed_propeller_spec(sense, radial), polar);
 }
 
 RotorWakeOptions axial_options(double V, double steps_per_rev) {
