@@ -3,6 +3,7 @@
 #include "swirl/aero/fmm.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/kernels.hpp"
+#include "swirl/aero/rotor_wake.hpp"
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
@@ -220,6 +221,61 @@ nlohmann::json bench_wing(const std::string& file) {
   return j;
 }
 
+// (4) A hover rotor with lifting lines and particle wake (the A8 setting) against steady BEM with
+// the same polar: a two-blade untwisted NACA 0012 rotor of the Caradonna-Tung size (R 1.143 m,
+// c 0.1905 m, root 0.2 R, 1250 rpm, collective 8 deg), 16 strips, 10 deg steps, 8 revolutions
+// from an impulsive start, mean over the last; with the default core and with a 0.3 m core.
+nlohmann::json bench_hover() {
+  using namespace swirl::aero;
+  const double pi = std::numbers::pi, deg = pi / 180.0, rho = 1.225;
+  RotorSpec sp;
+  sp.blades = 2;
+  sp.radius = 1.143;
+  sp.hub_radius = 0.2 * sp.radius;
+  sp.chord_r_over_R = {0.0, 1.0};
+  sp.chord_m = {0.1905, 0.1905};
+  sp.twist_r_over_R = {0.0, 1.0};
+  sp.twist_rad = {0.0, 0.0};
+  sp.radial_elements = 16;
+  const auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
+  const auto rotor = std::make_shared<const Rotor>(sp, polar);
+  const double omega = 1250.0 * 2 * pi / 60, collective = 8.0 * deg;
+  const double scale = rho * pi * sp.radius * sp.radius * std::pow(omega * sp.radius, 2);  // C_T = T / scale
+  const BemResult bem = solve_bem(*rotor, 0.0, omega, rho, collective);
+  nlohmann::json j;
+  j["CT_bem"] = bem.thrust / scale;
+  j["CQ_bem"] = bem.torque / (scale * sp.radius);
+  nlohmann::json rows = nlohmann::json::array();
+  for (double core : {0.0, 0.3}) {
+    RotorWakeOptions o;
+    o.density = rho;
+    o.dt = 10.0 * deg / omega;
+    o.nominal_omega = omega;
+    o.core_radius = core;
+    const LiftingLineRotor model(rotor, o, std::make_shared<FmmEvaluator>());
+    RotorPose pose;  // shaft along -z: thrust along +z
+    pose.R_GH << 0, 1, 0, 0, 0, -1, -1, 0, 0;
+    pose.omega = omega;
+    pose.collective = collective;
+    const Timer t;
+    nlohmann::json r;
+    r["core_m"] = model.core_radius();
+    try {
+      const RotorWakeRun run = march_rotor_wake(model, pose, 8, 1);
+      r["wall_s"] = t.wall();
+      r["particles"] = run.state.particles.size();
+      r["CT"] = run.mean.thrust / scale;
+      r["CQ"] = run.mean.torque / (scale * sp.radius);
+      r["thrust_ratio_to_bem"] = run.mean.thrust / bem.thrust;
+    } catch (const std::exception& e) {
+      r["failed"] = e.what();
+    }
+    rows.push_back(r);
+  }
+  j["rows"] = rows;
+  return j;
+}
+
 }  // namespace
 
 int run_bench(bool json, const std::string& seed_case, std::size_t max_particles, bool end_to_end) {
@@ -229,7 +285,10 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
   out["matrix_pencil"] = bench_pencil();
   out["direct_kernel"] = bench_direct();
   out["fast_summation"] = bench_fmm(max_particles);
-  if (end_to_end) out["wing_ar8"] = bench_wing(SWIRL_SOURCE_DIR "/examples/wing_ar8.yaml");
+  if (end_to_end) {
+    out["wing_ar8"] = bench_wing(SWIRL_SOURCE_DIR "/examples/wing_ar8.yaml");
+    out["hover_rotor"] = bench_hover();
+  }
   out["units"] = {{"wall_s", "s"}, {"s_per_particle", "s"}, {"gflop_per_s", "1e9 flop/s"},
                   {"interactions_per_s", "1/s"}, {"memory_bytes_per_particle", "byte"},
                   {"cpu_s_per_simulated_s", "s/s"}, {"wall_s_per_simulated_s", "s/s"}};
@@ -271,6 +330,20 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
       fmt::print("examples/wing_ar8.yaml, {:<6}: {:.2f} s wall, {} particles at the end, C_L = {:.7f}\n", m,
                  e[m]["wall_s"].get<double>(), e[m]["particles"].get<std::size_t>(), e[m]["CL"].get<double>());
     fmt::print("  C_L fmm against direct: {:+.2e} relative\n", e["CL_relative_difference"].get<double>());
+  }
+  if (out.contains("hover_rotor")) {
+    const auto& h = out["hover_rotor"];
+    fmt::print("hover rotor, lifting lines + particle wake (2 blades, untwisted, 8 deg, 8 revolutions); "
+               "BEM: C_T {:.5f}, C_Q {:.6f}\n", h["CT_bem"].get<double>(), h["CQ_bem"].get<double>());
+    for (const auto& r : h["rows"]) {
+      if (r.contains("failed")) {
+        fmt::print("  core {:.3f} m: failed: {}\n", r["core_m"].get<double>(), r["failed"].get<std::string>());
+        continue;
+      }
+      fmt::print("  core {:.3f} m: C_T {:.5f} ({:.3f} of BEM), C_Q {:.6f}, {} particles, {:.1f} s wall\n",
+                 r["core_m"].get<double>(), r["CT"].get<double>(), r["thrust_ratio_to_bem"].get<double>(),
+                 r["CQ"].get<double>(), r["particles"].get<std::size_t>(), r["wall_s"].get<double>());
+    }
   }
   return 0;
 }
