@@ -13,6 +13,7 @@ namespace swirl::aero {
 namespace {
 constexpr double inv4pi = 0.25 / std::numbers::pi;
 constexpr double tiny = 1e-300;
+constexpr double on_line2 = 1e-20;  // as kernels.cpp: |r1 x r2| <= 1e-10 |r1||r2| is P on the line
 }  // namespace
 
 // ---- ParticleSet ---------------------------------------------------------------------------------
@@ -65,8 +66,9 @@ void segment_velocity(const double P[3], const double A[3], const double B[3], d
   const double cz = r1x * r2y - r1y * r2x;
   const double r1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
   const double r2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
-  const double den = cx * cx + cy * cy + cz * cz + eps * eps * (r0x * r0x + r0y * r0y + r0z * r0z);
-  if (r1 < tiny || r2 < tiny || den < tiny) return;
+  const double cc = cx * cx + cy * cy + cz * cz;
+  const double den = cc + eps * eps * (r0x * r0x + r0y * r0y + r0z * r0z);
+  if (r1 < tiny || r2 < tiny || den < tiny || cc <= on_line2 * (r1 * r2) * (r1 * r2)) return;
   const double dot = r0x * (r1x / r1 - r2x / r2) + r0y * (r1y / r1 - r2y / r2) +
                      r0z * (r1z / r1 - r2z / r2);
   const double k = gamma * inv4pi * dot / den;
@@ -175,7 +177,9 @@ void ScalarReferenceEvaluator::evaluate(const SourceSpan& S, const TargetSpan& T
     const V r0 = b - a, r1 = p - a, r2 = p - b;
     const V c = r1.cross(r2);
     const double den = c.squaredNorm() + eps * eps * r0.squaredNorm();
-    if (r1.norm() < tiny || r2.norm() < tiny || den < tiny) return V::Zero();
+    const double l12 = r1.norm() * r2.norm();
+    if (r1.norm() < tiny || r2.norm() < tiny || den < tiny || c.squaredNorm() <= on_line2 * l12 * l12)
+      return V::Zero();
     const double l1 = r1.norm(), l2 = r2.norm();
     const double num = r0.dot(r1 / l1 - r2 / l2);
     const double k = gam / (4.0 * std::numbers::pi) * num / den;

@@ -8,6 +8,7 @@ namespace swirl::aero::kernels {
 namespace {
 constexpr double inv4pi = 0.25 / std::numbers::pi;
 constexpr double tiny = 1e-300;
+constexpr double on_line2 = 1e-20;  // (1e-10)^2: |r1 x r2| below 1e-10 |r1||r2| is P on the line (induced.hpp)
 
 // g_ij += S_ij + (v x e_j)_i: the gradient of both kernels is a sum of outer products S plus the
 // cross-product matrix of a vector v (particles: sum F alpha; segments: sum k r0)
@@ -79,9 +80,10 @@ inline SegGeom seg_geom(double px, double py, double pz, double ax, double ay, d
   g.cz = r1x * r2y - r1y * r2x;
   const double l1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
   const double l2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
-  const double den = g.cx * g.cx + g.cy * g.cy + g.cz * g.cz +
-                     e2 * (g.r0x * g.r0x + g.r0y * g.r0y + g.r0z * g.r0z);
-  const bool ok = l1 >= tiny && l2 >= tiny && den >= tiny;
+  const double cc = g.cx * g.cx + g.cy * g.cy + g.cz * g.cz;
+  const double den = cc + e2 * (g.r0x * g.r0x + g.r0y * g.r0y + g.r0z * g.r0z);
+  const double l12 = l1 * l2;
+  const bool ok = l1 >= tiny && l2 >= tiny && den >= tiny && cc > on_line2 * l12 * l12;
   g.i1 = ok ? 1.0 / l1 : 0.0;
   g.i2 = ok ? 1.0 / l2 : 0.0;
   g.iden = ok ? 1.0 / den : 0.0;

@@ -11,7 +11,6 @@ namespace swirl::aero {
 namespace {
 
 constexpr double pi = std::numbers::pi;
-constexpr double air_viscosity = 1.81e-5;  // Pa s, for the Reynolds number of polar blocks
 
 void check_table(const std::vector<double>& x, const std::vector<double>& y, const char* what) {
   if (x.empty() || x.size() != y.size())
@@ -34,7 +33,7 @@ ElementLoads element_loads(const Polar& polar, double rho, double c, double beta
                            double u_t) {
   const double W2 = u_p * u_p + u_t * u_t, W = std::sqrt(W2);
   const double phi = std::atan2(u_p, u_t), alpha = beta - phi;
-  const PolarCoefficients k = polar.at(alpha, rho * W * c / air_viscosity);
+  const PolarCoefficients k = polar.at(alpha, rho * W * c / air_dynamic_viscosity);
   const double q = 0.5 * rho * W2 * c;
   const double cp = W > 0 ? u_t / W : 1.0, sp = W > 0 ? u_p / W : 0.0;
   return {q * (k.cl * cp - k.cd * sp), q * (k.cl * sp + k.cd * cp), alpha};
@@ -58,13 +57,16 @@ Rotor::Rotor(RotorSpec spec, std::shared_ptr<const Polar> polar)
   const int n = spec_.radial_elements;
   const double w = (spec_.radius - spec_.hub_radius) / n;
   const double tw75 = interpolate_clamped(spec_.twist_r_over_R, spec_.twist_rad, 0.75);
+  auto station = [&](double r, std::vector<double>& rs, std::vector<double>& cs, std::vector<double>& ts) {
+    rs.push_back(r);
+    cs.push_back(interpolate_clamped(spec_.chord_r_over_R, spec_.chord_m, r / spec_.radius));
+    ts.push_back(interpolate_clamped(spec_.twist_r_over_R, spec_.twist_rad, r / spec_.radius) - tw75);
+  };
   for (int i = 0; i < n; ++i) {
-    const double r = spec_.hub_radius + (i + 0.5) * w;
-    r_.push_back(r);
+    station(spec_.hub_radius + (i + 0.5) * w, r_, c_, tw_);
     dr_.push_back(w);
-    c_.push_back(interpolate_clamped(spec_.chord_r_over_R, spec_.chord_m, r / spec_.radius));
-    tw_.push_back(interpolate_clamped(spec_.twist_r_over_R, spec_.twist_rad, r / spec_.radius) - tw75);
   }
+  for (int i = 0; i <= n; ++i) station(spec_.hub_radius + i * w, node_r_, node_c_, node_tw_);
 }
 
 double Rotor::disc_area() const { return pi * spec_.radius * spec_.radius; }
@@ -228,7 +230,7 @@ BemResult solve_bem(const Rotor& rotor, double V, double omega, double rho, doub
       return F;
     };
     auto coeffs = [&](double phi, double W, double& Cn, double& Ct) {
-      const PolarCoefficients k = rotor.polar().at(beta - phi, rho * W * c / air_viscosity);
+      const PolarCoefficients k = rotor.polar().at(beta - phi, rho * W * c / air_dynamic_viscosity);
       Cn = k.cl * std::cos(phi) - k.cd * std::sin(phi);
       Ct = k.cl * std::sin(phi) + k.cd * std::cos(phi);
     };

@@ -17,7 +17,6 @@ using namespace detail;
 
 namespace {
 constexpr double pi = std::numbers::pi;
-constexpr double air_viscosity = 1.81e-5;  // Pa s, as rotor.cpp
 std::string fmt_g(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.3g", v);
@@ -46,20 +45,12 @@ LiftingLineRotor::LiftingLineRotor(std::shared_ptr<const Rotor> rotor, RotorWake
     throw std::invalid_argument("lifting-line rotor: tolerance and max_iterations must be positive");
   if (!(opt_.density > 0.0)) throw std::invalid_argument("lifting-line rotor: density must be positive");
   const auto& sp = rotor_->spec();
-  const int ns = sp.radial_elements;
-  const double R = sp.radius, w = (R - sp.hub_radius) / ns;
-  const double tw75 = interpolate_clamped(sp.twist_r_over_R, sp.twist_rad, 0.75);
-  for (int i = 0; i <= ns; ++i) {
-    const double r = sp.hub_radius + i * w;
-    node_r_.push_back(r);
-    node_c_.push_back(interpolate_clamped(sp.chord_r_over_R, sp.chord_m, r / R));
-    node_tw_.push_back(interpolate_clamped(sp.twist_r_over_R, sp.twist_rad, r / R) - tw75);
-  }
+  const double R = sp.radius, w = rotor_->dr().front();
   cref_ = interpolate_clamped(sp.chord_r_over_R, sp.chord_m, 0.75);
   guard_ = 1e-6 * cref_;
   if (opt_.core_radius > 0.0) {
     sigma_ = opt_.core_radius;
-  } else if (opt_.nominal_omega > 0.0) {  // the strips' width or half the tip's travel per step
+  } else if (opt_.nominal_omega > 0.0) {  // the strips' width or the tip's travel per step
     sigma_ = std::max(w, opt_.nominal_omega * R * opt_.dt);
   } else {
     throw std::invalid_argument("lifting-line rotor: give core_radius or nominal_omega");
@@ -114,9 +105,10 @@ LiftingLineRotor::Geo LiftingLineRotor::geometry(const RotorPose& pose, double a
     for (int i = 0; i <= ns; ++i) {
       const std::size_t q = static_cast<std::size_t>(k * (ns + 1) + i);
       Vec3 a, n;
-      section(pose.collective + node_tw_[static_cast<std::size_t>(i)], t_dir, a, n);
-      g.q[q] = pose.hub_G + node_r_[static_cast<std::size_t>(i)] * er;
-      g.t[q] = g.q[q] + 0.75 * node_c_[static_cast<std::size_t>(i)] * a;
+      const std::size_t ii = static_cast<std::size_t>(i);
+      section(pose.collective + ro.node_twist_rel()[ii], t_dir, a, n);
+      g.q[q] = pose.hub_G + ro.node_r()[ii] * er;
+      g.t[q] = g.q[q] + 0.75 * ro.node_chord()[ii] * a;
     }
     for (int j = 0; j < ns; ++j) {
       const std::size_t e = static_cast<std::size_t>(k * ns + j);
@@ -129,13 +121,6 @@ LiftingLineRotor::Geo LiftingLineRotor::geometry(const RotorPose& pose, double a
     }
   }
   return g;
-}
-
-void LiftingLineRotor::blade_nodes(const RotorPose& pose, double az0, std::vector<Vec3>& qc,
-                                   std::vector<Vec3>& te) const {
-  Geo g = geometry(pose, az0);
-  qc = std::move(g.q);
-  te = std::move(g.t);
 }
 
 namespace {
@@ -185,31 +170,16 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
   Lines wl;
   add_wakes(wl, ns, s.wakes);
   const auto u0 = induced(*eval_, wl, guard_, &s.particles, false, g.p);
-  // influence of each blade ring (unit circulation) at every control point. The bound segments
-  // are collinear with their own blade's control points (and, for opposite blades, with theirs):
-  // there the true velocity is zero, but the guarded kernel returns roundoff divided by the
-  // guard (1e-3 m/s here), so such pairs are skipped; the other three sides go through the evaluator.
+  // influence of each blade ring (unit circulation) at every control point
   std::vector<Vec3> A(np * np);
-  for (int k = 0; k < nb; ++k)
-    for (int j = 0; j < ns; ++j) {
-      const std::size_t e = static_cast<std::size_t>(k * ns + j), q = static_cast<std::size_t>(k * (ns + 1) + j);
-      const Vec3 &Q0 = g.q[q], &Q1 = g.q[q + 1], &T0 = g.t[q], &T1 = g.t[q + 1];
-      Lines three;
-      three.add(Q1, T1, 1.0);
-      three.add(T1, T0, 1.0);
-      three.add(T0, Q0, 1.0);
-      const auto u = induced(*eval_, three, guard_, nullptr, false, g.p);
-      for (std::size_t i = 0; i < np; ++i) {
-        Vec3 v = u[i];
-        const Vec3 r1 = g.p[i] - Q0, r2 = g.p[i] - Q1;
-        if (r1.cross(r2).norm() > 1e-9 * r1.norm() * r2.norm()) {
-          double w[3] = {0.0, 0.0, 0.0};
-          segment_velocity(g.p[i].data(), Q0.data(), Q1.data(), 1.0, guard_, w);
-          v += Vec3(w[0], w[1], w[2]);
-        }
-        A[i * np + e] = v;
-      }
-    }
+  for (std::size_t e = 0; e < np; ++e) {
+    std::vector<double> unit(np, 0.0);
+    unit[e] = 1.0;
+    Lines one;
+    add_blades(one, nb, ns, g.q, g.t, unit);
+    const auto u = induced(*eval_, one, guard_, nullptr, false, g.p);
+    for (std::size_t i = 0; i < np; ++i) A[i * np + e] = u[i];
+  }
   std::vector<double> G = s.gamma, Gs(np);
   std::vector<Vec3> W(np);
   std::vector<double> dcl(np);  // dcl/dalpha per strip (central difference of the polar)
@@ -225,7 +195,7 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
         throw NonFiniteError("non-finite velocity at the lifting line of blade " + std::to_string(i / ns) +
                              ", strip " + std::to_string(i % ns) + " " + where(s.step, s.t) + " at " +
                              vec_str(g.p[i]));
-      const double Re = rho * Wn * c / air_viscosity;
+      const double Re = rho * Wn * c / air_dynamic_viscosity;
       Gs[i] = -sense * 0.5 * Wn * c * ro.polar().at(alpha, Re).cl;
       if (slopes) {
         const double h = 1e-4;
@@ -295,7 +265,7 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
       const double Wn = W[i].norm(), c = ro.chord()[static_cast<std::size_t>(j)];
       const double dr = ro.dr()[static_cast<std::size_t>(j)], r = ro.r()[static_cast<std::size_t>(j)];
       const double alpha = std::atan2(W[i].dot(g.n[i]), W[i].dot(g.a[i]));
-      const PolarCoefficients cf = ro.polar().at(alpha, rho * Wn * c / air_viscosity);
+      const PolarCoefficients cf = ro.polar().at(alpha, rho * Wn * c / air_dynamic_viscosity);
       const Vec3 D = Wn > 0.0 ? Vec3(W[i] / Wn) : Vec3::Zero();
       const Vec3 Lh = -sense * D.cross(g.er[i]);
       const Vec3 f = 0.5 * rho * Wn * Wn * c * (cf.cl * Lh + cf.cd * D);  // N/m

@@ -13,7 +13,6 @@ namespace swirl::aero {
 
 using namespace detail;
 
-
 // ---- motion ----------------------------------------------------------------------------------------
 
 FrameMotion PrescribedMotion::at(double t) const {

@@ -2,7 +2,8 @@
 // Internal to swirl_aero: the pieces of a vortex wake that the vortex lattice (uvlm.cpp) and the
 // lifting-line rotor (rotor_wake.cpp) share: networks of straight vortex lines, the induced
 // velocity at points, the particles' rates (velocity and transpose-scheme stretching), their
-// second-order Adams-Bashforth update with core spreading, and the non-finite check.
+// second-order Adams-Bashforth update with core spreading, the non-finite check, the wake nodes'
+// convection and the conversion of a sheet's oldest panel row into particles.
 // The schemes are stated in uvlm.hpp.
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"

@@ -8,7 +8,12 @@
 //      u(P) = Gamma/(4 pi) (r1 x r2) / (|r1 x r2|^2 + eps^2 |r0|^2) * r0 . (r1/|r1| - r2/|r2|)
 //    with r0 = B - A, r1 = P - A, r2 = P - B (Katz & Plotkin eq. 10.115, with the Rosenhead-type
 //    smoothing eps^2 |r0|^2: at distance h from a long segment u = Gamma/(2 pi) h/(h^2 + eps^2)).
-//    u = 0 when |r1|, |r2| or |r1 x r2|^2 + eps^2 |r0|^2 is below 1e-300 (a point on the line).
+//    u = 0 when |r1|, |r2| or |r1 x r2|^2 + eps^2 |r0|^2 is below 1e-300, and u = 0 (and its
+//    gradient) when |r1 x r2| <= 1e-10 |r1| |r2|: P on the segment's line, where the exact velocity
+//    is zero but the computed cross product is roundoff, which a small eps would turn into
+//    roundoff / eps^2 (a lifting line's own and collinear neighbouring segments at its control
+//    points; a straight lattice row's midpoints). A point off the line by h has
+//    |r1 x r2| = h |r0|, so only h below 1e-10 |r1| |r2| / |r0| is affected.
 //    Gradient: u = k c with c = r1 x r2, k = Gamma/(4 pi) r0.(r1/|r1| - r2/|r2|) / den;
 //      dc/dP_j = r0 x e_j,  d den/dP_j = 2 (c x r0)_j,
 //      d(r/|r|)/dP_j = (e_j - r r_j/|r|^2)/|r|,  du_i/dP_j = c_i dk/dP_j + k (r0 x e_j)_i.

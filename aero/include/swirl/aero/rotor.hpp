@@ -51,6 +51,9 @@
 
 namespace swirl::aero {
 
+/// Dynamic viscosity of air for the Reynolds number of polar blocks, Pa s.
+inline constexpr double air_dynamic_viscosity = 1.81e-5;
+
 enum class RotationSense { counterclockwise, clockwise };  ///< seen from the front (along +x)
 
 struct RotorSpec {
@@ -82,6 +85,10 @@ public:
   const std::vector<double>& dr() const { return dr_; }
   const std::vector<double>& chord() const { return c_; }
   const std::vector<double>& twist_rel() const { return tw_; }
+  /// The same at the element edges (radial_elements + 1 nodes, hub_radius to radius).
+  const std::vector<double>& node_r() const { return node_r_; }
+  const std::vector<double>& node_chord() const { return node_c_; }
+  const std::vector<double>& node_twist_rel() const { return node_tw_; }
   /// Blade pitch at element i: collective (at 0.75 R) + twist(r/R) - twist(0.75).
   double pitch(std::size_t i, double collective) const { return collective + tw_[i]; }
 
@@ -89,7 +96,7 @@ private:
   RotorSpec spec_;
   std::shared_ptr<const Polar> polar_;
   int sense_ = -1;
-  std::vector<double> r_, dr_, c_, tw_;
+  std::vector<double> r_, dr_, c_, tw_, node_r_, node_c_, node_tw_;
 };
 
 /// What drives the rotor during one step (held constant over the step).

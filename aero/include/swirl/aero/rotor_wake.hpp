@@ -24,7 +24,8 @@
 //   alpha_j = atan2(W_s.n, W_s.a)  (= beta - phi, phi = atan2(U_P, U_T), as in rotor.hpp),
 //   Gamma_j = 1/2 |W_s| c_j cl(alpha_j, Re_j),  Re_j = rho |W_s| c_j / 1.81e-5,
 // with u from every ring (all blades), the wake panels and the particles; the own bound segment
-// induces nothing at its midpoint. The fixed point G = G*(G) (G* the right-hand side above, W
+// and the blade's other bound segments, collinear with P_j, induce nothing there (the segment
+// kernel's on-the-line rule, induced.hpp). The fixed point G = G*(G) (G* the right-hand side above, W
 // linear in G through the rings' influence) is solved by Newton's method with the analytic
 // Jacobian (dcl/dalpha by central differences of the polar) and step halving, from the previous
 // step's circulation: a plain relaxed fixed point converges too slowly here (the strips' trailing
@@ -137,11 +138,6 @@ public:
   /// Total velocity (free stream and everything induced) at points in G, as the wake sees it.
   std::vector<Vec3> velocity_at(const RotorWakeState& s, const std::vector<Vec3>& points_G) const;
 
-  /// The blade geometry at an azimuth: quarter-chord and trailing-edge nodes, blade-major
-  /// (k*(ns+1) + i), in G.
-  void blade_nodes(const RotorPose& pose, double azimuth0, std::vector<Vec3>& quarter_chord,
-                   std::vector<Vec3>& trailing_edge) const;
-
 private:
   struct Geo;
   Geo geometry(const RotorPose& pose, double azimuth0) const;
@@ -152,7 +148,6 @@ private:
   RotorWakeOptions opt_;
   std::shared_ptr<const InducedVelocity> eval_;
   double sigma_ = 0.0, box_ = 0.0, spinner_ = 0.0, guard_ = 0.0, cref_ = 0.0;
-  std::vector<double> node_r_, node_c_, node_tw_;  ///< per node: radius, chord, twist - twist(0.75)
 };
 
 /// A run of `revolutions` at constant pose from an impulsive start, with round(2 pi / (Omega dt))
