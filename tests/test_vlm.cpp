@@ -100,6 +100,39 @@ TEST_CASE("segment kernel: finite straight vortex against Biot-Savart's closed f
   double w[3] = {0, 0, 0};
   segment_velocity(Q, A, B, G, 0.0, w);
   CHECK((w[0] == 0.0 && w[1] == 0.0 && w[2] == 0.0));
+  // ... also where the coordinates are rounded (a tilted segment, its midpoint and a point on its
+  // extension) and the guard is tiny: without the on-the-line rule the roundoff cross product over
+  // eps^2 gave O(1e-3) m/s here. All three twins give exactly zero.
+  const double C[3] = {0.31, 0.17, 0.73}, D[3] = {1.13, 0.91, -0.29}, guard = 1e-7;
+  const double M[3] = {0.5 * (C[0] + D[0]), 0.5 * (C[1] + D[1]), 0.5 * (C[2] + D[2])};
+  const double X[3] = {D[0] + 0.37 * (D[0] - C[0]), D[1] + 0.37 * (D[1] - C[1]), D[2] + 0.37 * (D[2] - C[2])};
+  const double ax[1] = {C[0]}, ay[1] = {C[1]}, az[1] = {C[2]}, bx[1] = {D[0]}, by[1] = {D[1]}, bz[1] = {D[2]};
+  const double gam[1] = {G};
+  for (const double* T : {M, X}) {
+    double s1[3] = {0, 0, 0};
+    segment_velocity(T, C, D, G, guard, s1);
+    double tx[1] = {T[0]}, ty[1] = {T[1]}, tz[1] = {T[2]}, uu[1][3], uv[1][3];
+    SourceSpan S;
+    S.segments = SegmentSpan{ax, ay, az, bx, by, bz, gam, guard};
+    DirectEvaluator().evaluate(S, TargetSpan{tx, ty, tz, {uu[0], 1}, {uu[0] + 1, 1}, {uu[0] + 2, 1}, {}});
+    ScalarReferenceEvaluator().evaluate(S, TargetSpan{tx, ty, tz, {uv[0], 1}, {uv[0] + 1, 1}, {uv[0] + 2, 1}, {}});
+    std::printf("on the line: |u| = %g (kernel), %g (direct), %g (scalar twin)\n",
+                std::fabs(s1[0]) + std::fabs(s1[1]) + std::fabs(s1[2]),
+                std::fabs(uu[0][0]) + std::fabs(uu[0][1]) + std::fabs(uu[0][2]),
+                std::fabs(uv[0][0]) + std::fabs(uv[0][1]) + std::fabs(uv[0][2]));
+    CHECK((s1[0] == 0.0 && s1[1] == 0.0 && s1[2] == 0.0));
+    CHECK((uu[0][0] == 0.0 && uu[0][1] == 0.0 && uu[0][2] == 0.0));
+    CHECK((uv[0][0] == 0.0 && uv[0][1] == 0.0 && uv[0][2] == 0.0));
+  }
+  // a point 1e-6 m off the line (10 guards) still sees the smoothed vortex: Gamma/(2 pi) h/(h^2+eps^2)
+  // for a segment long against h (here 1e6 h), within 1e-4
+  const double hh = 1e-6, far = 1.0;
+  const double E[3] = {0, -far, 0}, F[3] = {0, far, 0}, Pn[3] = {hh, 0, 0};
+  double un[3] = {0, 0, 0};
+  segment_velocity(Pn, E, F, G, guard, un);
+  const double refn = G / (2 * pi) * hh / (hh * hh + guard * guard);
+  std::printf("1e-6 m off the line: %.9g, closed form %.9g\n", -un[2], refn);
+  CHECK(-un[2] == Approx(refn).epsilon(1e-4));
 }
 
 TEST_CASE("particle kernel: singular far field and analytic gradient", "[unit]") {
