@@ -82,7 +82,9 @@ void check_grid(const SurfaceGrid& g) {
     }
 }
 
-SurfaceGrid build_surface(const WingSpec& w) {
+namespace {
+
+void check_spec(const WingSpec& w) {
   finite(w.semi_span, "wing.semi_span");
   if (!(w.semi_span > 0.0)) throw GeometryError("wing.semi_span", "the semi-span must be positive");
   for (auto [v, k] : {std::pair{w.incidence_rad, "wing.incidence"}, {w.twist_rad, "wing.twist"},
@@ -116,7 +118,12 @@ SurfaceGrid build_surface(const WingSpec& w) {
       throw GeometryError("wing.sections." + std::to_string(t.size() - 1) + ".y",
                           "the last section must be the tip, y = semi_span = " + num(w.semi_span));
   }
+}
 
+}  // namespace
+
+SurfaceGrid build_surface(const WingSpec& w) {
+  check_spec(w);
   SurfaceGrid g;
   g.nc = w.chordwise;
   g.ns = w.spanwise;
@@ -132,6 +139,44 @@ SurfaceGrid build_surface(const WingSpec& w) {
       const double zc = w.airfoil.camber(xi[i]);
       g.node(i, j) = Vec3(s.x_le + s.chord * (xi[i] * ct + zc * st), y,
                           s.z_le + s.chord * (-xi[i] * st + zc * ct));
+    }
+  }
+  try {
+    check_grid(g);
+  } catch (const GeometryError& e) {
+    const std::string key = !w.sections.empty() ? "wing.sections" : "wing.aero_mesh";
+    throw GeometryError(key, std::string("the wing cannot be meshed: ") + e.what());
+  }
+  return g;
+}
+
+}  // namespace swirl::aero
+
+namespace swirl::aero {
+
+SurfaceGrid build_thick_surface(const WingSpec& w) {
+  check_spec(w);
+  if (!(w.airfoil.max_thickness() > 0.0))
+    throw GeometryError("wing.airfoil", "surface panels need a thick airfoil (NACA 4-digit with "
+                                        "thickness), got " + w.airfoil.name());
+  SurfaceGrid g;
+  g.nc = 2 * w.chordwise;
+  g.ns = w.spanwise;
+  g.symmetric = w.symmetric;
+  g.nodes.resize(static_cast<std::size_t>((g.nc + 1) * (g.ns + 1)));
+  const auto eta = spacing(w.span_spacing, w.spanwise);
+  const auto xi = spacing(w.chord_spacing, w.chordwise);
+  const int n = w.chordwise;
+  for (int j = 0; j <= g.ns; ++j) {
+    const double y = eta[j] * w.semi_span;
+    const WingSection s = section_at(w, y);
+    const double ct = std::cos(s.twist_rad), st = std::sin(s.twist_rad);
+    for (int k = 0; k <= g.nc; ++k) {
+      const bool upper = k >= n;
+      const double x = xi[upper ? k - n : n - k];
+      double xs = 0.0, zs = 0.0;
+      w.airfoil.surface(x, upper, xs, zs);
+      g.node(k, j) = Vec3(s.x_le + s.chord * (xs * ct + zs * st), y, s.z_le + s.chord * (-xs * st + zs * ct));
     }
   }
   try {

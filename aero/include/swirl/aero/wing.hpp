@@ -80,6 +80,15 @@ std::vector<double> spacing(Spacing s, int n);
 /// non-finite values, degenerate panels).
 SurfaceGrid build_surface(const WingSpec& spec);
 
+/// Meshes the closed thick surface of the spec for surface panels (panels.hpp): node(k, j),
+/// k = 0..2 chordwise around the section, from the trailing edge along the lower surface
+/// (k = 0) to the leading edge (k = chordwise) and back along the upper surface to the trailing
+/// edge (k = 2 chordwise), at the mean-line stations of chord_spacing; j = 0..spanwise as in
+/// build_surface. The lower and upper points of station xi are the airfoil's surface points
+/// (airfoil.hpp), placed in the section by its chord, twist and leading edge like the mean line.
+/// A flat airfoil has no thickness to mesh: GeometryError with key "wing.airfoil".
+SurfaceGrid build_thick_surface(const WingSpec& spec);
+
 /// Checks a grid set from outside (finite nodes, non-degenerate panels). Throws GeometryError
 /// with key "nodes".
 void check_grid(const SurfaceGrid& g);

@@ -1,0 +1,278 @@
+// Surface panels (panels.hpp): the triangle closed forms against quadrature, the closed-surface
+// identity, the doublet-panel / vortex-ring equivalence, and VALIDATION A3 (thick NACA 0012
+// rectangular wing: lift slope and midspan pressure distribution against XFOIL's inviscid
+// solution of the same section, tests/data/naca0012_cp_inviscid.csv).
+#include "swirl/aero/induced.hpp"
+#include "swirl/aero/panels.hpp"
+#include "swirl/aero/uvlm.hpp"
+#include "swirl/aero/wing.hpp"
+
+#include <Eigen/Geometry>
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace swirl::aero;
+constexpr double pi = std::numbers::pi;
+
+namespace {
+
+// Gauss-Legendre nodes and weights on [0, 1].
+void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
+  x.resize(n);
+  w.resize(n);
+  for (int i = 0; i < n; ++i) {
+    double z = std::cos(pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
+    for (int it = 0; it < 100; ++it) {
+      double p0 = 1.0, p1 = z;
+      for (int k = 2; k <= n; ++k) {
+        const double p2 = ((2 * k - 1) * z * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (z * p1 - p0) / (z * z - 1.0);
+      const double dz = p1 / dp;
+      z -= dz;
+      if (std::fabs(dz) < 1e-16) break;
+    }
+    x[i] = 0.5 * (1.0 - z);
+    w[i] = 1.0 / ((1.0 - z * z) * dp * dp);
+  }
+}
+
+// Quadrature over triangle (a, b, c) in collapsed coordinates: q = a + u (b - a) + u v (c - b).
+TriangleInfluence quadrature(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c, int n) {
+  std::vector<double> x, w;
+  gauss_legendre(n, x, w);
+  const Vec3 nn = (b - a).cross(c - a);
+  const Vec3 nrm = nn.normalized();
+  const double jac0 = nn.norm();
+  TriangleInfluence t;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double u = x[i], v = x[j], wt = w[i] * w[j] * u * jac0;
+      const Vec3 q = a + u * (b - a) + u * v * (c - b);
+      const Vec3 r = p - q;
+      const double rr = r.norm();
+      t.solid_angle += wt * nrm.dot(r) / (rr * rr * rr);
+      t.source_potential += -wt / (4.0 * pi * rr);
+      t.source_velocity += wt * r / (4.0 * pi * rr * rr * rr);
+    }
+  return t;
+}
+
+WingSpec naca_wing(int nc, int ns, bool symmetric = true) {
+  WingSpec w;
+  w.semi_span = 4.0;  // AR 8 with its mirror image
+  w.chord = 1.0;
+  w.symmetric = symmetric;
+  w.airfoil = Airfoil::parse("NACA0012");
+  w.chordwise = nc;
+  w.spanwise = ns;
+  w.chord_spacing = Spacing::cosine;
+  w.span_spacing = Spacing::cosine;
+  return w;
+}
+
+struct Steady {
+  double cl = 0.0, cd = 0.0;
+  PanelSolution s;
+};
+
+Steady steady(const SurfaceGrid& g, double alpha, double far = 5.0) {
+  PanelOptions o;
+  o.freestream_G = Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  o.far_field_ratio = far;
+  const PanelModel m(g, o);
+  Steady r;
+  r.s = m.solve_steady();
+  const double q = 0.5 * o.density;
+  r.cl = r.s.force.dot(Vec3(-std::sin(alpha), 0.0, std::cos(alpha))) / (q * m.reference_area());
+  r.cd = r.s.force.dot(o.freestream_G) / (q * m.reference_area());
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("panel triangle closed forms equal Gauss quadrature", "[unit]") {
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.4, Vec3(1, 2, 3).normalized())).toRotationMatrix();
+  const Vec3 a = R * Vec3(0, 0, 0), b = R * Vec3(1, 0, 0), c = R * Vec3(0.3, 0.8, 0);
+  struct Pt {
+    Vec3 p;
+    const char* what;
+  };
+  const Pt pts[] = {{R * Vec3(0.4, 0.3, 0.35), "above, foot inside"},
+                    {R * Vec3(0.4, 0.3, -0.5), "below, foot inside"},
+                    {R * Vec3(1.6, 0.9, 0.2), "beside"},
+                    {R * Vec3(1.5, 0.5, 0.0), "in the plane, outside"},
+                    {R * Vec3(6.0, -3.0, 4.0), "far"}};
+  for (const auto& pt : pts) {
+    const TriangleInfluence e = triangle_influence(pt.p, a, b, c);
+    const TriangleInfluence q = quadrature(pt.p, a, b, c, 60);
+    std::printf("triangle, %-22s: Omega %.12f (quadrature %.12f), S %.12f (%.12f), |u| %.12f (%.12f)\n",
+                pt.what, e.solid_angle, q.solid_angle, e.source_potential, q.source_potential,
+                e.source_velocity.norm(), q.source_velocity.norm());
+    CHECK(std::fabs(e.solid_angle - q.solid_angle) <= 1e-9 * std::max(1.0, std::fabs(q.solid_angle)));
+    CHECK(std::fabs(e.source_potential - q.source_potential) <= 1e-10 * std::fabs(q.source_potential));
+    CHECK((e.source_velocity - q.source_velocity).norm() <= 1e-9 * q.source_velocity.norm());
+  }
+  // the velocity is the gradient of the potential
+  const Vec3 p = pts[0].p;
+  const double h = 1e-5;
+  Vec3 fd;
+  for (int k = 0; k < 3; ++k) {
+    Vec3 dp = Vec3::Zero();
+    dp[k] = h;
+    fd[k] = (triangle_influence(p + dp, a, b, c).source_potential -
+             triangle_influence(p - dp, a, b, c).source_potential) / (2 * h);
+  }
+  const Vec3 u = triangle_influence(p, a, b, c).source_velocity;
+  std::printf("source velocity %.10f %.10f %.10f, gradient of its potential %.10f %.10f %.10f\n", u.x(), u.y(),
+              u.z(), fd.x(), fd.y(), fd.z());
+  CHECK((u - fd).norm() <= 1e-8 * u.norm());
+  // a degenerate triangle (a collapsed quadrilateral edge) induces nothing
+  const TriangleInfluence z = triangle_influence(p, a, b, b);
+  CHECK(z.solid_angle == 0.0);
+  CHECK(z.source_potential == 0.0);
+}
+
+TEST_CASE("panel doublet potential closes the body and its gradient is the vortex ring's velocity", "[unit]") {
+  for (bool sym : {false, true}) {
+    const SurfaceGrid g = build_thick_surface(naca_wing(8, 6, sym));
+    PanelOptions o;
+    o.far_field_ratio = 0.0;
+    const PanelModel m(g, o);
+    const std::vector<Vec3> pts = {Vec3(0.3, 2.0, 0.01), Vec3(0.3, 2.0, 0.2), Vec3(0.5, -2.0, 0.0),
+                                   Vec3(0.9, 3.99, 0.0)};
+    const double expect[] = {-1.0, 0.0, sym ? -1.0 : 0.0, -1.0};
+    Eigen::MatrixXd D, S;
+    m.influence(pts, D, S);
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double sum = D.row(static_cast<Eigen::Index>(i)).sum();
+      std::printf("root %s, point (%.2f, %.2f, %.2f): sum of doublet potentials %.15f (exact %g)\n",
+                  sym ? "symmetry" : "free", pts[i].x(), pts[i].y(), pts[i].z(), sum, expect[i]);
+      CHECK(std::fabs(sum - expect[i]) <= 1e-12);
+    }
+    // at the collocation points (own panel -1/2 by the limit from inside)
+    std::vector<int> self(static_cast<std::size_t>(m.mesh().size()));
+    for (int k = 0; k < m.mesh().size(); ++k) self[k] = k;
+    m.influence(m.geometry().centre, D, S, &self);
+    const double worst = (D.rowwise().sum().array() + 1.0).abs().maxCoeff();
+    std::printf("root %s: sum of doublet potentials at the collocation points, largest |sum + 1| = %.2e\n",
+                sym ? "symmetry" : "free", worst);
+    CHECK(worst < 2e-3);
+  }
+  // one panel of unit doublet strength: the gradient of its potential equals the velocity of the
+  // vortex ring of unit circulation along its edges v1 -> v4 -> v3 -> v2 (left-handed about n)
+  const SurfaceGrid g = build_thick_surface(naca_wing(8, 6, false));
+  PanelOptions o;
+  o.far_field_ratio = 0.0;
+  const PanelModel m(g, o);
+  const int k = m.mesh().index(11, 2);
+  const auto& v = m.mesh().vertices[k];
+  const Vec3 P = m.geometry().centre[k] + 0.07 * m.geometry().normal[k] + Vec3(0.02, 0.05, 0.0);
+  const double h = 1e-5;
+  Vec3 grad;
+  for (int d = 0; d < 3; ++d) {
+    Vec3 dp = Vec3::Zero();
+    dp[d] = h;
+    Eigen::MatrixXd D, S;
+    m.influence({P + dp, P - dp}, D, S);
+    grad[d] = (D(0, k) - D(1, k)) / (2 * h);
+  }
+  double u[3] = {0, 0, 0};
+  for (int e = 0; e < 4; ++e) {
+    const Vec3 A = g.nodes[v[(e + 1) % 4]], B = g.nodes[v[e]];
+    segment_velocity(P.data(), A.data(), B.data(), 1.0, 0.0, u);
+  }
+  const Vec3 ring(u[0], u[1], u[2]);
+  std::printf("doublet panel: gradient of potential %.10f %.10f %.10f, vortex ring %.10f %.10f %.10f\n", grad.x(),
+              grad.y(), grad.z(), ring.x(), ring.y(), ring.z());
+  CHECK((grad - ring).norm() <= 1e-7 * ring.norm());
+}
+
+TEST_CASE("A3 thick NACA 0012 AR 8 rectangular wing with surface panels against VLM and XFOIL", "[validation]") {
+  const double t_c = 0.12, a = 2.0 * pi / 180.0;
+  // the vortex-lattice value of the flat plate: A2's reference, which the converged lattice
+  // reproduces (test_vlm A2: 4.6088 /rad at 64 x 32)
+  const double vlm = 4.61;
+  std::printf("A3 mesh convergence (chordwise per side x spanwise, cosine both):\n");
+  std::printf("   nc   ns  panels  dCL/da /rad  CD(0)      CD(2 deg)  CL^2/(pi AR)\n");
+  double slope = 0.0;
+  Steady zero;
+  for (auto [nc, ns] : {std::pair{12, 12}, {20, 16}, {30, 24}, {40, 32}}) {
+    const SurfaceGrid g = build_thick_surface(naca_wing(nc, ns));
+    const Steady s0 = steady(g, 0.0), s2 = steady(g, a);
+    slope = (s2.cl - s0.cl) / a;
+    std::printf("  %3d  %3d  %6d  %10.4f  %9.2e  %9.2e  %9.2e\n", nc, ns, 2 * nc * ns + nc, slope, s0.cd, s2.cd,
+                s2.cl * s2.cl / (pi * 8.0));
+    if (nc == 30) zero = s0;
+  }
+  const double trend = vlm * (1.0 + 0.77 * t_c);
+  std::printf("A3 lift slope %.4f /rad (finest mesh): %.4f x the A2 value 4.61 (issue: 1.00-1.10), "
+              "%+.2f %% from the thickness trend VLM x (1 + 0.77 t/c) = %.4f (VALIDATION: 3 %%)\n",
+              slope, slope / vlm, 100.0 * (slope / trend - 1.0), trend);
+  CHECK(slope >= 1.00 * vlm);
+  CHECK(slope <= 1.10 * vlm);
+  CHECK(std::fabs(slope / trend - 1.0) <= 0.03);
+
+  // midspan (the root strip beside the symmetry plane) pressures at alpha = 0, mesh 30 x 24
+  std::ifstream f(std::string(SWIRL_SOURCE_DIR) + "/tests/data/naca0012_cp_inviscid.csv");
+  REQUIRE(f.good());
+  std::vector<double> xu, cu, xl, cl;
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] == '#' || line.rfind("x_over_c", 0) == 0) continue;
+    std::istringstream ls(line);
+    std::string xs, side, cps;
+    std::getline(ls, xs, ',');
+    std::getline(ls, side, ',');
+    std::getline(ls, cps, ',');
+    (side == "upper" ? xu : xl).push_back(std::stod(xs));
+    (side == "upper" ? cu : cl).push_back(std::stod(cps));
+  }
+  REQUIRE(xu.size() > 50);
+  REQUIRE(xl.size() > 50);
+  auto interp = [](const std::vector<double>& x, const std::vector<double>& y, double v) {
+    if (v <= x.front()) return y.front();
+    std::size_t i = 1;
+    while (i + 1 < x.size() && x[i] < v) ++i;
+    const double t = (v - x[i - 1]) / (x[i] - x[i - 1]);
+    return y[i - 1] + t * (y[i] - y[i - 1]);
+  };
+  const SurfaceGrid g = build_thick_surface(naca_wing(30, 24));
+  PanelOptions o;
+  const PanelModel m(g, o);
+  const Airfoil section = Airfoil::parse("NACA0012");
+  double worst = 0.0, worst_x = 0.0, cpmin = 0.0, cpmin_x = 0.0;
+  std::printf("A3 midspan Cp at alpha = 0 (strip centre y = %.4f m), panels against XFOIL inviscid:\n",
+              m.geometry().centre[m.mesh().index(0, 0)].y());
+  std::printf("   side   x/c      Cp panel  Cp XFOIL  diff\n");
+  for (int k = 0; k < m.mesh().nc2; ++k) {
+    const int i = m.mesh().index(k, 0);
+    // the panel's station: the foot of its collocation point on the section (near the leading
+    // edge a panel's centroid lies well inside the body, ahead of its arc-length middle)
+    const Vec3& c = m.geometry().centre[i];
+    double x = 0.0, best = 1e300;
+    for (int n = 0; n <= 200000; ++n) {
+      const double xi = 0.5 * (1.0 - std::cos(pi * n / 200000.0));
+      const double zt = section.thickness(xi);
+      const double d = std::hypot(c.x() - xi, std::fabs(c.z()) - zt);
+      if (d < best) best = d, x = xi;
+    }
+    const bool upper = k >= m.mesh().nc2 / 2;
+    const double ref = upper ? interp(xu, cu, x) : interp(xl, cl, x);
+    const double d = zero.s.cp[i] - ref;
+    if (k % 3 == 0 || x < 0.05) std::printf("   %-5s  %.4f  %8.4f  %8.4f  %+.4f\n", upper ? "upper" : "lower", x, zero.s.cp[i], ref, d);
+    if (x <= 0.9 && std::fabs(d) > worst) worst = std::fabs(d), worst_x = x;
+    if (zero.s.cp[i] < cpmin) cpmin = zero.s.cp[i], cpmin_x = x;
+  }
+  std::printf("A3 midspan Cp: largest |Cp - Cp_XFOIL| for x/c <= 0.9: %.4f at x/c %.4f (limit 0.05); "
+              "min Cp %.4f at x/c %.3f (XFOIL -0.4142 at 0.120)\n", worst, worst_x, cpmin, cpmin_x);
+  CHECK(worst <= 0.05);
+}
