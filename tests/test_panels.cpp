@@ -276,3 +276,96 @@ TEST_CASE("A3 thick NACA 0012 AR 8 rectangular wing with surface panels against 
               "min Cp %.4f at x/c %.3f (XFOIL -0.4142 at 0.120)\n", worst, worst_x, cpmin, cpmin_x);
   CHECK(worst <= 0.05);
 }
+
+// ---- time marching --------------------------------------------------------------------------------
+
+TEST_CASE("panels: an impulsively started wing converges to the steady panel solution", "[validation]") {
+  // AR 8 NACA 0012, alpha 5 deg, U = 1 m/s, c = 1 m; 30 chords of travel with the particle wake
+  const double a = 5.0 * pi / 180.0;
+  const SurfaceGrid g = build_thick_surface(naca_wing(12, 8));
+  PanelOptions o;
+  o.freestream_G = Vec3(std::cos(a), 0.0, std::sin(a));
+  o.dt = 0.2;
+  o.particle_capacity = 100000;
+  const PanelModel m(g, o);
+  const Vec3 eL(-std::sin(a), 0.0, std::cos(a));
+  const double q = 0.5 * o.density * m.reference_area();
+  const double cl_steady = m.solve_steady().force.dot(eL) / q;
+  UvlmState s = m.start(FrameMotion{});
+  for (int k = 1; k <= 150; ++k) {
+    m.advance(s, FrameMotion{});
+    if (k % 25 == 0)
+      std::printf("impulsive start: t U / c = %5.1f  CL = %.5f  particles %zu  panel rows %d\n", s.t,
+                  s.loads.force.dot(eL) / q, s.particles.size(), s.wake_rows);
+  }
+  const double cl = s.loads.force.dot(eL) / q;
+  std::printf("impulsive start after 30 chords: CL %.5f, steady panel solution %.5f (%+.3f %%, limit 0.5 %%); "
+              "%d panel rows before particles, core %.3f m\n",
+              cl, cl_steady, 100.0 * (cl / cl_steady - 1.0), m.wake_panel_rows(), m.core_radius());
+  CHECK(std::fabs(cl / cl_steady - 1.0) <= 0.005);
+  CHECK(s.particles.size() > 0);
+}
+
+TEST_CASE("panels: a wing descending at constant speed has the steady lift of the equivalent angle", "[validation]") {
+  // descent w = U tan(alpha) in still air at U along x equals the wing at rest at alpha (the
+  // source strengths and Bernoulli see the body's velocity); 30 chords of travel
+  const double a = 5.0 * pi / 180.0, U = 1.0, w = U * std::tan(a);
+  const SurfaceGrid g = build_thick_surface(naca_wing(12, 8));
+  PanelOptions o;
+  o.freestream_G = Vec3(U, 0.0, 0.0);
+  o.dt = 0.2;
+  o.particle_capacity = 100000;
+  const PanelModel m(g, o);
+  PanelOptions os = o;
+  os.freestream_G = Vec3(U, 0.0, w);
+  const PanelModel ms(g, os);
+  const Vec3 eL = Vec3(-w, 0.0, U).normalized();
+  const double q = 0.5 * o.density * (U * U + w * w) * m.reference_area();
+  const double cl_steady = ms.solve_steady().force.dot(eL) / q;
+  auto pose = [&](double t) {
+    FrameMotion f;
+    f.p_GB = Vec3(0.0, 0.0, -w * t);
+    f.v_GB = Vec3(0.0, 0.0, -w);
+    return f;
+  };
+  UvlmState s = m.start(pose(0.0));
+  for (int k = 1; k <= 150; ++k) m.advance(s, pose(k * o.dt));
+  const double cl = s.loads.force.dot(eL) / q;
+  std::printf("descending wing after 30 chords: CL %.5f (normal to the relative wind), steady at alpha = "
+              "atan(w/U) = 5 deg %.5f (%+.3f %%, limit 0.5 %%)\n", cl, cl_steady, 100.0 * (cl / cl_steady - 1.0));
+  CHECK(std::fabs(cl / cl_steady - 1.0) <= 0.005);
+}
+
+TEST_CASE("panels: a wing yawed by its frame equals the same wing built yawed", "[regression]") {
+  const double a = 3.0 * pi / 180.0, yaw = 0.3;
+  const SurfaceGrid g = build_thick_surface(naca_wing(8, 4, false));
+  PanelOptions o;
+  o.freestream_G = Vec3(std::cos(a), 0.0, std::sin(a));
+  o.dt = 0.1;
+  o.near_wake_length = 0.3;  // particles from the fourth step
+  o.particle_capacity = 10000;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  SurfaceGrid gy = g;
+  for (auto& x : gy.nodes) x = R * x;
+  const PanelModel m(g, o), my(gy, o);
+  FrameMotion f;
+  f.R_GB = R;
+  UvlmState s = m.start(f), sy = my.start(FrameMotion{});
+  for (int k = 0; k < 8; ++k) {
+    m.advance(s, f);
+    my.advance(sy, FrameMotion{});
+  }
+  const double dF = (s.loads.force - sy.loads.force).norm() / sy.loads.force.norm();
+  const double dM = (s.loads.moment0 - sy.loads.moment0).norm() / sy.loads.moment0.norm();
+  double dx = 0.0;
+  REQUIRE(s.particles.size() == sy.particles.size());
+  for (std::size_t i = 0; i < s.particles.size(); ++i)
+    dx = std::max(dx, std::hypot(s.particles.x[i] - sy.particles.x[i], s.particles.y[i] - sy.particles.y[i],
+                                 s.particles.z[i] - sy.particles.z[i]));
+  std::printf("yawed by the frame against built yawed (%zu particles): force %.2e, moment %.2e relative, "
+              "particle positions %.2e m (limit 1e-10)\n", s.particles.size(), dF, dM, dx);
+  CHECK(s.particles.size() > 0);
+  CHECK(dF <= 1e-10);
+  CHECK(dM <= 1e-10);
+  CHECK(dx <= 1e-10);
+}

@@ -1,4 +1,5 @@
 #include "swirl/aero/panels.hpp"
+#include "wake_detail.hpp"
 
 #include <Eigen/Geometry>
 
@@ -80,8 +81,8 @@ PanelMesh panel_mesh(const SurfaceGrid& g) {
   m.symmetric = g.symmetric;
   const int nc = g.nc / 2;
   auto id = [&](int k, int j) { return k * (g.ns + 1) + j; };
-  for (int j = 0; j < g.ns; ++j)
-    for (int k = 0; k < g.nc; ++k) m.vertices.push_back({id(k, j), id(k + 1, j), id(k + 1, j + 1), id(k, j + 1)});
+  for (int k = 0; k < g.nc; ++k)
+    for (int j = 0; j < g.ns; ++j) m.vertices.push_back({id(k, j), id(k + 1, j), id(k + 1, j + 1), id(k, j + 1)});
   for (int i = 0; i < nc; ++i) {  // tip cap, outward +y
     const int L0 = id(nc - i, g.ns), U0 = id(nc + i, g.ns), L1 = id(nc - i - 1, g.ns), U1 = id(nc + i + 1, g.ns);
     m.vertices.push_back({L0, U0, U1, L1});
@@ -117,9 +118,153 @@ PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& x) {
   return g;
 }
 
-PanelModel::PanelModel(SurfaceGrid thick, PanelOptions options)
-    : grid_(std::move(thick)), opt_(options) {
+
+// ---- the model ------------------------------------------------------------------------------------
+
+using namespace detail;
+
+struct PanelModel::Pose {
+  std::vector<Vec3> nodes, vel;  // thick grid nodes and their velocities
+  PanelGeometry g;
+  std::vector<Vec3> centre_vel;
+  std::vector<Vec3> te, te_end;  // ns+1: trailing-edge nodes and the implicit panels' end nodes
+};
+
+struct PanelModel::System {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // body doublets + implicit wake panels
+  Eigen::MatrixXd S;                        // body sources
+};
+
+namespace {
+
+// Potential coefficients of every body panel (and its image) at points.
+void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
+                    double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
+                    const std::vector<int>* self) {
+  const int np = static_cast<int>(pts.size()), nb = mesh.size();
+  D.setZero(np, nb);
+  S.setZero(np, nb);
+  std::vector<std::array<Vec3, 4>> mv;
+  if (mesh.symmetric) {
+    mv.resize(static_cast<std::size_t>(nb));
+    for (int k = 0; k < nb; ++k) {
+      const auto& v = mesh.vertices[k];
+      mv[k] = {mirror(x[v[0]]), mirror(x[v[3]]), mirror(x[v[2]]), mirror(x[v[1]])};
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < np; ++i) {
+    const Vec3& p = pts[i];
+    for (int k = 0; k < nb; ++k) {
+      const auto& v = mesh.vertices[k];
+      const double far = far_ratio * geo.diameter[k];
+      Coeff c;
+      if (self && (*self)[i] == k) {
+        const TriangleInfluence a = triangle_influence(p, x[v[0]], x[v[1]], x[v[2]]);
+        const TriangleInfluence b = triangle_influence(p, x[v[0]], x[v[2]], x[v[3]]);
+        c = {-0.5, a.source_potential + b.source_potential};
+      } else {
+        c = quad_coeff(p, x[v[0]], x[v[1]], x[v[2]], x[v[3]], geo.centre[k], geo.normal[k], geo.area[k], far);
+      }
+      if (mesh.symmetric) {
+        const auto& w = mv[k];
+        const Coeff cm = quad_coeff(p, w[0], w[1], w[2], w[3], mirror(geo.centre[k]), mirror(geo.normal[k]),
+                                    geo.area[k], far);
+        c.d += cm.d;
+        c.s += cm.s;
+      }
+      D(i, k) = c.d;
+      S(i, k) = c.s;
+    }
+  }
+}
+
+// The solid angle alone (the doublet potential's part of triangle_influence).
+double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 r1 = a - p, r2 = b - p, r3 = c - p;
+  const double l1 = r1.norm(), l2 = r2.norm(), l3 = r3.norm();
+  const double num = r1.dot(r2.cross(r3));
+  const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
+  if (num == 0.0 && !(den < 0.0)) return 0.0;
+  return -2.0 * std::atan2(num, den);
+}
+
+// Doublet potential at p of the wake panel a (front, strip j), b (front, j+1), and their back
+// nodes fa, fb (normal up: vertices a, fa, fb, b), with its image.
+double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& fa, const Vec3& fb,
+                            bool symmetric) {
+  double d = solid_angle(p, a, fa, fb) + solid_angle(p, a, fb, b);
+  if (symmetric) d += solid_angle(p, mirror(a), mirror(b), mirror(fb)) + solid_angle(p, mirror(a), mirror(fb), mirror(fa));
+  return d * inv4pi;
+}
+
+// Velocity (and gradient, row-major du_i/dx_j, added) of unit source strength of a panel at p.
+void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, double area, double far,
+                 double smoothing, Vec3& u, double* grad) {
+  const Vec3 r = p - c;
+  const double rr = r.norm();
+  if (far > 0.0 && rr > far) {
+    const double r3 = rr * rr * rr;
+    u += area * inv4pi * r / r3;
+    if (grad) {
+      const double k = area * inv4pi / r3;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) grad[3 * i + j] += k * ((i == j ? 1.0 : 0.0) - 3.0 * r[i] * r[j] / (rr * rr));
+    }
+    return;
+  }
+  auto point = [&](const Vec3& x, double A) {
+    const Vec3 d = p - x;
+    const double r2 = d.squaredNorm(), r1 = std::sqrt(r2), r3 = r2 * r1;
+    u += A * inv4pi * d / r3;
+    if (grad) {
+      const double k = A * inv4pi / r3;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) grad[3 * i + j] += k * ((i == j ? 1.0 : 0.0) - 3.0 * d[i] * d[j] / r2);
+    }
+  };
+  if (far > 0.0 && rr > 0.3 * far) {
+    // intermediate range: the three-point (degree 2) Gauss rule on each of the two triangles
+    for (int t = 0; t < 2; ++t) {
+      const Vec3 &a = v[0], &b = v[t + 1], &c2 = v[t + 2];
+      const double At = 0.5 * (b - a).cross(c2 - a).norm();
+      if (At == 0.0) continue;
+      point((4.0 * a + b + c2) / 6.0, At / 3.0);
+      point((a + 4.0 * b + c2) / 6.0, At / 3.0);
+      point((a + b + 4.0 * c2) / 6.0, At / 3.0);
+    }
+    return;
+  }
+  auto vel = [&](const Vec3& q) {
+    return Vec3(triangle_influence(q, v[0], v[1], v[2], smoothing).source_velocity +
+                triangle_influence(q, v[0], v[2], v[3], smoothing).source_velocity);
+  };
+  u += vel(p);
+  if (grad) {
+    const double h = std::max(1e-3 * smoothing, 1e-9 * (1.0 + rr));
+    for (int j = 0; j < 3; ++j) {
+      Vec3 dp = Vec3::Zero();
+      dp[j] = h;
+      const Vec3 du = (vel(p + dp) - vel(p - dp)) / (2.0 * h);
+      for (int i = 0; i < 3; ++i) grad[3 * i + j] += du[i];
+    }
+  }
+}
+
+}  // namespace
+
+struct PanelModel::Lazy {
+  std::once_flag once;
+  System sys;
+};
+
+PanelModel::PanelModel(SurfaceGrid thick, PanelOptions options, std::shared_ptr<const InducedVelocity> ev)
+    : grid_(std::move(thick)), opt_(options), eval_(std::move(ev)) {
   check_grid(grid_);
+  if (!eval_) eval_ = std::make_shared<DirectEvaluator>();
+  if (!(opt_.freestream_G.norm() > 0.0)) throw std::invalid_argument("panels: the free stream must not be zero");
+  if (!(opt_.dt > 0.0)) throw std::invalid_argument("panels: dt must be positive");
+  if (opt_.panel_rows < 1) throw std::invalid_argument("panels: at least one wake panel row");
   mesh_ = panel_mesh(grid_);
   geo_ = panel_geometry(mesh_, grid_.nodes);
   const int nc = grid_.nc / 2, ns = grid_.ns;
@@ -132,48 +277,75 @@ PanelModel::PanelModel(SurfaceGrid thick, PanelOptions options)
     const Vec3 d2 = grid_.node(nc, j + 1) - grid_.node(0, j);
     area_ += 0.5 * std::fabs(d1.cross(d2).z());
   }
-  if (!(opt_.freestream_G.norm() > 0.0)) throw std::invalid_argument("panels: the free stream must not be zero");
+  guard_ = 1e-6 * cref_;
+  double span = 0.0;
+  for (int j = 0; j < ns; ++j) span += (grid_.node(nc, j + 1) - grid_.node(nc, j)).norm();
+  sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius : std::max(opt_.freestream_G.norm() * opt_.dt, span / ns);
+  implicit_length_ = 0.5 * opt_.freestream_G.norm() * opt_.dt;
+  const double near = opt_.near_wake_length > 0.0 ? opt_.near_wake_length : cref_;
+  rows_ = std::max(opt_.panel_rows, static_cast<int>(std::ceil(near / (opt_.freestream_G.norm() * opt_.dt) - 1e-9)));
+  sys_B_ = std::make_shared<Lazy>();
+}
+
+const PanelModel::System& PanelModel::system_B() const {
+  std::call_once(sys_B_->once, [this] {
+    const std::vector<Vec3> zero(grid_.nodes.size(), Vec3::Zero());
+    build_system(pose(grid_.nodes, zero), sys_B_->sys);
+  });
+  return sys_B_->sys;
 }
 
 void PanelModel::influence(const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
                            const std::vector<int>* self) const {
-  const int np = static_cast<int>(pts.size()), nb = mesh_.size();
-  D.setZero(np, nb);
-  S.setZero(np, nb);
-  const auto& x = grid_.nodes;
-  std::vector<std::array<Vec3, 4>> mv;
-  if (mesh_.symmetric) {
-    mv.resize(static_cast<std::size_t>(nb));
-    for (int k = 0; k < nb; ++k) {
-      const auto& v = mesh_.vertices[k];
-      mv[k] = {mirror(x[v[0]]), mirror(x[v[3]]), mirror(x[v[2]]), mirror(x[v[1]])};
-    }
+  body_influence(mesh_, grid_.nodes, geo_, opt_.far_field_ratio, pts, D, S, self);
+}
+
+PanelModel::Pose PanelModel::pose(const std::vector<Vec3>& x, const std::vector<Vec3>& v) const {
+  Pose p;
+  p.nodes = x;
+  p.vel = v;
+  p.g = panel_geometry(mesh_, x);
+  const int nb = mesh_.size(), ns = grid_.ns, nc2 = grid_.nc;
+  p.centre_vel.resize(static_cast<std::size_t>(nb));
+  for (int k = 0; k < nb; ++k) {
+    const auto& q = mesh_.vertices[k];
+    const Vec3 &a = x[q[0]], &b = x[q[1]], &c = x[q[2]], &d = x[q[3]];
+    const double A1 = 0.5 * (b - a).cross(c - a).norm(), A2 = 0.5 * (c - a).cross(d - a).norm();
+    const double A = A1 + A2;
+    p.centre_vel[k] = (v[q[0]] + v[q[2]]) / 3.0 + (A1 * v[q[1]] + A2 * v[q[3]]) / (3.0 * A);
   }
+  auto id = [ns](int k, int j) { return static_cast<std::size_t>(k * (ns + 1) + j); };
+  p.te.resize(static_cast<std::size_t>(ns + 1));
+  p.te_end.resize(static_cast<std::size_t>(ns + 1));
+  for (int j = 0; j <= ns; ++j) {
+    const Vec3& te = x[id(nc2, j)];
+    const Vec3 dir = ((te - x[id(nc2 - 1, j)]).normalized() + (x[id(0, j)] - x[id(1, j)]).normalized()).normalized();
+    p.te[j] = te;
+    p.te_end[j] = te + implicit_length_ * dir;
+  }
+  return p;
+}
+
+void PanelModel::build_system(const Pose& p, System& sys) const {
+  const int nb = mesh_.size(), ns = grid_.ns, nc2 = grid_.nc;
+  std::vector<int> self(static_cast<std::size_t>(nb));
+  for (int k = 0; k < nb; ++k) self[k] = k;
+  Eigen::MatrixXd D;
+  body_influence(mesh_, p.nodes, p.g, opt_.far_field_ratio, p.g.centre, D, sys.S, &self);
+  for (int j = 0; j < ns; ++j) {
+    const int up = mesh_.index(nc2 - 1, j), lo = mesh_.index(0, j);
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < np; ++i) {
-    const Vec3& p = pts[i];
-    for (int k = 0; k < nb; ++k) {
-      const auto& v = mesh_.vertices[k];
-      const double far = opt_.far_field_ratio * geo_.diameter[k];
-      Coeff c;
-      if (self && (*self)[i] == k) {
-        const TriangleInfluence a = triangle_influence(p, x[v[0]], x[v[1]], x[v[2]]);
-        const TriangleInfluence b = triangle_influence(p, x[v[0]], x[v[2]], x[v[3]]);
-        c = {-0.5, a.source_potential + b.source_potential};
-      } else {
-        c = quad_coeff(p, x[v[0]], x[v[1]], x[v[2]], x[v[3]], geo_.centre[k], geo_.normal[k], geo_.area[k], far);
-      }
-      if (mesh_.symmetric) {
-        const auto& w = mv[k];
-        const Coeff cm = quad_coeff(p, w[0], w[1], w[2], w[3], mirror(geo_.centre[k]), mirror(geo_.normal[k]),
-                                    geo_.area[k], far);
-        c.d += cm.d;
-        c.s += cm.s;
-      }
-      D(i, k) = c.d;
-      S(i, k) = c.s;
+    for (int i = 0; i < nb; ++i) {
+      const double d = wake_panel_potential(p.g.centre[i], p.te[j], p.te[j + 1], p.te_end[j], p.te_end[j + 1],
+                                            mesh_.symmetric);
+      D(i, up) += d;
+      D(i, lo) -= d;
     }
   }
+  sys.lu.compute(D);
+  if (!(sys.lu.rcond() > 1e-14))
+    throw GeometryError("wing.aero_mesh", "the surface-panel influence matrix is singular (rcond " +
+                                              std::to_string(sys.lu.rcond()) + ")");
 }
 
 PanelSolution PanelModel::solve_steady() const {
@@ -182,23 +354,17 @@ PanelSolution PanelModel::solve_steady() const {
   for (int k = 0; k < nb; ++k) self[k] = k;
   Eigen::MatrixXd D, S;
   influence(geo_.centre, D, S, &self);
-
   // frozen flat wake: one doublet panel per strip, trailing edge to far downstream along V_inf
   const Vec3 e = opt_.freestream_G.normalized();
   const double len = opt_.steady_wake_length > 0.0 ? opt_.steady_wake_length : 100.0 * cref_;
   for (int j = 0; j < ns; ++j) {
     const Vec3 a = grid_.node(nc2, j), b = grid_.node(nc2, j + 1);
-    const Vec3 fa = a + len * e, fb = b + len * e;
     const int up = mesh_.index(nc2 - 1, j), lo = mesh_.index(0, j);
 #pragma omp parallel for schedule(static)
     for (int i = 0; i < nb; ++i) {
-      const Vec3& p = geo_.centre[i];
-      double d = triangle_influence(p, a, fa, fb).solid_angle + triangle_influence(p, a, fb, b).solid_angle;
-      if (mesh_.symmetric)
-        d += triangle_influence(p, mirror(a), mirror(b), mirror(fb)).solid_angle +
-             triangle_influence(p, mirror(a), mirror(fb), mirror(fa)).solid_angle;
-      D(i, up) += d * inv4pi;
-      D(i, lo) -= d * inv4pi;
+      const double d = wake_panel_potential(geo_.centre[i], a, b, a + len * e, b + len * e, mesh_.symmetric);
+      D(i, up) += d;
+      D(i, lo) -= d;
     }
   }
   PanelSolution s;
@@ -209,24 +375,35 @@ PanelSolution PanelModel::solve_steady() const {
   if (!s.mu.allFinite()) throw std::runtime_error("panels: the steady doublet solution is not finite");
   s.wake_mu.resize(static_cast<std::size_t>(ns));
   for (int j = 0; j < ns; ++j) s.wake_mu[j] = s.mu[mesh_.index(nc2 - 1, j)] - s.mu[mesh_.index(0, j)];
-  pressures(s, std::vector<Vec3>(static_cast<std::size_t>(nb), opt_.freestream_G));
+  std::vector<Vec3> g;
+  surface_gradient(geo_, s.mu, g);
+  const double V2 = opt_.freestream_G.squaredNorm(), q = 0.5 * opt_.density * V2;
+  s.surface_velocity.resize(static_cast<std::size_t>(nb));
+  s.cp.resize(static_cast<std::size_t>(nb));
+  s.panel_force.resize(static_cast<std::size_t>(nb));
+  for (int i = 0; i < nb; ++i) {
+    const Vec3& n = geo_.normal[i];
+    const Vec3& w = opt_.freestream_G;
+    s.surface_velocity[i] = w - n * n.dot(w) + g[i];
+    s.cp[i] = 1.0 - s.surface_velocity[i].squaredNorm() / V2;
+    s.panel_force[i] = -q * s.cp[i] * geo_.area[i] * n;
+    s.force += s.panel_force[i];
+    s.moment0 += geo_.centre[i].cross(s.panel_force[i]);
+  }
   return s;
 }
 
-void PanelModel::pressures(PanelSolution& s, const std::vector<Vec3>& onset) const {
+void PanelModel::surface_gradient(const PanelGeometry& geo, const Eigen::VectorXd& mu, std::vector<Vec3>& out) const {
   const int nb = mesh_.size(), ns = mesh_.ns, nc2 = mesh_.nc2, nc = nc2 / 2;
-  const auto& c = geo_.centre;
-  const auto& mu = s.mu;
-  s.surface_velocity.assign(static_cast<std::size_t>(nb), Vec3::Zero());
-  s.cp.assign(static_cast<std::size_t>(nb), 0.0);
-  s.panel_force.assign(static_cast<std::size_t>(nb), Vec3::Zero());
-
-  // derivative of mu along a line of up to three points (minus, centre, plus)
+  const auto& c = geo.centre;
+  out.assign(static_cast<std::size_t>(nb), Vec3::Zero());
   struct Dir {
     Vec3 a = Vec3::Zero();
     double d = 0.0;
     bool ok = false;
   };
+  // derivative of mu along a line of up to three points (minus, centre, plus): second order
+  // with both neighbours, one-sided with one
   auto directional = [](const Vec3* cm, double mm, const Vec3& c0, double m0, const Vec3* cp, double mp) {
     Dir r;
     if (cm && cp) {
@@ -245,70 +422,446 @@ void PanelModel::pressures(PanelSolution& s, const std::vector<Vec3>& onset) con
     }
     return r;
   };
-  auto from_two = [](const Dir& u, const Dir& v, const Vec3& n) {
-    Eigen::Matrix3d M;
-    M.row(0) = u.a.transpose();
-    M.row(1) = v.a.transpose();
-    M.row(2) = n.transpose();
-    return Vec3(M.partialPivLu().solve(Vec3(u.d, v.d, 0.0)));
-  };
-  auto least_squares = [&](int i, const std::vector<int>& nb_list) {
-    const Vec3& n = geo_.normal[i];
-    Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-    Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
-    Eigen::Vector2d b = Eigen::Vector2d::Zero();
-    for (int k : nb_list) {
-      const Vec3 d = c[k] - c[i];
-      const Eigen::Vector2d r(d.dot(t1), d.dot(t2));
-      const double w = 1.0 / d.squaredNorm();
-      A += w * r * r.transpose();
-      b += w * r * (mu[k] - mu[i]);
-    }
-    const Eigen::Vector2d g = A.ldlt().solve(b);
-    return Vec3(g[0] * t1 + g[1] * t2);
-  };
-
   for (int i = 0; i < nb; ++i) {
+    const Vec3& n = geo.normal[i];
     Vec3 g = Vec3::Zero();
     if (i < mesh_.surface_count()) {
-      const int j = i / nc2, k = i % nc2;
+      const int k = i / ns, j = i % ns;
       const Vec3 *km = nullptr, *kp = nullptr, *jm = nullptr, *jp = nullptr;
       double mkm = 0, mkp = 0, mjm = 0, mjp = 0;
-      if (k > 0) km = &c[i - 1], mkm = mu[i - 1];
-      if (k < nc2 - 1) kp = &c[i + 1], mkp = mu[i + 1];
+      if (k > 0) km = &c[i - ns], mkm = mu[i - ns];
+      if (k < nc2 - 1) kp = &c[i + ns], mkp = mu[i + ns];
       Vec3 mirror_c;
       if (j > 0) {
-        jm = &c[i - nc2], mjm = mu[i - nc2];
+        jm = &c[i - 1], mjm = mu[i - 1];
       } else if (mesh_.symmetric) {
         mirror_c = mirror(c[i]);
         jm = &mirror_c, mjm = mu[i];
       }
-      if (j < ns - 1) jp = &c[i + nc2], mjp = mu[i + nc2];
+      if (j < ns - 1) jp = &c[i + 1], mjp = mu[i + 1];
       const Dir dk = directional(km, mkm, c[i], mu[i], kp, mkp);
       const Dir dj = directional(jm, mjm, c[i], mu[i], jp, mjp);
-      if (dk.ok && dj.ok) g = from_two(dk, dj, geo_.normal[i]);
-    } else {
+      if (dk.ok && dj.ok) {
+        Eigen::Matrix3d M;
+        M.row(0) = dk.a.transpose();
+        M.row(1) = dj.a.transpose();
+        M.row(2) = n.transpose();
+        g = M.partialPivLu().solve(Vec3(dk.d, dj.d, 0.0));
+      }
+    } else {  // caps: least squares over the neighbours in the tangent plane
       const bool tip = i < mesh_.root_cap_begin();
       const int ci = i - (tip ? mesh_.tip_cap_begin() : mesh_.root_cap_begin());
       const int js = tip ? ns - 1 : 0;
-      std::vector<int> nbl = {mesh_.index(nc + ci, js), mesh_.index(nc - 1 - ci, js)};
-      if (ci > 0) nbl.push_back(i - 1);
-      if (ci < nc - 1) nbl.push_back(i + 1);
-      g = least_squares(i, nbl);
+      int nbl[4] = {mesh_.index(nc + ci, js), mesh_.index(nc - 1 - ci, js), ci > 0 ? i - 1 : -1,
+                    ci < nc - 1 ? i + 1 : -1};
+      const Vec3 t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+      Eigen::Matrix2d A = Eigen::Matrix2d::Zero();
+      Eigen::Vector2d b = Eigen::Vector2d::Zero();
+      for (int kk : nbl) {
+        if (kk < 0) continue;
+        const Vec3 d = c[kk] - c[i];
+        const Eigen::Vector2d r(d.dot(t1), d.dot(t2));
+        const double w = 1.0 / d.squaredNorm();
+        A += w * r * r.transpose();
+        b += w * r * (mu[kk] - mu[i]);
+      }
+      const Eigen::Vector2d x = A.ldlt().solve(b);
+      g = x[0] * t1 + x[1] * t2;
     }
-    const Vec3& n = geo_.normal[i];
-    const Vec3 vt = onset[i] - n * n.dot(onset[i]) + g;
-    s.surface_velocity[i] = vt;
+    out[i] = g;
   }
-  const double V2 = opt_.freestream_G.squaredNorm(), q = 0.5 * opt_.density * V2;
-  s.force.setZero();
-  s.moment0.setZero();
-  for (int i = 0; i < nb; ++i) {
-    s.cp[i] = 1.0 - s.surface_velocity[i].squaredNorm() / V2;
-    s.panel_force[i] = -q * s.cp[i] * geo_.area[i] * geo_.normal[i];
-    s.force += s.panel_force[i];
-    s.moment0 += c[i].cross(s.panel_force[i]);
+}
+
+bool PanelModel::mirror_compatible(const FrameMotion& m) const {
+  if (!grid_.symmetric) return true;
+  const auto& R = m.R_GB;
+  const double tol = 1e-13;
+  return std::fabs(R(0, 1)) < tol && std::fabs(R(1, 0)) < tol && std::fabs(R(1, 2)) < tol &&
+         std::fabs(R(2, 1)) < tol && std::fabs(m.p_GB.y()) < tol * (1.0 + cref_);
+}
+
+std::vector<Vec3> PanelModel::frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const {
+  std::vector<Vec3> x(grid_.nodes.size());
+  vel.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec3 r = m.R_GB * grid_.nodes[i];
+    x[i] = r + m.p_GB;
+    vel[i] = m.v_GB + m.w_GB.cross(r);
   }
+  return x;
+}
+
+// Everything induced (no free stream) at points: body doublets as rings and body sources, wake
+// panels (implicit and free) as rings with the converted row's line, particles; smoothed by the
+// wake core. gradient: 9 per point, or null.
+std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, const std::vector<Vec3>& pts,
+                                          std::vector<double>* gradient) const {
+  const int ns = grid_.ns, nc2 = grid_.nc, nb = mesh_.size();
+  const bool sym = grid_.symmetric;
+  Lines L;
+  add_lattice(L, nc2, ns, p.nodes.data(), s.gamma.data(), nullptr, sym);
+  for (int k = mesh_.surface_count(); k < nb; ++k) {
+    const auto& v = mesh_.vertices[k];
+    const double g = s.gamma[k];
+    L.add(p.nodes[v[0]], p.nodes[v[3]], g);
+    L.add(p.nodes[v[3]], p.nodes[v[2]], g);
+    L.add(p.nodes[v[2]], p.nodes[v[1]], g);
+    L.add(p.nodes[v[1]], p.nodes[v[0]], g);
+  }
+  // the wake: trailing-edge row, then the wake rows (row 0 the implicit panels' end)
+  std::vector<Vec3> W(p.te);
+  W.insert(W.end(), s.wake_nodes.begin(), s.wake_nodes.end());
+  std::vector<double> G(static_cast<std::size_t>(ns));
+  for (int j = 0; j < ns; ++j) G[j] = s.gamma[mesh_.index(nc2 - 1, j)] - s.gamma[mesh_.index(0, j)];
+  G.insert(G.end(), s.wake_gamma.begin(), s.wake_gamma.end());
+  add_lattice(L, s.wake_rows + 1, ns, W.data(), G.data(), s.gamma_converted.data(), sym);
+
+  const std::size_t n = pts.size();
+  SoA t(pts);
+  std::vector<double> grad;
+  if (gradient) grad.assign(9 * n, 0.0);
+  SourceSpan S;
+  S.segments = L.span(sigma_);
+  S.particles = particle_span(s.particles);
+  S.mirror_y = sym;
+  eval_->evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, grad});
+  std::vector<Vec3> u(n);
+  // the body's sources
+  std::vector<std::array<Vec3, 4>> V(static_cast<std::size_t>(nb)), MV;
+  for (int k = 0; k < nb; ++k) {
+    const auto& q = mesh_.vertices[k];
+    V[k] = {p.nodes[q[0]], p.nodes[q[1]], p.nodes[q[2]], p.nodes[q[3]]};
+  }
+  if (sym) {
+    MV.resize(static_cast<std::size_t>(nb));
+    for (int k = 0; k < nb; ++k) MV[k] = {mirror(V[k][0]), mirror(V[k][3]), mirror(V[k][2]), mirror(V[k][1])};
+  }
+  const bool have_sources = s.source.size() == nb;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 ui = t.vel(i);
+    if (have_sources) {
+      double* gi = gradient ? &grad[9 * i] : nullptr;
+      for (int k = 0; k < nb; ++k) {
+        const double sk = s.source[k];
+        if (sk == 0.0) continue;
+        const double far = opt_.far_field_ratio * p.g.diameter[k];
+        Vec3 uk = Vec3::Zero();
+        double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+        source_unit(pts[i], V[k], p.g.centre[k], p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
+        if (sym)
+          source_unit(pts[i], MV[k], mirror(p.g.centre[k]), p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
+        ui += sk * uk;
+        if (gi)
+          for (int r = 0; r < 9; ++r) gi[r] += sk * gk[r];
+      }
+    }
+    u[i] = ui;
+  }
+  if (gradient) *gradient = std::move(grad);
+  return u;
+}
+
+void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
+  const int nb = mesh_.size(), ns = grid_.ns;
+  const bool sym = grid_.symmetric;
+  // the rotational part seen by the surface: particles and the converted row's line
+  Lines rot;
+  if (s.wake_rows > 0)
+    for (int j = 0; j < ns; ++j) {
+      const std::size_t R = static_cast<std::size_t>(s.wake_rows) * static_cast<std::size_t>(ns + 1);
+      rot.add(s.wake_nodes[R + j], s.wake_nodes[R + j + 1], s.gamma_converted[j]);
+    }
+  const auto ue = induced(*eval_, rot, guard_, &s.particles, sym, p.g.centre);
+  Eigen::VectorXd sigma(nb);
+  for (int k = 0; k < nb; ++k) sigma[k] = (p.centre_vel[k] - opt_.freestream_G - ue[k]).dot(p.g.normal[k]);
+  Eigen::VectorXd rhs = -(sys.S * sigma);
+  // the free wake rows' doublets
+  for (int r = 0; r < s.wake_rows; ++r)
+    for (int j = 0; j < ns; ++j) {
+      const double mu = s.wake_gamma[static_cast<std::size_t>(r * ns + j)];
+      if (mu == 0.0) continue;
+      auto N = [&](int rr, int jj) -> const Vec3& { return s.wake_nodes[static_cast<std::size_t>(rr * (ns + 1) + jj)]; };
+#pragma omp parallel for schedule(static)
+      for (int i = 0; i < nb; ++i)
+        rhs[i] -= mu * wake_panel_potential(p.g.centre[i], N(r, j), N(r, j + 1), N(r + 1, j), N(r + 1, j + 1), sym);
+    }
+  const Eigen::VectorXd mu = sys.lu.solve(rhs);
+  for (int k = 0; k < nb; ++k)
+    if (!std::isfinite(mu[k]))
+      throw NonFiniteError("non-finite doublet strength on surface panel " + std::to_string(k) + " " +
+                           where(s.step, s.t) + " at " + vec_str(p.g.centre[k]));
+  if (s.gamma.size() == nb) {
+    s.gamma_prev2 = s.gamma_prev;
+    s.gamma_prev = s.gamma;
+    s.gamma_history = std::min(2, s.gamma_history + 1);
+  }
+  s.gamma = mu;
+  s.source = sigma;
+  loads(s, p, ue);
+}
+
+void PanelModel::loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& ue) const {
+  const int nb = mesh_.size();
+  std::vector<Vec3> g;
+  surface_gradient(p.g, s.gamma, g);
+  Eigen::VectorXd rate = Eigen::VectorXd::Zero(nb);
+  const double dt = opt_.dt;
+  if (s.gamma_history >= 2) rate = (3.0 * s.gamma - 4.0 * s.gamma_prev + s.gamma_prev2) / (2.0 * dt);
+  else if (s.gamma_history == 1) rate = (s.gamma - s.gamma_prev) / dt;
+  const double rho = opt_.density, q = 0.5 * rho * opt_.freestream_G.squaredNorm();
+  Loads L;
+  L.panel_force.resize(static_cast<std::size_t>(nb));
+  L.panel_moment0.resize(static_cast<std::size_t>(nb));
+  L.panel_cp.resize(static_cast<std::size_t>(nb));
+  for (int k = 0; k < nb; ++k) {
+    const Vec3& n = p.g.normal[k];
+    const Vec3 w = opt_.freestream_G + ue[k] - p.centre_vel[k];
+    const Vec3 vt = w - n * n.dot(w) + g[k];
+    const Vec3 kin = opt_.freestream_G - p.centre_vel[k];
+    const double dp = rho * (0.5 * kin.squaredNorm() - 0.5 * vt.squaredNorm() - rate[k]);
+    const Vec3 F = -dp * p.g.area[k] * n;
+    if (!F.allFinite())
+      throw NonFiniteError("non-finite pressure on surface panel " + std::to_string(k) + " " + where(s.step, s.t) +
+                           " at " + vec_str(p.g.centre[k]));
+    L.panel_cp[k] = dp / q;
+    L.panel_force[k] = F;
+    L.panel_moment0[k] = p.g.centre[k].cross(F);
+    L.force += F;
+    L.moment0 += L.panel_moment0[k];
+  }
+  s.loads = std::move(L);
+}
+
+UvlmState PanelModel::start(const FrameMotion& m, double t0) const {
+  UvlmState s;
+  s.t = t0;
+  s.step = 0;
+  s.particles = ParticleSet(opt_.particle_capacity);
+  s.nodes = frame_nodes(m, s.node_velocity);
+  const Pose p = pose(s.nodes, s.node_velocity);
+  const int ns = grid_.ns;
+  s.gamma_converted.assign(static_cast<std::size_t>(ns), 0.0);
+  s.wake_rows = 0;
+  s.wake_nodes = p.te_end;
+  s.wake_u_prev.assign(p.te_end.size(), Vec3::Zero());
+  s.wake_has_prev.assign(p.te_end.size(), 0);
+  s.gamma = Eigen::VectorXd::Zero(mesh_.size());
+  if (mirror_compatible(m)) {
+    solve(s, p, system_B());
+  } else {
+    System sys;
+    build_system(p, sys);
+    solve(s, p, sys);
+  }
+  s.gamma_history = 0;
+  loads(s, p, std::vector<Vec3>(static_cast<std::size_t>(mesh_.size()), Vec3::Zero()));
+  return s;
+}
+
+void PanelModel::advance(UvlmState& s, const FrameMotion& m_next) const {
+  std::vector<Vec3> vel;
+  const auto nodes = frame_nodes(m_next, vel);
+  step_impl(s, nodes, vel, mirror_compatible(m_next), nullptr);
+}
+
+void PanelModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& vel_G) const {
+  if (nodes_G.size() != grid_.nodes.size() || vel_G.size() != grid_.nodes.size())
+    throw std::invalid_argument("panels: node arrays do not match the surface grid");
+  SurfaceGrid g = grid_;
+  g.nodes = nodes_G;
+  check_grid(g);
+  for (std::size_t i = 0; i < vel_G.size(); ++i)
+    if (!vel_G[i].allFinite())
+      throw NonFiniteError("non-finite surface node velocity " + std::to_string(i) + " " +
+                           where(s.step + 1, s.t + opt_.dt));
+  step_impl(s, nodes_G, vel_G, false, nullptr);
+}
+
+ConvectedWake PanelModel::convect_wake(const UvlmState& s) const {
+  UvlmState tmp = s;
+  const Pose p_old = pose(s.nodes, s.node_velocity);
+  ConvectedWake cw;
+  cw.step = s.step;
+  cw.t = s.t;
+  convect_free(tmp, p_old, cw.old_positions);
+  cw.wake_nodes = std::move(tmp.wake_nodes);
+  cw.wake_u_prev = std::move(tmp.wake_u_prev);
+  cw.wake_has_prev = std::move(tmp.wake_has_prev);
+  cw.particles = std::move(tmp.particles);
+  return cw;
+}
+
+void PanelModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& vel_G,
+                         const ConvectedWake& wake) const {
+  if (nodes_G.size() != grid_.nodes.size() || vel_G.size() != grid_.nodes.size())
+    throw std::invalid_argument("panels: node arrays do not match the surface grid");
+  step_impl(s, nodes_G, vel_G, false, &wake);
+}
+
+void PanelModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel, bool rigid,
+                           const ConvectedWake* cw) const {
+  const int ns = grid_.ns, nc2 = grid_.nc;
+  const Pose p_old = pose(s.nodes, s.node_velocity);
+  const Pose p_new = pose(nodes, vel);
+  const long step = s.step + 1;
+  const double t = s.t + opt_.dt;
+  std::vector<Vec3> old;
+  if (cw) {
+    if (cw->step != s.step || cw->t != s.t)
+      throw std::logic_error("PanelModel::advance: the convected wake belongs to another step");
+    s.wake_nodes = cw->wake_nodes;
+    s.wake_u_prev = cw->wake_u_prev;
+    s.wake_has_prev = cw->wake_has_prev;
+    s.particles = cw->particles;
+    old = cw->old_positions;
+  } else {
+    convect_free(s, p_old, old);
+  }
+  protect(s, old, p_old, p_new);
+
+  // the body moves; the implicit panels' old end row is free now, carrying mu_w(t_n), and a new
+  // end row is attached
+  s.nodes = nodes;
+  s.node_velocity = vel;
+  const std::size_t w = static_cast<std::size_t>(ns + 1);
+  s.wake_nodes.insert(s.wake_nodes.begin(), p_new.te_end.begin(), p_new.te_end.end());
+  s.wake_u_prev.insert(s.wake_u_prev.begin(), w, Vec3::Zero());
+  s.wake_has_prev.insert(s.wake_has_prev.begin(), w, 0);
+  std::vector<double> shed(static_cast<std::size_t>(ns));
+  for (int j = 0; j < ns; ++j) shed[j] = s.gamma[mesh_.index(nc2 - 1, j)] - s.gamma[mesh_.index(0, j)];
+  s.wake_gamma.insert(s.wake_gamma.begin(), shed.begin(), shed.end());
+  s.wake_rows += 1;
+  if (opt_.particles && s.wake_rows > rows_)
+    s.particles_created += convert_oldest_row(ns, grid_.symmetric, sigma_, s.wake_rows, s.wake_nodes, s.wake_u_prev,
+                                              s.wake_has_prev, s.wake_gamma, s.gamma_converted, s.particles);
+  if (s.particles.size() > 0) {  // deletion outside the box
+    const Vec3 e = opt_.freestream_G.normalized();
+    double xmax = -1e300;
+    for (const auto& q : s.nodes) xmax = std::max(xmax, q.dot(e));
+    std::vector<char> rm(s.particles.size(), 0);
+    long nrm = 0;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+      if (Vec3(s.particles.x[i], s.particles.y[i], s.particles.z[i]).dot(e) - xmax > opt_.box_length) {
+        rm[i] = 1;
+        ++nrm;
+      }
+    if (nrm) {
+      s.particles.compact(rm);
+      s.particles_deleted += nrm;
+    }
+  }
+  s.step = step;
+  s.t = t;
+  if (rigid) {
+    solve(s, p_new, system_B());
+  } else {
+    System sys;
+    try {
+      build_system(p_new, sys);
+    } catch (const GeometryError&) {
+      throw NonFiniteError("the surface-panel influence matrix became singular " + where(step, t));
+    }
+    solve(s, p_new, sys);
+  }
+}
+
+// The wake and the particles from t_n to t_n+1 by the velocities at t_n.
+void PanelModel::convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& old) const {
+  const double dt = opt_.dt;
+  const auto uw = induced_all(s, p, s.wake_nodes, nullptr);
+  convect_nodes(s.wake_nodes, s.wake_u_prev, s.wake_has_prev, uw, opt_.freestream_G, dt, grid_.ns + 1, s.step + 1,
+                s.t + dt);
+  ParticleSet& P = s.particles;
+  const std::size_t np = P.size();
+  old.clear();
+  if (np == 0) return;
+  std::vector<Vec3> X(np);
+  for (std::size_t i = 0; i < np; ++i) X[i] = Vec3(P.x[i], P.y[i], P.z[i]);
+  std::vector<double> grad;
+  const auto ui = induced_all(s, p, X, &grad);
+  std::vector<Vec3> up(np), da(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    up[i] = opt_.freestream_G + ui[i];
+    const double* G = &grad[9 * i];
+    const Vec3 a(P.ax[i], P.ay[i], P.az[i]);
+    for (int r = 0; r < 3; ++r) da[i](r) = G[0 * 3 + r] * a(0) + G[1 * 3 + r] * a(1) + G[2 * 3 + r] * a(2);
+  }
+  old = X;
+  update_particles(P, up, da, dt, opt_.kinematic_viscosity);
+  check_particles(P, s.step + 1, s.t + dt);
+}
+
+void PanelModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Pose& p_old, const Pose& p_new) const {
+  ParticleSet& P = s.particles;
+  const std::size_t np = std::min(P.size(), old.size());
+  if (np == 0) return;
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const Pose* q : {&p_old, &p_new})
+    for (const auto& x : q->nodes) {
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+  double hmax = 0.0;
+  for (double d : p_new.g.diameter) hmax = std::max(hmax, d);
+  auto in_tri = [](const Vec3& f, const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n) {
+    return (b - a).cross(f - a).dot(n) >= 0 && (c - b).cross(f - b).dot(n) >= 0 && (a - c).cross(f - c).dot(n) >= 0;
+  };
+  const int nb = mesh_.size();
+  for (std::size_t q = 0; q < np; ++q) {
+    Vec3 xn(P.x[q], P.y[q], P.z[q]);
+    const Vec3& xo = old[q];
+    const double pad = hmax + (xn - xo).norm();
+    if ((xn.array() < lo.array() - pad).any() || (xn.array() > hi.array() + pad).any()) continue;
+    for (int k = 0; k < nb; ++k) {
+      const double d_old = (xo - p_old.g.centre[k]).dot(p_old.g.normal[k]);
+      const double d_new = (xn - p_new.g.centre[k]).dot(p_new.g.normal[k]);
+      if (!(d_old > 0.0 && d_new < 0.0)) continue;  // from outside to inside
+      const Vec3& n = p_new.g.normal[k];
+      const Vec3 f = xn - d_new * n;
+      const auto& v = mesh_.vertices[k];
+      const auto& N = p_new.nodes;
+      if (!(in_tri(f, N[v[0]], N[v[1]], N[v[2]], n) || in_tri(f, N[v[0]], N[v[2]], N[v[3]], n))) continue;
+      xn -= 2.0 * d_new * n;
+      P.x[q] = xn.x();
+      P.y[q] = xn.y();
+      P.z[q] = xn.z();
+      ++s.particles_reflected;
+      break;
+    }
+  }
+}
+
+std::vector<StripLoad> PanelModel::strip_loads(const Loads& l) const {
+  const int nc2 = grid_.nc, nc = nc2 / 2, ns = grid_.ns;
+  std::vector<StripLoad> out(static_cast<std::size_t>(ns));
+  for (int j = 0; j < ns; ++j) {
+    StripLoad& s = out[static_cast<std::size_t>(j)];
+    const double y0 = grid_.node(nc, j).y(), y1 = grid_.node(nc, j + 1).y();
+    s.y = 0.5 * (y0 + y1);
+    s.width = std::fabs(y1 - y0);
+    s.chord = 0.5 * ((grid_.node(nc, j) - grid_.node(0, j)).norm() + (grid_.node(nc, j + 1) - grid_.node(0, j + 1)).norm());
+    for (int k = 0; k < nc2; ++k) {
+      s.force_per_span += l.panel_force[static_cast<std::size_t>(mesh_.index(k, j))];
+      s.moment0_per_span += l.panel_moment0[static_cast<std::size_t>(mesh_.index(k, j))];
+    }
+  }
+  for (int k = mesh_.surface_count(); k < mesh_.size(); ++k) {
+    StripLoad& s = out[static_cast<std::size_t>(k < mesh_.root_cap_begin() ? ns - 1 : 0)];
+    s.force_per_span += l.panel_force[static_cast<std::size_t>(k)];
+    s.moment0_per_span += l.panel_moment0[static_cast<std::size_t>(k)];
+  }
+  for (auto& s : out) {
+    s.force_per_span /= s.width;
+    s.moment0_per_span /= s.width;
+  }
+  return out;
+}
+
+std::vector<Vec3> PanelModel::velocity_at(const UvlmState& s, const std::vector<Vec3>& pts) const {
+  auto u = induced_all(s, pose(s.nodes, s.node_velocity), pts, nullptr);
+  for (auto& v : u) v += opt_.freestream_G;
+  return u;
 }
 
 }  // namespace swirl::aero

@@ -43,17 +43,48 @@
 // trailing-edge panels (k = 2nc-1 and k = 0), normal up (from the lower to the upper side).
 //
 // Pressure. The tangential velocity relative to the surface, at each collocation point,
-//   V_t = (V_inf + u_ext - v_body)_t + grad_s mu,
+//   V_t = w_t + grad_s mu,   w = V_inf + u_ext - v_body (the onset flow relative to the panel),
 // grad_s mu from the neighbouring panels: second-order three-point differences along the grid
 // directions k and j (two-point one-sided differences at the trailing edge, whose neighbours lie
 // across the wake, and at the tip; the mirror panel across y = 0 with root: symmetry), least
-// squares over the neighbours on the caps. Steady Bernoulli, Cp = 1 - |V_t|^2 / |V_inf|^2;
-// panel force F_k = -q Cp_k A_k n_k with q = rho |V_inf|^2 / 2, about its collocation point.
+// squares over the neighbours on the caps. Unsteady Bernoulli (Katz & Plotkin eq. 13.28, the
+// reference velocity being the panel's kinematic velocity V_inf - v_body):
+//   p - p_inf = rho (|V_inf - v_body|^2 / 2 - |V_t|^2 / 2 - d mu/dt),
+// d mu/dt following the panel by second-order backward differences (first order on the first
+// step, zero at the impulsive start); Cp = (p - p_inf) / (rho |V_inf|^2 / 2). Panel force
+// F_k = -(p_k - p_inf) A_k n_k at its collocation point.
+//
+// Wake (time marching; the schemes of uvlm.hpp otherwise). Each strip's trailing edge carries an
+// implicit wake panel fixed to the body: from the trailing edge along the bisector of the two
+// trailing-edge panels, of length |V_inf| dt / 2 (the centroid of the vorticity shed in one
+// step), with the Kutta strength mu_w = mu_upper - mu_lower, part of the linear system. Each step
+// the implicit panel's end row is released into the free wake with the strength mu_w(t_n) it had
+// (the shed vorticity is the line between the implicit panel and this row), a new end row is
+// attached, and once the free rows exceed max(panel_rows, the rows that span near_wake_length,
+// one reference chord by default) the oldest row turns into particles exactly as in the lattice
+// (circulation conserved). Why a chord of panel wake: the Dirichlet condition at the sharp
+// trailing edge is sensitive to the near wake, and a particle sheet close to it is a poor copy
+// of the panel sheet (particles at strip centres, spaced a strip apart): with particles from
+// 0.2 c behind the trailing edge the converged lift of an AR 8 NACA 0012 wing is 3 % below the
+// steady solution, with a chord of panels 0.02 %. The free wake rows enter the Dirichlet condition through
+// their doublet potential; the particles (and the line left where the last row was converted)
+// through u_ext in the source strengths. Wake points see: the body's doublets as vortex rings
+// and its sources (closed forms with the distances smoothed by the wake core within 1.5 panel
+// diameters, the three-point Gauss rule on each triangle out to far_field_ratio diameters,
+// point sources beyond), the wake panels as vortex rings, and the particles, all with core sigma; the
+// stretching term uses the full velocity gradient (the sources' by central differences,
+// h = 1e-3 sigma, within 1.5 diameters, analytic beyond).
+// Surface protection: a particle whose step crosses a surface panel is reflected across the
+// panel's plane (as in the lattice).
+#include "swirl/aero/induced.hpp"
+#include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/wing.hpp"
 
 #include <Eigen/Dense>
 
 #include <array>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 namespace swirl::aero {
@@ -76,11 +107,11 @@ struct PanelMesh {
   int ns = 0;    ///< strips
   bool symmetric = false;
   std::vector<std::array<int, 4>> vertices;  ///< grid node indices per panel
-  int surface_count() const { return nc2 * ns; }  ///< panels (k, j), index j * nc2 + k
+  int surface_count() const { return nc2 * ns; }  ///< panels (k, j), index k * ns + j
   int tip_cap_begin() const { return nc2 * ns; }  ///< then nc tip-cap panels, LE to TE
   int root_cap_begin() const { return nc2 * ns + nc2 / 2; }  ///< then nc root-cap panels (free)
   int size() const { return static_cast<int>(vertices.size()); }
-  int index(int k, int j) const { return j * nc2 + k; }
+  int index(int k, int j) const { return k * ns + j; }
 };
 PanelMesh panel_mesh(const SurfaceGrid& thick);
 
@@ -91,11 +122,12 @@ struct PanelGeometry {
 };
 PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& nodes);
 
-struct PanelOptions {
-  Vec3 freestream_G = Vec3(1.0, 0.0, 0.0);  ///< m/s
-  double density = 1.225;                  ///< kg/m^3
+/// The lattice's options (free stream, density, dt, wake rows, particles, box, core, viscosity,
+/// capacity) and the panels' own.
+struct PanelOptions : UvlmOptions {
   double far_field_ratio = 5.0;            ///< 0: exact panel forms everywhere
   double steady_wake_length = 0.0;         ///< m; 0: 100 reference chords
+  double near_wake_length = 0.0;           ///< m of panel wake before particles; 0: one reference chord
 };
 
 /// Steady solution: strengths, pressures and loads, frame G (the mirror image's loads are not
@@ -110,33 +142,79 @@ struct PanelSolution {
   Vec3 moment0 = Vec3::Zero();        ///< N m about the origin of G
 };
 
+/// Surface panels in time: the interface of UvlmModel over the same state type (UvlmState:
+/// gamma holds the panels' doublet strengths mu, index PanelMesh::index and the caps after;
+/// nodes the thick grid's nodes; wake_nodes row 0 the implicit panels' end row; loads per panel,
+/// with panel_cp).
 class PanelModel {
 public:
-  /// thick: a grid from build_thick_surface (or the same layout set from outside), frame G.
-  PanelModel(SurfaceGrid thick, PanelOptions options);
+  /// thick: a grid from build_thick_surface (or the same layout), in the body frame B.
+  PanelModel(SurfaceGrid thick, PanelOptions options,
+             std::shared_ptr<const InducedVelocity> evaluator = nullptr);
 
   const SurfaceGrid& grid() const { return grid_; }
   const PanelMesh& mesh() const { return mesh_; }
-  const PanelGeometry& geometry() const { return geo_; }
+  const PanelGeometry& geometry() const { return geo_; }  ///< in B
+  const PanelOptions& options() const { return opt_; }
+  double core_radius() const { return sigma_; }
+  /// free wake panel rows kept before the oldest turns into particles: panel_rows, or more to
+  /// span near_wake_length
+  int wake_panel_rows() const { return rows_; }
   double reference_area() const { return area_; }  ///< planform area of the modelled half, m^2
   double reference_chord() const { return cref_; }
+  const InducedVelocity& evaluator() const { return *eval_; }
 
-  /// Potential at points P per unit doublet (D) and source (S) strength of every body panel,
-  /// mirror images included; P on panel i's collocation point takes D_ii = -1/2 (the inside).
+  /// Potential at points P per unit doublet (D) and source (S) strength of every body panel in
+  /// the B-frame geometry, mirror images included; P on panel i's collocation point (self[p] =
+  /// i) takes D_ii = -1/2 (the inside).
   void influence(const std::vector<Vec3>& points, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
                  const std::vector<int>* self = nullptr) const;
 
-  /// Steady flow with a frozen flat wake: one panel per strip from the trailing edge along V_inf.
+  /// Steady flow in B with a frozen flat wake: one panel per strip from the trailing edge along
+  /// V_inf.
   PanelSolution solve_steady() const;
 
+  UvlmState start(const FrameMotion& m, double t0 = 0.0) const;
+  void advance(UvlmState& s, const FrameMotion& m_next) const;
+  /// Node positions and velocities (G) set from outside: the influence matrices are rebuilt.
+  void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G) const;
+  ConvectedWake convect_wake(const UvlmState& s) const;
+  void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G,
+               const ConvectedWake& wake) const;
+
+  /// Per strip (root to tip; the caps' loads go to their strip), frame G.
+  std::vector<StripLoad> strip_loads(const Loads& l) const;
+  /// Total velocity at points in G (V_inf and everything induced, smoothed by the wake core).
+  std::vector<Vec3> velocity_at(const UvlmState& s, const std::vector<Vec3>& points_G) const;
+
+  struct Pose;  // the geometry of one instant (internal)
+
 private:
-  void pressures(PanelSolution& s, const std::vector<Vec3>& onset) const;
+  struct System;
+  Pose pose(const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const;
+  void build_system(const Pose& p, System& sys) const;
+  void solve(UvlmState& s, const Pose& p, const System& sys) const;
+  void loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& u_ext) const;
+  void convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& old) const;
+  void protect(UvlmState& s, const std::vector<Vec3>& old, const Pose& p_old, const Pose& p_new) const;
+  void step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,
+                 bool rigid, const ConvectedWake* cw) const;
+  std::vector<Vec3> induced_all(const UvlmState& s, const Pose& p, const std::vector<Vec3>& pts,
+                                std::vector<double>* gradient) const;
+  std::vector<Vec3> frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const;
+  bool mirror_compatible(const FrameMotion& m) const;
+  void surface_gradient(const PanelGeometry& g, const Eigen::VectorXd& mu, std::vector<Vec3>& out) const;
 
   SurfaceGrid grid_;
   PanelOptions opt_;
+  std::shared_ptr<const InducedVelocity> eval_;
   PanelMesh mesh_;
   PanelGeometry geo_;
-  double area_ = 0.0, cref_ = 1.0;
+  double area_ = 0.0, cref_ = 1.0, sigma_ = 0.0, guard_ = 1e-6, implicit_length_ = 0.0;
+  int rows_ = 1;
+  struct Lazy;  // the B-frame system, built on first use (steady solutions do not need it)
+  std::shared_ptr<Lazy> sys_B_;
+  const System& system_B() const;
 };
 
 }  // namespace swirl::aero

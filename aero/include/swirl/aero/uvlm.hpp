@@ -99,6 +99,7 @@ struct UvlmOptions {
 struct Loads {
   std::vector<Vec3> panel_force;    ///< N, per panel (i*ns + j)
   std::vector<Vec3> panel_moment0;  ///< N m, per panel, about the origin of G
+  std::vector<double> panel_cp;     ///< pressure coefficient per panel (surface panels only)
   Vec3 force = Vec3::Zero();
   Vec3 moment0 = Vec3::Zero();
   Vec3 moment_about(const Vec3& p_G) const { return moment0 - p_G.cross(force); }
@@ -110,6 +111,7 @@ struct UvlmState {
   long step = 0;
   std::vector<Vec3> nodes, node_velocity;  ///< surface grid nodes in G, m and m/s
   Eigen::VectorXd gamma, gamma_prev, gamma_prev2;  ///< ring circulations, i*ns + j
+  Eigen::VectorXd source;                  ///< surface panels only: source strengths sigma, m/s
   int gamma_history = 0;                   ///< how many of gamma_prev, gamma_prev2 are valid
   int wake_rows = 0;                       ///< panel rows in the wake
   std::vector<Vec3> wake_nodes;            ///< (wake_rows+1)*(ns+1), row 0 at the trailing edge
