@@ -2,12 +2,15 @@
 // no output written on bad input.
 #include "cli_util.hpp"
 
+#include "swirl/aero/panels.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -220,4 +223,66 @@ TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that mat
   const std::string parts = slurp(work / "vtk" / "particles_000010.vtk");
   std::printf("step 10: %ld particles in history.csv\n", particles);
   CHECK(parts.find("POINTS " + std::to_string(particles) + " double") != std::string::npos);
+}
+
+TEST_CASE("swirl run with surface panels equals the panel library, and a flat airfoil is bad input",
+          "[regression]") {
+  const fs::path work = scratch("panels_run");
+  const std::string yaml = R"(case: thick
+flow: {speed: 10.0, density: 1.225, alpha: 5.0}
+time: {dt: 0.02, steps: 20}
+wing:
+  semi_span: 4.0
+  root: symmetry
+  chord: 1.0
+  airfoil: NACA0012
+  aero_mesh: {model: panel, spanwise: 6, chordwise: 6, spacing: cosine, chordwise_spacing: cosine}
+wake: {particles: true, panel_rows: 1, box_length: 38.0, summation: direct}
+output: {dir: out/thick}
+)";
+  const fs::path file = work / "thick.yaml";
+  std::ofstream(file) << yaml;
+  const Output r = run_swirl("run " + quote(file.string()) + " -q --out " + quote((work / "out").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(work / "out" / "run.json"));
+  CHECK(j["schemes"]["model"].get<std::string>().find("surface panels") != std::string::npos);
+  // the library with the same settings
+  using namespace swirl::aero;
+  WingSpec w;
+  w.semi_span = 4.0;
+  w.chord = 1.0;
+  w.airfoil = Airfoil::parse("NACA0012");
+  w.spanwise = 6;
+  w.chordwise = 6;
+  w.chord_spacing = Spacing::cosine;
+  PanelOptions o;
+  const double a = 5.0 * std::acos(-1.0) / 180.0;
+  o.freestream_G = 10.0 * Vec3(std::cos(a), 0.0, std::sin(a));
+  o.dt = 0.02;
+  o.box_length = 38.0;
+  o.particle_capacity = 10000;
+  const PanelModel m(build_thick_surface(w), o);
+  UvlmState s = m.start(FrameMotion{});
+  for (int k = 0; k < 20; ++k) m.advance(s, FrameMotion{});
+  const double cl_lib = s.loads.force.dot(Vec3(-std::sin(a), 0.0, std::cos(a))) / (0.5 * 1.225 * 100.0 * m.reference_area());
+  const std::string csv = slurp(work / "out" / "history.csv");
+  const auto end = csv.find_last_not_of('\n');
+  std::stringstream row(csv.substr(csv.rfind('\n', end) + 1, std::string::npos));
+  std::string cell;
+  for (int k = 0; k <= 10; ++k) std::getline(row, cell, ',');
+  const double cl_run = std::stod(cell);
+  std::printf("swirl run (panels, 20 steps): CL %.10f, the library %.10f, %.1e relative (limit 1e-8); %zu particles, "
+              "%d panel rows\n", cl_run, cl_lib, std::fabs(cl_run / cl_lib - 1.0), s.particles.size(),
+              j["wake_panel_rows"].get<int>());
+  CHECK(std::fabs(cl_run / cl_lib - 1.0) <= 1e-8);
+  CHECK(j["wake_panel_rows"].get<int>() == m.wake_panel_rows());
+  CHECK(fs::exists(work / "out" / "loads.csv"));
+
+  const Output bad = run_swirl("run " + quote(file.string()) + " --set wing.airfoil=flat -q --out " +
+                                   quote((work / "bad").string()),
+                               work);
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("wing.airfoil") != std::string::npos);
+  CHECK(!fs::exists(work / "bad"));
 }

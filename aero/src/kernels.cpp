@@ -64,6 +64,38 @@ inline void particle_sum(const double* x, const double* y, const double* z, cons
   }
 }
 
+template <bool Grad>
+inline void point_source_sum(const double* x, const double* y, const double* z, const double* q, std::size_t n,
+                             double sy, const double P[3], double u[3], double* g) {
+  const double px = P[0], py = P[1], pz = P[2];
+  double u0 = 0, u1 = 0, u2 = 0, d = 0;
+  double g00 = 0, g01 = 0, g02 = 0, g11 = 0, g12 = 0, g22 = 0;
+#pragma omp simd reduction(+ : u0, u1, u2, d, g00, g01, g02, g11, g12, g22)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double rx = px - x[k], ry = py - sy * y[k], rz = pz - z[k];
+    const double r2 = rx * rx + ry * ry + rz * rz;
+    const double t = r2 > 0.0 ? 1.0 / std::sqrt(r2) : 0.0;  // a point on the source: nothing
+    const double F = inv4pi * q[k] * t * t * t;
+    u0 += F * rx;
+    u1 += F * ry;
+    u2 += F * rz;
+    if constexpr (Grad) {
+      const double G = -3.0 * F * t * t;
+      d += F;
+      g00 += G * rx * rx; g01 += G * rx * ry; g02 += G * rx * rz;
+      g11 += G * ry * ry; g12 += G * ry * rz; g22 += G * rz * rz;
+    }
+  }
+  u[0] += u0;
+  u[1] += u1;
+  u[2] += u2;
+  if constexpr (Grad) {
+    g[0] += g00 + d; g[1] += g01; g[2] += g02;
+    g[3] += g01; g[4] += g11 + d; g[5] += g12;
+    g[6] += g02; g[7] += g12; g[8] += g22 + d;
+  }
+}
+
 // The geometry of one segment A -> B seen from P (induced.hpp): c = r1 x r2, r0, the unit vectors
 // h1, h2 along r1, r2, their inverse lengths, 1/den and r0 . (h1 - h2); everything 0 on the line.
 struct SegGeom {
@@ -155,6 +187,15 @@ void particles(const double* x, const double* y, const double* z, const double* 
     particle_sum<true, false>(x, y, z, ax, ay, az, sigma, 0.0, n, sy, P, u, g);
   else
     particle_sum<false, false>(x, y, z, ax, ay, az, sigma, 0.0, n, sy, P, u, g);
+}
+
+void point_sources(const double* x, const double* y, const double* z, const double* q, std::size_t n,
+                   bool mirror, const double P[3], double u[3], double* g) {
+  const double sy = mirror ? -1.0 : 1.0;
+  if (g)
+    point_source_sum<true>(x, y, z, q, n, sy, P, u, g);
+  else
+    point_source_sum<false>(x, y, z, q, n, sy, P, u, g);
 }
 
 void particles_one_core(const double* x, const double* y, const double* z, const double* ax,

@@ -1,4 +1,5 @@
 #include "swirl/aero/panels.hpp"
+#include "swirl/aero/kernels.hpp"
 #include "wake_detail.hpp"
 
 #include <Eigen/Geometry>
@@ -192,7 +193,22 @@ double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
 // Doublet potential at p of the wake panel a (front, strip j), b (front, j+1), and their back
 // nodes fa, fb (normal up: vertices a, fa, fb, b), with its image.
 double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& fa, const Vec3& fb,
-                            bool symmetric) {
+                            bool symmetric, double far_ratio = 0.0) {
+  if (far_ratio > 0.0) {  // the point doublet beyond far_ratio diameters (as for the body)
+    const Vec3 nn = (fb - a).cross(b - fa);  // diagonals of (a, fa, fb, b): area 2 and normal
+    const Vec3 c = 0.25 * (a + b + fa + fb);
+    const double dia = std::max((fb - a).norm(), (b - fa).norm());
+    double d = 0.0;
+    bool all_far = true;
+    for (int img = 0; img < (symmetric ? 2 : 1) && all_far; ++img) {
+      const Vec3 r = p - (img ? mirror(c) : c);
+      const double rr = r.norm();
+      if (!(rr > far_ratio * dia)) all_far = false;
+      const Vec3 n = img ? mirror(nn) : nn;  // the image (reflected, order reversed) keeps its side
+      d += 0.5 * n.dot(r) / (rr * rr * rr);
+    }
+    if (all_far) return d * inv4pi;
+  }
   double d = solid_angle(p, a, fa, fb) + solid_angle(p, a, fb, b);
   if (symmetric) d += solid_angle(p, mirror(a), mirror(b), mirror(fb)) + solid_angle(p, mirror(a), mirror(fb), mirror(fa));
   return d * inv4pi;
@@ -526,34 +542,65 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
   S.mirror_y = sym;
   eval_->evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, grad});
   std::vector<Vec3> u(n);
-  // the body's sources
+  // the body's sources: every panel as a point source (the vectorised kernel), then, for the
+  // panels within far_field_ratio diameters, the closer form in place of the point
+  const bool have_sources = s.source.size() == nb;
   std::vector<std::array<Vec3, 4>> V(static_cast<std::size_t>(nb)), MV;
+  std::vector<double> cx(nb), cy(nb), cz(nb), qs(nb);
   for (int k = 0; k < nb; ++k) {
     const auto& q = mesh_.vertices[k];
     V[k] = {p.nodes[q[0]], p.nodes[q[1]], p.nodes[q[2]], p.nodes[q[3]]};
+    cx[k] = p.g.centre[k].x();
+    cy[k] = p.g.centre[k].y();
+    cz[k] = p.g.centre[k].z();
+    qs[k] = have_sources ? s.source[k] * p.g.area[k] : 0.0;
   }
   if (sym) {
     MV.resize(static_cast<std::size_t>(nb));
     for (int k = 0; k < nb; ++k) MV[k] = {mirror(V[k][0]), mirror(V[k][3]), mirror(V[k][2]), mirror(V[k][1])};
   }
-  const bool have_sources = s.source.size() == nb;
+  // the box within which a point can be near a panel (or its image)
+  Vec3 near_lo = Vec3::Constant(1e300), near_hi = Vec3::Constant(-1e300);
+  for (int k = 0; k < nb; ++k) {
+    const double far = opt_.far_field_ratio * p.g.diameter[k];
+    for (int img = 0; img < (sym ? 2 : 1); ++img) {
+      const Vec3 c = img ? mirror(p.g.centre[k]) : p.g.centre[k];
+      near_lo = near_lo.cwiseMin(c - Vec3::Constant(far));
+      near_hi = near_hi.cwiseMax(c + Vec3::Constant(far));
+    }
+  }
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 ui = t.vel(i);
     if (have_sources) {
       double* gi = gradient ? &grad[9 * i] : nullptr;
-      for (int k = 0; k < nb; ++k) {
+      double us[3] = {0, 0, 0};
+      kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), false,
+                             pts[i].data(), us, gi);
+      if (sym)
+        kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), true,
+                               pts[i].data(), us, gi);
+      ui += Vec3(us[0], us[1], us[2]);
+      const bool near_body = (pts[i].array() >= near_lo.array()).all() && (pts[i].array() <= near_hi.array()).all();
+      for (int k = 0; near_body && k < nb; ++k) {
         const double sk = s.source[k];
         if (sk == 0.0) continue;
         const double far = opt_.far_field_ratio * p.g.diameter[k];
-        Vec3 uk = Vec3::Zero();
-        double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-        source_unit(pts[i], V[k], p.g.centre[k], p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
-        if (sym)
-          source_unit(pts[i], MV[k], mirror(p.g.centre[k]), p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
-        ui += sk * uk;
-        if (gi)
-          for (int r = 0; r < 9; ++r) gi[r] += sk * gk[r];
+        for (int img = 0; img < (sym ? 2 : 1); ++img) {
+          const Vec3 c = img ? mirror(p.g.centre[k]) : p.g.centre[k];
+          if ((pts[i] - c).squaredNorm() > far * far) continue;
+          // the closer form minus the point source already added
+          Vec3 uk = Vec3::Zero();
+          double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+          source_unit(pts[i], img ? MV[k] : V[k], c, p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
+          Vec3 up = Vec3::Zero();
+          double gp[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+          const double cc[3] = {c.x(), c.y(), c.z()}, one = p.g.area[k];
+          kernels::point_sources(&cc[0], &cc[1], &cc[2], &one, 1, false, pts[i].data(), up.data(), gi ? gp : nullptr);
+          ui += sk * (uk - up);
+          if (gi)
+            for (int r = 0; r < 9; ++r) gi[r] += sk * (gk[r] - gp[r]);
+        }
       }
     }
     u[i] = ui;
@@ -584,7 +631,8 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
       auto N = [&](int rr, int jj) -> const Vec3& { return s.wake_nodes[static_cast<std::size_t>(rr * (ns + 1) + jj)]; };
 #pragma omp parallel for schedule(static)
       for (int i = 0; i < nb; ++i)
-        rhs[i] -= mu * wake_panel_potential(p.g.centre[i], N(r, j), N(r, j + 1), N(r + 1, j), N(r + 1, j + 1), sym);
+        rhs[i] -= mu * wake_panel_potential(p.g.centre[i], N(r, j), N(r, j + 1), N(r + 1, j), N(r + 1, j + 1), sym,
+                                            opt_.far_field_ratio);
     }
   const Eigen::VectorXd mu = sys.lu.solve(rhs);
   for (int k = 0; k < nb; ++k)

@@ -28,9 +28,9 @@ std::string aero_run_missing(const caseio::Case& c) {
   if (c.count("propellers") > 0) return "the propeller aerodynamics (this case has propellers)";
   if (!c.has("wing")) return "a wing (isolated propellers need the propeller aerodynamics)";
   const std::string& model = c.text("wing.aero_mesh.model");
-  if (model != "vortex_lattice")
-    return fmt::format("wing.aero_mesh.model: {} (only vortex_lattice is implemented; thick surface "
-                       "panels and lifting lines come later)",
+  if (model != "vortex_lattice" && model != "panel")
+    return fmt::format("wing.aero_mesh.model: {} (vortex_lattice and panel are implemented; unsteady "
+                       "lifting lines on wings come later)",
                        model);
   return {};
 }
@@ -85,6 +85,7 @@ aero::WingSpec wing_spec(const caseio::Case& c) {
 
 aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec) {
   try {
+    if (c.text("wing.aero_mesh.model") == "panel") return aero::build_thick_surface(spec);
     return aero::build_surface(spec);
   } catch (const aero::GeometryError& e) {
     const std::string key = c.has(e.key()) || e.key() == "wing.sections" ? e.key() : "wing";
@@ -163,18 +164,29 @@ aero::UvlmModel uvlm_model(const caseio::Case& c, const aero::SurfaceGrid& grid,
   }
 }
 
+aero::PanelModel panel_model(const caseio::Case& c, const aero::SurfaceGrid& thick, const aero::UvlmOptions& o) {
+  aero::PanelOptions po;
+  static_cast<aero::UvlmOptions&>(po) = o;
+  try {
+    return aero::PanelModel(thick, po, induced_evaluator(c));
+  } catch (const aero::GeometryError& e) {
+    c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
+  }
+}
+
 namespace {
 
 std::string csv_num(double x) { return fmt::format("{:.10g}", x); }
 
-}  // namespace
+constexpr bool is_panel(const aero::PanelModel*) { return true; }
+constexpr bool is_panel(const aero::UvlmModel*) { return false; }
 
-int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const aero::WingSpec spec = wing_spec(c);
-  const aero::SurfaceGrid grid = wing_grid(c, spec);
+template <class Model>
+int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::WingSpec& spec,
+                  const aero::SurfaceGrid& grid, const aero::UvlmOptions& o, const Model& m,
+                  std::chrono::steady_clock::time_point wall0) {
+  constexpr bool panels = is_panel(static_cast<const Model*>(nullptr));
   const long steps = step_count(c);
-  const aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
   const double U = c.real("flow.speed"), rho = c.real("flow.density"), dt = c.real("time.dt");
 
   const double c_root = spec.sections.empty() ? spec.chord : spec.sections.front().chord;
@@ -191,8 +203,6 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
     motion.plunge_frequency_hz = c.real("wing.motion.plunge.frequency");
     motion.plunge_phase_rad = c.radians("wing.motion.plunge.phase");
   }
-
-  const aero::UvlmModel m = uvlm_model(c, grid, o);
 
   const std::filesystem::path dir = c.text("output.dir");
   const Vec3 eD = o.freestream_G.normalized();
@@ -225,12 +235,14 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
     l << "y_m,chord_m,width_m,lift_per_span_N_per_m,drag_per_span_N_per_m,side_per_span_N_per_m,"
          "pitch_moment_per_span_Nm_per_m,cl,cd,cm_c4\n";
     const auto strips = m.strip_loads(s.loads);
-    const int nc = grid.nc, ns = grid.ns;
+    const int ns = grid.ns;
+    // leading and trailing edge rows: 0 and nc on the mean surface, nc/2 and 0 around a section
+    const int i_le = panels ? grid.nc / 2 : 0, i_te = panels ? 0 : grid.nc;
     for (int j = 0; j < ns; ++j) {
       const auto& sl = strips[static_cast<std::size_t>(j)];
       auto node = [&](int i, int jj) { return s.nodes[static_cast<std::size_t>(i * (ns + 1) + jj)]; };
-      const Vec3 le = 0.5 * (node(0, j) + node(0, j + 1));
-      const Vec3 te = 0.5 * (node(nc, j) + node(nc, j + 1));
+      const Vec3 le = 0.5 * (node(i_le, j) + node(i_le, j + 1));
+      const Vec3 te = 0.5 * (node(i_te, j) + node(i_te, j + 1));
       const Vec3 qc = le + 0.25 * (te - le);
       const Vec3 Mq = sl.moment0_per_span - qc.cross(sl.force_per_span);
       const double lift = sl.force_per_span.dot(eL), drag = sl.force_per_span.dot(eD);
@@ -262,8 +274,14 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
     info.extra["moment_reference_point_m"] = {p_ref.x(), p_ref.y(), p_ref.z()};
     info.extra["wake_core_radius_m"] = m.core_radius();
     info.extra["fast_summation"] = fast_summation_facts(m.evaluator());
+    if constexpr (panels) {
+      info.extra["wake_panel_rows"] = m.wake_panel_rows();
+      info.extra["panels"] = m.mesh().size();
+    }
     info.extra["schemes"] = {
-        {"model", "vortex-lattice rings (Katz & Plotkin), Neumann at 3/4 chord, KJ loads + rho dGamma/dt A n"},
+        {"model", panels ? "surface panels: constant source + doublet, Dirichlet (Morino), implicit Kutta "
+                           "panels, unsteady Bernoulli pressures"
+                         : "vortex-lattice rings (Katz & Plotkin), Neumann at 3/4 chord, KJ loads + rho dGamma/dt A n"},
         {"kernel", "Winckelmans-Leonard high-order algebraic, core = wake_core_radius_m"},
         {"time_integration", "Adams-Bashforth 2 (Euler on a particle's first step)"},
         {"stretching", "transpose scheme"},
@@ -314,6 +332,18 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
                              std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count(),
                              threads);
   return 0;
+}
+
+}  // namespace
+
+int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const aero::WingSpec spec = wing_spec(c);
+  const aero::SurfaceGrid grid = wing_grid(c, spec);
+  const aero::UvlmOptions o = uvlm_options(c, step_count(c), spec.spanwise);
+  if (c.text("wing.aero_mesh.model") == "panel")
+    return run_aero_with(c, st, spec, grid, o, panel_model(c, grid, o), wall0);
+  return run_aero_with(c, st, spec, grid, o, uvlm_model(c, grid, o), wall0);
 }
 
 }  // namespace swirl

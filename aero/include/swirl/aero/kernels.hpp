@@ -35,6 +35,13 @@ void segments_each(const double* ax, const double* ay, const double* az, const d
                    const double* by, const double* bz, std::size_t n, double eps, bool mirror,
                    const double P[3], double* vx, double* vy, double* vz);
 
+/// Point sources of strength q (m^3/s: a panel's source strength times its area) at (x, y, z), n
+/// sources: u = q/(4 pi) r/|r|^3, du_i/dx_j = q/(4 pi) (delta_ij/|r|^3 - 3 r_i r_j/|r|^5),
+/// r = P - x (the far field of surface panels; no core: a P on a source gets nothing from it).
+/// mirror: the images at (x, -y, z) with the same strength instead.
+void point_sources(const double* x, const double* y, const double* z, const double* q, std::size_t n,
+                   bool mirror, const double P[3], double u[3], double* g);
+
 /// Floating-point operations per interaction as counted for the benchmark, from the source of
 /// particle_sum in kernels.cpp: every add, subtract and multiply counts 1 (so a fused multiply-add
 /// counts 2), a division or a square root counts 1 (the conservative convention; many N-body

@@ -1,5 +1,6 @@
 #pragma once
-// `swirl run` for aero-only cases: a wing with the vortex lattice and its particle wake, at rest
+// `swirl run` for aero-only cases: a wing with the vortex lattice (wing.aero_mesh.model:
+// vortex_lattice) or with surface panels (panel, a thick airfoil) and its particle wake, at rest
 // or in prescribed pitch and plunge, no structure and no propellers.
 //
 // Writes into output.dir:
@@ -10,6 +11,7 @@
 //   run.json     resolved case, version, wall time, threads, and the run's own facts
 // A non-finite value stops the run with RunError (exit 1) after writing the output of the last
 // good step.
+#include "swirl/aero/panels.hpp"
 #include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/wing.hpp"
 #include "swirl/aero/fmm.hpp"
@@ -36,6 +38,7 @@ std::string aero_run_missing(const caseio::Case& c);
 
 /// The wing geometry and the lattice options of a case (shared with the coupled run).
 aero::WingSpec wing_spec(const caseio::Case& c);
+/// The mean-surface grid (vortex_lattice) or the closed thick grid (panel).
 aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec);
 aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise);
 long step_count(const caseio::Case& c);
@@ -47,6 +50,9 @@ nlohmann::json fast_summation_facts(const aero::InducedVelocity& ev);
 void report_fast_check(const aero::InducedVelocity& ev, bool quiet);
 /// The lattice model; a geometry it cannot use becomes an InputError naming the key.
 aero::UvlmModel uvlm_model(const caseio::Case& c, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o);
+
+/// The surface-panel model (wing.aero_mesh.model: panel) on the thick grid of wing_grid.
+aero::PanelModel panel_model(const caseio::Case& c, const aero::SurfaceGrid& thick, const aero::UvlmOptions& o);
 
 /// Runs the case. Throws InputError (bad geometry, named by key) or RunError.
 int run_aero(const caseio::Case& c, const AeroRunSettings& settings);
