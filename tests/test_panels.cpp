@@ -3,6 +3,7 @@
 // rectangular wing: lift slope and midspan pressure distribution against XFOIL's inviscid
 // solution of the same section, tests/data/naca0012_cp_inviscid.csv).
 #include "swirl/aero/induced.hpp"
+#include "swirl/aero/kernels.hpp"
 #include "swirl/aero/panels.hpp"
 #include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/wing.hpp"
@@ -11,6 +12,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <numbers>
@@ -368,4 +370,38 @@ TEST_CASE("panels: a wing yawed by its frame equals the same wing built yawed", 
   CHECK(dF <= 1e-10);
   CHECK(dM <= 1e-10);
   CHECK(dx <= 1e-10);
+}
+
+TEST_CASE("point-source kernel equals its plain scalar twin", "[unit]") {
+  std::vector<double> x, y, z, q;
+  std::uint64_t seed = 12345;
+  auto rnd = [&seed]() {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(seed >> 11) / 9007199254740992.0 - 0.5;
+  };
+  for (int k = 0; k < 257; ++k) {
+    x.push_back(rnd());
+    y.push_back(rnd() + 0.7);
+    z.push_back(rnd());
+    q.push_back(rnd());
+  }
+  const Vec3 P(0.3, -0.2, 1.4);
+  for (bool mirror : {false, true}) {
+    double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    swirl::aero::kernels::point_sources(x.data(), y.data(), z.data(), q.data(), x.size(), mirror, P.data(), u, g);
+    Vec3 ur = Vec3::Zero();
+    Eigen::Matrix3d gr = Eigen::Matrix3d::Zero();
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const Vec3 r = P - Vec3(x[k], mirror ? -y[k] : y[k], z[k]);
+      const double rr = r.norm();
+      ur += q[k] / (4 * pi) * r / (rr * rr * rr);
+      gr += q[k] / (4 * pi) * (Eigen::Matrix3d::Identity() / (rr * rr * rr) - 3.0 * r * r.transpose() / std::pow(rr, 5));
+    }
+    const double du = (Vec3(u[0], u[1], u[2]) - ur).norm() / ur.norm();
+    const double dg = (Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g) - gr).norm() / gr.norm();
+    std::printf("point sources (%s): velocity %.1e, gradient %.1e relative to the scalar twin (limit 1e-12)\n",
+                mirror ? "images" : "sources", du, dg);
+    CHECK(du <= 1e-12);
+    CHECK(dg <= 1e-12);
+  }
 }
