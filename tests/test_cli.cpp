@@ -216,9 +216,9 @@ TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that mat
       CHECK(fs::exists(work / "vtk" / (std::string(part) + "_" + step + ".vtk")));
   CHECK(!fs::exists(work / "vtk" / "surface_000004.vtk"));
   const std::string surf = slurp(work / "vtk" / "surface_000010.vtk");
-  // 16 strips x 15 chordwise panels on a 17 x 16 grid of nodes
-  CHECK(surf.find("POINTS 272 double") != std::string::npos);
-  CHECK(surf.find("POLYGONS 240 1200") != std::string::npos);
+  // surface panels: 16 strips x 30 panels around the section on a 17 x 31 grid of nodes
+  CHECK(surf.find("POINTS 527 double") != std::string::npos);
+  CHECK(surf.find("POLYGONS 480 2400") != std::string::npos);
   CHECK(surf.find("SCALARS delta_p_Pa") != std::string::npos);
   const std::string parts = slurp(work / "vtk" / "particles_000010.vtk");
   std::printf("step 10: %ld particles in history.csv\n", particles);

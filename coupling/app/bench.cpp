@@ -215,6 +215,7 @@ nlohmann::json bench_wing(const std::string& file) {
     std::ifstream in(dir / "run.json");
     const auto r = nlohmann::json::parse(in);
     j[method] = {{"wall_s", wall}, {"particles", r["particles"]}, {"CL", r["CL"]}};
+    j["model"] = c.text("wing.aero_mesh.model");
   }
   std::filesystem::remove_all(tmp);
   j["CL_relative_difference"] = j["fmm"]["CL"].get<double>() / j["direct"]["CL"].get<double>() - 1.0;
@@ -327,8 +328,9 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
   if (out.contains("wing_ar8")) {
     const auto& e = out["wing_ar8"];
     for (const char* m : {"fmm", "direct"})
-      fmt::print("examples/wing_ar8.yaml, {:<6}: {:.2f} s wall, {} particles at the end, C_L = {:.7f}\n", m,
-                 e[m]["wall_s"].get<double>(), e[m]["particles"].get<std::size_t>(), e[m]["CL"].get<double>());
+      fmt::print("examples/wing_ar8.yaml ({}), {:<6}: {:.2f} s wall, {} particles at the end, C_L = {:.7f}\n",
+                 e["model"].get<std::string>(), m, e[m]["wall_s"].get<double>(), e[m]["particles"].get<std::size_t>(),
+                 e[m]["CL"].get<double>());
     fmt::print("  C_L fmm against direct: {:+.2e} relative\n", e["CL_relative_difference"].get<double>());
   }
   if (out.contains("hover_rotor")) {

@@ -39,7 +39,8 @@ std::string coupled_run_missing(const caseio::Case& c) {
     if (c.text("interaction") == "hybrid" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
       return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: hybrid", i);
   if (c.text("wing.aero_mesh.model") != "vortex_lattice")
-    return fmt::format("wing.aero_mesh.model: {} (only vortex_lattice is implemented)", c.text("wing.aero_mesh.model"));
+    return fmt::format("wing.aero_mesh.model: {} (a flexible wing couples to the vortex lattice only; surface "
+                       "panels run aero-only)", c.text("wing.aero_mesh.model"));
   return "";
 }
 
