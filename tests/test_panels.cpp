@@ -405,3 +405,31 @@ TEST_CASE("point-source kernel equals its plain scalar twin", "[unit]") {
     CHECK(dg <= 1e-12);
   }
 }
+
+TEST_CASE("panels: the pressure lift of a thin wing converges to Kutta-Joukowski on its circulation", "[validation]") {
+  // NACA 0004, AR 8, alpha 1 deg, U = 1: the root strip's lift from the integrated pressures
+  // against rho U Gamma with Gamma = mu_w (the potential jump at the trailing edge); the
+  // pressures resolve the leading edge with the chordwise panels, to first order
+  const double a = pi / 180.0;
+  std::printf("   nc   pressure lift/span  rho U Gamma   ratio\n");
+  double last = 0.0, prev = 0.0;
+  for (int nc : {8, 16, 32}) {
+    WingSpec w = naca_wing(nc, 16);
+    w.airfoil = Airfoil::parse("NACA0004");
+    PanelOptions o;
+    o.freestream_G = Vec3(std::cos(a), 0.0, std::sin(a));
+    const PanelModel m(build_thick_surface(w), o);
+    const PanelSolution s = m.solve_steady();
+    Vec3 F = Vec3::Zero();
+    for (int k = 0; k < m.mesh().nc2; ++k) F += s.panel_force[m.mesh().index(k, 0)];
+    const double width = m.grid().node(nc, 1).y() - m.grid().node(nc, 0).y();
+    const double lp = F.dot(Vec3(-std::sin(a), 0.0, std::cos(a))) / width, kj = o.density * 1.0 * s.wake_mu[0];
+    prev = last;
+    last = lp / kj - 1.0;
+    std::printf("  %3d  %18.6f  %11.6f  %+.2f %%\n", nc, lp, kj, 100.0 * last);
+  }
+  std::printf("thin wing: pressure lift against rho U Gamma %+.2f %% at 32 panels per side (limit 2 %%), "
+              "%+.2f %% at 16\n", 100.0 * last, 100.0 * prev);
+  CHECK(std::fabs(last) <= 0.02);
+  CHECK(std::fabs(last) < std::fabs(prev));
+}

@@ -392,7 +392,7 @@ PanelSolution PanelModel::solve_steady() const {
   s.wake_mu.resize(static_cast<std::size_t>(ns));
   for (int j = 0; j < ns; ++j) s.wake_mu[j] = s.mu[mesh_.index(nc2 - 1, j)] - s.mu[mesh_.index(0, j)];
   std::vector<Vec3> g;
-  surface_gradient(geo_, s.mu, g);
+  surface_gradient(geo_, grid_.nodes, s.mu, g);
   const double V2 = opt_.freestream_G.squaredNorm(), q = 0.5 * opt_.density * V2;
   s.surface_velocity.resize(static_cast<std::size_t>(nb));
   s.cp.resize(static_cast<std::size_t>(nb));
@@ -409,61 +409,52 @@ PanelSolution PanelModel::solve_steady() const {
   return s;
 }
 
-void PanelModel::surface_gradient(const PanelGeometry& geo, const Eigen::VectorXd& mu, std::vector<Vec3>& out) const {
+void PanelModel::surface_gradient(const PanelGeometry& geo, const std::vector<Vec3>& nodes, const Eigen::VectorXd& mu,
+                                  std::vector<Vec3>& out) const {
   const int nb = mesh_.size(), ns = mesh_.ns, nc2 = mesh_.nc2, nc = nc2 / 2;
   const auto& c = geo.centre;
   out.assign(static_cast<std::size_t>(nb), Vec3::Zero());
-  struct Dir {
-    Vec3 a = Vec3::Zero();
-    double d = 0.0;
-    bool ok = false;
+  // derivative of mu along the surface through up to three panels (minus, centre, plus), at
+  // arc-length distances h1, h2 (centroid to the shared edge's midpoint to the next centroid,
+  // so that the path bends round the leading edge as the surface does): second order with both
+  // neighbours, one-sided with one
+  auto directional = [](bool has_m, double h1, double mm, double m0, bool has_p, double h2, double mp) {
+    if (has_m && has_p) return (h1 * h1 * (mp - m0) - h2 * h2 * (mm - m0)) / (h1 * h2 * (h1 + h2));
+    if (has_p) return (mp - m0) / h2;
+    if (has_m) return (m0 - mm) / h1;
+    return 0.0;
   };
-  // derivative of mu along a line of up to three points (minus, centre, plus): second order
-  // with both neighbours, one-sided with one
-  auto directional = [](const Vec3* cm, double mm, const Vec3& c0, double m0, const Vec3* cp, double mp) {
-    Dir r;
-    if (cm && cp) {
-      const double h1 = (c0 - *cm).norm(), h2 = (*cp - c0).norm();
-      r.d = (h1 * h1 * (mp - m0) - h2 * h2 * (mm - m0)) / (h1 * h2 * (h1 + h2));
-      r.a = (*cp - *cm).normalized();
-      r.ok = true;
-    } else if (cp) {
-      r.d = (mp - m0) / (*cp - c0).norm();
-      r.a = (*cp - c0).normalized();
-      r.ok = true;
-    } else if (cm) {
-      r.d = (m0 - mm) / (c0 - *cm).norm();
-      r.a = (c0 - *cm).normalized();
-      r.ok = true;
-    }
-    return r;
-  };
+  auto node = [&](int k, int j) -> const Vec3& { return nodes[static_cast<std::size_t>(k * (ns + 1) + j)]; };
   for (int i = 0; i < nb; ++i) {
     const Vec3& n = geo.normal[i];
     Vec3 g = Vec3::Zero();
     if (i < mesh_.surface_count()) {
       const int k = i / ns, j = i % ns;
-      const Vec3 *km = nullptr, *kp = nullptr, *jm = nullptr, *jp = nullptr;
-      double mkm = 0, mkp = 0, mjm = 0, mjp = 0;
-      if (k > 0) km = &c[i - ns], mkm = mu[i - ns];
-      if (k < nc2 - 1) kp = &c[i + ns], mkp = mu[i + ns];
-      Vec3 mirror_c;
+      const Vec3 Ekm = 0.5 * (node(k, j) + node(k, j + 1)), Ekp = 0.5 * (node(k + 1, j) + node(k + 1, j + 1));
+      const Vec3 Ejm = 0.5 * (node(k, j) + node(k + 1, j)), Ejp = 0.5 * (node(k, j + 1) + node(k + 1, j + 1));
+      const Vec3& c0 = c[i];
+      const bool km = k > 0, kp = k < nc2 - 1;
+      const double hkm = km ? (c0 - Ekm).norm() + (Ekm - c[i - ns]).norm() : 0.0;
+      const double hkp = kp ? (Ekp - c0).norm() + (c[i + ns] - Ekp).norm() : 0.0;
+      const double dk = directional(km, hkm, km ? mu[i - ns] : 0.0, mu[i], kp, hkp, kp ? mu[i + ns] : 0.0);
+      bool jm = j > 0;
+      double hjm = 0.0, mjm = 0.0;
       if (j > 0) {
-        jm = &c[i - 1], mjm = mu[i - 1];
-      } else if (mesh_.symmetric) {
-        mirror_c = mirror(c[i]);
-        jm = &mirror_c, mjm = mu[i];
+        hjm = (c0 - Ejm).norm() + (Ejm - c[i - 1]).norm();
+        mjm = mu[i - 1];
+      } else if (mesh_.symmetric) {  // the mirror panel across y = 0, the same strength
+        jm = true;
+        hjm = 2.0 * (c0 - Ejm).norm();
+        mjm = mu[i];
       }
-      if (j < ns - 1) jp = &c[i + 1], mjp = mu[i + 1];
-      const Dir dk = directional(km, mkm, c[i], mu[i], kp, mkp);
-      const Dir dj = directional(jm, mjm, c[i], mu[i], jp, mjp);
-      if (dk.ok && dj.ok) {
-        Eigen::Matrix3d M;
-        M.row(0) = dk.a.transpose();
-        M.row(1) = dj.a.transpose();
-        M.row(2) = n.transpose();
-        g = M.partialPivLu().solve(Vec3(dk.d, dj.d, 0.0));
-      }
+      const bool jp = j < ns - 1;
+      const double hjp = jp ? (Ejp - c0).norm() + (c[i + 1] - Ejp).norm() : 0.0;
+      const double dj = directional(jm, hjm, mjm, mu[i], jp, hjp, jp ? mu[i + 1] : 0.0);
+      Eigen::Matrix3d M;
+      M.row(0) = (Ekp - Ekm).normalized().transpose();
+      M.row(1) = (Ejp - Ejm).normalized().transpose();
+      M.row(2) = n.transpose();
+      g = M.partialPivLu().solve(Vec3(dk, dj, 0.0));
     } else {  // caps: least squares over the neighbours in the tangent plane
       const bool tip = i < mesh_.root_cap_begin();
       const int ci = i - (tip ? mesh_.tip_cap_begin() : mesh_.root_cap_begin());
@@ -652,7 +643,7 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
 void PanelModel::loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& ue) const {
   const int nb = mesh_.size();
   std::vector<Vec3> g;
-  surface_gradient(p.g, s.gamma, g);
+  surface_gradient(p.g, p.nodes, s.gamma, g);
   Eigen::VectorXd rate = Eigen::VectorXd::Zero(nb);
   const double dt = opt_.dt;
   if (s.gamma_history >= 2) rate = (3.0 * s.gamma - 4.0 * s.gamma_prev + s.gamma_prev2) / (2.0 * dt);

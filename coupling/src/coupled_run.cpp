@@ -18,6 +18,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -38,9 +39,8 @@ std::string coupled_run_missing(const caseio::Case& c) {
   for (std::size_t i = 0; i < c.count("propellers"); ++i)
     if (c.text("interaction") == "hybrid" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
       return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: hybrid", i);
-  if (c.text("wing.aero_mesh.model") != "vortex_lattice")
-    return fmt::format("wing.aero_mesh.model: {} (a flexible wing couples to the vortex lattice only; surface "
-                       "panels run aero-only)", c.text("wing.aero_mesh.model"));
+  if (c.text("wing.aero_mesh.model") == "lifting_line")
+    return "wing.aero_mesh.model: lifting_line (lifting-line wings come later; vortex_lattice and panel run)";
   return "";
 }
 
@@ -86,22 +86,33 @@ std::vector<NodeFrame> unpack(const Eigen::VectorXd& z, const std::vector<NodeFr
   return f;
 }
 
-}  // namespace
+// The corners of panel p (indices into the surface nodes) and the panel count, per model.
+std::array<std::size_t, 4> corners(const aero::UvlmModel& m, int p) {
+  const std::size_t ns = static_cast<std::size_t>(m.grid().ns);
+  const std::size_t i = static_cast<std::size_t>(p) / ns, j = static_cast<std::size_t>(p) % ns;
+  return {i * (ns + 1) + j, i * (ns + 1) + j + 1, (i + 1) * (ns + 1) + j, (i + 1) * (ns + 1) + j + 1};
+}
+int panel_count(const aero::UvlmModel& m) { return m.grid().panel_count(); }
+std::array<std::size_t, 4> corners(const aero::PanelModel& m, int p) {
+  const auto& v = m.mesh().vertices[static_cast<std::size_t>(p)];
+  return {static_cast<std::size_t>(v[0]), static_cast<std::size_t>(v[1]), static_cast<std::size_t>(v[2]),
+          static_cast<std::size_t>(v[3])};
+}
+int panel_count(const aero::PanelModel& m) { return m.mesh().size(); }
+const char* model_name(const aero::UvlmModel&) { return "vortex lattice"; }
+const char* model_name(const aero::PanelModel&) { return "surface panels"; }
 
-int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const std::string missing = coupled_run_missing(c);
-  if (!missing.empty()) throw InputError(fmt::format("'swirl run' cannot run this case yet: it needs {}", missing));
+template <class Model>
+int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::chrono::steady_clock::time_point wall0,
+                     const aero::WingSpec& spec, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o,
+                     const Model& aero_model) {
   double t_aero = 0, t_struct = 0;
   using clock = std::chrono::steady_clock;
   auto since = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
+  (void)spec;
 
   // --- the two models
-  const aero::WingSpec spec = wing_spec(c);
-  const aero::SurfaceGrid grid = wing_grid(c, spec);
   const long steps = step_count(c);
-  const aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
-  const aero::UvlmModel aero_model = uvlm_model(c, grid, o);
   const auto structure_model = build_structure(c);
   multibody::Structure structure(*structure_model);
   const int ne = static_cast<int>(c.integer("wing.structure.elements"));
@@ -175,21 +186,19 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   auto node_loads = [&](const aero::UvlmState& s, const std::vector<NodeFrame>& f_all, double t) {
     const std::vector<NodeFrame> f(f_all.begin(), f_all.begin() + static_cast<long>(nb));
     std::vector<Vec3> F(X.size(), Vec3::Zero()), C(X.size(), Vec3::Zero());
-    const int ns = grid.ns;
-    for (int i = 0; i < grid.nc; ++i)
-      for (int j = 0; j < ns; ++j) {
-        const std::size_t p = static_cast<std::size_t>(i * ns + j);
-        const std::size_t corner[4] = {static_cast<std::size_t>(i * (ns + 1) + j), static_cast<std::size_t>(i * (ns + 1) + j + 1),
-                                       static_cast<std::size_t>((i + 1) * (ns + 1) + j), static_cast<std::size_t>((i + 1) * (ns + 1) + j + 1)};
-        Vec3 cen = Vec3::Zero();
-        for (std::size_t q : corner) cen += 0.25 * s.nodes[q];
-        const Vec3 Fp = s.loads.panel_force[p];
-        const Vec3 Cp = s.loads.panel_moment0[p] - cen.cross(Fp);
-        for (std::size_t q : corner) {
-          F[q] += 0.25 * Fp;
-          C[q] += 0.25 * Cp;
-        }
+    const int np = panel_count(aero_model);
+    for (int pp = 0; pp < np; ++pp) {
+      const std::size_t p = static_cast<std::size_t>(pp);
+      const auto corner = corners(aero_model, pp);
+      Vec3 cen = Vec3::Zero();
+      for (std::size_t q : corner) cen += 0.25 * s.nodes[q];
+      const Vec3 Fp = s.loads.panel_force[p];
+      const Vec3 Cp = s.loads.panel_moment0[p] - cen.cross(Fp);
+      for (std::size_t q : corner) {
+        F[q] += 0.25 * Fp;
+        C[q] += 0.25 * Cp;
       }
+    }
     if (excite) F[n_aero] = Vec3(0.0, 0.0, impulse(t));
     std::vector<Vec3> Fn, Mn;
     transfer.loads(f, F, C, Fn, Mn);
@@ -300,6 +309,7 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
                               {"mean_iterations", done > 0 ? double(total_iterations) / double(done) : 0.0},
                               {"max_iterations_in_a_step", worst_iterations}};
     info.extra["structure_substeps_per_step"] = structure_model->substeps(dt);
+    info.extra["aerodynamics"] = model_name(aero_model);
     if (!rotors.empty()) {
       info.extra["propellers"] = nlohmann::json::array();
       for (std::size_t i = 0; i < rotors.size(); ++i)
@@ -434,6 +444,20 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
                              "(aerodynamics {:.1f} s, structure {:.1f} s)\n", steps, aero_state.particles.size(),
                              double(total_iterations) / double(steps), since(wall0), t_aero, t_struct);
   return 0;
+}
+
+}  // namespace
+
+int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string missing = coupled_run_missing(c);
+  if (!missing.empty()) throw InputError(fmt::format("'swirl run' cannot run this case yet: it needs {}", missing));
+  const aero::WingSpec spec = wing_spec(c);
+  const aero::SurfaceGrid grid = wing_grid(c, spec);
+  const aero::UvlmOptions o = uvlm_options(c, step_count(c), spec.spanwise);
+  if (c.text("wing.aero_mesh.model") == "panel")
+    return run_coupled_with(c, st, wall0, spec, grid, o, panel_model(c, grid, o));
+  return run_coupled_with(c, st, wall0, spec, grid, o, uvlm_model(c, grid, o));
 }
 
 }  // namespace swirl::coupling

@@ -52,7 +52,10 @@
 //   p - p_inf = rho (|V_inf - v_body|^2 / 2 - |V_t|^2 / 2 - d mu/dt),
 // d mu/dt following the panel by second-order backward differences (first order on the first
 // step, zero at the impulsive start); Cp = (p - p_inf) / (rho |V_inf|^2 / 2). Panel force
-// F_k = -(p_k - p_inf) A_k n_k at its collocation point.
+// F_k = -(p_k - p_inf) A_k n_k at its collocation point. The differences resolve the leading
+// edge's suction peak with the chordwise panels, to first order: thin sections need fine
+// meshes (NACA 0004, AR 8: the pressure lift exceeds rho U Gamma of the strip's circulation by
+// 10 % at 8 panels per side, 4.7 % at 16, 1.5 % at 32; NACA 0012 by 5.8, 1.7 and 0.3 %).
 //
 // Wake (time marching; the schemes of uvlm.hpp otherwise). Each strip's trailing edge carries an
 // implicit wake panel fixed to the body: from the trailing edge along the bisector of the two
@@ -203,7 +206,8 @@ private:
                                 std::vector<double>* gradient) const;
   std::vector<Vec3> frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const;
   bool mirror_compatible(const FrameMotion& m) const;
-  void surface_gradient(const PanelGeometry& g, const Eigen::VectorXd& mu, std::vector<Vec3>& out) const;
+  void surface_gradient(const PanelGeometry& g, const std::vector<Vec3>& nodes, const Eigen::VectorXd& mu,
+                        std::vector<Vec3>& out) const;
 
   SurfaceGrid grid_;
   PanelOptions opt_;
