@@ -60,28 +60,39 @@ Output run_case(const fs::path& work, const std::string& name, const std::string
 
 TEST_CASE("a coupled run on a nearly rigid beam equals the aero-only run", "[regression]") {
   // the beam is 1e12 times stiffer and heavier than a light wing: its frequencies are those of
-  // the light wing, its deflection under the aerodynamic loads 1e12 times smaller (~1e-15 m)
-  const fs::path work = scratch("coupled_rigid");
-  const Output a = run_case(work, "aero", std::string(kWing) + kWake);
-  REQUIRE(a.code == 0);
-  const std::string stiff = std::string(kWing) +
-      "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.4, mass_per_length: 2.0e13, inertia_per_length: 2.0e12,\n"
-      "              EI_flap: 1.0e18, EI_lag: 1.0e19, GJ: 1.0e17}\n" + kWake;
-  const Output b = run_case(work, "coupled", stiff);
-  INFO(b.err);
-  REQUIRE(b.code == 0);
-  std::vector<std::string> na, nb;
-  const auto ra = read_rows(work / "aero" / "history.csv", na), rb = read_rows(work / "coupled" / "history.csv", nb);
-  REQUIRE(ra.size() == rb.size());
-  const int la = col(na, "lift_N"), lb = col(nb, "lift_N");
-  double worst = 0, scale = 0;
-  for (std::size_t i = 0; i < ra.size(); ++i) {
-    worst = std::max(worst, std::fabs(ra[i][la] - rb[i][lb]));
-    scale = std::max(scale, std::fabs(ra[i][la]));
+  // the light wing, its deflection under the aerodynamic loads 1e12 times smaller (~1e-15 m).
+  // For the lattice and for surface panels (whose coupled run rebuilds the influence matrices
+  // from the moving nodes each iteration, the aero-only run reuses the body frame's)
+  for (const std::string model : {"vortex_lattice", "panel"}) {
+    std::string wing = kWing;
+    if (model == "panel") {
+      wing.replace(wing.find("airfoil: flat"), 13, "airfoil: NACA0012");
+      wing.replace(wing.find("model: vortex_lattice"), 21, "model: panel");
+      wing.replace(wing.find("chordwise: 3"), 12, "chordwise: 4");
+    }
+    const fs::path work = scratch("coupled_rigid_" + model);
+    const Output a = run_case(work, "aero", wing + kWake);
+    INFO(a.err);
+    REQUIRE(a.code == 0);
+    const std::string stiff = wing +
+        "  structure: {elements: 8, elastic_axis: 0.35, cg: 0.4, mass_per_length: 2.0e13, inertia_per_length: 2.0e12,\n"
+        "              EI_flap: 1.0e18, EI_lag: 1.0e19, GJ: 1.0e17}\n" + kWake;
+    const Output b = run_case(work, "coupled", stiff);
+    INFO(b.err);
+    REQUIRE(b.code == 0);
+    std::vector<std::string> na, nb;
+    const auto ra = read_rows(work / "aero" / "history.csv", na), rb = read_rows(work / "coupled" / "history.csv", nb);
+    REQUIRE(ra.size() == rb.size());
+    const int la = col(na, "lift_N"), lb = col(nb, "lift_N");
+    double worst = 0, scale = 0;
+    for (std::size_t i = 0; i < ra.size(); ++i) {
+      worst = std::max(worst, std::fabs(ra[i][la] - rb[i][lb]));
+      scale = std::max(scale, std::fabs(ra[i][la]));
+    }
+    std::printf("%s: rigid-beam coupled run vs aero-only: largest lift difference %.2e N of %.2f N (relative %.1e, "
+                "limit 1e-10)\n", model.c_str(), worst, scale, worst / scale);
+    CHECK(worst / scale < 1e-10);
   }
-  std::printf("rigid-beam coupled run vs aero-only: largest lift difference %.2e N of %.2f N (relative %.1e, limit 1e-10)\n",
-              worst, scale, worst / scale);
-  CHECK(worst / scale < 1e-10);
 }
 
 TEST_CASE("strong coupling: every acceleration converges; IQN-ILS needs the fewest iterations", "[regression]") {
