@@ -50,6 +50,9 @@ if sys.executable != "/usr/bin/python3" and os.path.exists("/usr/bin/python3") a
 
 import argparse  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import xfoil_shim  # noqa: E402
+
 T = 0.12
 A4 = 0.1036          # closed trailing edge (the project's default)
 N_SIDE = 120         # intervals per side of the coordinate file: 2 * 120 + 1 = 241 points
@@ -62,15 +65,10 @@ def die(msg):
 
 
 def fpe_shim(tmp):
-    src = os.path.join(tmp, "nofpe.c")
-    lib = os.path.join(tmp, "nofpe.so")
-    with open(src, "w") as f:
-        f.write("void _gfortran_set_fpe(int v) { (void)v; }\n")
-    cc = shutil.which("cc") or shutil.which("gcc")
-    if cc is None:
-        die("a C compiler (cc) is needed to build the FPE shim for Debian's xfoil")
-    subprocess.run([cc, "-shared", "-fPIC", "-o", lib, src], check=True)
-    return lib
+    try:
+        return xfoil_shim.fpe_shim(tmp)
+    except xfoil_shim.ShimError as e:
+        die(str(e))
 
 
 def half_thickness(x):

@@ -480,22 +480,11 @@ void PanelModel::surface_gradient(const PanelGeometry& geo, const std::vector<Ve
 }
 
 bool PanelModel::mirror_compatible(const FrameMotion& m) const {
-  if (!grid_.symmetric) return true;
-  const auto& R = m.R_GB;
-  const double tol = 1e-13;
-  return std::fabs(R(0, 1)) < tol && std::fabs(R(1, 0)) < tol && std::fabs(R(1, 2)) < tol &&
-         std::fabs(R(2, 1)) < tol && std::fabs(m.p_GB.y()) < tol * (1.0 + cref_);
+  return detail::mirror_compatible(m, grid_.symmetric, cref_);
 }
 
 std::vector<Vec3> PanelModel::frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const {
-  std::vector<Vec3> x(grid_.nodes.size());
-  vel.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const Vec3 r = m.R_GB * grid_.nodes[i];
-    x[i] = r + m.p_GB;
-    vel[i] = m.v_GB + m.w_GB.cross(r);
-  }
-  return x;
+  return detail::frame_nodes(grid_.nodes, m, vel);
 }
 
 // Everything induced (no free stream) at points: body doublets as rings and body sources, wake
@@ -774,22 +763,7 @@ void PanelModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const s
   if (opt_.particles && s.wake_rows > rows_)
     s.particles_created += convert_oldest_row(ns, grid_.symmetric, sigma_, s.wake_rows, s.wake_nodes, s.wake_u_prev,
                                               s.wake_has_prev, s.wake_gamma, s.gamma_converted, s.particles);
-  if (s.particles.size() > 0) {  // deletion outside the box
-    const Vec3 e = opt_.freestream_G.normalized();
-    double xmax = -1e300;
-    for (const auto& q : s.nodes) xmax = std::max(xmax, q.dot(e));
-    std::vector<char> rm(s.particles.size(), 0);
-    long nrm = 0;
-    for (std::size_t i = 0; i < s.particles.size(); ++i)
-      if (Vec3(s.particles.x[i], s.particles.y[i], s.particles.z[i]).dot(e) - xmax > opt_.box_length) {
-        rm[i] = 1;
-        ++nrm;
-      }
-    if (nrm) {
-      s.particles.compact(rm);
-      s.particles_deleted += nrm;
-    }
-  }
+  s.particles_deleted += delete_outside_box(s.particles, s.nodes, opt_.freestream_G, opt_.box_length);
   s.step = step;
   s.t = t;
   if (rigid) {

@@ -157,22 +157,11 @@ Eigen::MatrixXd UvlmModel::influence(const Kin& k) const {
 }
 
 bool UvlmModel::mirror_compatible(const FrameMotion& m) const {
-  if (!grid_.symmetric) return true;
-  const auto& R = m.R_GB;
-  const double tol = 1e-13;
-  return std::fabs(R(0, 1)) < tol && std::fabs(R(1, 0)) < tol && std::fabs(R(1, 2)) < tol &&
-         std::fabs(R(2, 1)) < tol && std::fabs(m.p_GB.y()) < tol * (1.0 + cref_);
+  return detail::mirror_compatible(m, grid_.symmetric, cref_);
 }
 
 std::vector<Vec3> UvlmModel::frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const {
-  std::vector<Vec3> x(grid_.nodes.size());
-  vel.resize(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const Vec3 r = m.R_GB * grid_.nodes[i];
-    x[i] = r + m.p_GB;
-    vel[i] = m.v_GB + m.w_GB.cross(r);
-  }
-  return x;
+  return detail::frame_nodes(grid_.nodes, m, vel);
 }
 
 void UvlmModel::place(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const {
@@ -263,22 +252,7 @@ void UvlmModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const st
   if (opt_.particles && s.wake_rows > opt_.panel_rows) convert_last_row(s);
 
   // deletion outside the box
-  if (s.particles.size() > 0) {
-    const Vec3 e = opt_.freestream_G.norm() > 0 ? opt_.freestream_G.normalized() : Vec3::UnitX();
-    double xmax = -1e300;
-    for (const auto& p : s.nodes) xmax = std::max(xmax, p.dot(e));
-    std::vector<char> rm(s.particles.size(), 0);
-    long nrm = 0;
-    for (std::size_t i = 0; i < s.particles.size(); ++i)
-      if (Vec3(s.particles.x[i], s.particles.y[i], s.particles.z[i]).dot(e) - xmax > opt_.box_length) {
-        rm[i] = 1;
-        ++nrm;
-      }
-    if (nrm) {
-      s.particles.compact(rm);
-      s.particles_deleted += nrm;
-    }
-  }
+  s.particles_deleted += delete_outside_box(s.particles, s.nodes, opt_.freestream_G, opt_.box_length);
   s.step = step;
   s.t = t;
 

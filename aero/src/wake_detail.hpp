@@ -9,6 +9,7 @@
 #include "swirl/aero/particles.hpp"
 #include "swirl/aero/uvlm.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -151,6 +152,47 @@ inline void check_particles(const ParticleSet& p, long step, double t) {
   }
 }
 
+
+// Nodes of a surface given in the body frame B, placed by the frame motion m, with their
+// velocities (x_G = R_GB x_B + p_GB, v_G = v_GB + w_GB x (R_GB x_B)).
+inline std::vector<Vec3> frame_nodes(const std::vector<Vec3>& nodes_B, const FrameMotion& m, std::vector<Vec3>& vel) {
+  std::vector<Vec3> x(nodes_B.size());
+  vel.resize(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const Vec3 r = m.R_GB * nodes_B[i];
+    x[i] = r + m.p_GB;
+    vel[i] = m.v_GB + m.w_GB.cross(r);
+  }
+  return x;
+}
+
+// Whether a pose keeps the mirror plane y = 0 of a symmetric surface (so that the body frame's
+// influence matrices, mirror image included, still hold): no roll, no yaw, no sideslip offset.
+inline bool mirror_compatible(const FrameMotion& m, bool symmetric, double length) {
+  if (!symmetric) return true;
+  const auto& R = m.R_GB;
+  const double tol = 1e-13;
+  return std::fabs(R(0, 1)) < tol && std::fabs(R(1, 0)) < tol && std::fabs(R(1, 2)) < tol &&
+         std::fabs(R(2, 1)) < tol && std::fabs(m.p_GB.y()) < tol * (1.0 + length);
+}
+
+// Deletes the particles farther than box downstream (along vinf) of the surface's most downstream
+// node; returns how many.
+inline long delete_outside_box(ParticleSet& p, const std::vector<Vec3>& surface, const Vec3& vinf, double box) {
+  if (p.size() == 0) return 0;
+  const Vec3 e = vinf.norm() > 0 ? vinf.normalized() : Vec3::UnitX();
+  double xmax = -1e300;
+  for (const auto& q : surface) xmax = std::max(xmax, q.dot(e));
+  std::vector<char> rm(p.size(), 0);
+  long nrm = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (Vec3(p.x[i], p.y[i], p.z[i]).dot(e) - xmax > box) {
+      rm[i] = 1;
+      ++nrm;
+    }
+  if (nrm) p.compact(rm);
+  return nrm;
+}
 
 // Wake nodes (rows of w nodes) from t_n to t_n+1: AB2 on the total velocity vinf + uw (Euler on a
 // node's first step); a non-finite node is an error at (step, t).

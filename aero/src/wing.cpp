@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 namespace swirl::aero {
 
@@ -122,23 +123,25 @@ void check_spec(const WingSpec& w) {
 
 }  // namespace
 
-SurfaceGrid build_surface(const WingSpec& w) {
-  check_spec(w);
+namespace {
+
+// The grid of rows k = 0..rows of section points at every spanwise station: point(k) gives the
+// point's chord fractions (x, z) before the section's chord, twist and leading edge place it.
+template <class Point>
+SurfaceGrid mesh_sections(const WingSpec& w, int rows, Point point) {
   SurfaceGrid g;
-  g.nc = w.chordwise;
+  g.nc = rows;
   g.ns = w.spanwise;
   g.symmetric = w.symmetric;
   g.nodes.resize(static_cast<std::size_t>((g.nc + 1) * (g.ns + 1)));
   const auto eta = spacing(w.span_spacing, w.spanwise);
-  const auto xi = spacing(w.chord_spacing, w.chordwise);
   for (int j = 0; j <= g.ns; ++j) {
     const double y = eta[j] * w.semi_span;
     const WingSection s = section_at(w, y);
     const double ct = std::cos(s.twist_rad), st = std::sin(s.twist_rad);
-    for (int i = 0; i <= g.nc; ++i) {
-      const double zc = w.airfoil.camber(xi[i]);
-      g.node(i, j) = Vec3(s.x_le + s.chord * (xi[i] * ct + zc * st), y,
-                          s.z_le + s.chord * (-xi[i] * st + zc * ct));
+    for (int k = 0; k <= g.nc; ++k) {
+      const auto [xs, zs] = point(k);
+      g.node(k, j) = Vec3(s.x_le + s.chord * (xs * ct + zs * st), y, s.z_le + s.chord * (-xs * st + zs * ct));
     }
   }
   try {
@@ -150,42 +153,27 @@ SurfaceGrid build_surface(const WingSpec& w) {
   return g;
 }
 
-}  // namespace swirl::aero
+}  // namespace
 
-namespace swirl::aero {
+SurfaceGrid build_surface(const WingSpec& w) {
+  check_spec(w);
+  const auto xi = spacing(w.chord_spacing, w.chordwise);
+  return mesh_sections(w, w.chordwise, [&](int i) { return std::pair{xi[i], w.airfoil.camber(xi[i])}; });
+}
 
 SurfaceGrid build_thick_surface(const WingSpec& w) {
   check_spec(w);
   if (!(w.airfoil.max_thickness() > 0.0))
     throw GeometryError("wing.airfoil", "surface panels need a thick airfoil (NACA 4-digit with "
                                         "thickness), got " + w.airfoil.name());
-  SurfaceGrid g;
-  g.nc = 2 * w.chordwise;
-  g.ns = w.spanwise;
-  g.symmetric = w.symmetric;
-  g.nodes.resize(static_cast<std::size_t>((g.nc + 1) * (g.ns + 1)));
-  const auto eta = spacing(w.span_spacing, w.spanwise);
   const auto xi = spacing(w.chord_spacing, w.chordwise);
   const int n = w.chordwise;
-  for (int j = 0; j <= g.ns; ++j) {
-    const double y = eta[j] * w.semi_span;
-    const WingSection s = section_at(w, y);
-    const double ct = std::cos(s.twist_rad), st = std::sin(s.twist_rad);
-    for (int k = 0; k <= g.nc; ++k) {
-      const bool upper = k >= n;
-      const double x = xi[upper ? k - n : n - k];
-      double xs = 0.0, zs = 0.0;
-      w.airfoil.surface(x, upper, xs, zs);
-      g.node(k, j) = Vec3(s.x_le + s.chord * (xs * ct + zs * st), y, s.z_le + s.chord * (-xs * st + zs * ct));
-    }
-  }
-  try {
-    check_grid(g);
-  } catch (const GeometryError& e) {
-    const std::string key = !w.sections.empty() ? "wing.sections" : "wing.aero_mesh";
-    throw GeometryError(key, std::string("the wing cannot be meshed: ") + e.what());
-  }
-  return g;
+  return mesh_sections(w, 2 * n, [&](int k) {
+    const bool upper = k >= n;
+    double xs = 0.0, zs = 0.0;
+    w.airfoil.surface(xi[upper ? k - n : n - k], upper, xs, zs);
+    return std::pair{xs, zs};
+  });
 }
 
 }  // namespace swirl::aero
