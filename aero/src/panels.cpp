@@ -694,36 +694,20 @@ void PanelModel::advance(UvlmState& s, const FrameMotion& m_next) const {
 }
 
 void PanelModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& vel_G) const {
-  if (nodes_G.size() != grid_.nodes.size() || vel_G.size() != grid_.nodes.size())
-    throw std::invalid_argument("panels: node arrays do not match the surface grid");
-  SurfaceGrid g = grid_;
-  g.nodes = nodes_G;
-  check_grid(g);
-  for (std::size_t i = 0; i < vel_G.size(); ++i)
-    if (!vel_G[i].allFinite())
-      throw NonFiniteError("non-finite surface node velocity " + std::to_string(i) + " " +
-                           where(s.step + 1, s.t + opt_.dt));
+  check_surface_motion(grid_, nodes_G, vel_G, s.step + 1, s.t + opt_.dt, "panels");
   step_impl(s, nodes_G, vel_G, false, nullptr);
 }
 
 ConvectedWake PanelModel::convect_wake(const UvlmState& s) const {
   UvlmState tmp = s;
-  const Pose p_old = pose(s.nodes, s.node_velocity);
-  ConvectedWake cw;
-  cw.step = s.step;
-  cw.t = s.t;
-  convect_free(tmp, p_old, cw.old_positions);
-  cw.wake_nodes = std::move(tmp.wake_nodes);
-  cw.wake_u_prev = std::move(tmp.wake_u_prev);
-  cw.wake_has_prev = std::move(tmp.wake_has_prev);
-  cw.particles = std::move(tmp.particles);
-  return cw;
+  std::vector<Vec3> old;
+  convect_free(tmp, pose(s.nodes, s.node_velocity), old);
+  return convected(tmp, s.step, s.t, std::move(old));
 }
 
 void PanelModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& vel_G,
                          const ConvectedWake& wake) const {
-  if (nodes_G.size() != grid_.nodes.size() || vel_G.size() != grid_.nodes.size())
-    throw std::invalid_argument("panels: node arrays do not match the surface grid");
+  check_surface_motion(grid_, nodes_G, vel_G, s.step + 1, s.t + opt_.dt, "panels");
   step_impl(s, nodes_G, vel_G, false, &wake);
 }
 

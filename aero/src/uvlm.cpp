@@ -205,15 +205,7 @@ void UvlmModel::advance(UvlmState& s, const FrameMotion& m_next) const {
 
 void UvlmModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G,
                         const std::vector<Vec3>& vel_G) const {
-  if (nodes_G.size() != grid_.nodes.size() || vel_G.size() != grid_.nodes.size())
-    throw std::invalid_argument("UVLM: node arrays do not match the surface grid");
-  SurfaceGrid g = grid_;
-  g.nodes = nodes_G;
-  check_grid(g);
-  for (std::size_t i = 0; i < vel_G.size(); ++i)
-    if (!vel_G[i].allFinite())
-      throw NonFiniteError("non-finite surface node velocity " + std::to_string(i) + " " +
-                           where(s.step + 1, s.t + opt_.dt));
+  check_surface_motion(grid_, nodes_G, vel_G, s.step + 1, s.t + opt_.dt, "UVLM");
   step_impl(s, nodes_G, vel_G, nullptr, nullptr);
 }
 
@@ -563,16 +555,9 @@ namespace swirl::aero {
 
 ConvectedWake UvlmModel::convect_wake(const UvlmState& s) const {
   UvlmState tmp = s;
-  const Kin k_old = kinematics(s.nodes, s.node_velocity);
-  ConvectedWake w;
-  convect_free(tmp, k_old, w.old_positions);
-  w.step = s.step;
-  w.t = s.t;
-  w.wake_nodes = std::move(tmp.wake_nodes);
-  w.wake_u_prev = std::move(tmp.wake_u_prev);
-  w.wake_has_prev = std::move(tmp.wake_has_prev);
-  w.particles = std::move(tmp.particles);
-  return w;
+  std::vector<Vec3> old;
+  convect_free(tmp, kinematics(s.nodes, s.node_velocity), old);
+  return convected(tmp, s.step, s.t, std::move(old));
 }
 
 void UvlmModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& vel_G,

@@ -166,6 +166,34 @@ inline std::vector<Vec3> frame_nodes(const std::vector<Vec3>& nodes_B, const Fra
   return x;
 }
 
+// Node positions and velocities set from outside for a surface grid: the right sizes, finite,
+// non-degenerate panels (GeometryError), finite velocities (NonFiniteError at the coming step).
+inline void check_surface_motion(const SurfaceGrid& grid, const std::vector<Vec3>& nodes_G,
+                                 const std::vector<Vec3>& vel_G, long step, double t, const char* model) {
+  if (nodes_G.size() != grid.nodes.size() || vel_G.size() != grid.nodes.size())
+    throw std::invalid_argument(std::string(model) + ": node arrays do not match the surface grid");
+  SurfaceGrid g = grid;
+  g.nodes = nodes_G;
+  check_grid(g);
+  for (std::size_t i = 0; i < vel_G.size(); ++i)
+    if (!vel_G[i].allFinite())
+      throw NonFiniteError("non-finite surface node velocity " + std::to_string(i) + " " + where(step, t));
+}
+
+// A state's wake after convect_free (tmp, a copy that may be emptied) as a ConvectedWake of the
+// step that starts from (step, t); old: the particles' positions at t_n.
+inline ConvectedWake convected(UvlmState& tmp, long step, double t, std::vector<Vec3> old) {
+  ConvectedWake w;
+  w.step = step;
+  w.t = t;
+  w.old_positions = std::move(old);
+  w.wake_nodes = std::move(tmp.wake_nodes);
+  w.wake_u_prev = std::move(tmp.wake_u_prev);
+  w.wake_has_prev = std::move(tmp.wake_has_prev);
+  w.particles = std::move(tmp.particles);
+  return w;
+}
+
 // Whether a pose keeps the mirror plane y = 0 of a symmetric surface (so that the body frame's
 // influence matrices, mirror image included, still hold): no roll, no yaw, no sideslip offset.
 inline bool mirror_compatible(const FrameMotion& m, bool symmetric, double length) {
