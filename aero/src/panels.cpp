@@ -348,16 +348,14 @@ void PanelModel::build_system(const Pose& p, System& sys) const {
   for (int k = 0; k < nb; ++k) self[k] = k;
   Eigen::MatrixXd D;
   body_influence(mesh_, p.nodes, p.g, opt_.far_field_ratio, p.g.centre, D, sys.S, &self);
-  for (int j = 0; j < ns; ++j) {
-    const int up = mesh_.index(nc2 - 1, j), lo = mesh_.index(0, j);
 #pragma omp parallel for schedule(static)
-    for (int i = 0; i < nb; ++i) {
+  for (int i = 0; i < nb; ++i)
+    for (int j = 0; j < ns; ++j) {
       const double d = wake_panel_potential(p.g.centre[i], p.te[j], p.te[j + 1], p.te_end[j], p.te_end[j + 1],
                                             mesh_.symmetric);
-      D(i, up) += d;
-      D(i, lo) -= d;
+      D(i, mesh_.index(nc2 - 1, j)) += d;
+      D(i, mesh_.index(0, j)) -= d;
     }
-  }
   sys.lu.compute(D);
   if (!(sys.lu.rcond() > 1e-14))
     throw GeometryError("wing.aero_mesh", "the surface-panel influence matrix is singular (rcond " +
@@ -604,16 +602,16 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
   for (int k = 0; k < nb; ++k) sigma[k] = (p.centre_vel[k] - opt_.freestream_G - ue[k]).dot(p.g.normal[k]);
   Eigen::VectorXd rhs = -(sys.S * sigma);
   // the free wake rows' doublets
-  for (int r = 0; r < s.wake_rows; ++r)
-    for (int j = 0; j < ns; ++j) {
-      const double mu = s.wake_gamma[static_cast<std::size_t>(r * ns + j)];
-      if (mu == 0.0) continue;
-      auto N = [&](int rr, int jj) -> const Vec3& { return s.wake_nodes[static_cast<std::size_t>(rr * (ns + 1) + jj)]; };
+  auto N = [&](int rr, int jj) -> const Vec3& { return s.wake_nodes[static_cast<std::size_t>(rr * (ns + 1) + jj)]; };
 #pragma omp parallel for schedule(static)
-      for (int i = 0; i < nb; ++i)
+  for (int i = 0; i < nb; ++i)
+    for (int r = 0; r < s.wake_rows; ++r)
+      for (int j = 0; j < ns; ++j) {
+        const double mu = s.wake_gamma[static_cast<std::size_t>(r * ns + j)];
+        if (mu == 0.0) continue;
         rhs[i] -= mu * wake_panel_potential(p.g.centre[i], N(r, j), N(r, j + 1), N(r + 1, j), N(r + 1, j + 1), sym,
                                             opt_.far_field_ratio);
-    }
+      }
   const Eigen::VectorXd mu = sys.lu.solve(rhs);
   for (int k = 0; k < nb; ++k)
     if (!std::isfinite(mu[k]))
