@@ -220,6 +220,7 @@ TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that mat
   CHECK(surf.find("POINTS 527 double") != std::string::npos);
   CHECK(surf.find("POLYGONS 480 2400") != std::string::npos);
   CHECK(surf.find("SCALARS delta_p_Pa") != std::string::npos);
+  CHECK(surf.find("SCALARS cp double 1") != std::string::npos);
   const std::string parts = slurp(work / "vtk" / "particles_000010.vtk");
   std::printf("step 10: %ld particles in history.csv\n", particles);
   CHECK(parts.find("POINTS " + std::to_string(particles) + " double") != std::string::npos);

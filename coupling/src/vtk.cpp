@@ -56,6 +56,10 @@ void write_vtk(const std::filesystem::path& dir, const aero::UvlmState& s, int n
         f << fmt::format("{:.10g} {:.10g} {:.10g}\n", F.x(), F.y(), F.z());
       }
     o << "SCALARS delta_p_Pa double 1\nLOOKUP_TABLE default\n" << dp.str();
+    if (s.loads.panel_cp.size() >= static_cast<std::size_t>(n)) {  // surface panels: the pressure coefficient
+      o << "SCALARS cp double 1\nLOOKUP_TABLE default\n";
+      for (int p = 0; p < n; ++p) o << fmt::format("{:.10g}\n", s.loads.panel_cp[static_cast<std::size_t>(p)]);
+    }
     o << "VECTORS force_N double\n" << f.str();
     write_file_atomic(out / ("surface_" + step + ".vtk"), o.str());
   }
