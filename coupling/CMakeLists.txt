@@ -12,6 +12,7 @@ add_library(swirl_coupling
   src/pk.cpp
   src/pk_command.cpp
   src/propeller_derivatives.cpp
+  src/propeller_run.cpp
   src/ranges.cpp
   src/schema.cpp
   src/strip_theory.cpp

@@ -2,6 +2,10 @@
 // failure reporting.
 #include "cli_util.hpp"
 
+#include "swirl/aero/rotor_wake.hpp"
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/trim_command.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -230,4 +234,66 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   const Output bad = run_swirl("sweep " + quote((work / "noexc.yaml").string()) + " --out " + quote((work / "bad").string()), work);
   CHECK(bad.code == 2);
   CHECK(bad.err.find("key 'excitation'") != std::string::npos);
+}
+
+TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting lines, as the library does",
+          "[regression]") {
+  const fs::path work = scratch("propeller_run");
+  const std::string file = std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml";
+  const std::string sets = " --set time.steps=20 --set wake.summation=direct";
+  const Output h = run_swirl("run " + quote(file) + sets + " -q --out " + quote((work / "bem").string()), work);
+  INFO(h.err);
+  REQUIRE(h.code == 0);
+  const Output l = run_swirl("run " + quote(file) + sets + " --set interaction=fully_coupled -q --out " +
+                                 quote((work / "ll").string()), work);
+  INFO(l.err);
+  REQUIRE(l.code == 0);
+  // the library with the case's settings
+  using namespace swirl;
+  const auto c = caseio::Case::load(file, {"time.steps=20", "wake.summation=direct", "interaction=fully_coupled"});
+  const auto rotor = std::make_shared<const aero::Rotor>(coupling::rotor_from_case(c, 0));
+  aero::RotorState bem;
+  const double collective = coupling::trimmed_collective(c, 0, *rotor, bem);
+  const double omega = c.real("propellers.0.rpm") * 2.0 * std::acos(-1.0) / 60.0;
+  aero::RotorInputs in;
+  in.freestream_G = aero::Vec3(c.real("flow.speed"), 0.0, 0.0);
+  in.omega = omega;
+  in.density = c.real("flow.density");
+  in.collective = collective;
+  aero::RotorState ps;
+  aero::RotorLoads pl;
+  for (int k = 0; k < 20; ++k) pl = aero::step_rotor(*rotor, ps, in, c.real("time.dt"));
+  aero::RotorWakeOptions o;
+  o.freestream_G = in.freestream_G;
+  o.density = in.density;
+  o.dt = c.real("time.dt");
+  o.nominal_omega = omega;
+  o.box_length = c.real("wake.box_length");
+  const aero::LiftingLineRotor m(rotor, o, std::make_shared<aero::DirectEvaluator>());
+  aero::RotorPose pose;
+  const auto& hub = c.reals("propellers.0.hub");
+  pose.hub_G = aero::Vec3(hub[0], hub[1], hub[2]);
+  pose.omega = omega;
+  pose.collective = collective;
+  aero::RotorWakeState s = m.start(pose);
+  for (int k = 0; k < 20; ++k) m.advance(s, pose);
+  std::vector<std::string> nb, nl;
+  const auto rb = read_rows(work / "bem" / "history.csv", nb), rl = read_rows(work / "ll" / "history.csv", nl);
+  REQUIRE(rb.size() == 21);
+  REQUIRE(rl.size() == 21);
+  const double tb = rb.back()[col(nb, "thrust_N")], tl = rl.back()[col(nl, "thrust_N")];
+  const double ql = rl.back()[col(nl, "torque_Nm")];
+  std::printf("isolated propeller, 20 steps: blade elements thrust %.8g N (library %.8g), lifting lines %.8g N "
+              "(library %.8g), torque %.8g N m (library %.8g), %zu particles\n",
+              tb, pl.thrust, tl, s.loads.thrust, ql, s.loads.torque, s.particles.size());
+  CHECK(std::fabs(tb - pl.thrust) <= 1e-8 * std::fabs(pl.thrust));
+  CHECK(std::fabs(tl - s.loads.thrust) <= 1e-8 * std::fabs(s.loads.thrust));
+  CHECK(std::fabs(ql - s.loads.torque) <= 1e-8 * std::max(1.0, std::fabs(s.loads.torque)));
+  CHECK(rl.back()[col(nl, "particles")] == static_cast<double>(s.particles.size()));
+  // without propeller aerodynamics an isolated propeller cannot fly: exit 2, nothing written
+  const Output two = run_swirl("run " + quote(file) + " --set interaction=none -q --out " + quote((work / "none").string()),
+                               work);
+  CHECK(two.code == 2);
+  CHECK(two.err.find("interaction") != std::string::npos);
+  CHECK(!fs::exists(work / "none"));
 }

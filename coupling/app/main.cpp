@@ -11,6 +11,7 @@
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/modes_command.hpp"
 #include "swirl/coupling/pk_command.hpp"
+#include "swirl/coupling/propeller_run.hpp"
 #include "swirl/coupling/schema.hpp"
 #include "swirl/coupling/sweep_command.hpp"
 #include "swirl/coupling/trim_command.hpp"
@@ -288,6 +289,14 @@ int run(int argc, char** argv) {
       const std::string why = swirl::coupling::coupled_run_missing(c);
       if (!why.empty()) not_available("run", why);
       return swirl::coupling::run_coupled(c, cs);
+    }
+    if (!c.has("wing") && c.count("propellers") > 0) {
+      const std::string why = swirl::coupling::propeller_run_missing(c);
+      if (!why.empty()) not_available("run", why);
+      swirl::coupling::PropellerRunSettings ps;
+      ps.quiet = run_a.quiet;
+      ps.command_line = command_line;
+      return swirl::coupling::run_propeller(c, ps);
     }
     const std::string missing = swirl::aero_run_missing(c);
     if (!missing.empty()) not_available("run", missing);

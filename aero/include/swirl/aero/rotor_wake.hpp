@@ -129,6 +129,8 @@ public:
   const RotorWakeOptions& options() const { return opt_; }
   double core_radius() const { return sigma_; }
   double box_length() const { return box_; }
+  /// the induced-velocity evaluator the model sums with
+  const InducedVelocity& evaluator() const { return *eval_; }
 
   /// Impulsive start at t0 (no wake), blade 0 at azimuth theta_0.
   RotorWakeState start(const RotorPose& pose, double azimuth0 = 0.0, double t0 = 0.0) const;

@@ -1,0 +1,36 @@
+#pragma once
+// `swirl run` for an isolated propeller: a case with one entry in `propellers` and no wing. The
+// rotor flies at its hub (propellers[0].hub, default the origin) with its shaft along the free
+// stream (the air moves along +x, thrust along -x), at its rpm and at the collective of the trim
+// condition (trim.condition: windmilling, thrusting with trim.thrust, or none: the case's
+// collective; trimmed by blade elements with Pitt-Peters inflow as `swirl trim` does), by
+//   interaction: hybrid         blade elements with Pitt-Peters three-state dynamic inflow, or
+//   interaction: fully_coupled  lifting lines with a free vortex-particle wake (rotor_wake.hpp;
+//                               wake.panel_rows, wake.core_radius, wake.box_length apply).
+// Writes into output.dir:
+//   history.csv  per step: time, thrust, torque, power, the hub force and moment (frame G, moment
+//                about the hub centre), particles (0 for blade elements), solver iterations
+//   loads.csv    blade 0's radial distribution at the last step: r, dT/dr, dF/dr, alpha
+//   run.json     resolved case, version, wall time, threads, the collective, the mean loads over
+//                the last whole revolution, the model's schemes
+// A non-finite value stops the run with RunError (exit 1) after writing the last good step.
+#include <string>
+
+namespace swirl::caseio {
+class Case;
+}
+
+namespace swirl::coupling {
+
+struct PropellerRunSettings {
+  bool quiet = false;
+  std::string command_line;
+};
+
+/// Empty when `swirl run` can run this case as an isolated propeller; otherwise why not.
+std::string propeller_run_missing(const caseio::Case& c);
+
+/// Runs it. Throws InputError (named key) or RunError.
+int run_propeller(const caseio::Case& c, const PropellerRunSettings& settings);
+
+}  // namespace swirl::coupling

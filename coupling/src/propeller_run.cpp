@@ -1,0 +1,216 @@
+#include "swirl/coupling/propeller_run.hpp"
+
+#include "swirl/aero/fmm.hpp"
+#include "swirl/aero/rotor.hpp"
+#include "swirl/aero/rotor_wake.hpp"
+#include "swirl/coupling/aero_run.hpp"
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/output.hpp"
+#include "swirl/coupling/trim_command.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+namespace swirl::coupling {
+
+namespace aero = swirl::aero;
+using aero::Vec3;
+
+std::string propeller_run_missing(const caseio::Case& c) {
+  if (c.has("wing")) return "";  // not an isolated propeller
+  if (c.count("propellers") != 1)
+    return fmt::format("exactly one propeller without a wing (this case has {}; propellers do not see each "
+                       "other's wakes yet)", c.count("propellers"));
+  if (c.text("interaction") == "none")
+    return "interaction: hybrid (blade elements) or fully_coupled (lifting lines) to fly an isolated propeller";
+  return "";
+}
+
+namespace {
+
+std::string num(double x) { return fmt::format("{:.10g}", x); }
+
+}  // namespace
+
+int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::string why = propeller_run_missing(c);
+  if (!why.empty()) throw InputError("'swirl run' cannot run this case yet: it needs " + why);
+  const bool lines = c.text("interaction") == "fully_coupled";
+  const double U = c.real("flow.speed"), rho = c.real("flow.density"), dt = c.real("time.dt");
+  const double alpha = c.radians("flow.alpha");
+  const long steps = step_count(c);
+  const auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, 0));
+  const double omega = c.real("propellers.0.rpm") * 2.0 * std::numbers::pi / 60.0;
+  if (!(omega > 0.0)) c.fail("propellers.0.rpm", "an isolated propeller run needs a spinning rotor (rpm > 0)");
+  aero::RotorState bem_state;
+  const double collective = trimmed_collective(c, 0, *rotor, bem_state);
+  const std::vector<double>& h = c.reals("propellers.0.hub");  // required without a wing
+  const Vec3 hub(h[0], h[1], h[2]);
+  const Vec3 vinf = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  const std::filesystem::path dir = c.text("output.dir");
+
+  std::ostringstream hist;
+  hist << "time_s,thrust_N,torque_Nm,power_W,force_x_N,force_y_N,force_z_N,moment_x_Nm,moment_y_Nm,moment_z_Nm,"
+          "particles,iterations\n";
+  auto record = [&](double t, const aero::RotorLoads& L, std::size_t particles, int iterations) {
+    hist << num(t) << ',' << num(L.thrust) << ',' << num(L.torque) << ',' << num(L.power) << ',' << num(L.force_G.x())
+         << ',' << num(L.force_G.y()) << ',' << num(L.force_G.z()) << ',' << num(L.moment_G.x()) << ','
+         << num(L.moment_G.y()) << ',' << num(L.moment_G.z()) << ',' << particles << ',' << iterations << '\n';
+  };
+  // means over the last whole revolution (trapezoidal), from the recorded histories
+  std::vector<double> ts, Ts, Qs;
+  auto mean_last_rev = [&]() {
+    nlohmann::json j;
+    const double T_rev = 2.0 * std::numbers::pi / omega, t_end = ts.back();
+    if (t_end < T_rev) return nlohmann::json(nullptr);
+    double T = 0, Q = 0, w = 0;
+    for (std::size_t k = 1; k < ts.size(); ++k) {
+      if (ts[k - 1] < t_end - T_rev - 1e-12) continue;
+      const double h = ts[k] - ts[k - 1];
+      T += 0.5 * h * (Ts[k] + Ts[k - 1]);
+      Q += 0.5 * h * (Qs[k] + Qs[k - 1]);
+      w += h;
+    }
+    j["thrust_N"] = T / w;
+    j["torque_Nm"] = Q / w;
+    j["power_W"] = Q / w * omega;
+    j["over_s"] = w;
+    return j;
+  };
+  auto loads_csv = [&](const aero::RotorLoads& L) {
+    std::ostringstream l;
+    l << "r_m,dT_dr_N_per_m,dF_dr_N_per_m,alpha_deg\n";
+    if (L.blades.empty()) return l.str();
+    const auto& b = L.blades.front();
+    for (std::size_t j = 0; j < b.dT_dr.size(); ++j)
+      l << num(rotor->r()[j]) << ',' << num(b.dT_dr[j]) << ',' << num(b.dF_dr[j]) << ',' << num(b.alpha[j] * 180.0 / std::numbers::pi)
+        << '\n';
+    return l.str();
+  };
+  const int threads = omp_get_max_threads();
+  nlohmann::json model_facts;
+  auto write_all = [&](const aero::RotorLoads& L, const std::string& status, long done, double t) {
+    output::write_file_atomic(dir / "history.csv", hist.str());
+    output::write_file_atomic(dir / "loads.csv", loads_csv(L));
+    output::RunInfo info;
+    info.command_line = st.command_line;
+    info.threads = threads;
+    info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    info.extra["status"] = status;
+    info.extra["steps"] = done;
+    info.extra["simulated_time_s"] = t;
+    info.extra["collective_deg"] = collective * 180.0 / std::numbers::pi;
+    info.extra["trim"] = c.text("trim.condition");
+    info.extra["mean_last_revolution"] = mean_last_rev();
+    info.extra["propeller_model"] = model_facts;
+    output::write_run_json(dir, c, info);
+  };
+  auto progress = [&](long k, double t, std::size_t particles) {
+    static auto last = std::chrono::steady_clock::now();
+    const auto now = std::chrono::steady_clock::now();
+    if (st.quiet || (std::chrono::duration<double>(now - last).count() < 1.0 && k != steps)) return;
+    last = now;
+    std::cerr << fmt::format("step {}/{}  t = {:.4g} s  particles {}  elapsed {:.1f} s\n", k, steps, t, particles,
+                             std::chrono::duration<double>(now - wall0).count());
+  };
+
+  if (!lines) {
+    model_facts = {{"model", "blade elements with Pitt-Peters three-state dynamic inflow (rotor.hpp)"},
+                   {"time_integration", "RK4 on the inflow states"}};
+    aero::RotorInputs in;
+    in.freestream_G = vinf;
+    in.omega = omega;
+    in.density = rho;
+    in.collective = collective;
+    aero::RotorState s;
+    aero::RotorLoads L = aero::calc_rotor_loads(*rotor, s, in);
+    record(0.0, L, 0, 0);
+    ts.push_back(0.0), Ts.push_back(L.thrust), Qs.push_back(L.torque);
+    aero::RotorLoads good = L;
+    for (long k = 1; k <= steps; ++k) {
+      L = aero::step_rotor(*rotor, s, in, dt);
+      const double t = static_cast<double>(k) * dt;
+      if (!std::isfinite(L.thrust) || !std::isfinite(L.torque) || !L.force_G.allFinite() || !L.moment_G.allFinite()) {
+        write_all(good, "stopped: non-finite propeller loads", k - 1, t - dt);
+        throw RunError(fmt::format("the propeller loads became non-finite at step {} (t = {} s); the output of the "
+                                   "last good step is in {}", k, t, dir.string()));
+      }
+      record(t, L, 0, 0);
+      ts.push_back(t), Ts.push_back(L.thrust), Qs.push_back(L.torque);
+      good = L;
+      progress(k, t, 0);
+    }
+    write_all(L, "completed", steps, static_cast<double>(steps) * dt);
+  } else {
+    aero::RotorWakeOptions o;
+    o.freestream_G = vinf;
+    o.density = rho;
+    o.dt = dt;
+    o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+    if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
+    o.nominal_omega = omega;
+    o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+    o.box_length = c.real("wake.box_length");
+    const std::size_t per_step = static_cast<std::size_t>(rotor->spec().blades) *
+                                 static_cast<std::size_t>(rotor->spec().radial_elements + 2);
+    o.particle_capacity = static_cast<std::size_t>(steps + 1) * per_step + 16;
+    const aero::LiftingLineRotor m(rotor, o, induced_evaluator(c));
+    model_facts = {{"model", "lifting lines (a vortex ring per strip, quarter chord to trailing edge, Newton on the "
+                             "polar) with a free vortex-particle wake (rotor_wake.hpp)"},
+                   {"wake_core_radius_m", m.core_radius()},
+                   {"box_length_m", m.box_length()},
+                   {"fast_summation", fast_summation_facts(m.evaluator())}};
+    aero::RotorPose pose;
+    pose.hub_G = hub;
+    pose.omega = omega;
+    pose.collective = collective;
+    aero::RotorWakeState s = m.start(pose);
+    record(0.0, s.loads, 0, s.iterations);
+    ts.push_back(0.0), Ts.push_back(s.loads.thrust), Qs.push_back(s.loads.torque);
+    aero::RotorWakeState good = s;
+    try {
+      for (long k = 1; k <= steps; ++k) {
+        m.advance(s, pose);
+        record(s.t, s.loads, s.particles.size(), s.iterations);
+        ts.push_back(s.t), Ts.push_back(s.loads.thrust), Qs.push_back(s.loads.torque);
+        good = s;
+        progress(k, s.t, s.particles.size());
+      }
+    } catch (const aero::NonFiniteError& e) {
+      write_all(good.loads, "stopped: non-finite value", good.step, good.t);
+      throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}", e.what(),
+                                 good.step, good.t, dir.string()));
+    } catch (const aero::CapacityError& e) {
+      write_all(good.loads, "stopped: particle capacity", good.step, good.t);
+      throw RunError(fmt::format("{} at step {}; the output of the last good step is in {}", e.what(), good.step + 1,
+                                 dir.string()));
+    } catch (const std::runtime_error& e) {  // a lifting-line step whose circulation does not converge
+      write_all(good.loads, "stopped: lifting-line solve", good.step, good.t);
+      throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}", e.what(),
+                                 good.step, good.t, dir.string()));
+    }
+    write_all(s.loads, "completed", s.step, s.t);
+    report_fast_check(m.evaluator(), st.quiet);
+  }
+  if (!st.quiet) {
+    const auto mean = mean_last_rev();
+    if (!mean.is_null())
+      std::cerr << fmt::format("done: {} steps, mean over the last revolution: thrust {:.2f} N, torque {:.3f} N m "
+                               "(collective {:.3f} deg)\n", steps, mean["thrust_N"].get<double>(),
+                               mean["torque_Nm"].get<double>(), collective * 180.0 / std::numbers::pi);
+  }
+  return 0;
+}
+
+}  // namespace swirl::coupling
