@@ -5,6 +5,7 @@ add_library(swirl_aero
   src/induced.cpp
   src/kernels.cpp
   src/lifting_line.cpp
+  src/panel_influence.cpp
   src/panels.cpp
   src/polar.cpp
   src/rotor.cpp

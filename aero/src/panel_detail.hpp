@@ -1,0 +1,49 @@
+#pragma once
+// Internal to swirl_aero: the influence of constant source and doublet panels (panels.hpp states
+// the forms) shared by the panel model's steady and time-marching solutions: point far fields,
+// the body's influence matrices with the mirror image, wake doublet panels' potential, a panel's
+// source velocity with its near, intermediate and far forms.
+#include "swirl/aero/panels.hpp"
+
+#include <array>
+#include <numbers>
+#include <vector>
+
+namespace swirl::aero::panel_detail {
+
+inline constexpr double inv4pi = 0.25 / std::numbers::pi;
+
+inline Vec3 mirror(const Vec3& v) { return Vec3(v.x(), -v.y(), v.z()); }
+
+/// Doublet (d) and source (s) potential coefficients of one panel at a point.
+struct Coeff {
+  double d = 0.0, s = 0.0;
+};
+
+/// One quadrilateral (two triangles v1 v2 v3 and v1 v3 v4) at p, or its point far field beyond
+/// the distance far (0: never).
+Coeff quad_coeff(const Vec3& p, const Vec3& v1, const Vec3& v2, const Vec3& v3, const Vec3& v4,
+                 const Vec3& centre, const Vec3& normal, double area, double far);
+
+/// Potential coefficients of every body panel (and its image) at points; self[i] = k makes
+/// panel k's own doublet term -1/2 at point i.
+void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
+                    double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
+                    const std::vector<int>* self);
+
+/// The solid angle of triangle (a, b, c) seen from p (the doublet part of triangle_influence).
+double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+/// Doublet potential at p of the wake panel a (front, strip j), b (front, j+1), fa, fb (their
+/// back nodes; normal up: vertices a, fa, fb, b), with its image; a point doublet beyond
+/// far_ratio diameters (0: never).
+double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& fa, const Vec3& fb,
+                            bool symmetric, double far_ratio = 0.0);
+
+/// Velocity (and gradient, row-major, added when grad is not null) of unit source strength of a
+/// panel at p: closed form (distances smoothed) within 0.3 far, the three-point Gauss rule on
+/// each triangle out to far, a point source beyond.
+void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, double area, double far,
+                 double smoothing, Vec3& u, double* grad);
+
+}  // namespace swirl::aero::panel_detail

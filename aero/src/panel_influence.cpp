@@ -1,0 +1,234 @@
+#include "panel_detail.hpp"
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace swirl::aero {
+
+namespace panel_detail {
+
+Coeff quad_coeff(const Vec3& p, const Vec3& v1, const Vec3& v2, const Vec3& v3, const Vec3& v4,
+                 const Vec3& centre, const Vec3& normal, double area, double far) {
+  const Vec3 r = p - centre;
+  const double rr = r.norm();
+  if (far > 0.0 && rr > far) return {area * normal.dot(r) * inv4pi / (rr * rr * rr), -area * inv4pi / rr};
+  const TriangleInfluence a = triangle_influence(p, v1, v2, v3);
+  const TriangleInfluence b = triangle_influence(p, v1, v3, v4);
+  return {(a.solid_angle + b.solid_angle) * inv4pi, a.source_potential + b.source_potential};
+}
+
+void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
+                    double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
+                    const std::vector<int>* self) {
+  const int np = static_cast<int>(pts.size()), nb = mesh.size();
+  D.setZero(np, nb);
+  S.setZero(np, nb);
+  std::vector<std::array<Vec3, 4>> mv;
+  if (mesh.symmetric) {
+    mv.resize(static_cast<std::size_t>(nb));
+    for (int k = 0; k < nb; ++k) {
+      const auto& v = mesh.vertices[k];
+      mv[k] = {mirror(x[v[0]]), mirror(x[v[3]]), mirror(x[v[2]]), mirror(x[v[1]])};
+    }
+  }
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < np; ++i) {
+    const Vec3& p = pts[i];
+    for (int k = 0; k < nb; ++k) {
+      const auto& v = mesh.vertices[k];
+      const double far = far_ratio * geo.diameter[k];
+      Coeff c;
+      if (self && (*self)[i] == k) {
+        const TriangleInfluence a = triangle_influence(p, x[v[0]], x[v[1]], x[v[2]]);
+        const TriangleInfluence b = triangle_influence(p, x[v[0]], x[v[2]], x[v[3]]);
+        c = {-0.5, a.source_potential + b.source_potential};
+      } else {
+        c = quad_coeff(p, x[v[0]], x[v[1]], x[v[2]], x[v[3]], geo.centre[k], geo.normal[k], geo.area[k], far);
+      }
+      if (mesh.symmetric) {
+        const auto& w = mv[k];
+        const Coeff cm = quad_coeff(p, w[0], w[1], w[2], w[3], mirror(geo.centre[k]), mirror(geo.normal[k]),
+                                    geo.area[k], far);
+        c.d += cm.d;
+        c.s += cm.s;
+      }
+      D(i, k) = c.d;
+      S(i, k) = c.s;
+    }
+  }
+}
+
+double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 r1 = a - p, r2 = b - p, r3 = c - p;
+  const double l1 = r1.norm(), l2 = r2.norm(), l3 = r3.norm();
+  const double num = r1.dot(r2.cross(r3));
+  const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
+  if (num == 0.0 && !(den < 0.0)) return 0.0;
+  return -2.0 * std::atan2(num, den);
+}
+
+double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& fa, const Vec3& fb,
+                            bool symmetric, double far_ratio) {
+  if (far_ratio > 0.0) {  // the point doublet beyond far_ratio diameters (as for the body)
+    const Vec3 nn = (fb - a).cross(b - fa);  // diagonals of (a, fa, fb, b): area 2 and normal
+    const Vec3 c = 0.25 * (a + b + fa + fb);
+    const double dia = std::max((fb - a).norm(), (b - fa).norm());
+    double d = 0.0;
+    bool all_far = true;
+    for (int img = 0; img < (symmetric ? 2 : 1) && all_far; ++img) {
+      const Vec3 r = p - (img ? mirror(c) : c);
+      const double rr = r.norm();
+      if (!(rr > far_ratio * dia)) all_far = false;
+      const Vec3 n = img ? mirror(nn) : nn;  // the image (reflected, order reversed) keeps its side
+      d += 0.5 * n.dot(r) / (rr * rr * rr);
+    }
+    if (all_far) return d * inv4pi;
+  }
+  double d = solid_angle(p, a, fa, fb) + solid_angle(p, a, fb, b);
+  if (symmetric) d += solid_angle(p, mirror(a), mirror(b), mirror(fb)) + solid_angle(p, mirror(a), mirror(fb), mirror(fa));
+  return d * inv4pi;
+}
+
+void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, double area, double far,
+                 double smoothing, Vec3& u, double* grad) {
+  const Vec3 r = p - c;
+  const double rr = r.norm();
+  if (far > 0.0 && rr > far) {
+    const double r3 = rr * rr * rr;
+    u += area * inv4pi * r / r3;
+    if (grad) {
+      const double k = area * inv4pi / r3;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) grad[3 * i + j] += k * ((i == j ? 1.0 : 0.0) - 3.0 * r[i] * r[j] / (rr * rr));
+    }
+    return;
+  }
+  auto point = [&](const Vec3& x, double A) {
+    const Vec3 d = p - x;
+    const double r2 = d.squaredNorm(), r1 = std::sqrt(r2), r3 = r2 * r1;
+    u += A * inv4pi * d / r3;
+    if (grad) {
+      const double k = A * inv4pi / r3;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) grad[3 * i + j] += k * ((i == j ? 1.0 : 0.0) - 3.0 * d[i] * d[j] / r2);
+    }
+  };
+  if (far > 0.0 && rr > 0.3 * far) {
+    // intermediate range: the three-point (degree 2) Gauss rule on each of the two triangles
+    for (int t = 0; t < 2; ++t) {
+      const Vec3 &a = v[0], &b = v[t + 1], &c2 = v[t + 2];
+      const double At = 0.5 * (b - a).cross(c2 - a).norm();
+      if (At == 0.0) continue;
+      point((4.0 * a + b + c2) / 6.0, At / 3.0);
+      point((a + 4.0 * b + c2) / 6.0, At / 3.0);
+      point((a + b + 4.0 * c2) / 6.0, At / 3.0);
+    }
+    return;
+  }
+  auto vel = [&](const Vec3& q) {
+    return Vec3(triangle_influence(q, v[0], v[1], v[2], smoothing).source_velocity +
+                triangle_influence(q, v[0], v[2], v[3], smoothing).source_velocity);
+  };
+  u += vel(p);
+  if (grad) {
+    const double h = std::max(1e-3 * smoothing, 1e-9 * (1.0 + rr));
+    for (int j = 0; j < 3; ++j) {
+      Vec3 dp = Vec3::Zero();
+      dp[j] = h;
+      const Vec3 du = (vel(p + dp) - vel(p - dp)) / (2.0 * h);
+      for (int i = 0; i < 3; ++i) grad[3 * i + j] += du[i];
+    }
+  }
+}
+
+}  // namespace panel_detail
+
+using namespace panel_detail;
+
+TriangleInfluence triangle_influence(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
+                                     double smoothing) {
+  TriangleInfluence out;
+  const Vec3 nn = (b - a).cross(c - a);
+  const double n2 = nn.norm();
+  const double edge2 = std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+  if (!(n2 > 1e-14 * edge2)) return out;  // degenerate (a quadrilateral's collapsed edge)
+  const Vec3 n = nn / n2;
+  const Vec3 r1 = a - p, r2 = b - p, r3 = c - p;
+  const double l1 = r1.norm(), l2 = r2.norm(), l3 = r3.norm();
+  const double num = r1.dot(r2.cross(r3));
+  const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
+  // van Oosterom & Strackee: tan(Omega/2) = num / den, with Omega > 0 where p sees the triangle
+  // clockwise, i.e. on the side its right-handed normal points to.
+  const double omega = -2.0 * std::atan2(num, den);
+  out.solid_angle = omega;
+  const double h = (p - a).dot(n);
+  const double d2 = smoothing * smoothing;
+  double edge_sum = 0.0;
+  Vec3 edge_vec = Vec3::Zero();
+  const Vec3* q[4] = {&a, &b, &c, &a};
+  for (int e = 0; e < 3; ++e) {
+    const Vec3 t = *q[e + 1] - *q[e];
+    const double l = t.norm();
+    if (!(l > 1e-12 * std::sqrt(edge2))) continue;
+    const Vec3 m = (t / l).cross(n);  // outward in-plane normal of the edge
+    const double Ra = std::sqrt((*q[e] - p).squaredNorm() + d2);
+    const double Rb = std::sqrt((*q[e + 1] - p).squaredNorm() + d2);
+    const double lo = std::max(Ra + Rb - l, 1e-14 * l);
+    const double L = std::log((Ra + Rb + l) / lo);
+    edge_sum += m.dot(*q[e] - p) * L;
+    edge_vec += m * L;
+  }
+  out.source_potential = -inv4pi * (edge_sum - h * omega);
+  out.source_velocity = inv4pi * (edge_vec + n * omega);
+  return out;
+}
+
+PanelMesh panel_mesh(const SurfaceGrid& g) {
+  if (g.nc < 2 || g.nc % 2 != 0 || g.ns < 1)
+    throw GeometryError("nodes", "a thick surface grid needs an even number of chordwise panels around the section");
+  PanelMesh m;
+  m.nc2 = g.nc;
+  m.ns = g.ns;
+  m.symmetric = g.symmetric;
+  const int nc = g.nc / 2;
+  auto id = [&](int k, int j) { return k * (g.ns + 1) + j; };
+  for (int k = 0; k < g.nc; ++k)
+    for (int j = 0; j < g.ns; ++j) m.vertices.push_back({id(k, j), id(k + 1, j), id(k + 1, j + 1), id(k, j + 1)});
+  for (int i = 0; i < nc; ++i) {  // tip cap, outward +y
+    const int L0 = id(nc - i, g.ns), U0 = id(nc + i, g.ns), L1 = id(nc - i - 1, g.ns), U1 = id(nc + i + 1, g.ns);
+    m.vertices.push_back({L0, U0, U1, L1});
+  }
+  if (!g.symmetric)
+    for (int i = 0; i < nc; ++i) {  // root cap, outward -y
+      const int L0 = id(nc - i, 0), U0 = id(nc + i, 0), L1 = id(nc - i - 1, 0), U1 = id(nc + i + 1, 0);
+      m.vertices.push_back({L0, L1, U1, U0});
+    }
+  return m;
+}
+
+PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& x) {
+  PanelGeometry g;
+  const std::size_t n = m.vertices.size();
+  g.centre.resize(n);
+  g.normal.resize(n);
+  g.area.resize(n);
+  g.diameter.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& v = m.vertices[k];
+    const Vec3 &a = x[v[0]], &b = x[v[1]], &c = x[v[2]], &d = x[v[3]];
+    const Vec3 nn = (c - a).cross(d - b);
+    g.area[k] = 0.5 * nn.norm();
+    g.normal[k] = nn.normalized();
+    const double A1 = 0.5 * (b - a).cross(c - a).norm(), A2 = 0.5 * (c - a).cross(d - a).norm();
+    g.centre[k] = (A1 * (a + b + c) + A2 * (a + c + d)) / (3.0 * (A1 + A2));
+    double dia = 0.0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) dia = std::max(dia, (x[v[i]] - x[v[j]]).norm());
+    g.diameter[k] = dia;
+  }
+  return g;
+}
+
+}  // namespace swirl::aero
