@@ -104,12 +104,10 @@ const char* model_name(const aero::PanelModel&) { return "surface panels"; }
 
 template <class Model>
 int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::chrono::steady_clock::time_point wall0,
-                     const aero::WingSpec& spec, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o,
-                     const Model& aero_model) {
+                     const aero::SurfaceGrid& grid, const aero::UvlmOptions& o, const Model& aero_model) {
   double t_aero = 0, t_struct = 0;
   using clock = std::chrono::steady_clock;
   auto since = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
-  (void)spec;
 
   // --- the two models
   const long steps = step_count(c);
@@ -456,8 +454,8 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   const aero::SurfaceGrid grid = wing_grid(c, spec);
   const aero::UvlmOptions o = uvlm_options(c, step_count(c), spec.spanwise);
   if (c.text("wing.aero_mesh.model") == "panel")
-    return run_coupled_with(c, st, wall0, spec, grid, o, panel_model(c, grid, o));
-  return run_coupled_with(c, st, wall0, spec, grid, o, uvlm_model(c, grid, o));
+    return run_coupled_with(c, st, wall0, grid, o, panel_model(c, grid, o));
+  return run_coupled_with(c, st, wall0, grid, o, uvlm_model(c, grid, o));
 }
 
 }  // namespace swirl::coupling

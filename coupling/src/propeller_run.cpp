@@ -116,8 +116,8 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     info.extra["propeller_model"] = model_facts;
     output::write_run_json(dir, c, info);
   };
+  auto last = std::chrono::steady_clock::now();
   auto progress = [&](long k, double t, std::size_t particles) {
-    static auto last = std::chrono::steady_clock::now();
     const auto now = std::chrono::steady_clock::now();
     if (st.quiet || (std::chrono::duration<double>(now - last).count() < 1.0 && k != steps)) return;
     last = now;
