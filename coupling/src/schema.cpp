@@ -197,7 +197,8 @@ std::vector<Option> build() {
 
   add(choice("interaction", {"none", "hybrid", "fully_coupled"},
              "none: propeller aerodynamics off; hybrid: blade elements with dynamic inflow, no "
-             "aerodynamic interaction; fully_coupled: lifting lines and wing in one particle wake")
+             "aerodynamic interaction; fully_coupled: lifting lines and wing in one particle wake "
+             "(an isolated propeller: its lifting lines and their particle wake)")
           .def("none"));
 
   add(section("trim", "propeller trim at each run's speed").implicit());
