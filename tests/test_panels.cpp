@@ -433,3 +433,46 @@ TEST_CASE("panels: the pressure lift of a thin wing converges to Kutta-Joukowski
   CHECK(std::fabs(last) <= 0.02);
   CHECK(std::fabs(last) < std::fabs(prev));
 }
+
+TEST_CASE("panels: the exact forms everywhere give the time-marched lift of the default far fields", "[regression]") {
+  // far_field_ratio = 0 keeps the closed forms for every panel, in the influence matrices and in
+  // the velocities that move the wake; the default (5 diameters) must agree to its own accuracy,
+  // in the velocity beside the surface and in the lift after 40 steps with particles
+  const double a = 5.0 * pi / 180.0;
+  const SurfaceGrid g = build_thick_surface(naca_wing(12, 8));
+  double cl[2] = {0.0, 0.0};
+  std::size_t np[2] = {0, 0};
+  // points near the surface and just behind the trailing edge, where a panel's source is far
+  // from a point source
+  const std::vector<Vec3> near = {Vec3(1.02, 1.0, 0.01), Vec3(1.05, 2.0, -0.02), Vec3(0.5, 1.5, 0.08),
+                                  Vec3(0.02, 3.0, 0.03), Vec3(0.7, 3.95, 0.05)};
+  std::vector<Vec3> u_near[2];
+  for (int e = 0; e < 2; ++e) {
+    PanelOptions o;
+    o.freestream_G = Vec3(std::cos(a), 0.0, std::sin(a));
+    o.dt = 0.2;
+    o.near_wake_length = 0.4;  // particles from the third step
+    o.particle_capacity = 10000;
+    o.far_field_ratio = e == 0 ? 0.0 : 5.0;
+    const PanelModel m(g, o);
+    UvlmState s = m.start(FrameMotion{});
+    u_near[e] = m.velocity_at(s, near);
+    for (int k = 0; k < 40; ++k) m.advance(s, FrameMotion{});
+    cl[e] = s.loads.force.dot(Vec3(-std::sin(a), 0.0, std::cos(a))) / (0.5 * o.density * m.reference_area());
+    np[e] = s.particles.size();
+  }
+  std::printf("exact forms everywhere: CL %.6f, default far fields %.6f (%+.3f %%, limit 0.5 %%), %zu particles\n",
+              cl[0], cl[1], 100.0 * (cl[1] / cl[0] - 1.0), np[0]);
+  double du = 0.0;
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    du = std::max(du, (u_near[0][i] - u_near[1][i]).norm());
+    std::printf("  (%.2f, %.2f, %+.2f): |u| %.5f exact, %.5f default\n", near[i].x(), near[i].y(), near[i].z(),
+                u_near[0][i].norm(), u_near[1][i].norm());
+  }
+  std::printf("velocity beside the surface at the start: largest difference %.2e m/s of |V_inf| = 1 (limit 1e-2: "
+              "the default's Gauss rule and point fields beyond 1.5 diameters)\n", du);
+  CHECK(du <= 1e-2);
+  CHECK(np[0] == np[1]);
+  CHECK(np[0] > 0);
+  CHECK(std::fabs(cl[1] / cl[0] - 1.0) <= 0.005);
+}

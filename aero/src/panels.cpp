@@ -317,14 +317,17 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
         kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), true,
                                pts[i].data(), us, gi);
       ui += Vec3(us[0], us[1], us[2]);
-      const bool near_body = (pts[i].array() >= near_lo.array()).all() && (pts[i].array() <= near_hi.array()).all();
+      // far_field_ratio = 0: the exact forms everywhere (every panel is near)
+      const bool exact = !(opt_.far_field_ratio > 0.0);
+      const bool near_body =
+          exact || ((pts[i].array() >= near_lo.array()).all() && (pts[i].array() <= near_hi.array()).all());
       for (int k = 0; near_body && k < nb; ++k) {
         const double sk = s.source[k];
         if (sk == 0.0) continue;
         const double far = opt_.far_field_ratio * p.g.diameter[k];
         for (int img = 0; img < (sym ? 2 : 1); ++img) {
           const Vec3 c = img ? mirror(p.g.centre[k]) : p.g.centre[k];
-          if ((pts[i] - c).squaredNorm() > far * far) continue;
+          if (!exact && (pts[i] - c).squaredNorm() > far * far) continue;
           // the closer form minus the point source already added
           Vec3 uk = Vec3::Zero();
           double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};

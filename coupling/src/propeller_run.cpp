@@ -68,25 +68,33 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
          << ',' << num(L.force_G.y()) << ',' << num(L.force_G.z()) << ',' << num(L.moment_G.x()) << ','
          << num(L.moment_G.y()) << ',' << num(L.moment_G.z()) << ',' << particles << ',' << iterations << '\n';
   };
-  // means over the last whole revolution (trapezoidal), from the recorded histories
-  std::vector<double> ts, Ts, Qs;
+  // means over the last whole revolution (trapezoidal, the window's start interpolated), from the
+  // recorded histories
+  std::vector<double> ts, Ts, Qs, Ps;
+  auto keep = [&](double t, const aero::RotorLoads& L) {
+    ts.push_back(t);
+    Ts.push_back(L.thrust);
+    Qs.push_back(L.torque);
+    Ps.push_back(L.power);
+  };
   auto mean_last_rev = [&]() {
-    nlohmann::json j;
-    const double T_rev = 2.0 * std::numbers::pi / omega, t_end = ts.back();
-    if (t_end < T_rev) return nlohmann::json(nullptr);
-    double T = 0, Q = 0, w = 0;
+    const double T_rev = 2.0 * std::numbers::pi / omega, t_end = ts.back(), t0 = t_end - T_rev;
+    if (t0 < -1e-12 * T_rev) return nlohmann::json(nullptr);  // less than a revolution
+    double T = 0, Q = 0, P = 0;
     for (std::size_t k = 1; k < ts.size(); ++k) {
-      if (ts[k - 1] < t_end - T_rev - 1e-12) continue;
-      const double h = ts[k] - ts[k - 1];
-      T += 0.5 * h * (Ts[k] + Ts[k - 1]);
-      Q += 0.5 * h * (Qs[k] + Qs[k - 1]);
-      w += h;
+      if (ts[k] <= t0) continue;
+      double a = ts[k - 1], f = 0.0;  // f: where the window starts inside this step
+      if (a < t0) {
+        f = (t0 - a) / (ts[k] - a);
+        a = t0;
+      }
+      const double h = ts[k] - a;
+      auto part = [&](const std::vector<double>& y) { return 0.5 * h * (y[k - 1] + f * (y[k] - y[k - 1]) + y[k]); };
+      T += part(Ts);
+      Q += part(Qs);
+      P += part(Ps);
     }
-    j["thrust_N"] = T / w;
-    j["torque_Nm"] = Q / w;
-    j["power_W"] = Q / w * omega;
-    j["over_s"] = w;
-    return j;
+    return nlohmann::json{{"thrust_N", T / T_rev}, {"torque_Nm", Q / T_rev}, {"power_W", P / T_rev}, {"over_s", T_rev}};
   };
   auto loads_csv = [&](const aero::RotorLoads& L) {
     std::ostringstream l;
@@ -136,7 +144,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     aero::RotorState s;
     aero::RotorLoads L = aero::calc_rotor_loads(*rotor, s, in);
     record(0.0, L, 0, 0);
-    ts.push_back(0.0), Ts.push_back(L.thrust), Qs.push_back(L.torque);
+    keep(0.0, L);
     aero::RotorLoads good = L;
     for (long k = 1; k <= steps; ++k) {
       L = aero::step_rotor(*rotor, s, in, dt);
@@ -147,7 +155,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
                                    "last good step is in {}", k, t, dir.string()));
       }
       record(t, L, 0, 0);
-      ts.push_back(t), Ts.push_back(L.thrust), Qs.push_back(L.torque);
+      keep(t, L);
       good = L;
       progress(k, t, 0);
     }
@@ -175,30 +183,37 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     pose.hub_G = hub;
     pose.omega = omega;
     pose.collective = collective;
-    aero::RotorWakeState s = m.start(pose);
-    record(0.0, s.loads, 0, s.iterations);
-    ts.push_back(0.0), Ts.push_back(s.loads.thrust), Qs.push_back(s.loads.torque);
-    aero::RotorWakeState good = s;
+    // the last good step's loads, step and time (the state itself is large: particle arrays at
+    // capacity)
+    aero::RotorLoads good_loads;
+    long good_step = 0;
+    double good_t = 0.0;
+    auto stop = [&](const std::string& status, const std::string& what) {
+      write_all(good_loads, status, good_step, good_t);
+      return RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}", what, good_step,
+                                  good_t, dir.string()));
+    };
+    aero::RotorWakeState s;
     try {
+      s = m.start(pose);
+      record(0.0, s.loads, 0, s.iterations);
+      keep(0.0, s.loads);
+      good_loads = s.loads;
       for (long k = 1; k <= steps; ++k) {
         m.advance(s, pose);
         record(s.t, s.loads, s.particles.size(), s.iterations);
-        ts.push_back(s.t), Ts.push_back(s.loads.thrust), Qs.push_back(s.loads.torque);
-        good = s;
+        keep(s.t, s.loads);
+        good_loads = s.loads;
+        good_step = s.step;
+        good_t = s.t;
         progress(k, s.t, s.particles.size());
       }
     } catch (const aero::NonFiniteError& e) {
-      write_all(good.loads, "stopped: non-finite value", good.step, good.t);
-      throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}", e.what(),
-                                 good.step, good.t, dir.string()));
+      throw stop("stopped: non-finite value", e.what());
     } catch (const aero::CapacityError& e) {
-      write_all(good.loads, "stopped: particle capacity", good.step, good.t);
-      throw RunError(fmt::format("{} at step {}; the output of the last good step is in {}", e.what(), good.step + 1,
-                                 dir.string()));
-    } catch (const std::runtime_error& e) {  // a lifting-line step whose circulation does not converge
-      write_all(good.loads, "stopped: lifting-line solve", good.step, good.t);
-      throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}", e.what(),
-                                 good.step, good.t, dir.string()));
+      throw stop("stopped: particle capacity", e.what());
+    } catch (const std::runtime_error& e) {  // the lifting-line circulation did not converge
+      throw stop("stopped: solver failure", e.what());
     }
     write_all(s.loads, "completed", s.step, s.t);
     report_fast_check(m.evaluator(), st.quiet);

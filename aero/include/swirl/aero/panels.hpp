@@ -9,7 +9,8 @@
 // section's lower and upper points (a triangle at the leading and trailing edges), and with
 // root: free a root cap likewise. Every panel's vertices run right-handed about its outward
 // normal n (into the fluid); n = unit((v3 - v1) x (v4 - v2)), area |(v3 - v1) x (v4 - v2)| / 2,
-// collocation point the vertices' mean. With root: symmetry every panel has a mirror image in
+// collocation point the area-weighted centroid of the triangles (v1, v2, v3) and (v1, v3, v4),
+// diameter the largest distance between two vertices. With root: symmetry every panel has a mirror image in
 // y = 0 (vertices reflected and reversed, the same strengths).
 //
 // Formulation. Total velocity V = V_inf + u_ext + grad phi, where u_ext is the velocity that the
@@ -36,7 +37,7 @@
 //     of P along n, R_a, R_b the distances to the edge's ends; velocity
 //       u = sigma/(4 pi) (sum_edges m_e ln((R_a + R_b + l_e)/(R_a + R_b - l_e)) + n Omega),
 //     m_e the edge's outward in-plane normal.
-//   * Far field: a panel farther than far_field_ratio times its largest diagonal from P is a
+//   * Far field: a panel farther than far_field_ratio times its diameter from P is a
 //     point source sigma A and a point doublet mu A n at its collocation point (Katz & Plotkin
 //     §10.4); far_field_ratio = 0 keeps the exact forms everywhere.
 // Kutta condition: every strip sheds a wake doublet mu_w = mu_upper - mu_lower of its two
@@ -46,7 +47,8 @@
 //   V_t = w_t + grad_s mu,   w = V_inf + u_ext - v_body (the onset flow relative to the panel),
 // grad_s mu from the neighbouring panels: second-order three-point differences along the grid
 // directions k and j (two-point one-sided differences at the trailing edge, whose neighbours lie
-// across the wake, and at the tip; the mirror panel across y = 0 with root: symmetry), least
+// across the wake, at the tip and at a free root; the mirror panel across y = 0 with root:
+// symmetry), least
 // squares over the neighbours on the caps. Unsteady Bernoulli (Katz & Plotkin eq. 13.28, the
 // reference velocity being the panel's kinematic velocity V_inf - v_body):
 //   p - p_inf = rho (|V_inf - v_body|^2 / 2 - |V_t|^2 / 2 - d mu/dt),
@@ -72,11 +74,12 @@
 // steady solution, with a chord of panels 0.02 %. The free wake rows enter the Dirichlet condition through
 // their doublet potential; the particles (and the line left where the last row was converted)
 // through u_ext in the source strengths. Wake points see: the body's doublets as vortex rings
-// and its sources (closed forms with the distances smoothed by the wake core within 1.5 panel
-// diameters, the three-point Gauss rule on each triangle out to far_field_ratio diameters,
-// point sources beyond), the wake panels as vortex rings, and the particles, all with core sigma; the
+// and its sources (closed forms with the distances smoothed by the wake core within 0.3
+// far_field_ratio diameters, 1.5 at the default, the three-point Gauss rule on each triangle out
+// to far_field_ratio diameters, point sources beyond; far_field_ratio = 0: the closed forms
+// everywhere), the wake panels as vortex rings, and the particles, all with core sigma; the
 // stretching term uses the full velocity gradient (the sources' by central differences,
-// h = 1e-3 sigma, within 1.5 diameters, analytic beyond).
+// h = 1e-3 sigma, where the closed forms apply, analytic beyond).
 // Surface protection: a particle whose step crosses a surface panel is reflected across the
 // panel's plane (as in the lattice).
 #include "swirl/aero/induced.hpp"
