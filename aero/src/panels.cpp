@@ -433,7 +433,8 @@ UvlmState PanelModel::start(const FrameMotion& m, double t0) const {
   s.wake_nodes = p.te_end;
   s.wake_u_prev.assign(p.te_end.size(), Vec3::Zero());
   s.wake_has_prev.assign(p.te_end.size(), 0);
-  s.gamma = Eigen::VectorXd::Zero(mesh_.size());
+  // no strengths yet: solve() keeps no history, and the loads have no d mu/dt (impulsive start)
+  s.gamma_history = 0;
   if (mirror_compatible(m)) {
     solve(s, p, system_B());
   } else {
@@ -441,8 +442,6 @@ UvlmState PanelModel::start(const FrameMotion& m, double t0) const {
     build_system(p, sys);
     solve(s, p, sys);
   }
-  s.gamma_history = 0;
-  loads(s, p, std::vector<Vec3>(static_cast<std::size_t>(mesh_.size()), Vec3::Zero()));
   return s;
 }
 
