@@ -2,6 +2,7 @@
 # OpenMP only: it never includes Simbody, multibody/ or coupling/ headers.
 add_library(swirl_aero
   src/airfoil.cpp
+  src/external.cpp
   src/induced.cpp
   src/kernels.cpp
   src/lifting_line.cpp

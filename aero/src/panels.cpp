@@ -358,7 +358,7 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
       const std::size_t R = static_cast<std::size_t>(s.wake_rows) * static_cast<std::size_t>(ns + 1);
       rot.add(s.wake_nodes[R + j], s.wake_nodes[R + j + 1], s.gamma_converted[j]);
     }
-  const auto ue = induced(*eval_, rot, guard_, &s.particles, sym, p.g.centre);
+  const auto ue = induced(*eval_, rot, guard_, &s.particles, sym, p.g.centre, s.external.get());
   Eigen::VectorXd sigma(nb);
   for (int k = 0; k < nb; ++k) sigma[k] = (p.centre_vel[k] - opt_.freestream_G - ue[k]).dot(p.g.normal[k]);
   Eigen::VectorXd rhs = -(sys.S * sigma);
@@ -420,8 +420,9 @@ void PanelModel::loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& ue)
   s.loads = std::move(L);
 }
 
-UvlmState PanelModel::start(const FrameMotion& m, double t0) const {
+UvlmState PanelModel::start(const FrameMotion& m, double t0, std::shared_ptr<const ExternalField> external) const {
   UvlmState s;
+  s.external = std::move(external);
   s.t = t0;
   s.step = 0;
   s.particles = ParticleSet(opt_.particle_capacity);
@@ -524,7 +525,8 @@ void PanelModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const s
 // The wake and the particles from t_n to t_n+1 by the velocities at t_n.
 void PanelModel::convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& old) const {
   const double dt = opt_.dt;
-  const auto uw = induced_all(s, p, s.wake_nodes, nullptr);
+  auto uw = induced_all(s, p, s.wake_nodes, nullptr);
+  if (s.external) s.external->add_velocity(s.wake_nodes, uw);
   convect_nodes(s.wake_nodes, s.wake_u_prev, s.wake_has_prev, uw, opt_.freestream_G, dt, grid_.ns + 1, s.step + 1,
                 s.t + dt);
   ParticleSet& P = s.particles;
@@ -534,7 +536,8 @@ void PanelModel::convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& ol
   std::vector<Vec3> X(np);
   for (std::size_t i = 0; i < np; ++i) X[i] = Vec3(P.x[i], P.y[i], P.z[i]);
   std::vector<double> grad;
-  const auto ui = induced_all(s, p, X, &grad);
+  auto ui = induced_all(s, p, X, &grad);
+  if (s.external) s.external->add_rates(P, ui, grad);
   std::vector<Vec3> up(np), da(np);
   for (std::size_t i = 0; i < np; ++i) {
     up[i] = opt_.freestream_G + ui[i];

@@ -146,10 +146,12 @@ void add_wakes(Lines& L, int ns, const std::vector<BladeWake>& wakes) {
 
 }  // namespace
 
-RotorWakeState LiftingLineRotor::start(const RotorPose& pose, double az0, double t0) const {
+RotorWakeState LiftingLineRotor::start(const RotorPose& pose, double az0, double t0,
+                                       std::shared_ptr<const ExternalField> external) const {
   check_pose(pose, 0, t0);
   const int nb = rotor_->blades(), ns = rotor_->spec().radial_elements;
   RotorWakeState s;
+  s.external = std::move(external);
   s.t = t0;
   s.azimuth = az0;
   s.pose = pose;
@@ -169,7 +171,7 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
   // fixed part: wakes and particles at the control points
   Lines wl;
   add_wakes(wl, ns, s.wakes);
-  const auto u0 = induced(*eval_, wl, guard_, &s.particles, false, g.p);
+  const auto u0 = induced(*eval_, wl, guard_, &s.particles, opt_.mirror_y, g.p, s.external.get());
   // influence of each blade ring (unit circulation) at every control point
   std::vector<Vec3> A(np * np);
   for (std::size_t e = 0; e < np; ++e) {
@@ -177,7 +179,7 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
     unit[e] = 1.0;
     Lines one;
     add_blades(one, nb, ns, g.q, g.t, unit);
-    const auto u = induced(*eval_, one, guard_, nullptr, false, g.p);
+    const auto u = induced(*eval_, one, guard_, nullptr, opt_.mirror_y, g.p);
     for (std::size_t i = 0; i < np; ++i) A[i * np + e] = u[i];
   }
   std::vector<double> G = s.gamma, Gs(np);
@@ -306,7 +308,7 @@ void LiftingLineRotor::convect(RotorWakeState& s, const Geo& g) const {
     }
     pts.insert(pts.end(), bw.nodes.begin(), bw.nodes.end());
   }
-  const auto uw = induced(*eval_, all, sigma_, &s.particles, false, pts);
+  const auto uw = induced(*eval_, all, sigma_, &s.particles, opt_.mirror_y, pts, s.external.get());
   std::size_t off = 0;
   for (auto& bw : s.wakes) {
     std::vector<Vec3> u(uw.begin() + static_cast<long>(off), uw.begin() + static_cast<long>(off + bw.nodes.size()));
@@ -315,7 +317,7 @@ void LiftingLineRotor::convect(RotorWakeState& s, const Geo& g) const {
   }
   if (s.particles.size() == 0) return;
   std::vector<Vec3> up, da;
-  particle_rates(*eval_, &all, sigma_, s.particles, false, opt_.freestream_G, up, da);
+  particle_rates(*eval_, &all, sigma_, s.particles, opt_.mirror_y, opt_.freestream_G, up, da, s.external.get());
   update_particles(s.particles, up, da, dt, opt_.kinematic_viscosity);
   check_particles(s.particles, s.step + 1, s.t + dt);
 }
@@ -374,9 +376,21 @@ std::vector<Vec3> LiftingLineRotor::velocity_at(const RotorWakeState& s, const s
   Lines all;
   add_blades(all, g.nb, g.ns, g.q, g.t, s.gamma);
   add_wakes(all, g.ns, s.wakes);
-  auto u = induced(*eval_, all, sigma_, &s.particles, false, pts);
+  auto u = induced(*eval_, all, sigma_, &s.particles, opt_.mirror_y, pts);
   for (auto& v : u) v += opt_.freestream_G;
   return u;
+}
+
+std::shared_ptr<VortexField> LiftingLineRotor::vortex_field(const RotorWakeState& s) const {
+  const Geo g = geometry(s.pose, s.azimuth);
+  Lines all;
+  add_blades(all, g.nb, g.ns, g.q, g.t, s.gamma);
+  add_wakes(all, g.ns, s.wakes);
+  auto f = std::make_shared<VortexField>(eval_, sigma_, opt_.mirror_y);
+  for (std::size_t i = 0; i < all.g.size(); ++i)
+    f->add_segment(Vec3(all.ax[i], all.ay[i], all.az[i]), Vec3(all.bx[i], all.by[i], all.bz[i]), all.g[i]);
+  f->add_particles(s.particles);
+  return f;
 }
 
 RotorWakeRun march_rotor_wake(const LiftingLineRotor& model, const RotorPose& pose, int revolutions,

@@ -169,8 +169,9 @@ void UvlmModel::place(UvlmState& s, const std::vector<Vec3>& nodes, const std::v
   s.node_velocity = vel;
 }
 
-UvlmState UvlmModel::start(const FrameMotion& m, double t0) const {
+UvlmState UvlmModel::start(const FrameMotion& m, double t0, std::shared_ptr<const ExternalField> external) const {
   UvlmState s;
+  s.external = std::move(external);
   s.t = t0;
   s.step = 0;
   s.particles = ParticleSet(opt_.particle_capacity);
@@ -266,7 +267,7 @@ void UvlmModel::solve(UvlmState& s, const Kin& k, const Eigen::PartialPivLU<Eige
   if (s.wake_rows > 0)
     add_lattice(wake, s.wake_rows, ns, s.wake_nodes.data(), s.wake_gamma.data(),
                 s.gamma_converted.data(), grid_.symmetric);
-  const auto uw = induced(*eval_, wake, guard_, &s.particles, grid_.symmetric, k.colloc);
+  const auto uw = induced(*eval_, wake, guard_, &s.particles, grid_.symmetric, k.colloc, s.external.get());
   Eigen::VectorXd rhs(n);
   for (int p = 0; p < n; ++p) {
     const std::size_t q = static_cast<std::size_t>(p);
@@ -322,7 +323,7 @@ void UvlmModel::compute_loads(UvlmState& s, const Kin& k, double dt) const {
       for (int c = sym ? 1 : 0; c <= ns; ++c, ++q)
         vb[q] = 0.5 * (k.ring_vel[id(r, c)] + k.ring_vel[id(r + 1, c)]);
   }
-  const auto u = induced(*eval_, all, guard_, &s.particles, sym, mid);
+  const auto u = induced(*eval_, all, guard_, &s.particles, sym, mid, s.external.get());
   const int n = nc * ns;
   Loads L;
   L.panel_force.assign(static_cast<std::size_t>(n), Vec3::Zero());
@@ -391,7 +392,7 @@ void UvlmModel::convect_free(UvlmState& s, const Kin& k_old, std::vector<Vec3>& 
     s.wake_u_prev.assign(w, Vec3::Zero());
     s.wake_has_prev.assign(w, 0);
   }
-  const auto uw = induced(*eval_, all, sigma_, &s.particles, sym, s.wake_nodes);
+  const auto uw = induced(*eval_, all, sigma_, &s.particles, sym, s.wake_nodes, s.external.get());
   convect_nodes(s.wake_nodes, s.wake_u_prev, s.wake_has_prev, uw, opt_.freestream_G, dt, ns + 1,
                 s.step + 1, s.t + dt);
   // particles
@@ -400,7 +401,7 @@ void UvlmModel::convect_free(UvlmState& s, const Kin& k_old, std::vector<Vec3>& 
   old.clear();
   if (np == 0) return;
   std::vector<Vec3> up, da;
-  particle_rates(*eval_, &all, sigma_, P, sym, opt_.freestream_G, up, da);
+  particle_rates(*eval_, &all, sigma_, P, sym, opt_.freestream_G, up, da, s.external.get());
   old.resize(np);
   for (std::size_t i = 0; i < np; ++i) old[i] = Vec3(P.x[i], P.y[i], P.z[i]);
   update_particles(P, up, da, dt, opt_.kinematic_viscosity);

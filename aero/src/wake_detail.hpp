@@ -5,6 +5,7 @@
 // second-order Adams-Bashforth update with core spreading, the non-finite check, the wake nodes'
 // convection and the conversion of a sheet's oldest panel row into particles.
 // The schemes are stated in uvlm.hpp.
+#include "swirl/aero/external.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
 #include "swirl/aero/uvlm.hpp"
@@ -79,9 +80,11 @@ inline ParticleSpan particle_span(const ParticleSet& p) {
   return ParticleSpan{s(p.x), s(p.y), s(p.z), s(p.ax), s(p.ay), s(p.az), s(p.sigma)};
 }
 
-// Induced velocity (no free stream) at points from lines (core eps) and particles.
+// Induced velocity (no free stream) at points from lines (core eps) and particles, and from an
+// external field (external.hpp) when ext is not null.
 inline std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, double eps,
-                          const ParticleSet* p, bool mirror, const std::vector<Vec3>& pts) {
+                          const ParticleSet* p, bool mirror, const std::vector<Vec3>& pts,
+                          const ExternalField* ext = nullptr) {
   SoA t(pts);
   SourceSpan S;
   S.segments = L.span(eps);
@@ -90,13 +93,16 @@ inline std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, doub
   ev.evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, {}});
   std::vector<Vec3> out(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) out[i] = t.vel(i);
+  if (ext) ext->add_velocity(pts, out);
   return out;
 }
 
 // Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme,
-// from the analytic velocity gradient of every source (particles and lattice lines).
+// from the analytic velocity gradient of every source (particles and lattice lines), plus an
+// external field's velocity and gradient when ext is not null.
 inline void particle_rates(const InducedVelocity& ev, const Lines* L, double eps, const ParticleSet& p,
-                    bool mirror, const Vec3& vinf, std::vector<Vec3>& u, std::vector<Vec3>& da) {
+                    bool mirror, const Vec3& vinf, std::vector<Vec3>& u, std::vector<Vec3>& da,
+                    const ExternalField* ext = nullptr) {
   const std::size_t n = p.size();
   u.assign(n, Vec3::Zero());
   da.assign(n, Vec3::Zero());
@@ -108,8 +114,10 @@ inline void particle_rates(const InducedVelocity& ev, const Lines* L, double eps
   S.mirror_y = mirror;
   ev.evaluate(S, TargetSpan{std::span<const double>(p.x.data(), n), std::span<const double>(p.y.data(), n),
                             std::span<const double>(p.z.data(), n), U, V, W, grad});
+  for (std::size_t i = 0; i < n; ++i) u[i] = Vec3(U[i], V[i], W[i]);
+  if (ext) ext->add_rates(p, u, grad);
   for (std::size_t i = 0; i < n; ++i) {
-    u[i] = vinf + Vec3(U[i], V[i], W[i]);
+    u[i] += vinf;
     const double* G = &grad[9 * i];
     const Vec3 a(p.ax[i], p.ay[i], p.az[i]);
     // transpose scheme: (d alpha/dt)_i = sum_j (du_j/dx_i) alpha_j

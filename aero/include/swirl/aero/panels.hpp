@@ -180,7 +180,8 @@ public:
   /// V_inf.
   PanelSolution solve_steady() const;
 
-  UvlmState start(const FrameMotion& m, double t0 = 0.0) const;
+  UvlmState start(const FrameMotion& m, double t0 = 0.0,
+                  std::shared_ptr<const ExternalField> external = nullptr) const;
   void advance(UvlmState& s, const FrameMotion& m_next) const;
   /// Node positions and velocities (G) set from outside: the influence matrices are rebuilt.
   void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G) const;
@@ -190,7 +191,8 @@ public:
 
   /// Per strip (root to tip; the caps' loads go to their strip), frame G.
   std::vector<StripLoad> strip_loads(const Loads& l) const;
-  /// Total velocity at points in G (V_inf and everything induced, smoothed by the wake core).
+  /// Total velocity at points in G (V_inf and everything induced, smoothed by the wake core),
+  /// without the state's external field.
   std::vector<Vec3> velocity_at(const UvlmState& s, const std::vector<Vec3>& points_G) const;
 
   struct Pose;  // the geometry of one instant (internal)

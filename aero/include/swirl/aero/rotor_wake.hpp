@@ -60,6 +60,7 @@
 // naming what, the step and where; Newton failure throws std::runtime_error.
 //
 // The model is immutable; a RotorWakeState copy is a checkpoint.
+#include "swirl/aero/external.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
 #include "swirl/aero/rotor.hpp"
@@ -82,6 +83,9 @@ struct RotorWakeOptions {
   double box_length = 0.0;              ///< m from the hub centre; 0: 20 R
   double spinner_length = 0.0;          ///< m, the hub body ahead of the rotor plane; 0: R
   std::size_t particle_capacity = 200000;
+  /// the rotor's mirror image in y = 0 (turning the other way) is in the flow too: a propeller on
+  /// a half wing with root: symmetry
+  bool mirror_y = false;
   double tolerance = 1e-9;
   int max_iterations = 50;
 };
@@ -117,6 +121,9 @@ struct RotorWakeState {
   RotorLoads loads;                 ///< blades: one entry per blade (actual azimuth)
   int iterations = 0;               ///< fixed-point iterations of the last solve
   long particles_created = 0, particles_deleted = 0;
+  /// Other components' vorticity (external.hpp), frozen over a step and set by the caller: added
+  /// at the control points, wake nodes and particles; null: none.
+  std::shared_ptr<const ExternalField> external;
 };
 
 class LiftingLineRotor {
@@ -133,12 +140,19 @@ public:
   const InducedVelocity& evaluator() const { return *eval_; }
 
   /// Impulsive start at t0 (no wake), blade 0 at azimuth theta_0.
-  RotorWakeState start(const RotorPose& pose, double azimuth0 = 0.0, double t0 = 0.0) const;
+  /// (in the external field, when given, which the state keeps)
+  RotorWakeState start(const RotorPose& pose, double azimuth0 = 0.0, double t0 = 0.0,
+                       std::shared_ptr<const ExternalField> external = nullptr) const;
   /// One step of dt to the pose at t + dt; the azimuth advances by s (Omega_n + Omega_n+1)/2 dt.
   void advance(RotorWakeState& s, const RotorPose& next) const;
 
-  /// Total velocity (free stream and everything induced) at points in G, as the wake sees it.
+  /// Total velocity (free stream and everything induced) at points in G, as the wake sees it;
+  /// without the state's external field.
   std::vector<Vec3> velocity_at(const RotorWakeState& s, const std::vector<Vec3>& points_G) const;
+  /// The rotor's vorticity as another component sees it: every blade's rings, the blade wakes'
+  /// panel rows and the rotor's particles, the lines smoothed by the wake core (as velocity_at),
+  /// with the mirror image when options().mirror_y.
+  std::shared_ptr<VortexField> vortex_field(const RotorWakeState& s) const;
 
 private:
   struct Geo;

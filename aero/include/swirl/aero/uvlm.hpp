@@ -47,6 +47,7 @@
 //   F_ij = rho (dGamma_ij/dt) A_ij n_ij                      at the panel centroid,
 // dGamma/dt by second-order backward differences (first order on the first step, zero at the
 // impulsive start). Side-line forces are shared half and half between the two adjacent panels.
+#include "swirl/aero/external.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
 #include "swirl/aero/wing.hpp"
@@ -122,6 +123,9 @@ struct UvlmState {
   ParticleSet particles;
   Loads loads;
   long particles_created = 0, particles_deleted = 0, particles_reflected = 0;
+  /// Other components' vorticity (external.hpp), frozen over a step and set by the caller: added
+  /// at the collocation points, load points, wake nodes and particles; null: none.
+  std::shared_ptr<const ExternalField> external;
 };
 
 /// The wake and particles advanced from t_n to t_n+1 by the velocities at t_n: the costly part
@@ -163,8 +167,10 @@ public:
   double reference_area() const { return area_; }  ///< planform area of the modelled half, m^2
   double reference_chord() const { return cref_; }
 
-  /// Impulsive start at time t0 in pose m: no wake yet, circulation solved.
-  UvlmState start(const FrameMotion& m, double t0 = 0.0) const;
+  /// Impulsive start at time t0 in pose m: no wake yet, circulation solved (in the external
+  /// field, when given, which the state keeps).
+  UvlmState start(const FrameMotion& m, double t0 = 0.0,
+                  std::shared_ptr<const ExternalField> external = nullptr) const;
   /// One step of dt to the pose m_next (rigid motion of the model's grid).
   void advance(UvlmState& s, const FrameMotion& m_next) const;
   /// One step of dt with node positions and velocities (G) set from outside (a deforming or
@@ -184,7 +190,7 @@ public:
   std::vector<StripLoad> strip_loads(const Loads& l) const;
 
   /// Total velocity (V_inf + induced by lattice, wake and particles) at points in G, as seen by
-  /// the wake (smoothed lattice lines).
+  /// the wake (smoothed lattice lines); without the state's external field.
   std::vector<Vec3> velocity_at(const UvlmState& s, const std::vector<Vec3>& points_G) const;
 
 private:

@@ -1,0 +1,177 @@
+// External fields (external.hpp): how one aerodynamic model sees another's vorticity in the fully
+// coupled interaction. A uniform external velocity is the same flow as the same change of the
+// free stream (vortex lattice, surface panels, lifting-line rotor), and the vortex field's
+// analytic gradient equals the central differences of its velocity.
+#include "swirl/aero/external.hpp"
+#include "swirl/aero/panels.hpp"
+#include "swirl/aero/rotor_wake.hpp"
+#include "swirl/aero/uvlm.hpp"
+#include "swirl/aero/wing.hpp"
+#include "seed_propeller.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+using namespace swirl::aero;
+
+namespace {
+constexpr double pi = std::numbers::pi;
+
+WingSpec wing(bool thick) {
+  WingSpec w;
+  w.semi_span = 4.0;
+  w.chord = 1.0;
+  w.symmetric = true;
+  w.airfoil = Airfoil::parse(thick ? "NACA0012" : "flat");
+  w.chordwise = thick ? 6 : 4;
+  w.spanwise = 6;
+  w.chord_spacing = Spacing::cosine;
+  w.span_spacing = Spacing::cosine;
+  return w;
+}
+
+std::shared_ptr<const ExternalField> uniform(const Vec3& dv) {
+  return std::make_shared<FunctionField>(
+      [dv](const std::vector<Vec3>& p) { return std::vector<Vec3>(p.size(), dv); }, 1e-3);
+}
+
+double max_particle_distance(const ParticleSet& a, const ParticleSet& b) {
+  double d = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i)
+    d = std::max(d, std::hypot(a.x[i] - b.x[i], a.y[i] - b.y[i], a.z[i] - b.z[i]));
+  return d;
+}
+}  // namespace
+
+TEST_CASE("external field: a uniform external velocity equals the same change of the free stream", "[regression]") {
+  // V_inf = (10, 0, 0) with an external (10 cos a - 10, 0, 10 sin a) against V_inf = 10 (cos a, 0,
+  // sin a): the same speed, so nothing that scales with |V_inf| (cores, the panels' Kutta panel,
+  // Bernoulli's reference) differs; the box is beyond the particles.
+  const double a = 4.0 * pi / 180.0, U = 10.0;
+  const Vec3 v0(U, 0.0, 0.0), v1 = U * Vec3(std::cos(a), 0.0, std::sin(a));
+  const auto ext = uniform(v1 - v0);
+  SECTION("vortex lattice") {
+    UvlmOptions o;
+    o.dt = 0.02;
+    o.core_radius = 0.2;
+    o.box_length = 1e3;
+    o.particle_capacity = 20000;
+    o.freestream_G = v0;
+    const SurfaceGrid g = build_surface(wing(false));
+    const UvlmModel m0(g, o);
+    o.freestream_G = v1;
+    const UvlmModel m1(g, o);
+    UvlmState s0 = m0.start(FrameMotion{}, 0.0, ext), s1 = m1.start(FrameMotion{});
+    for (int k = 0; k < 12; ++k) {
+      m0.advance(s0, FrameMotion{});
+      m1.advance(s1, FrameMotion{});
+    }
+    const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
+    const double dx = max_particle_distance(s0.particles, s1.particles);
+    std::printf("lattice, external uniform velocity against the free stream (%zu particles): force %.2e relative, "
+                "particles %.2e m (limit 1e-10)\n", s1.particles.size(), dF, dx);
+    REQUIRE(s1.particles.size() > 0);
+    REQUIRE(s0.particles.size() == s1.particles.size());
+    CHECK(dF <= 1e-10);
+    CHECK(dx <= 1e-10);
+  }
+  SECTION("surface panels") {
+    PanelOptions o;
+    o.dt = 0.02;
+    o.core_radius = 0.2;
+    o.box_length = 1e3;
+    o.near_wake_length = 0.3;
+    o.particle_capacity = 20000;
+    o.freestream_G = v0;
+    const SurfaceGrid g = build_thick_surface(wing(true));
+    const PanelModel m0(g, o);
+    o.freestream_G = v1;
+    const PanelModel m1(g, o);
+    UvlmState s0 = m0.start(FrameMotion{}, 0.0, ext), s1 = m1.start(FrameMotion{});
+    for (int k = 0; k < 12; ++k) {
+      m0.advance(s0, FrameMotion{});
+      m1.advance(s1, FrameMotion{});
+    }
+    const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
+    const double dx = max_particle_distance(s0.particles, s1.particles);
+    std::printf("panels, external uniform velocity against the free stream (%zu particles): force %.2e relative, "
+                "particles %.2e m\n", s1.particles.size(), dF, dx);
+    REQUIRE(s1.particles.size() > 0);
+    REQUIRE(s0.particles.size() == s1.particles.size());
+    CHECK(dF <= 1e-10);
+    CHECK(dx <= 1e-10);
+  }
+  SECTION("lifting-line rotor") {
+    auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
+    const auto rotor = std::make_shared<const Rotor>(seed_propeller_spec(RotationSense::counterclockwise, 8), polar);
+    const double omega = 2500.0 * 2 * pi / 60;
+    RotorWakeOptions o;
+    o.dt = 2 * pi / (omega * 24);
+    o.nominal_omega = omega;
+    o.freestream_G = v0 * 6.0;
+    const LiftingLineRotor m0(rotor, o);
+    o.freestream_G = v1 * 6.0;
+    const LiftingLineRotor m1(rotor, o);
+    RotorPose pose;
+    pose.omega = omega;
+    pose.collective = 30.0 * pi / 180.0;
+    RotorWakeState s0 = m0.start(pose, 0.0, 0.0, uniform(6.0 * (v1 - v0))), s1 = m1.start(pose);
+    for (int k = 0; k < 30; ++k) {
+      m0.advance(s0, pose);
+      m1.advance(s1, pose);
+    }
+    const double dT = std::fabs(s0.loads.thrust - s1.loads.thrust) / std::fabs(s1.loads.thrust);
+    const double dFz = std::fabs(s0.loads.force_G.z() - s1.loads.force_G.z()) / std::fabs(s1.loads.thrust);
+    const double dx = max_particle_distance(s0.particles, s1.particles);
+    std::printf("rotor, external uniform velocity against the free stream (%zu particles): thrust %.2e, in-plane "
+                "force %.2e relative, particles %.2e m (thrust %.1f N, F_z %.2f N)\n", s1.particles.size(), dT, dFz,
+                dx, s1.loads.thrust, s1.loads.force_G.z());
+    REQUIRE(s1.particles.size() > 0);
+    REQUIRE(s0.particles.size() == s1.particles.size());
+    CHECK(dT <= 1e-10);
+    CHECK(dFz <= 1e-10);
+    CHECK(dx <= 1e-10);
+  }
+}
+
+TEST_CASE("vortex field: the analytic velocity gradient equals central differences of its velocity", "[unit]") {
+  auto vf = std::make_shared<VortexField>(std::make_shared<DirectEvaluator>(), 0.1, true);
+  vf->add_segment(Vec3(0.0, 0.5, 0.0), Vec3(0.0, 1.5, 0.1), 2.0);
+  vf->add_segment(Vec3(0.0, 1.5, 0.1), Vec3(1.0, 1.6, 0.1), -1.0);
+  ParticleSet src(4);
+  src.add(0.5, 0.8, -0.2, 0.01, -0.02, 0.03, 0.15);
+  src.add(-0.3, 1.2, 0.4, -0.02, 0.01, 0.01, 0.2);
+  vf->add_particles(src);
+  const VortexField& f = *vf;
+  const FunctionField fd(
+      [&f](const std::vector<Vec3>& p) {
+        std::vector<Vec3> u(p.size(), Vec3::Zero());
+        f.add_velocity(p, u);
+        return u;
+      },
+      1e-5);
+  ParticleSet tgt(3);
+  tgt.add(0.2, 1.0, 0.3, 0, 0, 0, 0.1);
+  tgt.add(0.7, 1.9, -0.1, 0, 0, 0, 0.1);
+  tgt.add(-0.5, -1.0, 0.2, 0, 0, 0, 0.1);  // near the mirror images
+  std::vector<Vec3> ua(3, Vec3::Zero()), ub(3, Vec3::Zero());
+  std::vector<double> ga(27, 0.0), gb(27, 0.0);
+  f.add_rates(tgt, ua, ga);
+  fd.add_rates(tgt, ub, gb);
+  double du = 0.0, dg = 0.0, gmax = 0.0;
+  for (int i = 0; i < 3; ++i) du = std::max(du, (ua[i] - ub[i]).norm());
+  for (int k = 0; k < 27; ++k) {
+    dg = std::max(dg, std::fabs(ga[k] - gb[k]));
+    gmax = std::max(gmax, std::fabs(ga[k]));
+  }
+  std::printf("vortex field: velocity %.2e m/s, gradient %.2e of its largest entry %.3g 1/s (limit 1e-6)\n", du,
+              dg / gmax, gmax);
+  CHECK(du <= 1e-15);
+  CHECK(dg <= 1e-6 * gmax);
+  CHECK(f.segments() == 2);
+  CHECK(f.particles() == 2);
+}
