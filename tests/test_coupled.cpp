@@ -195,11 +195,61 @@ TEST_CASE("hybrid: the coupled run trims and flies the propeller by blade elemen
   CHECK(run_col == Approx(trim_col).epsilon(1e-9));
   CHECK(std::fabs(q0) < 0.05);
   CHECK(pylon > 0.0);
-  const Output fc = run_swirl("run " + seed + " --set interaction=fully_coupled --set wing.aero_mesh.model=vortex_lattice -q --out " +
-                                  quote((work / "fc").string()), work);
-  CHECK(fc.code == 2);
-  CHECK(fc.err.find("fully_coupled") != std::string::npos);
-  CHECK(!fs::exists(work / "fc" / "history.csv"));
+}
+
+TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its swirl lifts the wing on the side "
+          "of the upgoing blade", "[regression]") {
+  // The seed system thrusting 750 N at 130 m/s, alpha 0, on a coarse lattice: hybrid (no
+  // interaction) against fully coupled (lifting lines in the wing's wake). The counterclockwise
+  // propeller (seen from the front) moves its blades up inboard of the hub, and a thrusting
+  // propeller's slipstream turns with its blades: upwash inboard, downwash outboard.
+  const fs::path work = scratch("fully_coupled");
+  const std::string seed = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_propeller.yaml");
+  const int steps = 40;
+  const std::string sets = " --set wing.aero_mesh.model=vortex_lattice --set wing.aero_mesh.spanwise=12"
+                           " --set wing.aero_mesh.chordwise=4 --set trim.condition=thrusting --set trim.thrust=750"
+                           " --set time.steps=" + std::to_string(steps) + " -q";
+  const Output h = run_swirl("run " + seed + sets + " --set interaction=hybrid --out " + quote((work / "h").string()), work);
+  INFO(h.err);
+  REQUIRE(h.code == 0);
+  const Output f = run_swirl("run " + seed + sets + " --set interaction=fully_coupled --out " + quote((work / "f").string()), work);
+  INFO(f.err);
+  REQUIRE(f.code == 0);
+  // one wake: the wing's own particles (as in the hybrid run) and, from the second step on (one
+  // panel row), blades x (strips + 2) particles per step from the propeller
+  std::vector<std::string> nh, nf;
+  const auto rh = read_rows(work / "h" / "history.csv", nh), rf = read_rows(work / "f" / "history.csv", nf);
+  REQUIRE(rh.size() == rf.size());
+  const double ph = rh.back()[col(nh, "particles")], pf = rf.back()[col(nf, "particles")];
+  const double shed = 4.0 * (16 + 2) * (steps - 1);
+  std::printf("fully coupled: %.0f particles, hybrid %.0f, the propeller's shed particles %.0f\n", pf, ph, shed);
+  CHECK(pf - ph == shed);
+  std::ifstream fj(work / "f" / "run.json");
+  const auto j = nlohmann::json::parse(fj);
+  CHECK(j["propellers"][0]["model"].get<std::string>().find("lifting lines") != std::string::npos);
+  // the lift per span of the strips on either side of the hub (y = 2.28 m), fully coupled minus
+  // hybrid, against the 2D strip-theory bound 2 pi (v_theta / V) q c with the mean swirl
+  // v_theta = Q / (mdot r) behind the disc (torque Q of the run, mdot = rho pi R^2 V, r = 0.6 R):
+  // a finite wing answers an angle change over a slipstream 2R wide with less lift than 2D strips
+  std::vector<std::string> lh, lf;
+  const auto sh = read_rows(work / "h" / "loads.csv", lh), sf = read_rows(work / "f" / "loads.csv", lf);
+  REQUIRE(sh.size() == sf.size());
+  const double y_hub = 0.5 * 4.56, R = 0.9, V = 130.0, rho = 1.225;
+  double in = 0, out = 0;
+  for (std::size_t k = 0; k < sh.size(); ++k) {
+    const double y = sh[k][0], d = sf[k][col(lf, "lift_per_span_N_per_m")] - sh[k][col(lh, "lift_per_span_N_per_m")];
+    if (y < y_hub && y > y_hub - 0.8 * R) in = std::max(in, d);
+    if (y > y_hub && y < y_hub + 0.8 * R) out = std::min(out, d);
+  }
+  const double Q = rf.back()[col(nf, "torque_Nm")];
+  const double v_theta = Q / (rho * std::acos(-1.0) * R * R * V * 0.6 * R);
+  const double bound = 2.0 * std::acos(-1.0) * v_theta / V * 0.5 * rho * V * V * 1.0;
+  std::printf("swirl on the wing: lift per span %+.1f N/m inboard of the hub, %+.1f N/m outboard; 2D strip bound "
+              "%.1f N/m (swirl %.2f m/s from Q = %.1f N m)\n", in, out, bound, v_theta, Q);
+  CHECK(in > 0.1 * bound);
+  CHECK(in < bound);
+  CHECK(-out > 0.1 * bound);
+  CHECK(-out < bound);
 }
 
 TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, flutter.json", "[regression]") {

@@ -317,6 +317,7 @@ int run(int argc, char** argv) {
     const auto c = sweep_a.load();
     swirl::coupling::SweepSettings ss;
     ss.jobs = jobs;
+    ss.threads = sweep_a.threads;
     ss.case_file = sweep_a.file;
     ss.sets = sweep_a.sets;
     if (!sweep_a.out.empty()) ss.sets.push_back("output.dir=" + sweep_a.out);

@@ -11,6 +11,8 @@
 #include "swirl/coupling/trim_command.hpp"
 #include "swirl/multibody/structure.hpp"
 
+#include "swirl/aero/rotor_wake.hpp"
+
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -31,14 +33,12 @@ namespace swirl::coupling {
 
 std::string coupled_run_missing(const caseio::Case& c) {
   if (!c.has("wing.structure")) return "";
-  if (c.text("interaction") == "fully_coupled")
-    return "interaction: fully_coupled (lifting-line propellers in the shared particle wake come later; "
-           "interaction: hybrid runs the propellers by blade elements with Pitt-Peters inflow)";
   if (c.text("interaction") == "none" && c.text("trim.condition") != "none")
-    return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid)";
+    return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid "
+           "or fully_coupled)";
   for (std::size_t i = 0; i < c.count("propellers"); ++i)
-    if (c.text("interaction") == "hybrid" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
-      return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: hybrid", i);
+    if (c.text("interaction") != "none" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
+      return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: {}", i, c.text("interaction"));
   if (c.text("wing.aero_mesh.model") == "lifting_line")
     return "wing.aero_mesh.model: lifting_line (lifting-line wings come later; vortex_lattice and panel run)";
   return "";
@@ -102,6 +102,20 @@ int panel_count(const aero::PanelModel& m) { return m.mesh().size(); }
 const char* model_name(const aero::UvlmModel&) { return "vortex lattice"; }
 const char* model_name(const aero::PanelModel&) { return "surface panels"; }
 
+// Appends every particle of `from` to `to`, with its Adams-Bashforth history.
+void append_particles(aero::ParticleSet& to, const aero::ParticleSet& from) {
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const std::size_t k = to.add(from.x[i], from.y[i], from.z[i], from.ax[i], from.ay[i], from.az[i], from.sigma[i]);
+    to.ux[k] = from.ux[i];
+    to.uy[k] = from.uy[i];
+    to.uz[k] = from.uz[i];
+    to.dax[k] = from.dax[i];
+    to.day[k] = from.day[i];
+    to.daz[k] = from.daz[i];
+    to.has_prev[k] = from.has_prev[i];
+  }
+}
+
 template <class Model>
 int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::chrono::steady_clock::time_point wall0,
                      const aero::SurfaceGrid& grid, const aero::UvlmOptions& o, const Model& aero_model) {
@@ -116,18 +130,36 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   const int ne = static_cast<int>(c.integer("wing.structure.elements"));
   std::vector<int> node_marker;
   for (int k = 0; k <= ne; ++k) node_marker.push_back(structure_model->marker("node" + std::to_string(k)));
-  // hybrid: a blade-element rotor with Pitt-Peters inflow at every hub, driven by the hub's motion
+  // hybrid: a blade-element rotor with Pitt-Peters inflow at every hub, driven by the hub's motion;
+  // fully_coupled: a lifting-line rotor at every hub, whose particles join the wing's wake
   const bool hybrid = c.text("interaction") == "hybrid";
+  const bool lines = c.text("interaction") == "fully_coupled";
   std::vector<aero::Rotor> rotors;
   std::vector<aero::RotorState> rotor_state;
   std::vector<double> collective, rotor_omega;
-  if (hybrid)
+  std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
+  if (hybrid || lines)
     for (std::size_t i = 0; i < c.count("propellers"); ++i) {
       rotors.push_back(rotor_from_case(c, i));
       rotor_state.emplace_back();
       collective.push_back(trimmed_collective(c, i, rotors.back(), rotor_state.back()));
       rotor_omega.push_back(c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0);
       node_marker.push_back(structure_model->marker("hub" + std::to_string(i)));
+      if (lines) {
+        aero::RotorWakeOptions ro;
+        ro.freestream_G = o.freestream_G;
+        ro.density = o.density;
+        ro.dt = c.real("time.dt");
+        ro.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+        if (c.has("wake.core_radius")) ro.core_radius = c.real("wake.core_radius");
+        ro.nominal_omega = rotor_omega.back();
+        ro.kinematic_viscosity = o.kinematic_viscosity;
+        ro.mirror_y = grid.symmetric;
+        // the rotor keeps only the particles of one step: they join the wing's wake
+        ro.particle_capacity = static_cast<std::size_t>(rotors.back().blades() * (rotors.back().spec().radial_elements + 2) + 16);
+        ll.push_back(std::make_shared<const aero::LiftingLineRotor>(std::make_shared<const aero::Rotor>(rotors.back()),
+                                                                    ro, induced_evaluator(c)));
+      }
     }
   const std::size_t nb = static_cast<std::size_t>(ne + 1);  // beam nodes; hubs follow in the frames
   auto frames = [&]() {
@@ -237,6 +269,49 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       L.M_G += 0.5 * (a[i].moment_G + b[i].moment_G);
     }
   };
+  // fully_coupled: the hub pose of propeller i in frame h; the wing's vorticity as the propellers
+  // see it (from a frozen copy of a wing state); the propellers' as the wing sees it
+  auto rotor_pose = [&](std::size_t i, const NodeFrame& h) {
+    aero::RotorPose p;
+    p.hub_G = h.p;
+    p.R_GH = h.R;
+    p.hub_velocity_G = h.v;
+    p.pylon_angular_velocity_G = h.w;
+    p.omega = rotor_omega[i];
+    p.collective = collective[i];
+    return p;
+  };
+  auto wing_field = [&](const aero::UvlmState& s) -> std::shared_ptr<const aero::ExternalField> {
+    auto frozen = std::make_shared<const aero::UvlmState>(s);
+    return std::make_shared<aero::FunctionField>(
+        [&aero_model, frozen, V_inf](const std::vector<Vec3>& pts) {
+          auto u = aero_model.velocity_at(*frozen, pts);
+          for (auto& v : u) v -= V_inf;
+          return u;
+        },
+        1e-3 * aero_model.core_radius());
+  };
+  auto rotors_field = [&](const std::vector<aero::RotorWakeState>& s, std::size_t skip) {
+    auto f = std::make_shared<aero::FieldSum>();
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (j != skip) f->add(ll[j]->vortex_field(s[j]));
+    return f;
+  };
+  // one step of every lifting-line rotor from the checkpoints to hub frames f (beam nodes first),
+  // each in the wing's field and the other rotors' at t_n
+  auto lines_step = [&](const std::vector<aero::RotorWakeState>& chk, const std::vector<NodeFrame>& f,
+                        const std::shared_ptr<const aero::ExternalField>& wing_n,
+                        std::vector<aero::RotorWakeState>& out, std::vector<aero::RotorLoads>& loads) {
+    out = chk;
+    loads.resize(ll.size());
+    for (std::size_t i = 0; i < ll.size(); ++i) {
+      auto field = rotors_field(chk, i);
+      field->add(wing_n);
+      out[i].external = field;
+      ll[i]->advance(out[i], rotor_pose(i, f[nb + i]));
+      loads[i] = out[i].loads;
+    }
+  };
   auto average = [](const std::vector<multibody::MarkerLoad>& a, const std::vector<multibody::MarkerLoad>& b) {
     std::vector<multibody::MarkerLoad> m(a.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -311,7 +386,9 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     if (!rotors.empty()) {
       info.extra["propellers"] = nlohmann::json::array();
       for (std::size_t i = 0; i < rotors.size(); ++i)
-        info.extra["propellers"].push_back({{"model", "blade elements with Pitt-Peters 3-state inflow (hybrid)"},
+        info.extra["propellers"].push_back({{"model", lines ? "lifting lines in the wing's particle wake (fully coupled); "
+                                                              "collective from the blade-element trim of the isolated propeller"
+                                                            : "blade elements with Pitt-Peters 3-state inflow (hybrid)"},
                                             {"collective_deg", collective[i] * 180.0 / std::numbers::pi},
                                             {"trim", c.text("trim.condition")}});
     }
@@ -324,13 +401,23 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   aero::UvlmState aero_state = aero_model.start(aero::FrameMotion{}, 0.0);
   std::vector<NodeFrame> f_now = rest, f_prev = rest;
   std::vector<multibody::MarkerLoad> loads_now = node_loads(aero_state, f_now, 0.0);
-  for (std::size_t i = 0; i < rotors.size(); ++i) {
-    aero::RotorInputs in;
-    in.freestream_G = V_inf;
-    in.omega = rotor_omega[i];
-    in.density = o.density;
-    in.collective = collective[i];
-    rotor_now[i] = aero::calc_rotor_loads(rotors[i], rotor_state[i], in);
+  std::vector<aero::RotorWakeState> ll_state;
+  if (lines) {
+    // the propellers start in the wing's field, then the wing once more in theirs
+    const auto wf = wing_field(aero_state);
+    for (std::size_t i = 0; i < ll.size(); ++i) ll_state.push_back(ll[i]->start(rotor_pose(i, rest[nb + i]), 0.0, 0.0, wf));
+    aero_state = aero_model.start(aero::FrameMotion{}, 0.0, rotors_field(ll_state, ll.size()));
+    loads_now = node_loads(aero_state, f_now, 0.0);
+    for (std::size_t i = 0; i < ll.size(); ++i) rotor_now[i] = ll_state[i].loads;
+  } else {
+    for (std::size_t i = 0; i < rotors.size(); ++i) {
+      aero::RotorInputs in;
+      in.freestream_G = V_inf;
+      in.omega = rotor_omega[i];
+      in.density = o.density;
+      in.collective = collective[i];
+      rotor_now[i] = aero::calc_rotor_loads(rotors[i], rotor_state[i], in);
+    }
   }
   record(0.0, f_now, aero_state, 0, 0.0);
   const long vtk_every = c.integer("output.vtk_every");
@@ -339,7 +426,12 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   auto last_print = clock::now();
   for (long n = 0; n < steps; ++n) {
     const double t1 = static_cast<double>(n + 1) * dt;
+    // fully_coupled: the wing's wake moves in the propellers' field at t_n
+    if (lines) aero_state.external = rotors_field(ll_state, ll.size());
     const aero::UvlmState aero_chk = aero_state;
+    std::shared_ptr<const aero::ExternalField> wing_n;
+    std::vector<aero::RotorWakeState> ll_trial;
+    if (lines) wing_n = wing_field(aero_chk);
     const multibody::StructureState struct_chk = structure.checkpoint();
     const std::vector<aero::RotorState> rotor_chk = rotor_state;
     std::vector<aero::RotorState> rotor_trial;
@@ -369,8 +461,19 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       transfer.motion(f_guess, xa, va);
       xa.resize(n_aero);
       va.resize(n_aero);
-      aero_state = aero_chk;
       auto ta = clock::now();
+      if (lines) {
+        // the propellers first (in the wing's field at t_n), then the wing in theirs at t_n+1
+        try {
+          lines_step(ll_state, f_guess, wing_n, ll_trial, rotor_new);
+        } catch (const std::runtime_error& e) {
+          write_all(aero_chk, "stopped: propeller lifting lines failed", n);
+          throw RunError(fmt::format("propeller lifting lines: {} (coupled step {}, t = {} s, coupling iteration {}); "
+                                     "the output of the last good step is in {}", e.what(), n + 1, t1, it, dir.string()));
+        }
+      }
+      aero_state = aero_chk;
+      if (lines) aero_state.external = rotors_field(ll_trial, ll.size());
       try {
         aero_model.advance(aero_state, xa, va, *wake);
       } catch (const aero::NonFiniteError& e) {
@@ -383,7 +486,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       }
       t_aero += since(ta);
       loads_new = node_loads(aero_state, f_guess, t1);
-      try {
+      if (hybrid) try {
         rotor_step(rotor_chk, f_guess, rotor_trial, rotor_new);
       } catch (const aero::NonFiniteError& e) {
         write_all(aero_chk, "stopped: non-finite propeller loads", n);
@@ -424,6 +527,21 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     loads_now = loads_new;
     rotor_state = rotor_trial;
     rotor_now = rotor_new;
+    if (lines) {
+      // the propellers' new particles join the wing's wake: one particle wake
+      try {
+        for (auto& rs : ll_trial) {
+          append_particles(aero_state.particles, rs.particles);
+          rs.particles = aero::ParticleSet(rs.particles.capacity());
+          rs.external.reset();
+        }
+      } catch (const aero::CapacityError& e) {
+        write_all(aero_chk, "stopped: particle capacity", n);
+        throw RunError(fmt::format("{} at step {} (t = {} s)", e.what(), n + 1, t1));
+      }
+      aero_state.external.reset();
+      ll_state = std::move(ll_trial);
+    }
     record(t1, f_now, aero_state, it, res);
     if (vtk_every > 0 && (n + 1) % vtk_every == 0) output::write_vtk(dir, aero_state, grid.nc, grid.ns);
     if (!st.quiet && (since(last_print) > 1.0 || n + 1 == steps)) {
@@ -452,7 +570,13 @@ int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   if (!missing.empty()) throw InputError(fmt::format("'swirl run' cannot run this case yet: it needs {}", missing));
   const aero::WingSpec spec = wing_spec(c);
   const aero::SurfaceGrid grid = wing_grid(c, spec);
-  const aero::UvlmOptions o = uvlm_options(c, step_count(c), spec.spanwise);
+  aero::UvlmOptions o = uvlm_options(c, step_count(c), spec.spanwise);
+  if (c.text("interaction") == "fully_coupled")  // the propellers' particles join the wing's wake
+    for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+      const aero::Rotor r = rotor_from_case(c, i);
+      o.particle_capacity += static_cast<std::size_t>(step_count(c) + 1) *
+                             static_cast<std::size_t>(r.blades() * (r.spec().radial_elements + 2));
+    }
   if (c.text("wing.aero_mesh.model") == "panel")
     return run_coupled_with(c, st, wall0, grid, o, panel_model(c, grid, o));
   return run_coupled_with(c, st, wall0, grid, o, uvlm_model(c, grid, o));

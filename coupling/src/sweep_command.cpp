@@ -8,7 +8,9 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -57,6 +59,8 @@ pid_t launch(const SweepSettings& s, double speed, const fs::path& dir) {
   args.push_back(fmt::format("flow.speed={:.17g}", speed));
   args.push_back("--out");
   args.push_back(dir.string());
+  args.push_back("--threads");
+  args.push_back(std::to_string(s.threads > 0 ? s.threads : std::max(1, omp_get_max_threads() / std::max(1, s.jobs))));
   args.push_back("-q");
   fs::create_directories(dir);
   const std::string log = (dir / "swirl.log").string();

@@ -71,4 +71,22 @@ private:
   double h_ = 0.0;
 };
 
+/// The sum of several fields (several propellers, or a wing and the other propellers).
+class FieldSum final : public ExternalField {
+public:
+  void add(std::shared_ptr<const ExternalField> f) {
+    if (f) parts_.push_back(std::move(f));
+  }
+  bool empty() const { return parts_.empty(); }
+  void add_velocity(const std::vector<Eigen::Vector3d>& points_G, std::vector<Eigen::Vector3d>& u) const override {
+    for (const auto& f : parts_) f->add_velocity(points_G, u);
+  }
+  void add_rates(const ParticleSet& p, std::vector<Eigen::Vector3d>& u, std::vector<double>& gradient) const override {
+    for (const auto& f : parts_) f->add_rates(p, u, gradient);
+  }
+
+private:
+  std::vector<std::shared_ptr<const ExternalField>> parts_;
+};
+
 }  // namespace swirl::aero

@@ -23,6 +23,9 @@ namespace swirl::coupling {
 
 struct SweepSettings {
   int jobs = 1;
+  /// OpenMP threads of each run: > 0 as given (--threads), else the threads available divided
+  /// among the jobs (at least one), so that parallel speeds do not oversubscribe the cores
+  int threads = 0;
   std::string case_file;
   std::vector<std::string> sets;  ///< the --set overrides, passed on to every run
   std::string command_line;
