@@ -199,7 +199,8 @@ TEST_CASE("hybrid: the coupled run trims and flies the propeller by blade elemen
 
 TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its swirl lifts the wing on the side "
           "of the upgoing blade", "[regression]") {
-  // The seed system thrusting 750 N at 130 m/s, alpha 0, on a coarse lattice: hybrid (no
+  // The seed system thrusting (collective 38.576 deg: 750 N at 133 m/s by steady BEM), alpha 0,
+  // at 130 m/s on a coarse lattice: hybrid (no
   // interaction) against fully coupled (lifting lines in the wing's wake). The counterclockwise
   // propeller (seen from the front) moves its blades up inboard of the hub, and a thrusting
   // propeller's slipstream turns with its blades: upwash inboard, downwash outboard.
@@ -207,7 +208,7 @@ TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its
   const std::string seed = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_propeller.yaml");
   const int steps = 40;
   const std::string sets = " --set wing.aero_mesh.model=vortex_lattice --set wing.aero_mesh.spanwise=12"
-                           " --set wing.aero_mesh.chordwise=4 --set trim.condition=thrusting --set trim.thrust=750"
+                           " --set wing.aero_mesh.chordwise=4 --set trim.condition=none --set propellers.0.collective=38.576"
                            " --set time.steps=" + std::to_string(steps) + " -q";
   const Output h = run_swirl("run " + seed + sets + " --set interaction=hybrid --out " + quote((work / "h").string()), work);
   INFO(h.err);
@@ -250,6 +251,36 @@ TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its
   CHECK(in < bound);
   CHECK(-out > 0.1 * bound);
   CHECK(-out < bound);
+}
+
+TEST_CASE("swirl trim with interaction fully_coupled trims the lifting lines with the wing present", "[regression]") {
+  // The rigid lattice wing at alpha 0 has no lift and no thickness: it hardly changes the
+  // propeller's inflow, and lifting lines and steady BEM agree within about 2 % in axial flow
+  // (test_rotor_wake), so the windmilling collective stays within 0.1 deg of the blade-element
+  // trim's; the torque is trimmed to the stated tolerance, 2e-5 rho n^2 D^5.
+  const fs::path work = scratch("fully_coupled_trim");
+  const std::string seed = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_propeller.yaml");
+  const std::string sets = " --set wing.aero_mesh.model=vortex_lattice --set wing.aero_mesh.spanwise=12"
+                           " --set wing.aero_mesh.chordwise=4 --set time.dt=0.001 --set propellers.0.aero_mesh.radial=8";
+  const Output t = run_swirl("trim " + seed + sets + " --out " + quote((work / "w").string()), work);
+  INFO(t.err);
+  REQUIRE(t.code == 0);
+  std::ifstream in(work / "w" / "trim.json");
+  const auto j = nlohmann::json::parse(in);
+  const auto& p = j["propellers"][0];
+  const double col = p["collective_deg"], bem = p["blade_element_collective_deg"], Q = p["torque_Nm"];
+  const double n = 2500.0 / 60.0, tol = 2e-5 * 1.225 * n * n * std::pow(1.8, 5);
+  std::printf("fully coupled windmilling trim at 130 m/s: collective %.4f deg (blade elements %.4f deg, limit 0.1 deg), "
+              "torque %.3f N m (tolerance %.3f N m), %d revolutions\n", col, bem, Q, tol, j["revolutions"].get<int>());
+  CHECK(std::fabs(col - bem) <= 0.1);
+  CHECK(std::fabs(Q) <= tol);
+  CHECK(j["method"].get<std::string>().find("lifting lines") != std::string::npos);
+  // an unreachable thrust is bad input (exit 2), as for the blade elements
+  const Output bad = run_swirl("trim " + seed + sets + " --set trim.condition=thrusting --set trim.thrust=1e7 --out " +
+                                   quote((work / "bad").string()), work);
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("trim.thrust") != std::string::npos);
+  CHECK(!fs::exists(work / "bad" / "trim.json"));
 }
 
 TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, flutter.json", "[regression]") {

@@ -116,10 +116,204 @@ void append_particles(aero::ParticleSet& to, const aero::ParticleSet& from) {
   }
 }
 
+// fully_coupled: a wing model and its lifting-line propellers in one flow (README, "With
+// interaction: fully_coupled").
+template <class Model>
+struct Interaction {
+  const Model& wing;
+  std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
+  Vec3 vinf;
+
+  // the wing's vorticity as the propellers see it, from a frozen copy of a wing state
+  std::shared_ptr<const aero::ExternalField> wing_field(const aero::UvlmState& s) const {
+    auto frozen = std::make_shared<const aero::UvlmState>(s);
+    const Model* w = &wing;
+    const Vec3 v = vinf;
+    return std::make_shared<aero::FunctionField>(
+        [w, frozen, v](const std::vector<Vec3>& pts) {
+          auto u = w->velocity_at(*frozen, pts);
+          for (auto& x : u) x -= v;
+          return u;
+        },
+        1e-3 * wing.core_radius());
+  }
+  // the propellers' vorticity (all but `skip`) as the wing or another propeller sees it
+  std::shared_ptr<aero::FieldSum> rotors_field(const std::vector<aero::RotorWakeState>& s, std::size_t skip) const {
+    auto f = std::make_shared<aero::FieldSum>();
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (j != skip) f->add(ll[j]->vortex_field(s[j]));
+    return f;
+  }
+  // one step of every propeller from the checkpoints to the poses, each in the wing's field
+  // wing_n and the other propellers' at t_n
+  void step_rotors(const std::vector<aero::RotorWakeState>& chk, const std::vector<aero::RotorPose>& poses,
+                   const std::shared_ptr<const aero::ExternalField>& wing_n, std::vector<aero::RotorWakeState>& out) const {
+    out = chk;
+    for (std::size_t i = 0; i < ll.size(); ++i) {
+      auto field = rotors_field(chk, i);
+      field->add(wing_n);
+      out[i].external = field;
+      ll[i]->advance(out[i], poses[i]);
+    }
+  }
+  // the propellers' new particles join the wing's wake
+  static void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) {
+    for (auto& rs : r) {
+      append_particles(w.particles, rs.particles);
+      rs.particles = aero::ParticleSet(rs.particles.capacity());
+      rs.external.reset();
+    }
+    w.external.reset();
+  }
+};
+
+// The case's propellers as lifting-line rotors with the wing's wake settings.
+std::vector<std::shared_ptr<const aero::LiftingLineRotor>> lifting_line_rotors(const caseio::Case& c,
+                                                                             const aero::UvlmOptions& o, bool mirror) {
+  std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, i));
+    aero::RotorWakeOptions ro;
+    ro.freestream_G = o.freestream_G;
+    ro.density = o.density;
+    ro.dt = c.real("time.dt");
+    ro.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+    if (c.has("wake.core_radius")) ro.core_radius = c.real("wake.core_radius");
+    ro.nominal_omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
+    ro.kinematic_viscosity = o.kinematic_viscosity;
+    ro.mirror_y = mirror;
+    // the rotor keeps only the particles of one step: they join the wing's wake
+    ro.particle_capacity = static_cast<std::size_t>(rotor->blades() * (rotor->spec().radial_elements + 2) + 16);
+    ll.push_back(std::make_shared<const aero::LiftingLineRotor>(rotor, ro, induced_evaluator(c)));
+  }
+  return ll;
+}
+
+// The hub frames of the structure at rest (hub_i markers).
+std::vector<NodeFrame> rest_hubs(const caseio::Case& c) {
+  const auto model = build_structure(c);
+  multibody::Structure s(*model);
+  std::vector<NodeFrame> f;
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    const multibody::MarkerState ms = s.marker(model->marker("hub" + std::to_string(i)));
+    NodeFrame n;
+    n.p = ms.p_G;
+    n.R = ms.R_GM;
+    n.v = ms.v_G;
+    n.w = ms.w_G;
+    f.push_back(n);
+  }
+  return f;
+}
+
+// Trim with the wing present (fully_coupled): the rigid wing at rest and the propellers on their
+// hubs at rest march together from an impulsive start; after two revolutions at the starting
+// collectives, each revolution's mean torque (windmilling: 0) or thrust (thrusting: trim.thrust)
+// updates every propeller's collective by the secant rule (the first step by the slope of the
+// steady blade-element rotor), until every residual is small in coefficient form,
+// |dQ| <= 2e-5 rho n^2 D^5 or |dT| <= 1e-4 rho n^2 D^4 (n in rev/s; for the seed propeller
+// 0.8 N m and 2.2 N, about twice the scatter of one revolution's mean from the next at a fixed
+// collective), over a revolution flown at unchanged collectives; at most trim_revolutions
+// revolutions, else a RunError.
+struct LinesTrim {
+  std::vector<double> collective, thrust, torque;
+  int revolutions = 0;
+  nlohmann::json log = nlohmann::json::array();
+};
+constexpr int trim_revolutions = 16;
+
+template <class Model>
+LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
+                     bool quiet) {
+  const std::string cond = c.text("trim.condition");
+  const bool thrust = cond == "thrusting";
+  const double rho = c.real("flow.density"), U = c.real("flow.speed"), dt = c.real("time.dt");
+  const std::size_t np = ia.ll.size();
+  double omega_min = 1e300;
+  for (const auto& p : poses) omega_min = std::min(omega_min, p.omega);
+  const long per_rev = std::max(4L, std::lround(2.0 * std::numbers::pi / (omega_min * dt)));
+  std::vector<double> tol(np), slope(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    const aero::Rotor& r = ia.ll[i]->rotor();
+    const double n = poses[i].omega / (2.0 * std::numbers::pi), D = 2.0 * r.radius();
+    tol[i] = thrust ? 1e-4 * rho * n * n * std::pow(D, 4) : 2e-5 * rho * n * n * std::pow(D, 5);
+    const double h = 0.25 * std::numbers::pi / 180.0;
+    const auto a = aero::solve_bem(r, U, poses[i].omega, rho, poses[i].collective - h);
+    const auto b = aero::solve_bem(r, U, poses[i].omega, rho, poses[i].collective + h);
+    slope[i] = thrust ? (b.thrust - a.thrust) / (2 * h) : (b.torque - a.torque) / (2 * h);
+  }
+  aero::UvlmState w = ia.wing.start(aero::FrameMotion{}, 0.0);
+  std::vector<aero::RotorWakeState> r;
+  {
+    const auto wf = ia.wing_field(w);
+    for (std::size_t i = 0; i < np; ++i) r.push_back(ia.ll[i]->start(poses[i], 0.0, 0.0, wf));
+    w = ia.wing.start(aero::FrameMotion{}, 0.0, ia.rotors_field(r, np));
+  }
+  LinesTrim out;
+  std::vector<double> prev_col(np, 0.0), prev_res(np, 0.0);
+  bool have_prev = false;
+  for (int rev = 1; rev <= trim_revolutions; ++rev) {
+    std::vector<double> T(np, 0.0), Q(np, 0.0);
+    for (long k = 0; k < per_rev; ++k) {
+      std::vector<aero::RotorWakeState> rn;
+      ia.step_rotors(r, poses, ia.wing_field(w), rn);
+      w.external = ia.rotors_field(rn, np);
+      ia.wing.advance(w, aero::FrameMotion{});
+      Interaction<Model>::absorb(w, rn);
+      for (std::size_t i = 0; i < np; ++i) {
+        // trapezoidal mean over the revolution
+        const double wt = (k == per_rev - 1) ? 0.5 : 1.0;
+        const double w0 = (k == 0) ? 0.5 : 0.0;
+        T[i] += wt * rn[i].loads.thrust + w0 * r[i].loads.thrust;
+        Q[i] += wt * rn[i].loads.torque + w0 * r[i].loads.torque;
+      }
+      r = std::move(rn);
+    }
+    for (std::size_t i = 0; i < np; ++i) {
+      T[i] /= double(per_rev);
+      Q[i] /= double(per_rev);
+    }
+    out.revolutions = rev;
+    bool done = rev > 2;
+    std::vector<double> res(np);
+    for (std::size_t i = 0; i < np; ++i) {
+      res[i] = thrust ? T[i] - c.real("trim.thrust") : Q[i];
+      done = done && std::fabs(res[i]) <= tol[i];
+      out.log.push_back({{"revolution", rev}, {"propeller", i}, {"collective_deg", poses[i].collective * 180.0 / std::numbers::pi},
+                         {"thrust_N", T[i]}, {"torque_Nm", Q[i]}});
+    }
+    if (!quiet)
+      std::cerr << fmt::format("fully coupled trim: revolution {}: collective {:.4f} deg, thrust {:.2f} N, torque {:.3f} N m\n",
+                               rev, poses[0].collective * 180.0 / std::numbers::pi, T[0], Q[0]);
+    if (done) {
+      for (std::size_t i = 0; i < np; ++i) {
+        out.collective.push_back(poses[i].collective);
+        out.thrust.push_back(T[i]);
+        out.torque.push_back(Q[i]);
+      }
+      return out;
+    }
+    if (rev < 2) continue;  // the wake develops at the starting collectives
+    for (std::size_t i = 0; i < np; ++i) {
+      double s = slope[i];
+      if (have_prev && poses[i].collective != prev_col[i] && res[i] != prev_res[i])
+        s = (res[i] - prev_res[i]) / (poses[i].collective - prev_col[i]);
+      prev_col[i] = poses[i].collective;
+      prev_res[i] = res[i];
+      if (std::fabs(res[i]) > tol[i] && s != 0.0) poses[i].collective -= res[i] / s;
+    }
+    have_prev = true;
+  }
+  std::string worst;
+  for (const auto& e : out.log) worst = e.dump();
+  throw RunError(fmt::format("the fully coupled trim ({}) did not converge in {} revolutions at {} m/s; the last "
+                             "revolution: {}", cond, trim_revolutions, U, worst));
+}
+
 template <class Model>
 int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::chrono::steady_clock::time_point wall0,
                      const aero::SurfaceGrid& grid, const aero::UvlmOptions& o, const Model& aero_model) {
-  double t_aero = 0, t_struct = 0;
+  double t_aero = 0, t_struct = 0, t_trim = 0;
   using clock = std::chrono::steady_clock;
   auto since = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
 
@@ -137,7 +331,6 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   std::vector<aero::Rotor> rotors;
   std::vector<aero::RotorState> rotor_state;
   std::vector<double> collective, rotor_omega;
-  std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
   if (hybrid || lines)
     for (std::size_t i = 0; i < c.count("propellers"); ++i) {
       rotors.push_back(rotor_from_case(c, i));
@@ -145,22 +338,11 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       collective.push_back(trimmed_collective(c, i, rotors.back(), rotor_state.back()));
       rotor_omega.push_back(c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0);
       node_marker.push_back(structure_model->marker("hub" + std::to_string(i)));
-      if (lines) {
-        aero::RotorWakeOptions ro;
-        ro.freestream_G = o.freestream_G;
-        ro.density = o.density;
-        ro.dt = c.real("time.dt");
-        ro.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
-        if (c.has("wake.core_radius")) ro.core_radius = c.real("wake.core_radius");
-        ro.nominal_omega = rotor_omega.back();
-        ro.kinematic_viscosity = o.kinematic_viscosity;
-        ro.mirror_y = grid.symmetric;
-        // the rotor keeps only the particles of one step: they join the wing's wake
-        ro.particle_capacity = static_cast<std::size_t>(rotors.back().blades() * (rotors.back().spec().radial_elements + 2) + 16);
-        ll.push_back(std::make_shared<const aero::LiftingLineRotor>(std::make_shared<const aero::Rotor>(rotors.back()),
-                                                                    ro, induced_evaluator(c)));
-      }
     }
+  const Interaction<Model> ia{aero_model, lines ? lifting_line_rotors(c, o, grid.symmetric)
+                                                : std::vector<std::shared_ptr<const aero::LiftingLineRotor>>{},
+                              o.freestream_G};
+  const auto& ll = ia.ll;
   const std::size_t nb = static_cast<std::size_t>(ne + 1);  // beam nodes; hubs follow in the frames
   auto frames = [&]() {
     std::vector<NodeFrame> f;
@@ -281,37 +463,33 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     p.collective = collective[i];
     return p;
   };
-  auto wing_field = [&](const aero::UvlmState& s) -> std::shared_ptr<const aero::ExternalField> {
-    auto frozen = std::make_shared<const aero::UvlmState>(s);
-    return std::make_shared<aero::FunctionField>(
-        [&aero_model, frozen, V_inf](const std::vector<Vec3>& pts) {
-          auto u = aero_model.velocity_at(*frozen, pts);
-          for (auto& v : u) v -= V_inf;
-          return u;
-        },
-        1e-3 * aero_model.core_radius());
-  };
-  auto rotors_field = [&](const std::vector<aero::RotorWakeState>& s, std::size_t skip) {
-    auto f = std::make_shared<aero::FieldSum>();
-    for (std::size_t j = 0; j < s.size(); ++j)
-      if (j != skip) f->add(ll[j]->vortex_field(s[j]));
-    return f;
-  };
-  // one step of every lifting-line rotor from the checkpoints to hub frames f (beam nodes first),
-  // each in the wing's field and the other rotors' at t_n
+  auto wing_field = [&](const aero::UvlmState& s) { return ia.wing_field(s); };
+  auto rotors_field = [&](const std::vector<aero::RotorWakeState>& s, std::size_t skip) { return ia.rotors_field(s, skip); };
   auto lines_step = [&](const std::vector<aero::RotorWakeState>& chk, const std::vector<NodeFrame>& f,
                         const std::shared_ptr<const aero::ExternalField>& wing_n,
                         std::vector<aero::RotorWakeState>& out, std::vector<aero::RotorLoads>& loads) {
-    out = chk;
+    std::vector<aero::RotorPose> poses;
+    for (std::size_t i = 0; i < ll.size(); ++i) poses.push_back(rotor_pose(i, f[nb + i]));
+    ia.step_rotors(chk, poses, wing_n, out);
     loads.resize(ll.size());
-    for (std::size_t i = 0; i < ll.size(); ++i) {
-      auto field = rotors_field(chk, i);
-      field->add(wing_n);
-      out[i].external = field;
-      ll[i]->advance(out[i], rotor_pose(i, f[nb + i]));
-      loads[i] = out[i].loads;
-    }
+    for (std::size_t i = 0; i < ll.size(); ++i) loads[i] = out[i].loads;
   };
+  // fully_coupled: trim with the wing present, from the blade-element collectives
+  std::optional<LinesTrim> lines_trim;
+  if (lines && c.text("trim.condition") != "none") {
+    std::vector<aero::RotorPose> poses;
+    for (std::size_t i = 0; i < ll.size(); ++i) poses.push_back(rotor_pose(i, rest[nb + i]));
+    auto tt = clock::now();
+    try {
+      lines_trim = trim_lines(c, ia, poses, st.quiet);
+    } catch (const aero::NonFiniteError& e) {
+      throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+    } catch (const aero::CapacityError& e) {
+      throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+    }
+    collective = lines_trim->collective;
+    t_trim = since(tt);
+  }
   auto average = [](const std::vector<multibody::MarkerLoad>& a, const std::vector<multibody::MarkerLoad>& b) {
     std::vector<multibody::MarkerLoad> m(a.size());
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -386,13 +564,16 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     if (!rotors.empty()) {
       info.extra["propellers"] = nlohmann::json::array();
       for (std::size_t i = 0; i < rotors.size(); ++i)
-        info.extra["propellers"].push_back({{"model", lines ? "lifting lines in the wing's particle wake (fully coupled); "
-                                                              "collective from the blade-element trim of the isolated propeller"
+        info.extra["propellers"].push_back({{"model", lines ? "lifting lines in the wing's particle wake (fully coupled)"
                                                             : "blade elements with Pitt-Peters 3-state inflow (hybrid)"},
+                                            {"trim_method", !lines ? "blade elements with Pitt-Peters inflow, isolated propeller"
+                                                            : lines_trim ? "lifting lines with the rigid wing present"
+                                                                         : "none"},
                                             {"collective_deg", collective[i] * 180.0 / std::numbers::pi},
                                             {"trim", c.text("trim.condition")}});
     }
-    info.extra["time_breakdown_s"] = {{"aerodynamics", t_aero}, {"structure", t_struct}};
+    info.extra["time_breakdown_s"] = {{"aerodynamics", t_aero}, {"structure", t_struct}, {"trim", t_trim}};
+    if (lines_trim) info.extra["fully_coupled_trim"] = {{"revolutions", lines_trim->revolutions}, {"history", lines_trim->log}};
     info.extra["fast_summation"] = fast_summation_facts(aero_model.evaluator());
     output::write_run_json(dir, c, info);
   };
@@ -564,22 +745,109 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
 
 }  // namespace
 
+aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec);
+
 int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   const auto wall0 = std::chrono::steady_clock::now();
   const std::string missing = coupled_run_missing(c);
   if (!missing.empty()) throw InputError(fmt::format("'swirl run' cannot run this case yet: it needs {}", missing));
   const aero::WingSpec spec = wing_spec(c);
   const aero::SurfaceGrid grid = wing_grid(c, spec);
-  aero::UvlmOptions o = uvlm_options(c, step_count(c), spec.spanwise);
-  if (c.text("interaction") == "fully_coupled")  // the propellers' particles join the wing's wake
-    for (std::size_t i = 0; i < c.count("propellers"); ++i) {
-      const aero::Rotor r = rotor_from_case(c, i);
-      o.particle_capacity += static_cast<std::size_t>(step_count(c) + 1) *
-                             static_cast<std::size_t>(r.blades() * (r.spec().radial_elements + 2));
-    }
+  const aero::UvlmOptions o = fully_coupled_options(c, spec);
   if (c.text("wing.aero_mesh.model") == "panel")
     return run_coupled_with(c, st, wall0, grid, o, panel_model(c, grid, o));
   return run_coupled_with(c, st, wall0, grid, o, uvlm_model(c, grid, o));
+}
+
+namespace {
+
+template <class Model>
+int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet,
+              std::chrono::steady_clock::time_point wall0, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o,
+              const Model& wing) {
+  const Interaction<Model> ia{wing, lifting_line_rotors(c, o, grid.symmetric), o.freestream_G};
+  const std::vector<NodeFrame> hubs = rest_hubs(c);
+  std::vector<aero::RotorPose> poses;
+  std::vector<double> bem_col;
+  for (std::size_t i = 0; i < ia.ll.size(); ++i) {
+    aero::RotorState bem;
+    bem_col.push_back(trimmed_collective(c, i, ia.ll[i]->rotor(), bem));
+    aero::RotorPose p;
+    p.hub_G = hubs[i].p;
+    p.R_GH = hubs[i].R;
+    p.omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
+    p.collective = bem_col.back();
+    poses.push_back(p);
+  }
+  LinesTrim tr;
+  try {
+    tr = trim_lines(c, ia, poses, quiet);
+  } catch (const aero::NonFiniteError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  } catch (const aero::CapacityError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  }
+  const double deg = 180.0 / std::numbers::pi;
+  nlohmann::json out;
+  out["condition"] = c.text("trim.condition");
+  out["speed_mps"] = c.real("flow.speed");
+  out["density_kg_m3"] = c.real("flow.density");
+  out["method"] = fmt::format("lifting lines in the particle wake of the rigid wing ({}), means over whole revolutions",
+                              model_name(wing));
+  out["revolutions"] = tr.revolutions;
+  out["propellers"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < ia.ll.size(); ++i) {
+    out["propellers"].push_back({{"propeller", i},
+                                 {"collective_deg", tr.collective[i] * deg},
+                                 {"thrust_N", tr.thrust[i]},
+                                 {"torque_Nm", tr.torque[i]},
+                                 {"power_W", tr.torque[i] * poses[i].omega},
+                                 {"blade_element_collective_deg", bem_col[i] * deg}});
+    fmt::print("propeller {}: {} at {} m/s with the wing present: collective {:.3f} deg at 0.75 R (thrust {:.1f} N, "
+               "torque {:.3f} N m, {} revolutions); blade elements with Pitt-Peters inflow, isolated: {:.3f} deg\n",
+               i, c.text("trim.condition"), c.real("flow.speed"), tr.collective[i] * deg, tr.thrust[i], tr.torque[i],
+               tr.revolutions, bem_col[i] * deg);
+  }
+  out["history"] = tr.log;
+  const std::filesystem::path dir = c.text("output.dir");
+  output::write_file_atomic(dir / "trim.json", out.dump(2) + "\n");
+  output::RunInfo info;
+  info.command_line = command_line;
+  info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  info.extra["trim"] = out;
+  output::write_run_json(dir, c, info);
+  return 0;
+}
+
+}  // namespace
+
+aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec) {
+  if (c.text("interaction") != "fully_coupled") return uvlm_options(c, step_count(c), spec.spanwise);
+  // the propellers' particles join the wing's wake, in the run and in the trim before it
+  long steps = step_count(c);
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
+    if (omega > 0 && c.text("trim.condition") != "none")
+      steps = std::max(steps, trim_revolutions * std::lround(2.0 * std::numbers::pi / (omega * c.real("time.dt"))));
+  }
+  aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    const aero::Rotor r = rotor_from_case(c, i);
+    o.particle_capacity += static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(r.blades() * (r.spec().radial_elements + 2));
+  }
+  return o;
+}
+
+int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_line, bool quiet) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  if (!c.has("wing.structure"))
+    c.fail("wing", "the fully coupled trim flies the propellers on their hubs: it needs the wing's structure");
+  const aero::WingSpec spec = wing_spec(c);
+  const aero::SurfaceGrid grid = wing_grid(c, spec);
+  const aero::UvlmOptions o = fully_coupled_options(c, spec);
+  if (c.text("wing.aero_mesh.model") == "panel")
+    return trim_with(c, command_line, quiet, wall0, grid, o, panel_model(c, grid, o));
+  return trim_with(c, command_line, quiet, wall0, grid, o, uvlm_model(c, grid, o));
 }
 
 }  // namespace swirl::coupling

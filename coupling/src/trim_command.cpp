@@ -3,6 +3,7 @@
 #include "swirl/aero/polar.hpp"
 #include "swirl/aero/rotor.hpp"
 #include "swirl/coupling/case.hpp"
+#include "swirl/coupling/coupled_run.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
 
@@ -17,9 +18,9 @@
 namespace swirl::coupling {
 
 std::string trim_missing(const caseio::Case& c) {
-  if (c.text("interaction") == "fully_coupled")
-    return "interaction: fully_coupled (the lifting-line propeller in the shared particle wake comes later; "
-           "--set interaction=hybrid trims the blade elements with dynamic inflow)";
+  if (c.text("interaction") == "fully_coupled" && !c.has("wing.structure"))
+    return "interaction: fully_coupled on a wing with its structure (the propellers fly on their hubs; an isolated "
+           "propeller's swirl run trims by blade elements, --set interaction=hybrid)";
   return "";
 }
 
@@ -123,6 +124,7 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
   if (!why.empty()) throw InputError(fmt::format("'swirl trim' is not available for this case yet: it needs {}", why));
   const double U = c.real("flow.speed"), rho = c.real("flow.density");
   if (!(U > 0)) c.fail("flow.speed", "trim needs a freestream speed > 0");
+  if (c.text("interaction") == "fully_coupled") return run_trim_fully_coupled(c, command_line, quiet);
   aero::TrimTarget target;
   if (cond == "thrusting") {
     target.kind = aero::TrimTarget::Kind::thrust;
