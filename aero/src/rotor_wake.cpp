@@ -17,11 +17,6 @@ using namespace detail;
 
 namespace {
 constexpr double pi = std::numbers::pi;
-std::string fmt_g(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
 }  // namespace
 
 // Blade geometry and kinematics at one instant (see the header for the frames).
@@ -172,6 +167,8 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
   Lines wl;
   add_wakes(wl, ns, s.wakes);
   const auto u0 = induced(*eval_, wl, guard_, &s.particles, opt_.mirror_y, g.p, s.external.get());
+  std::vector<Vec3> u0w(np);  // with the free stream and the blade's own motion
+  for (std::size_t i = 0; i < np; ++i) u0w[i] = opt_.freestream_G + u0[i] - g.vp[i];
   // influence of each blade ring (unit circulation) at every control point
   std::vector<Vec3> A(np * np);
   for (std::size_t e = 0; e < np; ++e) {
@@ -182,77 +179,16 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
     const auto u = induced(*eval_, one, guard_, nullptr, opt_.mirror_y, g.p);
     for (std::size_t i = 0; i < np; ++i) A[i * np + e] = u[i];
   }
-  std::vector<double> G = s.gamma, Gs(np);
-  std::vector<Vec3> W(np);
-  std::vector<double> dcl(np);  // dcl/dalpha per strip (central difference of the polar)
-  auto evaluate = [&](const std::vector<double>& Gin, bool slopes) {
-    double res = 0.0;
-    for (std::size_t i = 0; i < np; ++i) {
-      Vec3 u = opt_.freestream_G + u0[i] - g.vp[i];
-      for (std::size_t e = 0; e < np; ++e) u += A[i * np + e] * Gin[e];
-      W[i] = u - u.dot(g.er[i]) * g.er[i];
-      const double Wn = W[i].norm(), c = ro.chord()[i % static_cast<std::size_t>(ns)];
-      const double alpha = std::atan2(W[i].dot(g.n[i]), W[i].dot(g.a[i]));
-      if (!std::isfinite(alpha))
-        throw NonFiniteError("non-finite velocity at the lifting line of blade " + std::to_string(i / ns) +
-                             ", strip " + std::to_string(i % ns) + " " + where(s.step, s.t) + " at " +
-                             vec_str(g.p[i]));
-      const double Re = rho * Wn * c / air_dynamic_viscosity;
-      Gs[i] = -sense * 0.5 * Wn * c * ro.polar().at(alpha, Re).cl;
-      if (slopes) {
-        const double h = 1e-4;
-        dcl[i] = (ro.polar().at(alpha + h, Re).cl - ro.polar().at(alpha - h, Re).cl) / (2.0 * h);
-      }
-      if (!std::isfinite(Gs[i]))
-        throw NonFiniteError("non-finite lifting-line circulation on blade " + std::to_string(i / ns) +
-                             ", strip " + std::to_string(i % ns) + " " + where(s.step, s.t) + " at " +
-                             vec_str(g.p[i]));
-      res = std::max(res, std::fabs(Gs[i] - Gin[i]));
-    }
-    return res;
-  };
-  const double floor = 1e-3 * s.pose.omega * ro.radius() * cref_;
-  auto scale = [&] {
-    double m = floor;
-    for (double v : Gs) m = std::max(m, std::fabs(v));
-    return m;
-  };
-  double res = evaluate(G, true);
-  int it = 0;
-  Eigen::MatrixXd J(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
-  Eigen::VectorXd rhs(static_cast<Eigen::Index>(np));
-  while (res > opt_.tolerance * scale()) {
-    if (++it > opt_.max_iterations)
-      throw std::runtime_error("lifting-line rotor: the circulation did not converge in " +
-                               std::to_string(opt_.max_iterations) + " Newton iterations " +
-                               where(s.step, s.t) + " (residual " + fmt_g(res) + " m^2/s)");
-    // Jacobian of G*(G): G*_i = -s/2 c |W_i| cl(alpha_i), W_i linear in G (projected A)
-    for (std::size_t i = 0; i < np; ++i) {
-      const double c = ro.chord()[i % static_cast<std::size_t>(ns)];
-      const double Wa = W[i].dot(g.a[i]), Wn_ = W[i].dot(g.n[i]), Wn = W[i].norm();
-      const double cl = Wn > 0.0 ? -2.0 * sense * Gs[i] / (Wn * c) : 0.0;
-      for (std::size_t e = 0; e < np; ++e) {
-        const Vec3 d = A[i * np + e] - A[i * np + e].dot(g.er[i]) * g.er[i];
-        const double dW = Wn > 0.0 ? W[i].dot(d) / Wn : 0.0;
-        const double q = Wa * Wa + Wn_ * Wn_;
-        const double dal = q > 0.0 ? (Wa * d.dot(g.n[i]) - Wn_ * d.dot(g.a[i])) / q : 0.0;
-        J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(e)) =
-            (i == e ? 1.0 : 0.0) + sense * 0.5 * c * (dW * cl + Wn * dcl[i] * dal);
-      }
-      rhs(static_cast<Eigen::Index>(i)) = Gs[i] - G[i];
-    }
-    const Eigen::VectorXd dG = J.partialPivLu().solve(rhs);
-    // step halving while the residual grows
-    std::vector<double> Gn(np);
-    double lam = 1.0, rn = 0.0;
-    for (int h = 0; h < 8; ++h, lam *= 0.5) {
-      for (std::size_t i = 0; i < np; ++i) Gn[i] = G[i] + lam * dG(static_cast<Eigen::Index>(i));
-      rn = evaluate(Gn, true);
-      if (rn < res) break;
-    }
-    G = Gn;
-    res = rn;
-  }
+  std::vector<double> chord(np);
+  for (std::size_t i = 0; i < np; ++i) chord[i] = ro.chord()[i % static_cast<std::size_t>(ns)];
+  const LineSolution sol = solve_polar_lines(
+      u0w, A, g.er, g.a, g.n, chord, ro.polar(), rho, -sense, s.gamma, opt_.tolerance,
+      1e-3 * s.pose.omega * ro.radius() * cref_, opt_.max_iterations, s.step, s.t, g.p,
+      [ns](std::size_t i) { return "blade " + std::to_string(i / ns) + ", strip " + std::to_string(i % ns); },
+      "lifting-line rotor");
+  const std::vector<Vec3>& W = sol.w;
+  const int it = sol.iterations;
+  const std::vector<double>& Gs = sol.gamma;
   s.iterations = it;
   s.gamma = Gs;
   // loads at the converged circulation (W from the last evaluation, at G within tolerance of Gs)

@@ -8,10 +8,16 @@
 #include "swirl/aero/external.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
+#include "swirl/aero/polar.hpp"
+#include "swirl/aero/rotor.hpp"  // air_dynamic_viscosity
 #include "swirl/aero/uvlm.hpp"
+
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -292,6 +298,104 @@ inline long convert_oldest_row(int ns, bool symmetric, double sigma, int& rows, 
   gamma.resize(static_cast<std::size_t>((m - 1) * ns));
   rows = m - 1;
   return created;
+}
+
+// ---- lifting lines against sectional polars (the lifting-line rotor and the lifting-line wing) ----
+
+// Per control point i (n of them): the velocity without the lines' own circulation u0 (free
+// stream, minus the body's velocity, plus everything else induced), the section's spanwise,
+// chordwise (leading to trailing edge) and upper-normal unit vectors, the chord; A[i*n + e] the
+// velocity at i of line e at unit circulation. W_i = u0_i + sum_e A_ie G_e, W_s its part in the
+// section plane, alpha_i = atan2(W_s.n, W_s.a), and the fixed point
+//   G_i = sign 1/2 |W_s| c_i cl(alpha_i, Re_i),  Re_i = rho |W_s| c_i / air_dynamic_viscosity,
+// is solved by Newton's method with the analytic Jacobian (dcl/dalpha by central differences of
+// the polar, h = 1e-4 rad) and step halving, from G. Converged when max |G* - G| <= tol * max(max
+// |G*|, floor); the result is G* with W_s (at the last G) and the iteration count. what(i) names
+// line i in messages; errors say where (step, time) and throw NonFiniteError or runtime_error.
+struct LineSolution {
+  std::vector<double> gamma;
+  std::vector<Vec3> w;  // W_s per control point
+  int iterations = 0;
+};
+
+inline LineSolution solve_polar_lines(const std::vector<Vec3>& u0, const std::vector<Vec3>& A,
+                                      const std::vector<Vec3>& span, const std::vector<Vec3>& chordwise,
+                                      const std::vector<Vec3>& normal, const std::vector<double>& chord,
+                                      const Polar& polar, double rho, double sign, std::vector<double> G,
+                                      double tol, double floor, int max_iterations, long step, double t,
+                                      const std::vector<Vec3>& at, const std::function<std::string(std::size_t)>& what,
+                                      const std::string& model) {
+  const std::size_t np = u0.size();
+  std::vector<double> Gs(np), dcl(np);
+  std::vector<Vec3> W(np);
+  auto evaluate = [&](const std::vector<double>& Gin, bool slopes) {
+    double res = 0.0;
+    for (std::size_t i = 0; i < np; ++i) {
+      Vec3 u = u0[i];
+      for (std::size_t e = 0; e < np; ++e) u += A[i * np + e] * Gin[e];
+      W[i] = u - u.dot(span[i]) * span[i];
+      const double Wn = W[i].norm(), c = chord[i];
+      const double alpha = std::atan2(W[i].dot(normal[i]), W[i].dot(chordwise[i]));
+      if (!std::isfinite(alpha))
+        throw NonFiniteError("non-finite velocity at the lifting line of " + what(i) + " " + where(step, t) + " at " +
+                             vec_str(at[i]));
+      const double Re = rho * Wn * c / air_dynamic_viscosity;
+      Gs[i] = sign * 0.5 * Wn * c * polar.at(alpha, Re).cl;
+      if (slopes) {
+        const double h = 1e-4;
+        dcl[i] = (polar.at(alpha + h, Re).cl - polar.at(alpha - h, Re).cl) / (2.0 * h);
+      }
+      if (!std::isfinite(Gs[i]))
+        throw NonFiniteError("non-finite lifting-line circulation on " + what(i) + " " + where(step, t) + " at " +
+                             vec_str(at[i]));
+      res = std::max(res, std::fabs(Gs[i] - Gin[i]));
+    }
+    return res;
+  };
+  auto scale = [&] {
+    double m = floor;
+    for (double v : Gs) m = std::max(m, std::fabs(v));
+    return m;
+  };
+  double res = evaluate(G, true);
+  int it = 0;
+  Eigen::MatrixXd J(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
+  Eigen::VectorXd rhs(static_cast<Eigen::Index>(np));
+  while (res > tol * scale()) {
+    if (++it > max_iterations) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.3g", res);
+      throw std::runtime_error(model + ": the circulation did not converge in " + std::to_string(max_iterations) +
+                               " Newton iterations " + where(step, t) + " (residual " + b + " m^2/s)");
+    }
+    // Jacobian of G - G*(G): G*_i = sign/2 c |W_i| cl(alpha_i), W_i linear in G (projected A)
+    for (std::size_t i = 0; i < np; ++i) {
+      const double c = chord[i];
+      const double Wa = W[i].dot(chordwise[i]), Wn_ = W[i].dot(normal[i]), Wn = W[i].norm();
+      const double cl = Wn > 0.0 ? 2.0 * sign * Gs[i] / (Wn * c) : 0.0;
+      for (std::size_t e = 0; e < np; ++e) {
+        const Vec3 d = A[i * np + e] - A[i * np + e].dot(span[i]) * span[i];
+        const double dW = Wn > 0.0 ? W[i].dot(d) / Wn : 0.0;
+        const double q = Wa * Wa + Wn_ * Wn_;
+        const double dal = q > 0.0 ? (Wa * d.dot(normal[i]) - Wn_ * d.dot(chordwise[i])) / q : 0.0;
+        J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(e)) =
+            (i == e ? 1.0 : 0.0) - sign * 0.5 * c * (dW * cl + Wn * dcl[i] * dal);
+      }
+      rhs(static_cast<Eigen::Index>(i)) = Gs[i] - G[i];
+    }
+    const Eigen::VectorXd dG = J.partialPivLu().solve(rhs);
+    // step halving while the residual grows
+    std::vector<double> Gn(np);
+    double lam = 1.0, rn = 0.0;
+    for (int h = 0; h < 8; ++h, lam *= 0.5) {
+      for (std::size_t i = 0; i < np; ++i) Gn[i] = G[i] + lam * dG(static_cast<Eigen::Index>(i));
+      rn = evaluate(Gn, true);
+      if (rn < res) break;
+    }
+    G = Gn;
+    res = rn;
+  }
+  return LineSolution{Gs, W, it};
 }
 
 }  // namespace swirl::aero::detail
