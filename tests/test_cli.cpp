@@ -3,10 +3,13 @@
 #include "cli_util.hpp"
 
 #include "swirl/aero/panels.hpp"
+#include "swirl/aero/polar.hpp"
+#include "swirl/aero/uvlm.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -224,6 +227,59 @@ TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that mat
   const std::string parts = slurp(work / "vtk" / "particles_000010.vtk");
   std::printf("step 10: %ld particles in history.csv\n", particles);
   CHECK(parts.find("POINTS " + std::to_string(particles) + " double") != std::string::npos);
+}
+
+TEST_CASE("swirl run with lifting lines equals the library's lifting-line wing, and a flat airfoil is bad input",
+          "[regression]") {
+  const fs::path work = scratch("lines_run");
+  const std::string yaml = R"(case: lines
+flow: {speed: 10.0, density: 1.225, alpha: 5.0}
+time: {dt: 0.05, steps: 30}
+wing:
+  semi_span: 4.0
+  root: symmetry
+  chord: 1.0
+  airfoil: NACA0012
+  aero_mesh: {model: lifting_line, spanwise: 12, chordwise: 8, spacing: cosine}
+wake: {particles: true, panel_rows: 1, box_length: 38.0, summation: direct}
+output: {dir: out/lines}
+)";
+  const fs::path file = work / "lines.yaml";
+  std::ofstream(file) << yaml;
+  const Output r = run_swirl("run " + quote(file.string()) + " -q --out " + quote((work / "out").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(work / "out" / "run.json"));
+  CHECK(j["schemes"]["model"].get<std::string>().find("lifting lines") != std::string::npos);
+  using namespace swirl::aero;
+  WingSpec w;
+  w.semi_span = 4.0;
+  w.chord = 1.0;
+  w.airfoil = Airfoil::parse("NACA0012");
+  w.spanwise = 12;
+  w.chordwise = 1;  // lifting lines: one ring per strip whatever chordwise says
+  UvlmOptions o;
+  const double a = 5.0 * std::acos(-1.0) / 180.0;
+  o.freestream_G = 10.0 * Vec3(std::cos(a), 0.0, std::sin(a));
+  o.dt = 0.05;
+  o.box_length = 38.0;
+  o.particle_capacity = 10000;
+  o.polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
+  const UvlmModel m(build_surface(w), o);
+  UvlmState s = m.start(FrameMotion{});
+  for (int k = 0; k < 30; ++k) m.advance(s, FrameMotion{});
+  const double cl_lib = s.loads.force.dot(Vec3(-std::sin(a), 0.0, std::cos(a))) / (0.5 * 1.225 * 100.0 * m.reference_area());
+  const double cl_run = j["CL"].get<double>();
+  std::printf("swirl run (lifting lines, 30 steps): CL %.10f, the library %.10f, %.1e relative (limit 1e-8)\n", cl_run,
+              cl_lib, std::fabs(cl_run / cl_lib - 1.0));
+  CHECK(std::fabs(cl_run / cl_lib - 1.0) <= 1e-8);
+  const std::string loads = slurp(work / "out" / "loads.csv");
+  CHECK(std::count(loads.begin(), loads.end(), '\n') == 13);  // header and 12 strips
+  const Output bad = run_swirl("run " + quote(file.string()) + " --set wing.airfoil=flat -q --out " +
+                                   quote((work / "bad").string()), work);
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("wing.airfoil") != std::string::npos);
+  CHECK(!fs::exists(work / "bad"));
 }
 
 TEST_CASE("swirl run with surface panels equals the panel library, and a flat airfoil is bad input",

@@ -1,6 +1,11 @@
-// The steady nonlinear lifting line against Prandtl's elliptic-wing result (VALIDATION.md A1).
+// The steady nonlinear lifting line against Prandtl's elliptic-wing result (VALIDATION.md A1), and
+// the unsteady lifting-line wing with its free particle wake (uvlm.hpp, UvlmOptions::polar)
+// against the steady one.
 #include "swirl/aero/lifting_line.hpp"
 #include "swirl/aero/polar.hpp"
+#include "swirl/aero/uvlm.hpp"
+
+#include <memory>
 
 #include <catch2/catch.hpp>
 
@@ -12,6 +17,7 @@ using namespace swirl::aero;
 
 namespace {
 constexpr double pi = std::numbers::pi;
+constexpr double air_dynamic_viscosity_ll = 1.81e-5;  // Pa s, as rotor.hpp's air_dynamic_viscosity
 
 WingSpec wing(double semi_span, double chord, bool elliptic, int ns) {
   WingSpec w;
@@ -64,4 +70,56 @@ TEST_CASE("lifting line with the NACA 0012 polar: converges, below the 2D polar,
     if (deg == 14.0) CHECK(CL / a < slope8);  // the section polar bends over toward stall
     prev_CL = CL;
   }
+}
+
+TEST_CASE("unsteady lifting lines with a free particle wake: an impulsive start converges to the steady nonlinear "
+          "lifting line", "[validation]") {
+  // AR 8 rectangular NACA 0012 wing (root: symmetry), 16 cosine strips, U = 10 m/s, 30 chords of
+  // travel with a wake kept for 60 m. The steady solution (Phillips & Snyder) has a flat wake of
+  // straight legs along V_inf; the free wake rolls up and is deflected by its own downwash, so the
+  // two part with the lift: limits 0.5 % in the linear range (5 deg) and 1.5 % at 12 deg, where
+  // the polar bends over (cl 1.19 against 2 pi alpha = 1.32).
+  const auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
+  WingSpec w;
+  w.semi_span = 4.0;
+  w.chord = 1.0;
+  w.symmetric = true;
+  w.airfoil = Airfoil::parse("NACA0012");
+  w.chordwise = 1;
+  w.spanwise = 16;
+  w.span_spacing = Spacing::cosine;
+  const SurfaceGrid g = build_surface(w);
+  for (const double deg : {5.0, 12.0}) {
+    const double a = deg * pi / 180.0, U = 10.0, rho = 1.225;
+    UvlmOptions o;
+    o.freestream_G = U * Vec3(std::cos(a), 0.0, std::sin(a));
+    o.dt = 0.1;
+    o.box_length = 60.0;
+    o.polar = polar;
+    o.particle_capacity = 20000;
+    const UvlmModel m(g, o);
+    const Vec3 eL(-std::sin(a), 0.0, std::cos(a));
+    const double q = 0.5 * rho * U * U * m.reference_area();
+    UvlmState s = m.start(FrameMotion{});
+    for (int k = 0; k < 300; ++k) m.advance(s, FrameMotion{});
+    LiftingLineOptions lo;
+    lo.freestream = o.freestream_G;
+    lo.density = rho;
+    const double Re = rho * U * 1.0 / air_dynamic_viscosity_ll;
+    const auto st = solve_lifting_line(g, [&](double al) { return polar->at(al, Re).cl; }, lo);
+    const double cl = s.loads.force.dot(eL) / q, cl_st = st.force.dot(eL) / q;
+    const double lim = deg < 10.0 ? 0.005 : 0.015;
+    std::printf("lifting-line wing at %4.1f deg after 30 chords: CL %.5f, steady lifting line %.5f (%+.2f %%, limit "
+                "%.1f %%), %zu particles\n", deg, cl, cl_st, 100.0 * (cl / cl_st - 1.0), 100.0 * lim,
+                s.particles.size());
+    CHECK(std::fabs(cl / cl_st - 1.0) <= lim);
+    CHECK(s.particles.size() > 0);
+  }
+  // the lattice's steady solve is not a lifting line's: asking for it is an error
+  UvlmOptions o;
+  o.polar = polar;
+  CHECK_THROWS_AS(UvlmModel(g, o).solve_steady(), std::logic_error);
+  WingSpec w2 = w;
+  w2.chordwise = 2;
+  CHECK_THROWS_AS(UvlmModel(build_surface(w2), o), std::invalid_argument);
 }

@@ -45,6 +45,8 @@ UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const Induced
   check_grid(grid_);
   if (!eval_) eval_ = std::make_shared<DirectEvaluator>();
   if (!(opt_.dt > 0.0)) throw std::invalid_argument("UVLM: dt must be positive");
+  if (opt_.polar && grid_.nc != 1)
+    throw std::invalid_argument("UVLM: lifting lines need a grid with one chordwise panel");
   if (opt_.panel_rows < 1) throw std::invalid_argument("UVLM: at least one wake panel row");
   const int nc = grid_.nc, ns = grid_.ns;
   double chord_sum = 0.0;
@@ -183,6 +185,11 @@ UvlmState UvlmModel::start(const FrameMotion& m, double t0, std::shared_ptr<cons
   s.wake_rows = 0;
   const Kin k = kinematics(s.nodes, s.node_velocity);
   s.gamma = Eigen::VectorXd::Zero(grid_.panel_count());
+  if (opt_.polar) {
+    solve_lines(s, k);
+    s.gamma_history = 0;
+    return s;
+  }
   if (mirror_compatible(m)) {
     solve(s, k, lu_B_);
   } else {
@@ -249,6 +256,10 @@ void UvlmModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const st
   s.step = step;
   s.t = t;
 
+  if (opt_.polar) {
+    solve_lines(s, k_new);
+    return;
+  }
   if (lu) {
     solve(s, k_new, *lu);
   } else {
@@ -286,6 +297,83 @@ void UvlmModel::solve(UvlmState& s, const Kin& k, const Eigen::PartialPivLU<Eige
     s.gamma_history = std::min(2, s.gamma_history + 1);
   }
   s.gamma = g;
+}
+
+void UvlmModel::solve_lines(UvlmState& s, const Kin& k) const {
+  const int ns = grid_.ns;
+  const std::size_t n = static_cast<std::size_t>(ns);
+  const bool sym = grid_.symmetric;
+  auto id = [ns](int i, int j) { return static_cast<std::size_t>(i * (ns + 1) + j); };
+  std::vector<Vec3> P(n), vb(n), span(n), a(n), nrm(n);
+  std::vector<double> chord(n), width(n);
+  for (int j = 0; j < ns; ++j) {
+    const std::size_t q = static_cast<std::size_t>(j);
+    const Vec3 &A0 = k.ring[id(0, j)], &B0 = k.ring[id(0, j + 1)];
+    P[q] = 0.5 * (A0 + B0);
+    vb[q] = 0.5 * (k.ring_vel[id(0, j)] + k.ring_vel[id(0, j + 1)]);
+    width[q] = (B0 - A0).norm();
+    span[q] = (B0 - A0) / width[q];
+    const Vec3 cv = 0.5 * ((k.nodes[id(1, j)] - k.nodes[id(0, j)]) + (k.nodes[id(1, j + 1)] - k.nodes[id(0, j + 1)]));
+    chord[q] = cv.norm();
+    a[q] = (cv - cv.dot(span[q]) * span[q]).normalized();
+    nrm[q] = a[q].cross(span[q]);
+  }
+  // the fixed part: wake lines, particles, the external field
+  Lines wake;
+  if (s.wake_rows > 0)
+    add_lattice(wake, s.wake_rows, ns, s.wake_nodes.data(), s.wake_gamma.data(), s.gamma_converted.data(), sym);
+  const auto uw = induced(*eval_, wake, guard_, &s.particles, sym, P, s.external.get());
+  std::vector<Vec3> u0(n);
+  for (std::size_t q = 0; q < n; ++q) u0[q] = opt_.freestream_G - vb[q] + uw[q];
+  // the rings at unit circulation (with their images), at every control point
+  std::vector<Vec3> A(n * n);
+  for (std::size_t e = 0; e < n; ++e) {
+    const int j = static_cast<int>(e);
+    Lines one;
+    one.add(k.ring[id(0, j)], k.ring[id(0, j + 1)], 1.0);
+    one.add(k.ring[id(0, j + 1)], k.ring[id(1, j + 1)], 1.0);
+    one.add(k.ring[id(1, j + 1)], k.ring[id(1, j)], 1.0);
+    one.add(k.ring[id(1, j)], k.ring[id(0, j)], 1.0);
+    const auto u = induced(*eval_, one, guard_, nullptr, sym, P);
+    for (std::size_t i = 0; i < n; ++i) A[i * n + e] = u[i];
+  }
+  std::vector<double> G0(n, 0.0);
+  if (s.gamma.size() == static_cast<Eigen::Index>(n))
+    for (std::size_t q = 0; q < n; ++q) G0[q] = s.gamma(static_cast<Eigen::Index>(q));
+  const Polar& polar = *opt_.polar;
+  const double rho = opt_.density;
+  const LineSolution sol = solve_polar_lines(
+      u0, A, span, a, nrm, chord, polar, rho, 1.0, G0, 1e-7, 1e-3 * opt_.freestream_G.norm() * cref_, 50, s.step,
+      s.t, P, [](std::size_t i) { return "strip " + std::to_string(i); }, "lifting-line wing");
+  if (s.gamma.size() == static_cast<Eigen::Index>(n)) {
+    s.gamma_prev2 = s.gamma_prev;
+    s.gamma_prev = s.gamma;
+    s.gamma_history = std::min(2, s.gamma_history + 1);
+  }
+  s.gamma.resize(static_cast<Eigen::Index>(n));
+  for (std::size_t q = 0; q < n; ++q) s.gamma(static_cast<Eigen::Index>(q)) = sol.gamma[q];
+  Loads L;
+  L.panel_force.assign(n, Vec3::Zero());
+  L.panel_moment0.assign(n, Vec3::Zero());
+  for (std::size_t q = 0; q < n; ++q) {
+    const Vec3& W = sol.w[q];
+    const double Wn = W.norm(), c = chord[q];
+    const double alpha = std::atan2(W.dot(nrm[q]), W.dot(a[q]));
+    const PolarCoefficients cf = polar.at(alpha, rho * Wn * c / air_dynamic_viscosity);
+    const Vec3 D = Wn > 0.0 ? Vec3(W / Wn) : Vec3::Zero();
+    const Vec3 Lh = D.cross(span[q]);
+    const double qd = 0.5 * rho * Wn * Wn * c * width[q];
+    const Vec3 F = qd * (cf.cl * Lh + cf.cd * D);
+    const Vec3 M = P[q].cross(F) + qd * c * cf.cm * span[q];
+    if (!F.allFinite() || !M.allFinite())
+      throw NonFiniteError("non-finite lifting-line load on strip " + std::to_string(q) + " " + where(s.step, s.t) +
+                           " at " + vec_str(P[q]));
+    L.panel_force[q] = F;
+    L.panel_moment0[q] = M;
+    L.force += F;
+    L.moment0 += M;
+  }
+  s.loads = std::move(L);
 }
 
 void UvlmModel::compute_loads(UvlmState& s, const Kin& k, double dt) const {
@@ -468,6 +556,9 @@ void UvlmModel::convert_last_row(UvlmState& s) const {
 }
 
 SteadySolution UvlmModel::solve_steady(const FrameMotion& m) const {
+  if (opt_.polar)
+    throw std::logic_error("UvlmModel::solve_steady: the vortex lattice's steady solution; lifting lines have "
+                           "solve_lifting_line (lifting_line.hpp)");
   const int nc = grid_.nc, ns = grid_.ns;
   std::vector<Vec3> vel;
   const auto nodes = frame_nodes(m, vel);

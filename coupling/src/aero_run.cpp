@@ -5,6 +5,7 @@
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/trim_command.hpp"
 #include "swirl/coupling/vtk.hpp"
 
 #include <fmt/format.h>
@@ -27,11 +28,6 @@ std::string aero_run_missing(const caseio::Case& c) {
   if (c.has("wing.structure")) return "the structural model (this case has wing.structure)";
   if (c.count("propellers") > 0) return "the propeller aerodynamics (this case has propellers)";
   if (!c.has("wing")) return "a wing (isolated propellers need the propeller aerodynamics)";
-  const std::string& model = c.text("wing.aero_mesh.model");
-  if (model != "vortex_lattice" && model != "panel")
-    return fmt::format("wing.aero_mesh.model: {} (vortex_lattice and panel are implemented; unsteady "
-                       "lifting lines on wings come later)",
-                       model);
   return {};
 }
 
@@ -77,7 +73,8 @@ aero::WingSpec wing_spec(const caseio::Case& c) {
     c.fail("wing.airfoil", e.what());
   }
   w.spanwise = static_cast<int>(c.integer("wing.aero_mesh.spanwise"));
-  w.chordwise = static_cast<int>(c.integer("wing.aero_mesh.chordwise"));
+  // lifting lines: one vortex ring per strip
+  w.chordwise = c.text("wing.aero_mesh.model") == "lifting_line" ? 1 : static_cast<int>(c.integer("wing.aero_mesh.chordwise"));
   w.span_spacing = spacing_of(c.text("wing.aero_mesh.spacing"));
   w.chord_spacing = spacing_of(c.text("wing.aero_mesh.chordwise_spacing"));
   return w;
@@ -157,8 +154,10 @@ void report_fast_check(const aero::InducedVelocity& ev, bool quiet) {
 }
 
 aero::UvlmModel uvlm_model(const caseio::Case& c, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o) {
+  aero::UvlmOptions ol = o;
+  if (c.text("wing.aero_mesh.model") == "lifting_line") ol.polar = coupling::shipped_polar(c, "wing.airfoil");
   try {
-    return aero::UvlmModel(grid, o, induced_evaluator(c));
+    return aero::UvlmModel(grid, ol, induced_evaluator(c));
   } catch (const aero::GeometryError& e) {
     c.fail(c.has(e.key()) ? e.key() : "wing.aero_mesh", e.what());
   }
@@ -186,6 +185,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
                   const aero::SurfaceGrid& grid, const aero::UvlmOptions& o, const Model& m,
                   std::chrono::steady_clock::time_point wall0) {
   constexpr bool panels = is_panel(static_cast<const Model*>(nullptr));
+  const bool lines = c.text("wing.aero_mesh.model") == "lifting_line";
   const long steps = step_count(c);
   const double U = c.real("flow.speed"), rho = c.real("flow.density"), dt = c.real("time.dt");
 
@@ -281,7 +281,9 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     info.extra["schemes"] = {
         {"model", panels ? "surface panels: constant source + doublet, Dirichlet (Morino), implicit Kutta "
                            "panels, unsteady Bernoulli pressures"
-                         : "vortex-lattice rings (Katz & Plotkin), Neumann at 3/4 chord, KJ loads + rho dGamma/dt A n"},
+                  : lines ? "lifting lines: one vortex ring per strip, circulation from the sectional polar by "
+                            "Newton's method, quasi-steady polar loads"
+                          : "vortex-lattice rings (Katz & Plotkin), Neumann at 3/4 chord, KJ loads + rho dGamma/dt A n"},
         {"kernel", "Winckelmans-Leonard high-order algebraic, core = wake_core_radius_m"},
         {"time_integration", "Adams-Bashforth 2 (Euler on a particle's first step)"},
         {"stretching", "transpose scheme"},

@@ -39,8 +39,6 @@ std::string coupled_run_missing(const caseio::Case& c) {
   for (std::size_t i = 0; i < c.count("propellers"); ++i)
     if (c.text("interaction") != "none" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
       return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: {}", i, c.text("interaction"));
-  if (c.text("wing.aero_mesh.model") == "lifting_line")
-    return "wing.aero_mesh.model: lifting_line (lifting-line wings come later; vortex_lattice and panel run)";
   return "";
 }
 
@@ -99,7 +97,7 @@ std::array<std::size_t, 4> corners(const aero::PanelModel& m, int p) {
           static_cast<std::size_t>(v[3])};
 }
 int panel_count(const aero::PanelModel& m) { return m.mesh().size(); }
-const char* model_name(const aero::UvlmModel&) { return "vortex lattice"; }
+const char* model_name(const aero::UvlmModel& m) { return m.options().polar ? "lifting lines" : "vortex lattice"; }
 const char* model_name(const aero::PanelModel&) { return "surface panels"; }
 
 // Appends every particle of `from` to `to`, with its Adams-Bashforth history.

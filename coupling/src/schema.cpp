@@ -105,10 +105,11 @@ std::vector<Option> build() {
   add(section("wing.aero_mesh", "aerodynamic discretisation of the wing").implicit());
   add(choice("wing.aero_mesh.model", {"panel", "vortex_lattice", "lifting_line"},
              "panel: thick surface panels; vortex_lattice: rings on the mean surface; "
-             "lifting_line: one vortex per strip with sectional polars")
+             "lifting_line: one vortex ring per strip, its circulation from the airfoil's shipped "
+             "polar (NACA0012)")
           .def("panel"));
   add(integer("wing.aero_mesh.spanwise", "strips along the half span").def("24").ge(1).le(1000));
-  add(integer("wing.aero_mesh.chordwise", "panels along the chord (per side for panels)")
+  add(integer("wing.aero_mesh.chordwise", "panels along the chord (per side for panels; lifting lines have one)")
           .def("12").ge(1).le(500));
   add(choice("wing.aero_mesh.spacing", {"uniform", "cosine", "half-cosine"},
              "spanwise distribution; half-cosine clusters at the tip")

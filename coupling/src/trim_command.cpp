@@ -24,9 +24,7 @@ std::string trim_missing(const caseio::Case& c) {
   return "";
 }
 
-namespace {
-
-std::shared_ptr<const aero::Polar> polar_for(const caseio::Case& c, const std::string& key) {
+std::shared_ptr<const aero::Polar> shipped_polar(const caseio::Case& c, const std::string& key) {
   std::string name;
   for (char ch : c.text(key)) name += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
   if (name != "NACA0012")
@@ -37,6 +35,9 @@ std::shared_ptr<const aero::Polar> polar_for(const caseio::Case& c, const std::s
     throw RunError(fmt::format("cannot read the shipped NACA 0012 polar: {}", e.what()));
   }
 }
+
+namespace {
+
 
 // A thrust the blade elements cannot give is bad input: the largest steady BEM thrust over the
 // collectives from the inflow angle at 0.75 R to 30 deg above it (past stall of the shipped
@@ -78,7 +79,7 @@ aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
                                                        : aero::RotationSense::counterclockwise;
   s.radial_elements = static_cast<int>(c.integer(p + ".aero_mesh.radial"));
   try {
-    return aero::Rotor(s, polar_for(c, p + ".airfoil"));
+    return aero::Rotor(s, shipped_polar(c, p + ".airfoil"));
   } catch (const std::invalid_argument& e) {
     c.fail(p, e.what());
   }

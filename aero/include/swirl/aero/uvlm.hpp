@@ -47,9 +47,25 @@
 //   F_ij = rho (dGamma_ij/dt) A_ij n_ij                      at the panel centroid,
 // dGamma/dt by second-order backward differences (first order on the first step, zero at the
 // impulsive start). Side-line forces are shared half and half between the two adjacent panels.
+//
+// Lifting lines (UvlmOptions::polar set; the grid has one chordwise panel). Each strip is one
+// ring of the lattice above (bound segment at the quarter chord, trailing segment a quarter chord
+// behind the trailing edge, then the same wake), but the circulation comes from the sectional
+// polar instead of the Neumann condition. At the bound segment's midpoint P_j, moving with v_b,
+//   W = V_inf - v_b + u(P_j)   (u: every other ring, the wake, particles, the external field;
+//                               the own bound segment induces nothing on its own line),
+// W_s its part normal to the bound segment, alpha_j = atan2(W_s.n_j, W_s.a_j) with a_j the
+// strip's chord direction (leading to trailing edge) and n_j = a_j x e_span, and
+//   Gamma_j = 1/2 |W_s| c_j cl(alpha_j, Re_j),  Re_j = rho |W_s| c_j / 1.81e-5,
+// solved by Newton's method with the analytic Jacobian and step halving (the lifting-line rotor's
+// solver, rotor_wake.hpp), converged to 1e-7 of max(|Gamma|, 1e-3 |V_inf| c_ref), else an error
+// naming the step. Loads: quasi-steady from the polar at W_s (no added-mass term), per strip
+// f = 1/2 rho |W_s|^2 c (cl L + cd D) |dl| at P_j, D = W_s/|W_s|, L = D x e_span, and the
+// quarter-chord moment 1/2 rho |W_s|^2 c^2 cm |dl| about e_span (positive nose up).
 #include "swirl/aero/external.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
+#include "swirl/aero/polar.hpp"
 #include "swirl/aero/wing.hpp"
 
 #include <Eigen/Dense>
@@ -94,6 +110,8 @@ struct UvlmOptions {
   double core_radius = 0.0;                ///< m; 0: max(|V_inf| dt, leading-edge length / ns)
   double kinematic_viscosity = 1.5e-5;     ///< m^2/s
   std::size_t particle_capacity = 100000;
+  /// lifting lines: the sectional polar (one chordwise panel); null: the vortex lattice
+  std::shared_ptr<const Polar> polar;
 };
 
 /// Loads on the modelled surface (the mirror image's loads are not added), frame G.
@@ -185,6 +203,7 @@ public:
   void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G,
                const ConvectedWake& wake) const;
 
+  /// (the vortex lattice only; throws std::logic_error for lifting lines)
   SteadySolution solve_steady(const FrameMotion& m = FrameMotion{}) const;
 
   std::vector<StripLoad> strip_loads(const Loads& l) const;
@@ -201,6 +220,7 @@ private:
   void step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,
                  const Eigen::PartialPivLU<Eigen::MatrixXd>* lu, const ConvectedWake* cw) const;
   void solve(UvlmState& s, const Kin& k, const Eigen::PartialPivLU<Eigen::MatrixXd>& lu) const;
+  void solve_lines(UvlmState& s, const Kin& k) const;
   void compute_loads(UvlmState& s, const Kin& k, double dt_for_rate) const;
   void convect(UvlmState& s, const Kin& k_old, const Kin& k_new) const;
   void convect_free(UvlmState& s, const Kin& k_old, std::vector<Vec3>& old) const;

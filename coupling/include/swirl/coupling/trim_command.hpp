@@ -18,6 +18,10 @@ namespace swirl::coupling {
 /// The blade-element rotor of propellers.<i> (geometry, rotation sense, the shipped polar).
 aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i);
 
+/// The shipped polar table of the airfoil named by `key` (NACA0012 only so far); exit 2 (InputError
+/// naming the key) for any other airfoil.
+std::shared_ptr<const aero::Polar> shipped_polar(const caseio::Case& c, const std::string& key);
+
 /// Collective (rad, at 0.75 R) of propellers.<i> for the case's trim condition at the case
 /// speed, by blade elements with Pitt-Peters inflow in axial flow; the case's collective when
 /// trim.condition is none. `state` ends settled at that collective.
