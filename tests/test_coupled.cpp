@@ -217,7 +217,8 @@ TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its
   INFO(f.err);
   REQUIRE(f.code == 0);
   // one wake: the wing's own particles (as in the hybrid run) and, from the second step on (one
-  // panel row), blades x (strips + 2) particles per step from the propeller
+  // panel row), blades x (strips + 2) particles per step from the propeller; none is deleted
+  // (40 steps at 130 m/s travel 2.6 m, the box is 10 m behind the wing)
   std::vector<std::string> nh, nf;
   const auto rh = read_rows(work / "h" / "history.csv", nh), rf = read_rows(work / "f" / "history.csv", nf);
   REQUIRE(rh.size() == rf.size());
@@ -255,9 +256,11 @@ TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its
 
 TEST_CASE("swirl trim with interaction fully_coupled trims the lifting lines with the wing present", "[regression]") {
   // The rigid lattice wing at alpha 0 has no lift and no thickness: it hardly changes the
-  // propeller's inflow, and lifting lines and steady BEM agree within about 2 % in axial flow
-  // (test_rotor_wake), so the windmilling collective stays within 0.1 deg of the blade-element
-  // trim's; the torque is trimmed to the stated tolerance, 2e-5 rho n^2 D^5.
+  // propeller's inflow. The isolated lifting lines agree with steady BEM (swirl, Prandtl losses)
+  // within about 2 % in thrust in axial flow (test_rotor_wake), so against the steady BEM trim of
+  // the isolated propeller the trimmed windmilling collective lies within 0.1 deg (the lifting
+  // lines' 0.7 N m torque offset at the BEM collective is a few hundredths of a degree) and the
+  // windmilling thrust within A9's 5 %.
   const fs::path work = scratch("fully_coupled_trim");
   const std::string seed = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_propeller.yaml");
   const std::string sets = " --set wing.aero_mesh.model=vortex_lattice --set wing.aero_mesh.spanwise=12"
@@ -268,12 +271,13 @@ TEST_CASE("swirl trim with interaction fully_coupled trims the lifting lines wit
   std::ifstream in(work / "w" / "trim.json");
   const auto j = nlohmann::json::parse(in);
   const auto& p = j["propellers"][0];
-  const double col = p["collective_deg"], bem = p["blade_element_collective_deg"], Q = p["torque_Nm"];
-  const double n = 2500.0 / 60.0, tol = 2e-5 * 1.225 * n * n * std::pow(1.8, 5);
-  std::printf("fully coupled windmilling trim at 130 m/s: collective %.4f deg (blade elements %.4f deg, limit 0.1 deg), "
-              "torque %.3f N m (tolerance %.3f N m), %d revolutions\n", col, bem, Q, tol, j["revolutions"].get<int>());
+  const double col = p["collective_deg"], bem = p["steady_bem_collective_deg"], Q = p["torque_Nm"];
+  const double T = p["thrust_N"], Tb = p["steady_bem_thrust_N"];
+  std::printf("fully coupled windmilling trim at 130 m/s: collective %.4f deg (steady BEM %.4f deg, limit 0.1 deg), "
+              "thrust %.2f N (steady BEM %.2f N, %+.2f %%, limit 5 %%), torque %.3f N m, %d revolutions\n", col, bem, T,
+              Tb, 100.0 * (T / Tb - 1.0), Q, j["revolutions"].get<int>());
   CHECK(std::fabs(col - bem) <= 0.1);
-  CHECK(std::fabs(Q) <= tol);
+  CHECK(std::fabs(T / Tb - 1.0) <= 0.05);
   CHECK(j["method"].get<std::string>().find("lifting lines") != std::string::npos);
   // an unreachable thrust is bad input (exit 2), as for the blade elements
   const Output bad = run_swirl("trim " + seed + sets + " --set trim.condition=thrusting --set trim.thrust=1e7 --out " +

@@ -99,7 +99,7 @@ TEST_CASE("external field: a uniform external velocity equals the same change of
     const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
     const double dx = max_particle_distance(s0.particles, s1.particles);
     std::printf("panels, external uniform velocity against the free stream (%zu particles): force %.2e relative, "
-                "particles %.2e m\n", s1.particles.size(), dF, dx);
+                "particles %.2e m (limit 1e-10)\n", s1.particles.size(), dF, dx);
     REQUIRE(s1.particles.size() > 0);
     REQUIRE(s0.particles.size() == s1.particles.size());
     CHECK(dF <= 1e-10);
@@ -128,7 +128,7 @@ TEST_CASE("external field: a uniform external velocity equals the same change of
     const double dFz = std::fabs(s0.loads.force_G.z() - s1.loads.force_G.z()) / std::fabs(s1.loads.thrust);
     const double dx = max_particle_distance(s0.particles, s1.particles);
     std::printf("rotor, external uniform velocity against the free stream (%zu particles): thrust %.2e, in-plane "
-                "force %.2e relative, particles %.2e m (thrust %.1f N, F_z %.2f N)\n", s1.particles.size(), dT, dFz,
+                "force %.2e relative, particles %.2e m (limit 1e-10; thrust %.1f N, F_z %.2f N)\n", s1.particles.size(), dT, dFz,
                 dx, s1.loads.thrust, s1.loads.force_G.z());
     REQUIRE(s1.particles.size() > 0);
     REQUIRE(s0.particles.size() == s1.particles.size());
@@ -170,7 +170,9 @@ TEST_CASE("vortex field: the analytic velocity gradient equals central differenc
   }
   std::printf("vortex field: velocity %.2e m/s, gradient %.2e of its largest entry %.3g 1/s (limit 1e-6)\n", du,
               dg / gmax, gmax);
-  CHECK(du <= 1e-15);
+  double umax = 0.0;
+  for (int i = 0; i < 3; ++i) umax = std::max(umax, ua[i].norm());
+  CHECK(du <= 1e-13 * umax);  // the kernels with and without the gradient: round-off apart
   CHECK(dg <= 1e-6 * gmax);
   CHECK(f.segments() == 2);
   CHECK(f.particles() == 2);

@@ -3,6 +3,7 @@
 // against the steady one.
 #include "swirl/aero/lifting_line.hpp"
 #include "swirl/aero/polar.hpp"
+#include "swirl/aero/rotor.hpp"  // air_dynamic_viscosity
 #include "swirl/aero/uvlm.hpp"
 
 #include <memory>
@@ -17,7 +18,6 @@ using namespace swirl::aero;
 
 namespace {
 constexpr double pi = std::numbers::pi;
-constexpr double air_dynamic_viscosity_ll = 1.81e-5;  // Pa s, as rotor.hpp's air_dynamic_viscosity
 
 WingSpec wing(double semi_span, double chord, bool elliptic, int ns) {
   WingSpec w;
@@ -105,7 +105,7 @@ TEST_CASE("unsteady lifting lines with a free particle wake: an impulsive start 
     LiftingLineOptions lo;
     lo.freestream = o.freestream_G;
     lo.density = rho;
-    const double Re = rho * U * 1.0 / air_dynamic_viscosity_ll;
+    const double Re = rho * U * 1.0 / air_dynamic_viscosity;
     const auto st = solve_lifting_line(g, [&](double al) { return polar->at(al, Re).cl; }, lo);
     const double cl = s.loads.force.dot(eL) / q, cl_st = st.force.dot(eL) / q;
     const double lim = deg < 10.0 ? 0.005 : 0.015;

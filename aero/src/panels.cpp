@@ -358,7 +358,11 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
       const std::size_t R = static_cast<std::size_t>(s.wake_rows) * static_cast<std::size_t>(ns + 1);
       rot.add(s.wake_nodes[R + j], s.wake_nodes[R + j + 1], s.gamma_converted[j]);
     }
-  const auto ue = induced(*eval_, rot, guard_, &s.particles, sym, p.g.centre, s.external.get());
+  auto ue = induced(*eval_, rot, guard_, &s.particles, sym, p.g.centre);
+  // the external field: part of the onset flow, and of Bernoulli's reference (loads)
+  std::vector<Vec3> ux(ue.size(), Vec3::Zero());
+  if (s.external) s.external->add_velocity(p.g.centre, ux);
+  for (std::size_t k = 0; k < ue.size(); ++k) ue[k] += ux[k];
   Eigen::VectorXd sigma(nb);
   for (int k = 0; k < nb; ++k) sigma[k] = (p.centre_vel[k] - opt_.freestream_G - ue[k]).dot(p.g.normal[k]);
   Eigen::VectorXd rhs = -(sys.S * sigma);
@@ -385,10 +389,10 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
   }
   s.gamma = mu;
   s.source = sigma;
-  loads(s, p, ue);
+  loads(s, p, ue, ux);
 }
 
-void PanelModel::loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& ue) const {
+void PanelModel::loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& ue, const std::vector<Vec3>& ux) const {
   const int nb = mesh_.size();
   std::vector<Vec3> g;
   surface_gradient(p.g, p.nodes, s.gamma, g);
@@ -405,7 +409,7 @@ void PanelModel::loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& ue)
     const Vec3& n = p.g.normal[k];
     const Vec3 w = opt_.freestream_G + ue[k] - p.centre_vel[k];
     const Vec3 vt = w - n * n.dot(w) + g[k];
-    const Vec3 kin = opt_.freestream_G - p.centre_vel[k];
+    const Vec3 kin = opt_.freestream_G + ux[k] - p.centre_vel[k];
     const double dp = rho * (0.5 * kin.squaredNorm() - 0.5 * vt.squaredNorm() - rate[k]);
     const Vec3 F = -dp * p.g.area[k] * n;
     if (!F.allFinite())
@@ -455,6 +459,12 @@ void PanelModel::advance(UvlmState& s, const FrameMotion& m_next) const {
 void PanelModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& vel_G) const {
   check_surface_motion(grid_, nodes_G, vel_G, s.step + 1, s.t + opt_.dt, "panels");
   step_impl(s, nodes_G, vel_G, false, nullptr);
+}
+
+void PanelModel::advance(UvlmState& s, const FrameMotion& m_next, const ConvectedWake& wake) const {
+  std::vector<Vec3> vel;
+  const auto nodes = frame_nodes(m_next, vel);
+  step_impl(s, nodes, vel, mirror_compatible(m_next), &wake);
 }
 
 ConvectedWake PanelModel::convect_wake(const UvlmState& s) const {

@@ -211,6 +211,12 @@ void UvlmModel::advance(UvlmState& s, const FrameMotion& m_next) const {
   }
 }
 
+void UvlmModel::advance(UvlmState& s, const FrameMotion& m_next, const ConvectedWake& wake) const {
+  std::vector<Vec3> vel;
+  const auto nodes = frame_nodes(m_next, vel);
+  step_impl(s, nodes, vel, mirror_compatible(m_next) ? &lu_B_ : nullptr, &wake);
+}
+
 void UvlmModel::advance(UvlmState& s, const std::vector<Vec3>& nodes_G,
                         const std::vector<Vec3>& vel_G) const {
   check_surface_motion(grid_, nodes_G, vel_G, s.step + 1, s.t + opt_.dt, "UVLM");

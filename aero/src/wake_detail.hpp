@@ -311,7 +311,7 @@ inline long convert_oldest_row(int ns, bool symmetric, double sigma, int& rows, 
 // is solved by Newton's method with the analytic Jacobian (dcl/dalpha by central differences of
 // the polar, h = 1e-4 rad) and step halving, from G. Converged when max |G* - G| <= tol * max(max
 // |G*|, floor); the result is G* with W_s (at the last G) and the iteration count. what(i) names
-// line i in messages; errors say where (step, time) and throw NonFiniteError or runtime_error.
+// line i in messages; errors say where (step, time) and throw NonFiniteError or ConvergenceError.
 struct LineSolution {
   std::vector<double> gamma;
   std::vector<Vec3> w;  // W_s per control point
@@ -365,7 +365,7 @@ inline LineSolution solve_polar_lines(const std::vector<Vec3>& u0, const std::ve
     if (++it > max_iterations) {
       char b[32];
       std::snprintf(b, sizeof b, "%.3g", res);
-      throw std::runtime_error(model + ": the circulation did not converge in " + std::to_string(max_iterations) +
+      throw ConvergenceError(model + ": the circulation did not converge in " + std::to_string(max_iterations) +
                                " Newton iterations " + where(step, t) + " (residual " + b + " m^2/s)");
     }
     // Jacobian of G - G*(G): G*_i = sign/2 c |W_i| cl(alpha_i), W_i linear in G (projected A)

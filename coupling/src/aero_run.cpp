@@ -321,6 +321,10 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     write_all(good, "stopped: non-finite value");
     throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}",
                                e.what(), good.step, good.t, dir.string()));
+  } catch (const aero::ConvergenceError& e) {
+    write_all(good, "stopped: solver did not converge");
+    throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}",
+                               e.what(), good.step, good.t, dir.string()));
   } catch (const aero::CapacityError& e) {
     write_all(good, "stopped: particle capacity");
     throw RunError(fmt::format("{} at step {} (t = {} s); the output of the last good step is in {}",

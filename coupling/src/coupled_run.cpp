@@ -158,6 +158,7 @@ struct Interaction {
   static void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) {
     for (auto& rs : r) {
       append_particles(w.particles, rs.particles);
+      w.particles_created += static_cast<long>(rs.particles.size());
       rs.particles = aero::ParticleSet(rs.particles.capacity());
       rs.external.reset();
     }
@@ -205,20 +206,26 @@ std::vector<NodeFrame> rest_hubs(const caseio::Case& c) {
 }
 
 // Trim with the wing present (fully_coupled): the rigid wing at rest and the propellers on their
-// hubs at rest march together from an impulsive start; after two revolutions at the starting
-// collectives, each revolution's mean torque (windmilling: 0) or thrust (thrusting: trim.thrust)
-// updates every propeller's collective by the secant rule (the first step by the slope of the
-// steady blade-element rotor), until every residual is small in coefficient form,
-// |dQ| <= 2e-5 rho n^2 D^5 or |dT| <= 1e-4 rho n^2 D^4 (n in rev/s; for the seed propeller
-// 0.8 N m and 2.2 N, about twice the scatter of one revolution's mean from the next at a fixed
-// collective), over a revolution flown at unchanged collectives; at most trim_revolutions
-// revolutions, else a RunError.
+// hubs at rest march together from an impulsive start, at the run's time levels; after two
+// revolutions at the starting collectives, each revolution's mean torque (windmilling: 0) or
+// thrust (thrusting: trim.thrust) updates the collective of every propeller outside tolerance by
+// the secant rule (by the steady blade-element slope first, and whenever the secant is below 1/4
+// or above 4 times it: revolution-to-revolution scatter), at most 2 deg a step, until two
+// revolutions in a row have every residual within |Q| <= 2e-5 rho n^2 D^5 or |T - T_target| <=
+// 1e-4 rho n^2 D^4 (n in rev/s; for the seed propeller 0.8 N m and 2.2 N, about twice that
+// scatter at a fixed collective); at most trim_revolutions revolutions, else a RunError. The
+// revolution is the slowest propeller's.
 struct LinesTrim {
   std::vector<double> collective, thrust, torque;
   int revolutions = 0;
   nlohmann::json log = nlohmann::json::array();
 };
 constexpr int trim_revolutions = 16;
+
+// Steps per trim revolution: the slowest propeller's revolution, at least 4 steps.
+long trim_steps_per_revolution(double omega_min, double dt) {
+  return std::max(4L, std::lround(2.0 * std::numbers::pi / (omega_min * dt)));
+}
 
 template <class Model>
 LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
@@ -229,7 +236,7 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
   const std::size_t np = ia.ll.size();
   double omega_min = 1e300;
   for (const auto& p : poses) omega_min = std::min(omega_min, p.omega);
-  const long per_rev = std::max(4L, std::lround(2.0 * std::numbers::pi / (omega_min * dt)));
+  const long per_rev = trim_steps_per_revolution(omega_min, dt);
   std::vector<double> tol(np), slope(np);
   for (std::size_t i = 0; i < np; ++i) {
     const aero::Rotor& r = ia.ll[i]->rotor();
@@ -249,14 +256,19 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
   }
   LinesTrim out;
   std::vector<double> prev_col(np, 0.0), prev_res(np, 0.0);
-  bool have_prev = false;
+  std::vector<char> have_prev(np, 0);
+  bool prev_within = false;
   for (int rev = 1; rev <= trim_revolutions; ++rev) {
     std::vector<double> T(np, 0.0), Q(np, 0.0);
     for (long k = 0; k < per_rev; ++k) {
+      // the run's time levels: the propellers in the wing's flow at t_n, the wing's wake in
+      // theirs at t_n, the wing's solve in theirs at t_n+1
       std::vector<aero::RotorWakeState> rn;
       ia.step_rotors(r, poses, ia.wing_field(w), rn);
+      w.external = ia.rotors_field(r, np);
+      const aero::ConvectedWake cw = ia.wing.convect_wake(w);
       w.external = ia.rotors_field(rn, np);
-      ia.wing.advance(w, aero::FrameMotion{});
+      ia.wing.advance(w, aero::FrameMotion{}, cw);
       Interaction<Model>::absorb(w, rn);
       for (std::size_t i = 0; i < np; ++i) {
         // trapezoidal mean over the revolution
@@ -272,17 +284,21 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
       Q[i] /= double(per_rev);
     }
     out.revolutions = rev;
-    bool done = rev > 2;
+    bool within = rev > 2;
     std::vector<double> res(np);
     for (std::size_t i = 0; i < np; ++i) {
       res[i] = thrust ? T[i] - c.real("trim.thrust") : Q[i];
-      done = done && std::fabs(res[i]) <= tol[i];
+      within = within && std::fabs(res[i]) <= tol[i];
       out.log.push_back({{"revolution", rev}, {"propeller", i}, {"collective_deg", poses[i].collective * 180.0 / std::numbers::pi},
                          {"thrust_N", T[i]}, {"torque_Nm", Q[i]}});
     }
     if (!quiet)
       std::cerr << fmt::format("fully coupled trim: revolution {}: collective {:.4f} deg, thrust {:.2f} N, torque {:.3f} N m\n",
                                rev, poses[0].collective * 180.0 / std::numbers::pi, T[0], Q[0]);
+    // converged: two revolutions in a row within tolerance (the second flown at the same
+    // collectives, so no transient of an update is accepted)
+    const bool done = within && prev_within;
+    prev_within = within;
     if (done) {
       for (std::size_t i = 0; i < np; ++i) {
         out.collective.push_back(poses[i].collective);
@@ -291,16 +307,21 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
       }
       return out;
     }
-    if (rev < 2) continue;  // the wake develops at the starting collectives
+    if (rev < 2 || within) continue;  // the wake develops at the starting collectives
     for (std::size_t i = 0; i < np; ++i) {
+      if (std::fabs(res[i]) <= tol[i]) continue;
+      // secant slope, unless noise makes it implausible: then the blade-element slope
       double s = slope[i];
-      if (have_prev && poses[i].collective != prev_col[i] && res[i] != prev_res[i])
-        s = (res[i] - prev_res[i]) / (poses[i].collective - prev_col[i]);
+      if (have_prev[i] && poses[i].collective != prev_col[i]) {
+        const double sec = (res[i] - prev_res[i]) / (poses[i].collective - prev_col[i]);
+        if (sec / slope[i] >= 0.25 && sec / slope[i] <= 4.0) s = sec;
+      }
       prev_col[i] = poses[i].collective;
       prev_res[i] = res[i];
-      if (std::fabs(res[i]) > tol[i] && s != 0.0) poses[i].collective -= res[i] / s;
+      have_prev[i] = true;
+      const double max_step = 2.0 * std::numbers::pi / 180.0;
+      poses[i].collective -= std::clamp(res[i] / s, -max_step, max_step);
     }
-    have_prev = true;
   }
   std::string worst;
   for (const auto& e : out.log) worst = e.dump();
@@ -482,6 +503,8 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       lines_trim = trim_lines(c, ia, poses, st.quiet);
     } catch (const aero::NonFiniteError& e) {
       throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+    } catch (const aero::ConvergenceError& e) {
+      throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
     } catch (const aero::CapacityError& e) {
       throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
     }
@@ -564,9 +587,9 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       for (std::size_t i = 0; i < rotors.size(); ++i)
         info.extra["propellers"].push_back({{"model", lines ? "lifting lines in the wing's particle wake (fully coupled)"
                                                             : "blade elements with Pitt-Peters 3-state inflow (hybrid)"},
-                                            {"trim_method", !lines ? "blade elements with Pitt-Peters inflow, isolated propeller"
-                                                            : lines_trim ? "lifting lines with the rigid wing present"
-                                                                         : "none"},
+                                            {"trim_method", c.text("trim.condition") == "none" ? "none: the case's collective"
+                                                            : lines ? "lifting lines with the rigid wing present"
+                                                                    : "blade elements with Pitt-Peters inflow, isolated propeller"},
                                             {"collective_deg", collective[i] * 180.0 / std::numbers::pi},
                                             {"trim", c.text("trim.condition")}});
     }
@@ -659,6 +682,10 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
         write_all(aero_chk, "stopped: non-finite aerodynamics", n);
         throw RunError(fmt::format("{} (coupled step {}, t = {} s, coupling iteration {}); the output of the last "
                                    "good step is in {}", e.what(), n + 1, t1, it, dir.string()));
+      } catch (const aero::ConvergenceError& e) {
+        write_all(aero_chk, "stopped: aerodynamic solver did not converge", n);
+        throw RunError(fmt::format("{} (coupled step {}, t = {} s, coupling iteration {}); the output of the last "
+                                   "good step is in {}", e.what(), n + 1, t1, it, dir.string()));
       } catch (const aero::CapacityError& e) {
         write_all(aero_chk, "stopped: particle capacity", n);
         throw RunError(fmt::format("{} at step {} (t = {} s)", e.what(), n + 1, t1));
@@ -709,16 +736,11 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     if (lines) {
       // the propellers' new particles join the wing's wake: one particle wake
       try {
-        for (auto& rs : ll_trial) {
-          append_particles(aero_state.particles, rs.particles);
-          rs.particles = aero::ParticleSet(rs.particles.capacity());
-          rs.external.reset();
-        }
+        Interaction<Model>::absorb(aero_state, ll_trial);
       } catch (const aero::CapacityError& e) {
         write_all(aero_chk, "stopped: particle capacity", n);
         throw RunError(fmt::format("{} at step {} (t = {} s)", e.what(), n + 1, t1));
       }
-      aero_state.external.reset();
       ll_state = std::move(ll_trial);
     }
     record(t1, f_now, aero_state, it, res);
@@ -743,7 +765,9 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
 
 }  // namespace
 
+namespace {
 aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec);
+}  // namespace
 
 int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   const auto wall0 = std::chrono::steady_clock::now();
@@ -766,10 +790,23 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
   const Interaction<Model> ia{wing, lifting_line_rotors(c, o, grid.symmetric), o.freestream_G};
   const std::vector<NodeFrame> hubs = rest_hubs(c);
   std::vector<aero::RotorPose> poses;
-  std::vector<double> bem_col;
+  std::vector<double> bem_col, bem_steady, bem_thrust, bem_torque;
   for (std::size_t i = 0; i < ia.ll.size(); ++i) {
     aero::RotorState bem;
     bem_col.push_back(trimmed_collective(c, i, ia.ll[i]->rotor(), bem));
+    // the steady BEM trim (swirl, Prandtl losses) of the isolated propeller: the lifting lines'
+    // reference in axial flow
+    aero::TrimTarget target;
+    if (c.text("trim.condition") == "thrusting") {
+      target.kind = aero::TrimTarget::Kind::thrust;
+      target.thrust = c.real("trim.thrust");
+    }
+    const auto sb = aero::trim_collective_bem(ia.ll[i]->rotor(), c.real("flow.speed"),
+                                              c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0,
+                                              c.real("flow.density"), target);
+    bem_steady.push_back(sb.collective);
+    bem_thrust.push_back(sb.thrust);
+    bem_torque.push_back(sb.torque);
     aero::RotorPose p;
     p.hub_G = hubs[i].p;
     p.R_GH = hubs[i].R;
@@ -781,6 +818,8 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
   try {
     tr = trim_lines(c, ia, poses, quiet);
   } catch (const aero::NonFiniteError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  } catch (const aero::ConvergenceError& e) {
     throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
   } catch (const aero::CapacityError& e) {
     throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
@@ -800,7 +839,10 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
                                  {"thrust_N", tr.thrust[i]},
                                  {"torque_Nm", tr.torque[i]},
                                  {"power_W", tr.torque[i] * poses[i].omega},
-                                 {"blade_element_collective_deg", bem_col[i] * deg}});
+                                 {"blade_element_collective_deg", bem_col[i] * deg},
+                                 {"steady_bem_collective_deg", bem_steady[i] * deg},
+                                 {"steady_bem_thrust_N", bem_thrust[i]},
+                                 {"steady_bem_torque_Nm", bem_torque[i]}});
     fmt::print("propeller {}: {} at {} m/s with the wing present: collective {:.3f} deg at 0.75 R (thrust {:.1f} N, "
                "torque {:.3f} N m, {} revolutions); blade elements with Pitt-Peters inflow, isolated: {:.3f} deg\n",
                i, c.text("trim.condition"), c.real("flow.speed"), tr.collective[i] * deg, tr.thrust[i], tr.torque[i],
@@ -817,17 +859,15 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
   return 0;
 }
 
-}  // namespace
-
 aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec) {
   if (c.text("interaction") != "fully_coupled") return uvlm_options(c, step_count(c), spec.spanwise);
   // the propellers' particles join the wing's wake, in the run and in the trim before it
   long steps = step_count(c);
-  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
-    const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
-    if (omega > 0 && c.text("trim.condition") != "none")
-      steps = std::max(steps, trim_revolutions * std::lround(2.0 * std::numbers::pi / (omega * c.real("time.dt"))));
-  }
+  double omega_min = 1e300;
+  for (std::size_t i = 0; i < c.count("propellers"); ++i)
+    omega_min = std::min(omega_min, c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0);
+  if (omega_min > 0 && omega_min < 1e300 && c.text("trim.condition") != "none")
+    steps = std::max(steps, trim_revolutions * trim_steps_per_revolution(omega_min, c.real("time.dt")));
   aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     const aero::Rotor r = rotor_from_case(c, i);
@@ -836,10 +876,10 @@ aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingS
   return o;
 }
 
+}  // namespace
+
 int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_line, bool quiet) {
   const auto wall0 = std::chrono::steady_clock::now();
-  if (!c.has("wing.structure"))
-    c.fail("wing", "the fully coupled trim flies the propellers on their hubs: it needs the wing's structure");
   const aero::WingSpec spec = wing_spec(c);
   const aero::SurfaceGrid grid = wing_grid(c, spec);
   const aero::UvlmOptions o = fully_coupled_options(c, spec);

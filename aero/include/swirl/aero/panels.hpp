@@ -51,7 +51,11 @@
 // symmetry), least
 // squares over the neighbours on the caps. Unsteady Bernoulli (Katz & Plotkin eq. 13.28, the
 // reference velocity being the panel's kinematic velocity V_inf - v_body):
-//   p - p_inf = rho (|V_inf - v_body|^2 / 2 - |V_t|^2 / 2 - d mu/dt),
+//   p - p_inf = rho (|V_inf + u_ext - v_body|^2 / 2 - |V_t|^2 / 2 - d mu/dt),
+// u_ext the state's external field (external.hpp; zero without one) at the panel: another
+// component's flow is onset flow with its own total head, which a propeller raises in its
+// slipstream by about 1/2 rho (|V_s|^2 - |V_inf|^2) (exact far behind an actuator disc; ahead of
+// a propeller, where u_ext is potential, it overstates the head by as much),
 // d mu/dt following the panel by second-order backward differences (first order on the first
 // step, zero at the impulsive start); Cp = (p - p_inf) / (rho |V_inf|^2 / 2). Panel force
 // F_k = -(p_k - p_inf) A_k n_k at its collocation point. The differences resolve the leading
@@ -186,6 +190,7 @@ public:
   /// Node positions and velocities (G) set from outside: the influence matrices are rebuilt.
   void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G) const;
   ConvectedWake convect_wake(const UvlmState& s) const;
+  void advance(UvlmState& s, const FrameMotion& m_next, const ConvectedWake& wake) const;
   void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G,
                const ConvectedWake& wake) const;
 
@@ -202,7 +207,9 @@ private:
   Pose pose(const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const;
   void build_system(const Pose& p, System& sys) const;
   void solve(UvlmState& s, const Pose& p, const System& sys) const;
-  void loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& u_ext) const;
+  // u_rot: everything induced at the centres (particles, the converted line, the external
+  // field); u_ext: the external field's part, which joins Bernoulli's reference
+  void loads(UvlmState& s, const Pose& p, const std::vector<Vec3>& u_rot, const std::vector<Vec3>& u_ext) const;
   void convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& old) const;
   void protect(UvlmState& s, const std::vector<Vec3>& old, const Pose& p_old, const Pose& p_new) const;
   void step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,

@@ -58,8 +58,8 @@
 // strip's chord direction (leading to trailing edge) and n_j = a_j x e_span, and
 //   Gamma_j = 1/2 |W_s| c_j cl(alpha_j, Re_j),  Re_j = rho |W_s| c_j / 1.81e-5,
 // solved by Newton's method with the analytic Jacobian and step halving (the lifting-line rotor's
-// solver, rotor_wake.hpp), converged to 1e-7 of max(|Gamma|, 1e-3 |V_inf| c_ref), else an error
-// naming the step. Loads: quasi-steady from the polar at W_s (no added-mass term), per strip
+// solver, wake_detail.hpp), converged to 1e-7 of max(|Gamma|, 1e-3 |V_inf| c_ref), else a
+// ConvergenceError naming the step (beyond stall the solution need not be unique). Loads: quasi-steady from the polar at W_s (no added-mass term), per strip
 // f = 1/2 rho |W_s|^2 c (cl L + cd D) |dl| at P_j, D = W_s/|W_s|, L = D x e_span, and the
 // quarter-chord moment 1/2 rho |W_s|^2 c^2 cm |dl| about e_span (positive nose up).
 #include "swirl/aero/external.hpp"
@@ -78,6 +78,12 @@ namespace swirl::aero {
 
 /// A value became NaN or infinite: what, at which step and where.
 class NonFiniteError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// An iterative solve (the lifting lines' Newton iteration) did not converge: what, at which step.
+class ConvergenceError : public std::runtime_error {
 public:
   using std::runtime_error::runtime_error;
 };
@@ -198,6 +204,8 @@ public:
 
   /// The convected wake of the step that starts from s (see ConvectedWake).
   ConvectedWake convect_wake(const UvlmState& s) const;
+  /// As advance(s, m_next), with the step's wake convected beforehand (convect_wake).
+  void advance(UvlmState& s, const FrameMotion& m_next, const ConvectedWake& wake) const;
   /// As advance(s, nodes, velocities), with the step's wake convected beforehand; equal to it
   /// bit for bit.
   void advance(UvlmState& s, const std::vector<Vec3>& nodes_G, const std::vector<Vec3>& velocities_G,
