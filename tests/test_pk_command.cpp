@@ -7,7 +7,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <cmath>
+#include <map>
+#include <tuple>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -190,6 +193,61 @@ TEST_CASE("identified propeller derivatives agree in sign and within 25 % with t
     }
   std::printf("%d derivatives compared at k = 0.05 (limit: same sign, 25 %%)\n", compared);
   CHECK(compared >= 12);
+}
+
+TEST_CASE("derivatives identified from the lifting-line rotor and its particle wake: the four-blade rotor's "
+          "axisymmetry, and the quasi-steady signs", "[regression][slow]") {
+  // interaction: fully_coupled identifies with the lifting-line rotor (coarse here: 8 strips,
+  // dt 1 ms, k = 1). A four-blade rotor in axial flow maps onto itself by a quarter turn, which
+  // takes y to z and pitch to yaw: dF_z/dz = dF_y/dy, dF_z/dtheta_y = -dF_y/dtheta_z, dM_z/dtheta_z
+  // = dM_y/dtheta_y, ... exactly when the forced runs are rotated copies of each other (limit 1e-3
+  // of the largest entry: the wake's particles are summed by the fast multipole method, whose
+  // tree is not rotation invariant). The principal derivatives keep the quasi-steady signs.
+  const fs::path work = scratch("derivatives_lines");
+  const Output r = run_swirl("derivatives " + quote(kExamples + "propeller_whirl.yaml") +
+                                 " --k 1:1:1 --set interaction=fully_coupled --set time.dt=0.001"
+                                 " --set propellers.0.aero_mesh.radial=8 --out " + quote((work / "out").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream in(work / "out" / "derivatives.csv");
+  std::string line;
+  std::getline(in, line);
+  std::map<std::string, std::array<double, 4>> d;  // "load/motion" -> stiffness, damping, qs stiffness, qs damping
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::vector<std::string> f;
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    d[f[3] + "/" + f[2]] = {std::stod(f[4]), std::stod(f[5]), std::stod(f[7]), std::stod(f[8])};
+  }
+  REQUIRE(d.size() == 16);
+  double kmax = 0, cmax = 0;
+  for (const auto& [key, v] : d) {
+    kmax = std::max(kmax, std::fabs(v[0]));
+    cmax = std::max(cmax, std::fabs(v[1]));
+  }
+  // (a, b, sign): a = sign * b under the quarter turn
+  const std::vector<std::tuple<std::string, std::string, double>> pairs = {
+      {"F_z/z_hub", "F_y/y_hub", 1}, {"F_z/y_hub", "F_y/z_hub", -1}, {"F_z/pitch", "F_y/yaw", -1},
+      {"F_z/yaw", "F_y/pitch", 1},   {"M_z/z_hub", "M_y/y_hub", 1}, {"M_z/y_hub", "M_y/z_hub", -1},
+      {"M_z/pitch", "M_y/yaw", -1},  {"M_z/yaw", "M_y/pitch", 1}};
+  double worst = 0;
+  for (const auto& [a, b, sg] : pairs) {
+    worst = std::max(worst, std::fabs(d[a][0] - sg * d[b][0]) / kmax);
+    worst = std::max(worst, std::fabs(d[a][1] - sg * d[b][1]) / cmax);
+  }
+  std::printf("lifting-line derivatives at k = 1: quarter-turn symmetry holds to %.1e of the largest entry (limit 1e-3)\n",
+              worst);
+  CHECK(worst <= 1e-3);
+  for (const std::string key : {"F_z/pitch", "M_y/yaw"}) {
+    std::printf("  %-9s stiffness %10.2f, quasi-steady %10.2f\n", key.c_str(), d[key][0], d[key][2]);
+    CHECK(d[key][0] * d[key][2] > 0);
+  }
+  for (const std::string key : {"F_y/y_hub", "M_y/pitch"}) {
+    std::printf("  %-9s damping   %10.3f, quasi-steady %10.3f\n", key.c_str(), d[key][1], d[key][3]);
+    CHECK(d[key][1] * d[key][3] > 0);
+  }
+  const auto j = nlohmann::json::parse(slurp(work / "out" / "run.json"));
+  CHECK(j["derivatives"]["rotor_model"].get<std::string>().find("lifting lines") != std::string::npos);
 }
 
 TEST_CASE("swirl pk --derivatives identified: the standalone propeller's whirl flutter with the "

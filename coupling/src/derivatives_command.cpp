@@ -1,6 +1,8 @@
 #include "swirl/coupling/derivatives_command.hpp"
 
 #include "swirl/aero/rotor.hpp"
+#include "swirl/aero/rotor_wake.hpp"
+#include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
@@ -17,6 +19,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 
 namespace swirl::coupling {
 namespace {
@@ -94,6 +97,60 @@ flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, con
   return d;
 }
 
+flutter::PropellerDerivatives identify_derivatives_lines(const aero::LiftingLineRotor& model,
+                                                         const aero::RotorWakeState& settled,
+                                                         const aero::RotorPose& pose0, double U, double k, int settle,
+                                                         int measure) {
+  const double w = k * U / model.rotor().radius(), T = 2 * kPi / w, dt = model.options().dt;
+  const long per_period = std::lround(T / dt);
+  if (per_period < 8)
+    throw InputError(fmt::format("--k {}: a period of {:.4g} s is under 8 of the case's time steps ({} s)", k, T, dt));
+  flutter::PropellerDerivatives d;
+  d.K.setZero();
+  d.C.setZero();
+  for (int m = 0; m < 4; ++m) {
+    const double A = m < 2 ? 1e-2 : kPi / 180.0;
+    aero::RotorWakeState st = settled;
+    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+    Eigen::Matrix<double, 3, 4> B = Eigen::Matrix<double, 3, 4>::Zero();
+    for (long n = 0; n < (settle + measure) * per_period; ++n) {
+      const double t = (n + 1) * dt;  // the pose at the end of the step, where the loads are
+      const double x = A * std::sin(w * t), xd = A * w * std::cos(w * t);
+      aero::RotorPose p = pose0;
+      if (m == 0) {
+        p.hub_G += Eigen::Vector3d(0, x, 0);
+        p.hub_velocity_G = Eigen::Vector3d(0, xd, 0);
+      }
+      if (m == 1) {
+        p.hub_G += Eigen::Vector3d(0, 0, x);
+        p.hub_velocity_G = Eigen::Vector3d(0, 0, xd);
+      }
+      if (m == 2) {
+        p.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitY()).toRotationMatrix() * pose0.R_GH;
+        p.pylon_angular_velocity_G = Eigen::Vector3d(0, xd, 0);
+      }
+      if (m == 3) {
+        p.R_GH = Eigen::AngleAxisd(x, Eigen::Vector3d::UnitZ()).toRotationMatrix() * pose0.R_GH;
+        p.pylon_angular_velocity_G = Eigen::Vector3d(0, 0, xd);
+      }
+      model.advance(st, p);
+      if (n < settle * per_period) continue;
+      const Eigen::Vector3d phi(1.0, std::sin(w * t), std::cos(w * t));
+      const aero::RotorLoads& L = st.loads;
+      const Eigen::Vector4d f(L.force_G.y(), L.force_G.z(), L.moment_G.y(), L.moment_G.z());
+      if (!f.allFinite()) throw RunError(fmt::format("derivatives: non-finite rotor loads at k = {}", k));
+      N += phi * phi.transpose();
+      B += phi * f.transpose();
+    }
+    const Eigen::Matrix<double, 3, 4> sol = N.ldlt().solve(B);
+    for (int l = 0; l < 4; ++l) {
+      d.K(l, m) = sol(1, l) / A;
+      d.C(l, m) = sol(2, l) / (A * w);
+    }
+  }
+  return d;
+}
+
 int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (c.count("propellers") == 0) c.fail("propellers", "swirl derivatives needs a propeller");
@@ -115,9 +172,41 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   std::string csv = "reduced_frequency,frequency_hz,motion,load,stiffness,damping,stiffness_unit,"
                     "quasi_steady_stiffness,quasi_steady_damping\n";
   nlohmann::json j = nlohmann::json::array();
+  // interaction: fully_coupled: the lifting-line rotor with its particle wake, settled over four
+  // revolutions at the trim pose (an isolated propeller: hub at the origin, shaft along +x)
+  const bool lines = c.text("interaction") == "fully_coupled";
+  std::optional<aero::LiftingLineRotor> ll;
+  aero::RotorWakeState ll_settled;
+  aero::RotorPose pose0;
+  if (lines) {
+    aero::RotorWakeOptions o;
+    o.freestream_G = Eigen::Vector3d(U, 0, 0);
+    o.density = rho;
+    o.dt = c.real("time.dt");
+    o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+    if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
+    o.nominal_omega = omega;
+    o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+    ll.emplace(std::make_shared<const aero::Rotor>(rotor), o, induced_evaluator(c));
+    pose0.omega = omega;
+    pose0.collective = collective;
+    try {
+      ll_settled = aero::march_rotor_wake(*ll, pose0, 4).state;
+    } catch (const std::runtime_error& e) {
+      throw RunError(fmt::format("derivatives: the lifting-line rotor failed while its wake developed: {}", e.what()));
+    }
+  }
   for (double k : ks) {
     const double w = k * U / rotor.radius();
-    const flutter::PropellerDerivatives id = identify_derivatives(rotor, settled, collective, rho, U, omega, k);
+    flutter::PropellerDerivatives id;
+    try {
+      id = lines ? identify_derivatives_lines(*ll, ll_settled, pose0, U, k)
+                 : identify_derivatives(rotor, settled, collective, rho, U, omega, k);
+    } catch (const aero::NonFiniteError& e) {
+      throw RunError(fmt::format("derivatives at k = {}: {}", k, e.what()));
+    } catch (const aero::ConvergenceError& e) {
+      throw RunError(fmt::format("derivatives at k = {}: {}", k, e.what()));
+    }
     const Eigen::Matrix4d& K = id.K;
     const Eigen::Matrix4d& C = id.C;
     nlohmann::json jk;
@@ -138,7 +227,12 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   output::RunInfo info;
   info.command_line = command_line;
   info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  info.extra["derivatives"] = {{"collective_deg", collective * 180 / kPi}, {"rows_columns", "[F_y, F_z, M_y, M_z] x [y_h, z_h, theta_y, theta_z]"}, {"by_k", j}};
+  info.extra["derivatives"] = {{"collective_deg", collective * 180 / kPi},
+                               {"rotor_model", lines ? "lifting lines with a free particle wake (4 revolutions settled; "
+                                                       "2 periods settling, 2 fitted; amplitudes 0.01 m, 1 deg)"
+                                                     : "blade elements with Pitt-Peters inflow (4 periods settling, 4 fitted)"},
+                               {"rows_columns", "[F_y, F_z, M_y, M_z] x [y_h, z_h, theta_y, theta_z]"},
+                               {"by_k", j}};
   output::write_run_json(dir, c, info);
   return 0;
 }

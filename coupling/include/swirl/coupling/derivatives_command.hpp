@@ -13,6 +13,7 @@
 // so f = K x + C x' as in the quasi-steady model (propeller_derivatives.hpp), which is written
 // beside it. Writes derivatives.csv and run.json.
 #include "swirl/aero/rotor.hpp"
+#include "swirl/aero/rotor_wake.hpp"
 #include "swirl/coupling/propeller_derivatives.hpp"
 
 #include <string>
@@ -27,6 +28,15 @@ namespace swirl::coupling {
 /// the given collective (rad): K and C of f = K x + C x' (thrust and torque are left 0).
 flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, const aero::RotorState& settled,
                                                    double collective, double rho, double U, double omega, double k);
+
+/// The same identification with the lifting-line rotor and its particle wake (interaction:
+/// fully_coupled): from `settled` (a developed wake at the trim pose `pose0`), each hub motion
+/// (y, z by amplitude 0.01 m; pitch, yaw by 1 deg) is forced harmonically at w = k U / R for
+/// `settle` periods, then the loads are fitted over `measure` whole periods by least squares.
+flutter::PropellerDerivatives identify_derivatives_lines(const aero::LiftingLineRotor& model,
+                                                         const aero::RotorWakeState& settled,
+                                                         const aero::RotorPose& pose0, double U, double k,
+                                                         int settle = 2, int measure = 2);
 
 int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line);
 
