@@ -54,6 +54,22 @@ TEST_CASE("external field: a uniform external velocity equals the same change of
   const double a = 4.0 * pi / 180.0, U = 10.0;
   const Vec3 v0(U, 0.0, 0.0), v1 = U * Vec3(std::cos(a), 0.0, std::sin(a));
   const auto ext = uniform(v1 - v0);
+  // the two wing models with free stream v0 + the external field, and with free stream v1
+  auto compare = [&](const auto& m0, const auto& m1, const char* name) {
+    UvlmState s0 = m0.start(FrameMotion{}, 0.0, ext), s1 = m1.start(FrameMotion{});
+    for (int k = 0; k < 12; ++k) {
+      m0.advance(s0, FrameMotion{});
+      m1.advance(s1, FrameMotion{});
+    }
+    const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
+    const double dx = max_particle_distance(s0.particles, s1.particles);
+    std::printf("%s, external uniform velocity against the free stream (%zu particles): force %.2e relative, "
+                "particles %.2e m (limit 1e-10)\n", name, s1.particles.size(), dF, dx);
+    REQUIRE(s1.particles.size() > 0);
+    REQUIRE(s0.particles.size() == s1.particles.size());
+    CHECK(dF <= 1e-10);
+    CHECK(dx <= 1e-10);
+  };
   SECTION("vortex lattice") {
     UvlmOptions o;
     o.dt = 0.02;
@@ -64,20 +80,7 @@ TEST_CASE("external field: a uniform external velocity equals the same change of
     const SurfaceGrid g = build_surface(wing(false));
     const UvlmModel m0(g, o);
     o.freestream_G = v1;
-    const UvlmModel m1(g, o);
-    UvlmState s0 = m0.start(FrameMotion{}, 0.0, ext), s1 = m1.start(FrameMotion{});
-    for (int k = 0; k < 12; ++k) {
-      m0.advance(s0, FrameMotion{});
-      m1.advance(s1, FrameMotion{});
-    }
-    const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
-    const double dx = max_particle_distance(s0.particles, s1.particles);
-    std::printf("lattice, external uniform velocity against the free stream (%zu particles): force %.2e relative, "
-                "particles %.2e m (limit 1e-10)\n", s1.particles.size(), dF, dx);
-    REQUIRE(s1.particles.size() > 0);
-    REQUIRE(s0.particles.size() == s1.particles.size());
-    CHECK(dF <= 1e-10);
-    CHECK(dx <= 1e-10);
+    compare(m0, UvlmModel(g, o), "lattice");
   }
   SECTION("surface panels") {
     PanelOptions o;
@@ -90,20 +93,7 @@ TEST_CASE("external field: a uniform external velocity equals the same change of
     const SurfaceGrid g = build_thick_surface(wing(true));
     const PanelModel m0(g, o);
     o.freestream_G = v1;
-    const PanelModel m1(g, o);
-    UvlmState s0 = m0.start(FrameMotion{}, 0.0, ext), s1 = m1.start(FrameMotion{});
-    for (int k = 0; k < 12; ++k) {
-      m0.advance(s0, FrameMotion{});
-      m1.advance(s1, FrameMotion{});
-    }
-    const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
-    const double dx = max_particle_distance(s0.particles, s1.particles);
-    std::printf("panels, external uniform velocity against the free stream (%zu particles): force %.2e relative, "
-                "particles %.2e m (limit 1e-10)\n", s1.particles.size(), dF, dx);
-    REQUIRE(s1.particles.size() > 0);
-    REQUIRE(s0.particles.size() == s1.particles.size());
-    CHECK(dF <= 1e-10);
-    CHECK(dx <= 1e-10);
+    compare(m0, PanelModel(g, o), "panels");
   }
   SECTION("lifting-line rotor") {
     auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));

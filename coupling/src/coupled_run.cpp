@@ -188,20 +188,21 @@ std::vector<std::shared_ptr<const aero::LiftingLineRotor>> lifting_line_rotors(c
   return ll;
 }
 
+NodeFrame frame_of(const multibody::MarkerState& ms) {
+  NodeFrame n;
+  n.p = ms.p_G;
+  n.R = ms.R_GM;
+  n.v = ms.v_G;
+  n.w = ms.w_G;
+  return n;
+}
+
 // The hub frames of the structure at rest (hub_i markers).
 std::vector<NodeFrame> rest_hubs(const caseio::Case& c) {
   const auto model = build_structure(c);
   multibody::Structure s(*model);
   std::vector<NodeFrame> f;
-  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
-    const multibody::MarkerState ms = s.marker(model->marker("hub" + std::to_string(i)));
-    NodeFrame n;
-    n.p = ms.p_G;
-    n.R = ms.R_GM;
-    n.v = ms.v_G;
-    n.w = ms.w_G;
-    f.push_back(n);
-  }
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) f.push_back(frame_of(s.marker(model->marker("hub" + std::to_string(i)))));
   return f;
 }
 
@@ -228,8 +229,8 @@ long trim_steps_per_revolution(double omega_min, double dt) {
 }
 
 template <class Model>
-LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
-                     bool quiet) {
+LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
+                          bool quiet) {
   const std::string cond = c.text("trim.condition");
   const bool thrust = cond == "thrusting";
   const double rho = c.real("flow.density"), U = c.real("flow.speed"), dt = c.real("time.dt");
@@ -329,6 +330,21 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
                              "revolution: {}", cond, trim_revolutions, U, worst));
 }
 
+// The same, an aerodynamic failure during the trim (non-finite, Newton, capacity) a RunError.
+template <class Model>
+LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
+                     bool quiet) {
+  try {
+    return trim_lines_impl(c, ia, std::move(poses), quiet);
+  } catch (const aero::NonFiniteError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  } catch (const aero::ConvergenceError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  } catch (const aero::CapacityError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  }
+}
+
 template <class Model>
 int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::chrono::steady_clock::time_point wall0,
                      const aero::SurfaceGrid& grid, const aero::UvlmOptions& o, const Model& aero_model) {
@@ -365,15 +381,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   const std::size_t nb = static_cast<std::size_t>(ne + 1);  // beam nodes; hubs follow in the frames
   auto frames = [&]() {
     std::vector<NodeFrame> f;
-    for (int m : node_marker) {
-      const multibody::MarkerState ms = structure.marker(m);
-      NodeFrame n;
-      n.p = ms.p_G;
-      n.R = ms.R_GM;
-      n.v = ms.v_G;
-      n.w = ms.w_G;
-      f.push_back(n);
-    }
+    for (int m : node_marker) f.push_back(frame_of(structure.marker(m)));
     return f;
   };
   const std::vector<NodeFrame> rest = frames();
@@ -499,15 +507,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     std::vector<aero::RotorPose> poses;
     for (std::size_t i = 0; i < ll.size(); ++i) poses.push_back(rotor_pose(i, rest[nb + i]));
     auto tt = clock::now();
-    try {
-      lines_trim = trim_lines(c, ia, poses, st.quiet);
-    } catch (const aero::NonFiniteError& e) {
-      throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
-    } catch (const aero::ConvergenceError& e) {
-      throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
-    } catch (const aero::CapacityError& e) {
-      throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
-    }
+    lines_trim = trim_lines(c, ia, poses, st.quiet);
     collective = lines_trim->collective;
     t_trim = since(tt);
   }
@@ -814,16 +814,7 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
     p.collective = bem_col.back();
     poses.push_back(p);
   }
-  LinesTrim tr;
-  try {
-    tr = trim_lines(c, ia, poses, quiet);
-  } catch (const aero::NonFiniteError& e) {
-    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
-  } catch (const aero::ConvergenceError& e) {
-    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
-  } catch (const aero::CapacityError& e) {
-    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
-  }
+  const LinesTrim tr = trim_lines(c, ia, poses, quiet);
   const double deg = 180.0 / std::numbers::pi;
   nlohmann::json out;
   out["condition"] = c.text("trim.condition");
@@ -849,13 +840,7 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
                tr.revolutions, bem_col[i] * deg);
   }
   out["history"] = tr.log;
-  const std::filesystem::path dir = c.text("output.dir");
-  output::write_file_atomic(dir / "trim.json", out.dump(2) + "\n");
-  output::RunInfo info;
-  info.command_line = command_line;
-  info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  info.extra["trim"] = out;
-  output::write_run_json(dir, c, info);
+  write_trim_outputs(c, out, command_line, wall0);
   return 0;
 }
 

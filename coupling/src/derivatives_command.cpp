@@ -41,6 +41,28 @@ flutter::PropellerDerivatives quasi_steady(const aero::Rotor& r, double collecti
   return flutter::propeller_derivatives(g, rho, U, omega);
 }
 
+// Least squares of the loads f = f0 + a sin(w t) + b cos(w t) over the measured steps; motion m
+// of amplitude A gives the stiffness a / A and the damping b / (A w) of every load.
+struct HarmonicFit {
+  double w = 0.0;
+  Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
+  Eigen::Matrix<double, 3, 4> B = Eigen::Matrix<double, 3, 4>::Zero();
+  void add(double t, const aero::RotorLoads& L, double k) {
+    const Eigen::Vector3d phi(1.0, std::sin(w * t), std::cos(w * t));
+    const Eigen::Vector4d f(L.force_G.y(), L.force_G.z(), L.moment_G.y(), L.moment_G.z());
+    if (!f.allFinite()) throw RunError(fmt::format("derivatives: non-finite rotor loads at k = {}", k));
+    N += phi * phi.transpose();
+    B += phi * f.transpose();
+  }
+  void store(int m, double A, flutter::PropellerDerivatives& d) const {
+    const Eigen::Matrix<double, 3, 4> sol = N.ldlt().solve(B);
+    for (int l = 0; l < 4; ++l) {
+      d.K(l, m) = sol(1, l) / A;
+      d.C(l, m) = sol(2, l) / (A * w);
+    }
+  }
+};
+
 }  // namespace
 
 flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, const aero::RotorState& settled,
@@ -57,9 +79,7 @@ flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, con
   for (int m = 0; m < 4; ++m) {
     const double A = m < 2 ? 1e-3 : 0.5 * kPi / 180.0;
     aero::RotorState st = settled;
-    // least squares of f = f0 + a sin + b cos over the measured periods
-    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
-    Eigen::Matrix<double, 3, 4> B = Eigen::Matrix<double, 3, 4>::Zero();
+    HarmonicFit fit{w};
     for (int n = 0; n < 8 * per_period; ++n) {
       const double t = (n + 0.5) * dt;  // the inputs are held over the step: its mid-point
       const double x = A * std::sin(w * t), xd = A * w * std::cos(w * t);
@@ -81,18 +101,9 @@ flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, con
       in.hub_velocity_H = in.R_GH.transpose() * in.hub_velocity_H;
       const aero::RotorLoads L = aero::step_rotor(rotor, st, in, dt, ro);
       if (n < 4 * per_period) continue;
-      const double te = (n + 1) * dt;  // the loads are at the end of the step
-      const Eigen::Vector3d phi(1.0, std::sin(w * te), std::cos(w * te));
-      const Eigen::Vector4d f(L.force_G.y(), L.force_G.z(), L.moment_G.y(), L.moment_G.z());
-      if (!f.allFinite()) throw RunError(fmt::format("derivatives: non-finite rotor loads at k = {}", k));
-      N += phi * phi.transpose();
-      B += phi * f.transpose();
+      fit.add((n + 1) * dt, L, k);  // the loads are at the end of the step
     }
-    const Eigen::Matrix<double, 3, 4> sol = N.ldlt().solve(B);
-    for (int l = 0; l < 4; ++l) {
-      d.K(l, m) = sol(1, l) / A;
-      d.C(l, m) = sol(2, l) / (A * w);
-    }
+    fit.store(m, A, d);
   }
   return d;
 }
@@ -111,8 +122,7 @@ flutter::PropellerDerivatives identify_derivatives_lines(const aero::LiftingLine
   for (int m = 0; m < 4; ++m) {
     const double A = m < 2 ? 1e-2 : kPi / 180.0;
     aero::RotorWakeState st = settled;
-    Eigen::Matrix3d N = Eigen::Matrix3d::Zero();
-    Eigen::Matrix<double, 3, 4> B = Eigen::Matrix<double, 3, 4>::Zero();
+    HarmonicFit fit{w};
     for (long n = 0; n < (settle + measure) * per_period; ++n) {
       const double t = (n + 1) * dt;  // the pose at the end of the step, where the loads are
       const double x = A * std::sin(w * t), xd = A * w * std::cos(w * t);
@@ -135,18 +145,9 @@ flutter::PropellerDerivatives identify_derivatives_lines(const aero::LiftingLine
       }
       model.advance(st, p);
       if (n < settle * per_period) continue;
-      const Eigen::Vector3d phi(1.0, std::sin(w * t), std::cos(w * t));
-      const aero::RotorLoads& L = st.loads;
-      const Eigen::Vector4d f(L.force_G.y(), L.force_G.z(), L.moment_G.y(), L.moment_G.z());
-      if (!f.allFinite()) throw RunError(fmt::format("derivatives: non-finite rotor loads at k = {}", k));
-      N += phi * phi.transpose();
-      B += phi * f.transpose();
+      fit.add(t, st.loads, k);
     }
-    const Eigen::Matrix<double, 3, 4> sol = N.ldlt().solve(B);
-    for (int l = 0; l < 4; ++l) {
-      d.K(l, m) = sol(1, l) / A;
-      d.C(l, m) = sol(2, l) / (A * w);
-    }
+    fit.store(m, A, d);
   }
   return d;
 }

@@ -172,6 +172,12 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
                  i, cond, U, c.real(fmt::format("propellers.{}.rpm", i)), pp.collective * deg, pp.thrust, pp.torque,
                  bem.collective * deg);
   }
+  write_trim_outputs(c, out, command_line, wall0);
+  return 0;
+}
+
+void write_trim_outputs(const caseio::Case& c, const nlohmann::json& out, const std::string& command_line,
+                        std::chrono::steady_clock::time_point wall0) {
   const std::filesystem::path dir = c.text("output.dir");
   output::write_file_atomic(dir / "trim.json", out.dump(2) + "\n");
   output::RunInfo info;
@@ -179,7 +185,6 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
   info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   info.extra["trim"] = out;
   output::write_run_json(dir, c, info);
-  return 0;
 }
 
 }  // namespace swirl::coupling

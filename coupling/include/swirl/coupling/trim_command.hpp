@@ -4,9 +4,13 @@
 // interaction: hybrid trims the blade elements with Pitt-Peters dynamic inflow (means over whole
 // revolutions of the marched rotor, polar: the shipped NACA 0012 table), with the steady
 // blade-element-momentum result (Prandtl tip and hub losses, swirl) beside it; the wing is not
-// seen (no aerodynamic interaction in hybrid). Writes trim.json and run.json.
+// seen (no aerodynamic interaction in hybrid). interaction: fully_coupled trims the lifting lines
+// with the wing present (coupled_run.hpp, run_trim_fully_coupled). Writes trim.json and run.json.
 #include "swirl/aero/rotor.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <chrono>
 #include <string>
 
 namespace swirl::caseio {
@@ -17,6 +21,10 @@ namespace swirl::coupling {
 
 /// The blade-element rotor of propellers.<i> (geometry, rotation sense, the shipped polar).
 aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i);
+
+/// trim.json (`out`) and run.json into output.dir, atomically.
+void write_trim_outputs(const caseio::Case& c, const nlohmann::json& out, const std::string& command_line,
+                        std::chrono::steady_clock::time_point wall0);
 
 /// The shipped polar table of the airfoil named by `key` (NACA0012 only so far); exit 2 (InputError
 /// naming the key) for any other airfoil.
