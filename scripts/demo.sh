@@ -10,8 +10,10 @@
 #   5. the time-domain flutter sweep of the seed system at 100-140 m/s with the propeller by
 #      blade elements and Pitt-Peters inflow (interaction: hybrid, windmilling trim at every
 #      speed), on a coarse vortex lattice (12 x 6, dt 2 ms, 1.2 s per speed: about a minute on
-#      two cores; the example's own panel mesh and fully coupled interaction come later), with
-#      the v-g / v-f plot beside the p-k curves.
+#      two cores), with the v-g / v-f plot beside the p-k curves. The fully coupled interaction
+#      (--set interaction=fully_coupled) runs too, but one of its points takes about 15 minutes on
+#      the example's lattice (README, "The seed system, p-k beside the time-domain sweeps"), too
+#      long for a demo.
 # Outputs go to out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
