@@ -5,6 +5,7 @@ add_library(swirl_coupling
   src/aero_run.cpp
   src/case.cpp
   src/coupled_run.cpp
+  src/fully_coupled.cpp
   src/derivatives_command.cpp
   src/matrix_pencil.cpp
   src/modes_command.cpp

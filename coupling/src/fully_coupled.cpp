@@ -1,0 +1,106 @@
+// `swirl trim` with interaction: fully_coupled, and the wing options of fully coupled runs.
+#include "swirl/coupling/coupled_run.hpp"
+#include "fully_coupled.hpp"
+
+#include "swirl/coupling/output.hpp"
+
+#include <chrono>
+#include <filesystem>
+
+namespace swirl::coupling {
+
+namespace {
+
+template <class Model>
+int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet,
+              std::chrono::steady_clock::time_point wall0, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o,
+              const Model& wing) {
+  const Interaction<Model> ia{wing, lifting_line_rotors(c, o, grid.symmetric), o.freestream_G};
+  const std::vector<NodeFrame> hubs = rest_hubs(c);
+  std::vector<aero::RotorPose> poses;
+  std::vector<double> bem_col, bem_steady, bem_thrust, bem_torque;
+  for (std::size_t i = 0; i < ia.ll.size(); ++i) {
+    aero::RotorState bem;
+    bem_col.push_back(trimmed_collective(c, i, ia.ll[i]->rotor(), bem));
+    // the steady BEM trim (swirl, Prandtl losses) of the isolated propeller: the lifting lines'
+    // reference in axial flow
+    aero::TrimTarget target;
+    if (c.text("trim.condition") == "thrusting") {
+      target.kind = aero::TrimTarget::Kind::thrust;
+      target.thrust = c.real("trim.thrust");
+    }
+    const auto sb = aero::trim_collective_bem(ia.ll[i]->rotor(), c.real("flow.speed"),
+                                              c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0,
+                                              c.real("flow.density"), target);
+    bem_steady.push_back(sb.collective);
+    bem_thrust.push_back(sb.thrust);
+    bem_torque.push_back(sb.torque);
+    aero::RotorPose p;
+    p.hub_G = hubs[i].p;
+    p.R_GH = hubs[i].R;
+    p.omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
+    p.collective = bem_col.back();
+    poses.push_back(p);
+  }
+  const LinesTrim tr = trim_lines(c, ia, poses, quiet);
+  const double deg = 180.0 / std::numbers::pi;
+  nlohmann::json out;
+  out["condition"] = c.text("trim.condition");
+  out["speed_mps"] = c.real("flow.speed");
+  out["density_kg_m3"] = c.real("flow.density");
+  out["method"] = fmt::format("lifting lines in the particle wake of the rigid wing ({}), means over whole revolutions",
+                              model_name(wing));
+  out["revolutions"] = tr.revolutions;
+  out["propellers"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < ia.ll.size(); ++i) {
+    out["propellers"].push_back({{"propeller", i},
+                                 {"collective_deg", tr.collective[i] * deg},
+                                 {"thrust_N", tr.thrust[i]},
+                                 {"torque_Nm", tr.torque[i]},
+                                 {"power_W", tr.torque[i] * poses[i].omega},
+                                 {"blade_element_collective_deg", bem_col[i] * deg},
+                                 {"steady_bem_collective_deg", bem_steady[i] * deg},
+                                 {"steady_bem_thrust_N", bem_thrust[i]},
+                                 {"steady_bem_torque_Nm", bem_torque[i]}});
+    fmt::print("propeller {}: {} at {} m/s with the wing present: collective {:.3f} deg at 0.75 R (thrust {:.1f} N, "
+               "torque {:.3f} N m, {} revolutions); blade elements with Pitt-Peters inflow, isolated: {:.3f} deg\n",
+               i, c.text("trim.condition"), c.real("flow.speed"), tr.collective[i] * deg, tr.thrust[i], tr.torque[i],
+               tr.revolutions, bem_col[i] * deg);
+  }
+  out["history"] = tr.log;
+  write_trim_outputs(c, out, command_line, wall0);
+  return 0;
+}
+
+}  // namespace
+
+int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_line, bool quiet) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const aero::WingSpec spec = wing_spec(c);
+  const aero::SurfaceGrid grid = wing_grid(c, spec);
+  const aero::UvlmOptions o = fully_coupled_options(c, spec);
+  if (c.text("wing.aero_mesh.model") == "panel")
+    return trim_with(c, command_line, quiet, wall0, grid, o, panel_model(c, grid, o));
+  return trim_with(c, command_line, quiet, wall0, grid, o, uvlm_model(c, grid, o));
+}
+
+
+aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec) {
+  if (c.text("interaction") != "fully_coupled") return uvlm_options(c, step_count(c), spec.spanwise);
+  // the propellers' particles join the wing's wake, in the run and in the trim before it
+  long steps = step_count(c);
+  double omega_min = 1e300;
+  for (std::size_t i = 0; i < c.count("propellers"); ++i)
+    omega_min = std::min(omega_min, c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0);
+  if (omega_min > 0 && omega_min < 1e300 && c.text("trim.condition") != "none")
+    steps = std::max(steps, trim_revolutions * trim_steps_per_revolution(omega_min, c.real("time.dt")));
+  aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    const aero::Rotor r = rotor_from_case(c, i);
+    o.particle_capacity += static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(r.blades() * (r.spec().radial_elements + 2));
+  }
+  return o;
+}
+
+
+}  // namespace swirl::coupling

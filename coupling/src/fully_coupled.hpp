@@ -1,0 +1,286 @@
+#pragma once
+// Internal to swirl_coupling: the fully coupled interaction (README, "With interaction:
+// fully_coupled") shared by `swirl run`/`sweep` (coupled_run.cpp) and `swirl trim`
+// (fully_coupled.cpp): a wing model and its lifting-line propellers in one flow, the hand-over of
+// the propellers' particles to the wing's wake, and the trim with the wing present.
+#include "swirl/aero/external.hpp"
+#include "swirl/aero/panels.hpp"
+#include "swirl/aero/rotor_wake.hpp"
+#include "swirl/aero/uvlm.hpp"
+#include "swirl/coupling/aero_run.hpp"
+#include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/structure_from_case.hpp"
+#include "swirl/coupling/transfer.hpp"
+#include "swirl/coupling/trim_command.hpp"
+#include "swirl/multibody/structure.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace swirl::coupling {
+
+using aero::Vec3;
+
+inline const char* model_name(const aero::UvlmModel& m) { return m.options().polar ? "lifting lines" : "vortex lattice"; }
+inline const char* model_name(const aero::PanelModel&) { return "surface panels"; }
+
+// Appends every particle of `from` to `to`, with its Adams-Bashforth history.
+inline void append_particles(aero::ParticleSet& to, const aero::ParticleSet& from) {
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    const std::size_t k = to.add(from.x[i], from.y[i], from.z[i], from.ax[i], from.ay[i], from.az[i], from.sigma[i]);
+    to.ux[k] = from.ux[i];
+    to.uy[k] = from.uy[i];
+    to.uz[k] = from.uz[i];
+    to.dax[k] = from.dax[i];
+    to.day[k] = from.day[i];
+    to.daz[k] = from.daz[i];
+    to.has_prev[k] = from.has_prev[i];
+  }
+}
+
+// fully_coupled: a wing model and its lifting-line propellers in one flow (README, "With
+// interaction: fully_coupled").
+template <class Model>
+struct Interaction {
+  const Model& wing;
+  std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
+  Vec3 vinf;
+
+  // the wing's vorticity as the propellers see it, from a frozen copy of a wing state
+  std::shared_ptr<const aero::ExternalField> wing_field(const aero::UvlmState& s) const {
+    auto frozen = std::make_shared<const aero::UvlmState>(s);
+    const Model* w = &wing;
+    const Vec3 v = vinf;
+    return std::make_shared<aero::FunctionField>(
+        [w, frozen, v](const std::vector<Vec3>& pts) {
+          auto u = w->velocity_at(*frozen, pts);
+          for (auto& x : u) x -= v;
+          return u;
+        },
+        1e-3 * wing.core_radius());
+  }
+  // the propellers' vorticity (all but `skip`) as the wing or another propeller sees it
+  std::shared_ptr<aero::FieldSum> rotors_field(const std::vector<aero::RotorWakeState>& s, std::size_t skip) const {
+    auto f = std::make_shared<aero::FieldSum>();
+    for (std::size_t j = 0; j < s.size(); ++j)
+      if (j != skip) f->add(ll[j]->vortex_field(s[j]));
+    return f;
+  }
+  // one step of every propeller from the checkpoints to the poses, each in the wing's field
+  // wing_n and the other propellers' at t_n
+  void step_rotors(const std::vector<aero::RotorWakeState>& chk, const std::vector<aero::RotorPose>& poses,
+                   const std::shared_ptr<const aero::ExternalField>& wing_n, std::vector<aero::RotorWakeState>& out) const {
+    out = chk;
+    for (std::size_t i = 0; i < ll.size(); ++i) {
+      auto field = rotors_field(chk, i);
+      field->add(wing_n);
+      out[i].external = field;
+      ll[i]->advance(out[i], poses[i]);
+    }
+  }
+  // the propellers' new particles join the wing's wake
+  static void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) {
+    for (auto& rs : r) {
+      append_particles(w.particles, rs.particles);
+      w.particles_created += static_cast<long>(rs.particles.size());
+      rs.particles = aero::ParticleSet(rs.particles.capacity());
+      rs.external.reset();
+    }
+    w.external.reset();
+  }
+};
+
+// The case's propellers as lifting-line rotors with the wing's wake settings.
+inline std::vector<std::shared_ptr<const aero::LiftingLineRotor>> lifting_line_rotors(const caseio::Case& c,
+                                                                             const aero::UvlmOptions& o, bool mirror) {
+  std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) {
+    auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, i));
+    aero::RotorWakeOptions ro;
+    ro.freestream_G = o.freestream_G;
+    ro.density = o.density;
+    ro.dt = c.real("time.dt");
+    ro.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+    if (c.has("wake.core_radius")) ro.core_radius = c.real("wake.core_radius");
+    ro.nominal_omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
+    ro.kinematic_viscosity = o.kinematic_viscosity;
+    ro.mirror_y = mirror;
+    // the rotor keeps only the particles of one step: they join the wing's wake
+    ro.particle_capacity = static_cast<std::size_t>(rotor->blades() * (rotor->spec().radial_elements + 2) + 16);
+    ll.push_back(std::make_shared<const aero::LiftingLineRotor>(rotor, ro, induced_evaluator(c)));
+  }
+  return ll;
+}
+
+inline NodeFrame frame_of(const multibody::MarkerState& ms) {
+  NodeFrame n;
+  n.p = ms.p_G;
+  n.R = ms.R_GM;
+  n.v = ms.v_G;
+  n.w = ms.w_G;
+  return n;
+}
+
+// The hub frames of the structure at rest (hub_i markers).
+inline std::vector<NodeFrame> rest_hubs(const caseio::Case& c) {
+  const auto model = build_structure(c);
+  multibody::Structure s(*model);
+  std::vector<NodeFrame> f;
+  for (std::size_t i = 0; i < c.count("propellers"); ++i) f.push_back(frame_of(s.marker(model->marker("hub" + std::to_string(i)))));
+  return f;
+}
+
+// Trim with the wing present (fully_coupled): the rigid wing at rest and the propellers on their
+// hubs at rest march together from an impulsive start, at the run's time levels; after two
+// revolutions at the starting collectives, each revolution's mean torque (windmilling: 0) or
+// thrust (thrusting: trim.thrust) updates the collective of every propeller outside tolerance by
+// the secant rule (by the steady blade-element slope first, and whenever the secant is below 1/4
+// or above 4 times it: revolution-to-revolution scatter), at most 2 deg a step, until two
+// revolutions in a row have every residual within |Q| <= 2e-5 rho n^2 D^5 or |T - T_target| <=
+// 1e-4 rho n^2 D^4 (n in rev/s; for the seed propeller 0.8 N m and 2.2 N, about twice that
+// scatter at a fixed collective); at most trim_revolutions revolutions, else a RunError. The
+// revolution is the slowest propeller's.
+struct LinesTrim {
+  std::vector<double> collective, thrust, torque;
+  int revolutions = 0;
+  nlohmann::json log = nlohmann::json::array();
+};
+inline constexpr int trim_revolutions = 16;
+
+// Steps per trim revolution: the slowest propeller's revolution, at least 4 steps.
+inline long trim_steps_per_revolution(double omega_min, double dt) {
+  return std::max(4L, std::lround(2.0 * std::numbers::pi / (omega_min * dt)));
+}
+
+template <class Model>
+LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
+                          bool quiet) {
+  const std::string cond = c.text("trim.condition");
+  const bool thrust = cond == "thrusting";
+  const double rho = c.real("flow.density"), U = c.real("flow.speed"), dt = c.real("time.dt");
+  const std::size_t np = ia.ll.size();
+  double omega_min = 1e300;
+  for (const auto& p : poses) omega_min = std::min(omega_min, p.omega);
+  const long per_rev = trim_steps_per_revolution(omega_min, dt);
+  std::vector<double> tol(np), slope(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    const aero::Rotor& r = ia.ll[i]->rotor();
+    const double n = poses[i].omega / (2.0 * std::numbers::pi), D = 2.0 * r.radius();
+    tol[i] = thrust ? 1e-4 * rho * n * n * std::pow(D, 4) : 2e-5 * rho * n * n * std::pow(D, 5);
+    const double h = 0.25 * std::numbers::pi / 180.0;
+    const auto a = aero::solve_bem(r, U, poses[i].omega, rho, poses[i].collective - h);
+    const auto b = aero::solve_bem(r, U, poses[i].omega, rho, poses[i].collective + h);
+    slope[i] = thrust ? (b.thrust - a.thrust) / (2 * h) : (b.torque - a.torque) / (2 * h);
+  }
+  aero::UvlmState w = ia.wing.start(aero::FrameMotion{}, 0.0);
+  std::vector<aero::RotorWakeState> r;
+  {
+    const auto wf = ia.wing_field(w);
+    for (std::size_t i = 0; i < np; ++i) r.push_back(ia.ll[i]->start(poses[i], 0.0, 0.0, wf));
+    w = ia.wing.start(aero::FrameMotion{}, 0.0, ia.rotors_field(r, np));
+  }
+  LinesTrim out;
+  std::vector<double> prev_col(np, 0.0), prev_res(np, 0.0);
+  std::vector<char> have_prev(np, 0);
+  bool prev_within = false;
+  for (int rev = 1; rev <= trim_revolutions; ++rev) {
+    std::vector<double> T(np, 0.0), Q(np, 0.0);
+    for (long k = 0; k < per_rev; ++k) {
+      // the run's time levels: the propellers in the wing's flow at t_n, the wing's wake in
+      // theirs at t_n, the wing's solve in theirs at t_n+1
+      std::vector<aero::RotorWakeState> rn;
+      ia.step_rotors(r, poses, ia.wing_field(w), rn);
+      w.external = ia.rotors_field(r, np);
+      const aero::ConvectedWake cw = ia.wing.convect_wake(w);
+      w.external = ia.rotors_field(rn, np);
+      ia.wing.advance(w, aero::FrameMotion{}, cw);
+      Interaction<Model>::absorb(w, rn);
+      for (std::size_t i = 0; i < np; ++i) {
+        // trapezoidal mean over the revolution
+        const double wt = (k == per_rev - 1) ? 0.5 : 1.0;
+        const double w0 = (k == 0) ? 0.5 : 0.0;
+        T[i] += wt * rn[i].loads.thrust + w0 * r[i].loads.thrust;
+        Q[i] += wt * rn[i].loads.torque + w0 * r[i].loads.torque;
+      }
+      r = std::move(rn);
+    }
+    for (std::size_t i = 0; i < np; ++i) {
+      T[i] /= double(per_rev);
+      Q[i] /= double(per_rev);
+    }
+    out.revolutions = rev;
+    bool within = rev > 2;
+    std::vector<double> res(np);
+    for (std::size_t i = 0; i < np; ++i) {
+      res[i] = thrust ? T[i] - c.real("trim.thrust") : Q[i];
+      within = within && std::fabs(res[i]) <= tol[i];
+      out.log.push_back({{"revolution", rev}, {"propeller", i}, {"collective_deg", poses[i].collective * 180.0 / std::numbers::pi},
+                         {"thrust_N", T[i]}, {"torque_Nm", Q[i]}});
+    }
+    if (!quiet)
+      std::cerr << fmt::format("fully coupled trim: revolution {}: collective {:.4f} deg, thrust {:.2f} N, torque {:.3f} N m\n",
+                               rev, poses[0].collective * 180.0 / std::numbers::pi, T[0], Q[0]);
+    // converged: two revolutions in a row within tolerance (the second flown at the same
+    // collectives, so no transient of an update is accepted)
+    const bool done = within && prev_within;
+    prev_within = within;
+    if (done) {
+      for (std::size_t i = 0; i < np; ++i) {
+        out.collective.push_back(poses[i].collective);
+        out.thrust.push_back(T[i]);
+        out.torque.push_back(Q[i]);
+      }
+      return out;
+    }
+    if (rev < 2 || within) continue;  // the wake develops at the starting collectives
+    for (std::size_t i = 0; i < np; ++i) {
+      if (std::fabs(res[i]) <= tol[i]) continue;
+      // secant slope, unless noise makes it implausible: then the blade-element slope
+      double s = slope[i];
+      if (have_prev[i] && poses[i].collective != prev_col[i]) {
+        const double sec = (res[i] - prev_res[i]) / (poses[i].collective - prev_col[i]);
+        if (sec / slope[i] >= 0.25 && sec / slope[i] <= 4.0) s = sec;
+      }
+      prev_col[i] = poses[i].collective;
+      prev_res[i] = res[i];
+      have_prev[i] = true;
+      const double max_step = 2.0 * std::numbers::pi / 180.0;
+      poses[i].collective -= std::clamp(res[i] / s, -max_step, max_step);
+    }
+  }
+  std::string worst;
+  for (const auto& e : out.log) worst = e.dump();
+  throw RunError(fmt::format("the fully coupled trim ({}) did not converge in {} revolutions at {} m/s; the last "
+                             "revolution: {}", cond, trim_revolutions, U, worst));
+}
+
+// The same, an aerodynamic failure during the trim (non-finite, Newton, capacity) a RunError.
+template <class Model>
+LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
+                     bool quiet) {
+  try {
+    return trim_lines_impl(c, ia, std::move(poses), quiet);
+  } catch (const aero::NonFiniteError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  } catch (const aero::ConvergenceError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  } catch (const aero::CapacityError& e) {
+    throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
+  }
+}
+
+
+/// The wing's aerodynamic options, with the particle capacity for the propellers' particles of the
+/// run and of the trim before it (interaction: fully_coupled).
+aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec);
+
+}  // namespace swirl::coupling
