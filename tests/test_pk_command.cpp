@@ -196,7 +196,7 @@ TEST_CASE("identified propeller derivatives agree in sign and within 25 % with t
 }
 
 TEST_CASE("derivatives identified from the lifting-line rotor and its particle wake: the four-blade rotor's "
-          "axisymmetry, and the quasi-steady signs", "[regression][slow]") {
+          "axisymmetry, and the quasi-steady signs", "[validation][slow]") {
   // interaction: fully_coupled identifies with the lifting-line rotor (coarse here: 8 strips,
   // dt 1 ms, k = 1). A four-blade rotor in axial flow maps onto itself by a quarter turn, which
   // takes y to z and pitch to yaw: dF_z/dz = dF_y/dy, dF_z/dtheta_y = -dF_y/dtheta_z, dM_z/dtheta_z
