@@ -37,6 +37,15 @@ std::size_t ParticleSet::add(double px, double py, double pz, double pax, double
   return i;
 }
 
+void ParticleSet::append(const ParticleSet& o) {
+  for (std::size_t i = 0; i < o.size(); ++i) {
+    const std::size_t k = add(o.x[i], o.y[i], o.z[i], o.ax[i], o.ay[i], o.az[i], o.sigma[i]);
+    ux[k] = o.ux[i]; uy[k] = o.uy[i]; uz[k] = o.uz[i];
+    dax[k] = o.dax[i]; day[k] = o.day[i]; daz[k] = o.daz[i];
+    has_prev[k] = o.has_prev[i];
+  }
+}
+
 void ParticleSet::compact(const std::vector<char>& remove) {
   std::size_t k = 0;
   for (std::size_t i = 0; i < n_; ++i) {

@@ -114,6 +114,18 @@ aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise) 
   return o;
 }
 
+aero::RotorWakeOptions rotor_wake_options(const caseio::Case& c, std::size_t i, const Vec3& freestream_G) {
+  aero::RotorWakeOptions o;
+  o.freestream_G = freestream_G;
+  o.density = c.real("flow.density");
+  o.dt = c.real("time.dt");
+  o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
+  if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
+  o.nominal_omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2.0 * std::numbers::pi / 60.0;
+  o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+  return o;
+}
+
 std::shared_ptr<const aero::InducedVelocity> induced_evaluator(const caseio::Case& c) {
   if (c.text("wake.summation") == "direct") return std::make_shared<aero::DirectEvaluator>();
   aero::FmmOptions f;

@@ -180,14 +180,7 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   aero::RotorWakeState ll_settled;
   aero::RotorPose pose0;
   if (lines) {
-    aero::RotorWakeOptions o;
-    o.freestream_G = Eigen::Vector3d(U, 0, 0);
-    o.density = rho;
-    o.dt = c.real("time.dt");
-    o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
-    if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
-    o.nominal_omega = omega;
-    o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+    const aero::RotorWakeOptions o = rotor_wake_options(c, 0, Eigen::Vector3d(U, 0, 0));
     ll.emplace(std::make_shared<const aero::Rotor>(rotor), o, induced_evaluator(c));
     pose0.omega = omega;
     pose0.collective = collective;

@@ -33,20 +33,6 @@ using aero::Vec3;
 inline const char* model_name(const aero::UvlmModel& m) { return m.options().polar ? "lifting lines" : "vortex lattice"; }
 inline const char* model_name(const aero::PanelModel&) { return "surface panels"; }
 
-// Appends every particle of `from` to `to`, with its Adams-Bashforth history.
-inline void append_particles(aero::ParticleSet& to, const aero::ParticleSet& from) {
-  for (std::size_t i = 0; i < from.size(); ++i) {
-    const std::size_t k = to.add(from.x[i], from.y[i], from.z[i], from.ax[i], from.ay[i], from.az[i], from.sigma[i]);
-    to.ux[k] = from.ux[i];
-    to.uy[k] = from.uy[i];
-    to.uz[k] = from.uz[i];
-    to.dax[k] = from.dax[i];
-    to.day[k] = from.day[i];
-    to.daz[k] = from.daz[i];
-    to.has_prev[k] = from.has_prev[i];
-  }
-}
-
 // fully_coupled: a wing model and its lifting-line propellers in one flow (README, "With
 // interaction: fully_coupled").
 template <class Model>
@@ -90,7 +76,7 @@ struct Interaction {
   // the propellers' new particles join the wing's wake
   static void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) {
     for (auto& rs : r) {
-      append_particles(w.particles, rs.particles);
+      w.particles.append(rs.particles);
       w.particles_created += static_cast<long>(rs.particles.size());
       rs.particles = aero::ParticleSet(rs.particles.capacity());
       rs.external.reset();
@@ -105,14 +91,7 @@ inline std::vector<std::shared_ptr<const aero::LiftingLineRotor>> lifting_line_r
   std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, i));
-    aero::RotorWakeOptions ro;
-    ro.freestream_G = o.freestream_G;
-    ro.density = o.density;
-    ro.dt = c.real("time.dt");
-    ro.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
-    if (c.has("wake.core_radius")) ro.core_radius = c.real("wake.core_radius");
-    ro.nominal_omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
-    ro.kinematic_viscosity = o.kinematic_viscosity;
+    aero::RotorWakeOptions ro = rotor_wake_options(c, i, o.freestream_G);
     ro.mirror_y = mirror;
     // the rotor keeps only the particles of one step: they join the wing's wake
     ro.particle_capacity = static_cast<std::size_t>(rotor->blades() * (rotor->spec().radial_elements + 2) + 16);

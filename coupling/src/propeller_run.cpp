@@ -161,14 +161,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     }
     write_all(L, "completed", steps, static_cast<double>(steps) * dt);
   } else {
-    aero::RotorWakeOptions o;
-    o.freestream_G = vinf;
-    o.density = rho;
-    o.dt = dt;
-    o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));
-    if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
-    o.nominal_omega = omega;
-    o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+    aero::RotorWakeOptions o = rotor_wake_options(c, 0, vinf);
     o.box_length = c.real("wake.box_length");
     const std::size_t per_step = static_cast<std::size_t>(rotor->spec().blades) *
                                  static_cast<std::size_t>(rotor->spec().radial_elements + 2);

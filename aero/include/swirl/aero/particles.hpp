@@ -28,6 +28,9 @@ struct ParticleSet {
   /// Throws CapacityError when full.
   std::size_t add(double x, double y, double z, double ax, double ay, double az, double sigma);
 
+  /// Appends every particle of `other` with its previous rates. Throws CapacityError when full.
+  void append(const ParticleSet& other);
+
   /// Removes every particle p with remove[p] != 0, keeping the order of the others.
   void compact(const std::vector<char>& remove);
 

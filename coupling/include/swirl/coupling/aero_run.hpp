@@ -12,6 +12,7 @@
 // A non-finite value stops the run with RunError (exit 1) after writing the output of the last
 // good step.
 #include "swirl/aero/panels.hpp"
+#include "swirl/aero/rotor_wake.hpp"
 #include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/wing.hpp"
 #include "swirl/aero/fmm.hpp"
@@ -42,6 +43,10 @@ aero::WingSpec wing_spec(const caseio::Case& c);
 aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec);
 aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise);
 long step_count(const caseio::Case& c);
+/// The lifting-line rotor options of propellers.<i> in free stream `freestream_G`: flow.density,
+/// time.dt, wake.panel_rows, wake.core_radius (else the rotor's default), the rpm as the core's
+/// nominal speed, flow.kinematic_viscosity; box and capacity are the caller's.
+aero::RotorWakeOptions rotor_wake_options(const caseio::Case& c, std::size_t i, const aero::Vec3& freestream_G);
 /// The induced-velocity evaluator of a case (wake.summation, wake.fmm_order, wake.fmm_check).
 std::shared_ptr<const aero::InducedVelocity> induced_evaluator(const caseio::Case& c);
 /// What run.json says of the evaluator: method, settings, last evaluation, sampled check.
