@@ -68,12 +68,14 @@ TEST_CASE("the reconstructed seed wing alone: strip p-k near 97 m/s at 8.5 Hz", 
   CHECK(jd["flutter_speed_mps"].get<double>() > U);  // damping delays flutter
 }
 
-TEST_CASE("propeller on a pylon: the beam-model chain equals the two-degree-of-freedom equations", "[regression]") {
-  // I th'' + s J W th_z' + K th + ... with the same blade-element derivatives, assembled by hand:
-  // hub 0.4 m ahead of the pivot, q = [theta_y, theta_z], hub motion x = T q.
+namespace {
+// The seed propeller on a pylon by hand, with the same blade-element derivatives: hub 0.4 m ahead
+// of the pivot, q = [theta_y, theta_z], hub motion x = T q, I th'' + s J W th_z' + K th + ... at
+// 133 m/s and windmilling; the roots of the two-degree-of-freedom equations.
+std::vector<swirl::flutter::PkRoot> seed_pylon_roots(double K_pitch, double K_yaw) {
   using namespace swirl::flutter;
   const double pi = std::numbers::pi, rho = 1.225, U = 133.0, W = 2500 * 2 * pi / 60;
-  const double I = 4.99, J = 2.35, K = 188000, h = 0.4;
+  const double I = 4.99, J = 2.35, h = 0.4;
   PropellerGeometry g;
   g.blades = 4;
   g.radius = 0.9;
@@ -96,12 +98,18 @@ TEST_CASE("propeller on a pylon: the beam-model chain equals the two-degree-of-f
   const PropellerDerivatives d = with(0.5 * (lo + hi));
   Eigen::Matrix<double, 4, 2> T;
   T << 0, -h, h, 0, 1, 0, 0, 1;
-  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(2, 2) * I, C(2, 2), Kq = Eigen::MatrixXd::Identity(2, 2) * K;
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(2, 2) * I, C(2, 2), Kq(2, 2);
+  Kq << K_pitch, 0, 0, K_yaw;
   C << 0, -J * W, J * W, 0;
   C -= T.transpose() * d.C * T;
   Kq -= T.transpose() * d.K * T;
   const PkSolver pk(M, C, Kq, [](double, double) { return Eigen::MatrixXcd::Zero(2, 2); });
-  const auto roots = pk.structural_roots();
+  return pk.structural_roots();
+}
+}  // namespace
+
+TEST_CASE("propeller on a pylon: the beam-model chain equals the two-degree-of-freedom equations", "[regression]") {
+  const auto roots = seed_pylon_roots(188000, 188000);
 
   const fs::path work = scratch("whirl2dof");
   const Output r = run_swirl("pk " + quote(kExamples + "propeller_whirl.yaml") + " --speeds 33:133:100 --out " +
@@ -127,6 +135,39 @@ TEST_CASE("propeller on a pylon: the beam-model chain equals the two-degree-of-f
     CHECK(at133[m].first == Approx(roots[m].frequency_hz).epsilon(1e-5));
     CHECK(at133[m].second == Approx(roots[m].damping_ratio).epsilon(1e-4));
   }
+}
+
+TEST_CASE("swirl pk --whirl-map: the propeller alone on a rigid mount, neutrally stable at the map's stiffness",
+          "[regression]") {
+  // The map is of the propeller standing alone (the seed's Fig. 5): the case's wing, when it has
+  // one, is clamped. So the seed wing-propeller case (at the standalone case's speed and pylon
+  // inertia) gives the standalone case's map, and at the isotropic stiffness found the
+  // two-degree-of-freedom equations assembled by hand have a root of zero damping.
+  auto map = [](const std::string& args, const std::string& name) {
+    const fs::path work = scratch(name);
+    const Output r = run_swirl("pk " + args + " --whirl-map --ratios 0.5:1:0.5 --out " + quote((work / "out").string()), work);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    std::ifstream in(work / "out" / "whirl_map.csv");
+    std::string line;
+    std::getline(in, line);
+    std::vector<double> kp;
+    while (std::getline(in, line)) kp.push_back(std::stod(line.substr(line.find(',') + 1)));
+    return kp;
+  };
+  const auto alone = map(quote(kExamples + "propeller_whirl.yaml"), "wmap_alone");
+  const auto wing = map(quote(kExamples + "wing_propeller.yaml") +
+                            " --set flow.speed=133 --set propellers.0.mass.pylon_inertia=4.99", "wmap_wing");
+  REQUIRE(alone.size() == 2);
+  REQUIRE(wing.size() == 2);
+  const auto roots = seed_pylon_roots(alone[1], alone[1]);
+  double zmin = 1e300;
+  for (const auto& m : roots) zmin = std::min(zmin, m.damping_ratio);
+  std::printf("whirl map at 133 m/s: isotropic %.1f N m/rad (seed, DUST-identified derivatives: 188 000), "
+              "yaw/pitch 0.5: %.1f; with the seed wing clamped: %.1f / %.1f; least damping of the "
+              "2-DOF equations at the isotropic value %.2e (0)\n", alone[1], alone[0], wing[1], wing[0], zmin);
+  for (int i = 0; i < 2; ++i) CHECK(wing[i] == Approx(alone[i]).epsilon(1e-7));
+  CHECK(std::fabs(zmin) < 1e-6);
 }
 
 TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]") {

@@ -591,8 +591,13 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, const std
     st.bytes = 7 * S.x.capacity() * 8 + S.C.cl.capacity() * sizeof(Cluster) + T.C.cl.capacity() * sizeof(Cluster);
     return;
   }
+  auto tp = std::chrono::steady_clock::now();
   upward(I, S);
+  st.upward_s = seconds_since(tp);
+  tp = std::chrono::steady_clock::now();
   downward(I, S, T);
+  st.downward_s = seconds_since(tp);
+  tp = std::chrono::steady_clock::now();
 
   const long nc = static_cast<long>(T.C.cl.size());
 #pragma omp parallel for schedule(dynamic, 4)
@@ -632,6 +637,7 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, const std
         for (int r = 0; r < 9; ++r) qg[9 * i + static_cast<std::size_t>(r)] = g[r];
     }
   }
+  st.leaves_s = seconds_since(tp);
   st.source_clusters = S.C.cl.size();
   st.target_clusters = T.C.cl.size();
   st.source_depth = S.C.depth;

@@ -13,6 +13,7 @@
 #include "swirl/coupling/trim_command.hpp"
 #include "swirl/multibody/structure.hpp"
 
+#include <array>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -194,6 +195,38 @@ Reduced reduce(const Linear& L, const Eigen::MatrixXd& K, int modes) {
     r.wing.pitch.resize(0, m);
   }
   for (const auto& p : L.props) r.T.push_back(p.T * r.Phi);
+  return r;
+}
+
+// The propeller standing alone: its pylon on a rigid support (every coordinate but the hinges'
+// pitch and yaw clamped), in the basis of the clamped system's two modes. The wing's strips see
+// no motion in this basis, so only the propeller's derivatives act.
+Reduced reduce_pylon(const Linear& L, const Eigen::MatrixXd& K, const Propeller& p) {
+  const int n = static_cast<int>(L.M.rows());
+  const std::array<int, 2> q{p.pitch_dof, p.yaw_dof};
+  Eigen::Matrix2d Ms, Ks;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      Ms(i, j) = 0.5 * (L.M(q[i], q[j]) + L.M(q[j], q[i]));
+      Ks(i, j) = 0.5 * (K(q[i], q[j]) + K(q[j], q[i]));
+    }
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> es(Ks, Ms);
+  if (es.info() != Eigen::Success) throw RunError("whirl map: the pylon's eigenproblem failed");
+  Reduced r;
+  r.Phi = Eigen::MatrixXd::Zero(n, 2);
+  for (int i = 0; i < 2; ++i) r.Phi.row(q[i]) = es.eigenvectors().row(i);
+  r.M = r.Phi.transpose() * L.M * r.Phi;
+  r.C = r.Phi.transpose() * L.C * r.Phi;
+  r.K = r.Phi.transpose() * K * r.Phi;
+  r.wing.strips = L.wing.strips;
+  if (!L.wing.strips.empty()) {
+    r.wing.heave = L.wing.heave * r.Phi;
+    r.wing.pitch = L.wing.pitch * r.Phi;
+  } else {
+    r.wing.heave.resize(0, 2);
+    r.wing.pitch.resize(0, 2);
+  }
+  for (const auto& pr : L.props) r.T.push_back(pr.T * r.Phi);
   return r;
 }
 
@@ -481,7 +514,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
       Eigen::MatrixXd K = L.K;
       K(p0.pitch_dof, p0.pitch_dof) += kp - p0.k_pitch;
       K(p0.yaw_dof, p0.yaw_dof) += ratio * kp - p0.k_yaw;
-      const Reduced r = reduce(L, K, a.modes);
+      const Reduced r = reduce_pylon(L, K, p0);
       const flutter::PkSolver solver(r.M, r.C, r.K, aero.op(r));
       const auto res = solver.sweep({0.25 * U, 0.5 * U, 0.75 * U, U});
       double zmin = 1e300;

@@ -67,6 +67,9 @@ struct FmmStats {
   bool direct = false;         ///< the cost model chose direct summation (few particles)
   std::size_t bytes = 0;       ///< trees, sorted particles, expansions, lists of the last call
   double build_s = 0.0, evaluate_s = 0.0;
+  /// where the time of the last evaluation went: expansions up the source tree (P2M, M2M),
+  /// translations and down the target tree (M2L, L2L), the target leaves (L2P and P2P)
+  double upward_s = 0.0, downward_s = 0.0, leaves_s = 0.0;
   // check (accumulated over all evaluations since construction)
   std::size_t checked = 0;     ///< sampled targets compared with direct summation
   double sum_err2 = 0.0, sum_ref2 = 0.0;  ///< sum |u_fast - u_direct|^2, sum |u_direct|^2

@@ -9,7 +9,7 @@
 // elements when the case asks for trim. The p-k method (pk.hpp) tracks every mode over the speeds.
 // Writes pk.csv, pk.json and run.json; with --whirl-map, whirl_map.csv (the pitch stiffness
 // that makes the first propeller neutrally stable at the case speed, per yaw/pitch stiffness
-// ratio).
+// ratio, for the propeller alone: its pylon hinges free, every other coordinate clamped).
 #include <string>
 
 namespace swirl::caseio {
