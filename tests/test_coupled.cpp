@@ -99,6 +99,105 @@ TEST_CASE("a coupled run on a nearly rigid beam equals the aero-only run", "[reg
   }
 }
 
+TEST_CASE("a rigid wing with a propeller: the aero-only run equals the coupled run on a nearly rigid structure, "
+          "hybrid and fully coupled", "[regression]") {
+  // The seed system's wing and propeller on a coarse lattice at alpha 3 deg, without a structure
+  // (aero-only: the propeller on its hub at rest, the pivot 0.8 m ahead of the quarter chord)
+  // against the same with a beam and pylon hinges 1e12 times stiffer and heavier than light ones
+  // (elastic axis at the quarter chord, so the hubs coincide): wing lift, thrust and torque agree.
+  const std::string base = R"(flow: {speed: 130.0, alpha: 3.0}
+time: {dt: 0.0005, steps: 24}
+wing:
+  semi_span: 4.56
+  root: symmetry
+  chord: 1.0
+  airfoil: NACA0012
+  aero_mesh: {model: vortex_lattice, spanwise: 10, chordwise: 3, spacing: cosine}
+)";
+  const std::string beam =
+      "  structure: {elements: 8, elastic_axis: 0.25, cg: 0.3, mass_per_length: 2.0e13, inertia_per_length: 2.0e12,\n"
+      "              EI_flap: 1.0e18, EI_lag: 1.0e19, GJ: 1.0e17}\n";
+  const std::string prop = R"(propellers:
+  - span_fraction: 0.5
+    pivot_ahead: 0.8
+    hub_ahead: 0.4
+    blades: 4
+    radius: 0.9
+    hub_radius: 0.18
+    rpm: 2500
+    chord: 0.12
+    twist: [[0.2, 33.52], [0.3, 25.04], [0.4, 17.71], [0.5, 11.50], [0.6, 6.28], [0.75, 0.0], [0.9, -4.87], [1.0, -7.53]]
+    collective: 38.576
+    airfoil: NACA0012
+    aero_mesh: {radial: 8}
+    mass: {blades: 8.8e12, motor: 2.5e13}
+    pylon: {pitch_stiffness: 4.0e16, yaw_stiffness: 4.0e16}
+trim: {condition: none}
+wake: {panel_rows: 1}
+)";
+  double particles[2] = {0, 0};
+  for (const std::string mode : {"hybrid", "fully_coupled"}) {
+    const fs::path work = scratch("rigid_propeller_" + mode);
+    const std::string ia = "interaction: " + mode + "\n";
+    const Output a = run_case(work, "aero", base + prop + ia);
+    INFO(a.err);
+    REQUIRE(a.code == 0);
+    const Output b = run_case(work, "coupled", base + beam + prop + ia);
+    INFO(b.err);
+    REQUIRE(b.code == 0);
+    std::vector<std::string> na, nb;
+    const auto ra = read_rows(work / "aero" / "history.csv", na), rb = read_rows(work / "coupled" / "history.csv", nb);
+    REQUIRE(ra.size() == rb.size());
+    REQUIRE(ra.size() == 25);
+    for (const std::string q : {"lift_N", "thrust_N", "torque_Nm"}) {
+      const int ia_ = col(na, q), ib = col(nb, q);
+      REQUIRE(ia_ >= 0);
+      REQUIRE(ib >= 0);
+      double worst = 0, scale = 0;
+      for (std::size_t i = 0; i < ra.size(); ++i) {
+        worst = std::max(worst, std::fabs(ra[i][ia_] - rb[i][ib]));
+        scale = std::max(scale, std::fabs(ra[i][ia_]));
+      }
+      std::printf("%s, %s: aero-only (rigid wing) vs coupled (rigid structure): largest difference %.2e of %.2f "
+                  "(relative %.1e, limit 1e-9)\n", mode.c_str(), q.c_str(), worst, scale, worst / scale);
+      CHECK(worst / scale < 1e-9);
+    }
+    particles[mode == "hybrid" ? 0 : 1] = ra.back()[col(na, "particles")];
+  }
+  // fully coupled, one wake: the wing's own particles (as in the hybrid run) and, from the second
+  // step on (one panel row), blades x (strips + 2) a step from the propeller
+  std::printf("particles: fully coupled %.0f, hybrid %.0f, the propeller's shed %d\n", particles[1], particles[0],
+              4 * (8 + 2) * 23);
+  CHECK(particles[1] - particles[0] == 4.0 * (8 + 2) * 23);
+  // trimmed with the wing present: `swirl run` flies the collective `swirl trim` finds
+  const fs::path work = scratch("rigid_propeller_trim");
+  const std::string text = base + prop + "interaction: fully_coupled\n";
+  const fs::path file = work / "trim.yaml";
+  std::ofstream(file) << text;
+  const std::string sets = " --set trim.condition=windmilling --set time.steps=4 -q";
+  const Output t = run_swirl("trim " + quote(file.string()) + sets + " --out " + quote((work / "t").string()), work);
+  INFO(t.err);
+  REQUIRE(t.code == 0);
+  const Output r = run_swirl("run " + quote(file.string()) + sets + " --out " + quote((work / "r").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream tj(work / "t" / "trim.json"), rj(work / "r" / "run.json");
+  const auto jt = nlohmann::json::parse(tj), jr = nlohmann::json::parse(rj);
+  const double ct = jt["propellers"][0]["collective_deg"], cr = jr["propellers"][0]["collective_deg"];
+  std::printf("rigid wing, windmilling with the wing present: swirl trim %.6f deg, swirl run %.6f deg (blade "
+              "elements alone %.4f deg), %d revolutions\n", ct, cr,
+              jt["propellers"][0]["blade_element_collective_deg"].get<double>(), jt["revolutions"].get<int>());
+  CHECK(cr == Approx(ct).epsilon(1e-12));
+  // the propellers of an aero-only run stay at rest: a prescribed wing motion with them is bad input
+  std::ofstream(work / "moving.yaml") << base + "  motion: {pitch: {amplitude: 2.0, frequency: 5.0, axis: 0.25}}\n" +
+                                             prop + "interaction: hybrid\n";
+  const Output bad = run_swirl("run " + quote((work / "moving.yaml").string()) + " -q --out " +
+                                   quote((work / "bad").string()), work);
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("key 'wing.motion'") != std::string::npos);
+  CHECK(!fs::exists(work / "bad"));
+}
+
 TEST_CASE("strong coupling: every acceleration converges; IQN-ILS needs the fewest iterations", "[regression]") {
   const fs::path work = scratch("coupled_acc");
   const std::string flexible = std::string(kWing) + kLightBeam +

@@ -7,6 +7,7 @@
 #include "swirl/coupling/output.hpp"
 #include "swirl/coupling/trim_command.hpp"
 #include "swirl/coupling/vtk.hpp"
+#include "fully_coupled.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -26,8 +27,15 @@ using aero::Vec3;
 
 std::string aero_run_missing(const caseio::Case& c) {
   if (c.has("wing.structure")) return "the structural model (this case has wing.structure)";
-  if (c.count("propellers") > 0) return "the propeller aerodynamics (this case has propellers)";
   if (!c.has("wing")) return "a wing (isolated propellers need the propeller aerodynamics)";
+  if (c.count("propellers") > 0) {
+    if (c.text("interaction") == "none" && c.text("trim.condition") != "none")
+      return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid "
+             "or fully_coupled)";
+    for (std::size_t i = 0; i < c.count("propellers"); ++i)
+      if (c.text("interaction") != "none" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
+        return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: {}", i, c.text("interaction"));
+  }
   return {};
 }
 
@@ -216,6 +224,51 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     motion.plunge_phase_rad = c.radians("wing.motion.plunge.phase");
   }
 
+  // propellers on the rigid wing, on their hubs at rest: hybrid, blade elements with Pitt-Peters
+  // inflow beside the wing (no aerodynamic influence between them); fully_coupled, lifting lines in
+  // the wing's particle wake (README, "With interaction: fully_coupled"). interaction: none leaves
+  // them out. Trimmed first when the case asks (fully coupled: with the wing present).
+  const std::size_t nprop = c.count("propellers");
+  const bool hybrid = nprop > 0 && c.text("interaction") == "hybrid";
+  const bool fc = nprop > 0 && c.text("interaction") == "fully_coupled";
+  if ((hybrid || fc) && (c.has("wing.motion.pitch") || c.has("wing.motion.plunge")))
+    c.fail("wing.motion", "a prescribed wing motion with propellers: in an aero-only run the propellers stay on "
+                          "their hubs at rest (give the wing a structure, or leave the motion out)");
+  const std::vector<coupling::NodeFrame> hubs = (hybrid || fc) ? coupling::rest_hubs(c) : std::vector<coupling::NodeFrame>{};
+  std::vector<aero::Rotor> rotors;
+  std::vector<aero::RotorState> rotor_state;
+  std::vector<aero::RotorInputs> rotor_in;
+  std::vector<aero::RotorPose> poses;
+  std::vector<double> collective, bem_collective;
+  for (std::size_t i = 0; i < nprop && (hybrid || fc); ++i) {
+    rotors.push_back(coupling::rotor_from_case(c, i));
+    rotor_state.emplace_back();
+    collective.push_back(coupling::trimmed_collective(c, i, rotors.back(), rotor_state.back()));
+    bem_collective.push_back(collective.back());
+    aero::RotorInputs in;
+    in.freestream_G = o.freestream_G;
+    in.R_GH = hubs[i].R;
+    in.omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2.0 * std::numbers::pi / 60.0;
+    in.density = rho;
+    in.collective = collective.back();
+    rotor_in.push_back(in);
+    aero::RotorPose ps;
+    ps.hub_G = hubs[i].p;
+    ps.R_GH = hubs[i].R;
+    ps.omega = in.omega;
+    ps.collective = in.collective;
+    poses.push_back(ps);
+  }
+  const coupling::Interaction<Model> ia{m, fc ? coupling::lifting_line_rotors(c, o, grid.symmetric)
+                                                 : std::vector<std::shared_ptr<const aero::LiftingLineRotor>>{},
+                                        o.freestream_G};
+  std::optional<coupling::LinesTrim> lines_trim;
+  if (fc && c.text("trim.condition") != "none") {
+    lines_trim = coupling::trim_lines(c, ia, poses, st.quiet);
+    for (std::size_t i = 0; i < nprop; ++i) poses[i].collective = collective[i] = lines_trim->collective[i];
+  }
+  std::vector<aero::RotorLoads> rotor_now(rotors.size());
+
   const std::filesystem::path dir = c.text("output.dir");
   const Vec3 eD = o.freestream_G.normalized();
   const Vec3 eL = eD.cross(Vec3::UnitY()).normalized();
@@ -226,7 +279,10 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
 
   std::ostringstream hist;
   hist << "time_s,lift_N,drag_N,side_N,force_x_N,force_y_N,force_z_N,moment_x_Nm,moment_y_Nm,"
-          "moment_z_Nm,CL,CD,CY,particles,wake_panel_rows,tip_heave_m,tip_pitch_rad\n";
+          "moment_z_Nm,CL,CD,CY,particles,wake_panel_rows,tip_heave_m,tip_pitch_rad";
+  for (std::size_t i = 0; i < rotors.size(); ++i)
+    hist << (i == 0 ? std::string(",thrust_N,torque_Nm") : fmt::format(",thrust{}_N,torque{}_Nm", i, i));
+  hist << "\n";
   auto record = [&](const aero::UvlmState& s) {
     const auto& F = s.loads.force;
     const aero::FrameMotion fm = motion.at(s.t);
@@ -240,7 +296,9 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
          << csv_num(F.z()) << ',' << csv_num(M.x()) << ',' << csv_num(M.y()) << ',' << csv_num(M.z())
          << ',' << csv_num(F.dot(eL) / (q * S)) << ',' << csv_num(F.dot(eD) / (q * S)) << ','
          << csv_num(F.dot(eS) / (q * S)) << ',' << s.particles.size() << ',' << s.wake_rows << ','
-         << csv_num(h) << ',' << csv_num(th) << '\n';
+         << csv_num(h) << ',' << csv_num(th);
+    for (const auto& rl : rotor_now) hist << ',' << csv_num(rl.thrust) << ',' << csv_num(rl.torque);
+    hist << '\n';
   };
   auto loads_csv = [&](const aero::UvlmState& s) {
     std::ostringstream l;
@@ -301,10 +359,35 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
         {"stretching", "transpose scheme"},
         {"diffusion", "core spreading d(sigma^2)/dt = 2 nu"},
         {"surface_protection", "particles crossing a panel are reflected across its plane"}};
+    if (!rotors.empty()) {
+      const double deg = 180.0 / std::numbers::pi;
+      nlohmann::json pj = nlohmann::json::array();
+      for (std::size_t i = 0; i < rotors.size(); ++i)
+        pj.push_back({{"propeller", i},
+                      {"model", fc ? "lifting lines in the wing's particle wake (fully_coupled)"
+                                      : "blade elements with Pitt-Peters 3-state inflow, no influence on the wing (hybrid)"},
+                      {"collective_deg", collective[i] * deg},
+                      {"blade_element_collective_deg", bem_collective[i] * deg},
+                      {"trim", c.text("trim.condition")},
+                      {"thrust_N", rotor_now[i].thrust},
+                      {"torque_Nm", rotor_now[i].torque}});
+      info.extra["propellers"] = pj;
+      if (lines_trim) info.extra["fully_coupled_trim"] = {{"revolutions", lines_trim->revolutions}, {"history", lines_trim->log}};
+    }
     output::write_run_json(dir, c, info);
   };
 
   aero::UvlmState s = m.start(motion.at(0.0), 0.0);
+  std::vector<aero::RotorWakeState> rw;  // fully_coupled: the propellers' states
+  if (fc) {
+    // the propellers start in the wing's field, then the wing once more in theirs
+    const auto wf = ia.wing_field(s);
+    for (std::size_t i = 0; i < nprop; ++i) rw.push_back(ia.ll[i]->start(poses[i], 0.0, 0.0, wf));
+    s = m.start(motion.at(0.0), 0.0, ia.rotors_field(rw, nprop));
+    for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = rw[i].loads;
+  } else if (hybrid) {
+    for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = aero::calc_rotor_loads(rotors[i], rotor_state[i], rotor_in[i]);
+  }
   record(s);
   const long vtk_every = c.integer("output.vtk_every");
   if (vtk_every > 0) output::write_vtk(dir, s, grid.nc, grid.ns);
@@ -312,7 +395,37 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
   auto last_print = std::chrono::steady_clock::now();
   try {
     for (long k = 1; k <= steps; ++k) {
-      m.advance(s, motion.at(static_cast<double>(k) * dt));
+      if (fc) {
+        // the propellers first, in the wing's flow at t_n; the wing's wake convects in theirs at
+        // t_n and the wing solves in theirs at t_n+1; then their new particles join its wake
+        std::vector<aero::RotorWakeState> rn;
+        try {
+          ia.step_rotors(rw, poses, ia.wing_field(s), rn);
+        } catch (const aero::NonFiniteError&) {
+          throw;
+        } catch (const aero::ConvergenceError&) {
+          throw;
+        } catch (const aero::CapacityError&) {
+          throw;
+        } catch (const std::runtime_error& e) {
+          throw aero::ConvergenceError(fmt::format("propeller lifting lines: {}", e.what()));
+        }
+        s.external = ia.rotors_field(rw, nprop);
+        const aero::ConvectedWake cw = m.convect_wake(s);
+        s.external = ia.rotors_field(rn, nprop);
+        m.advance(s, motion.at(static_cast<double>(k) * dt), cw);
+        coupling::Interaction<Model>::absorb(s, rn);
+        rw = std::move(rn);
+        for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = rw[i].loads;
+      } else {
+        m.advance(s, motion.at(static_cast<double>(k) * dt));
+        for (std::size_t i = 0; i < rotors.size(); ++i) {
+          rotor_now[i] = aero::step_rotor(rotors[i], rotor_state[i], rotor_in[i], dt);
+          if (!rotor_now[i].force_G.allFinite() || !rotor_now[i].moment_G.allFinite())
+            throw aero::NonFiniteError(fmt::format("the loads of propeller {} became non-finite at step {} (t = {} s)",
+                                                   i, k, static_cast<double>(k) * dt));
+        }
+      }
       record(s);
       if (vtk_every > 0 && k % vtk_every == 0) output::write_vtk(dir, s, grid.nc, grid.ns);
       good = s;
@@ -358,7 +471,8 @@ int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
   const auto wall0 = std::chrono::steady_clock::now();
   const aero::WingSpec spec = wing_spec(c);
   const aero::SurfaceGrid grid = wing_grid(c, spec);
-  const aero::UvlmOptions o = uvlm_options(c, step_count(c), spec.spanwise);
+  // with fully coupled propellers the wing's particle set also holds theirs
+  const aero::UvlmOptions o = coupling::fully_coupled_options(c, spec);
   if (c.text("wing.aero_mesh.model") == "panel")
     return run_aero_with(c, st, spec, grid, o, panel_model(c, grid, o), wall0);
   return run_aero_with(c, st, spec, grid, o, uvlm_model(c, grid, o), wall0);

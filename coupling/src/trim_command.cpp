@@ -18,8 +18,8 @@
 namespace swirl::coupling {
 
 std::string trim_missing(const caseio::Case& c) {
-  if (c.text("interaction") == "fully_coupled" && !c.has("wing.structure"))
-    return "interaction: fully_coupled on a wing with its structure (the propellers fly on their hubs; an isolated "
+  if (c.text("interaction") == "fully_coupled" && !c.has("wing"))
+    return "interaction: fully_coupled on a wing (the fully coupled trim has the wing present; an isolated "
            "propeller's swirl run trims by blade elements, --set interaction=hybrid)";
   return "";
 }
