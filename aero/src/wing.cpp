@@ -37,6 +37,8 @@ void finite(double v, const std::string& key) {
   if (!std::isfinite(v)) throw GeometryError(key, key + " is not a finite number");
 }
 
+}  // namespace
+
 // Section properties at station y.
 WingSection section_at(const WingSpec& w, double y) {
   WingSection s;
@@ -60,8 +62,6 @@ WingSection section_at(const WingSpec& w, double y) {
   s.z_le = y * std::tan(w.dihedral_rad);
   return s;
 }
-
-}  // namespace
 
 void check_grid(const SurfaceGrid& g) {
   if (g.nc < 1 || g.ns < 1 || g.node_count() != static_cast<std::size_t>((g.nc + 1) * (g.ns + 1)))

@@ -359,6 +359,9 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
         {"stretching", "transpose scheme"},
         {"diffusion", "core spreading d(sigma^2)/dt = 2 nu"},
         {"surface_protection", "particles crossing a panel are reflected across its plane"}};
+    if (nprop > 0 && rotors.empty())
+      info.extra["propellers"] = "left out: interaction none (the wing alone; the propellers' aerodynamics need "
+                                 "hybrid or fully_coupled)";
     if (!rotors.empty()) {
       const double deg = 180.0 / std::numbers::pi;
       nlohmann::json pj = nlohmann::json::array();
@@ -381,9 +384,13 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
   std::vector<aero::RotorWakeState> rw;  // fully_coupled: the propellers' states
   if (fc) {
     // the propellers start in the wing's field, then the wing once more in theirs
-    const auto wf = ia.wing_field(s);
-    for (std::size_t i = 0; i < nprop; ++i) rw.push_back(ia.ll[i]->start(poses[i], 0.0, 0.0, wf));
-    s = m.start(motion.at(0.0), 0.0, ia.rotors_field(rw, nprop));
+    try {
+      const auto wf = ia.wing_field(s);
+      for (std::size_t i = 0; i < nprop; ++i) rw.push_back(ia.ll[i]->start(poses[i], 0.0, 0.0, wf));
+      s = m.start(motion.at(0.0), 0.0, ia.rotors_field(rw, nprop));
+    } catch (const std::runtime_error& e) {
+      throw RunError(fmt::format("the fully coupled start (t = 0) failed: {}", e.what()));
+    }
     for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = rw[i].loads;
   } else if (hybrid) {
     for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = aero::calc_rotor_loads(rotors[i], rotor_state[i], rotor_in[i]);
@@ -392,6 +399,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
   const long vtk_every = c.integer("output.vtk_every");
   if (vtk_every > 0) output::write_vtk(dir, s, grid.nc, grid.ns);
   aero::UvlmState good = s;
+  std::vector<aero::RotorLoads> rotor_good = rotor_now;
   auto last_print = std::chrono::steady_clock::now();
   try {
     for (long k = 1; k <= steps; ++k) {
@@ -419,16 +427,23 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
         for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = rw[i].loads;
       } else {
         m.advance(s, motion.at(static_cast<double>(k) * dt));
+        std::vector<aero::RotorLoads> next(rotors.size());
         for (std::size_t i = 0; i < rotors.size(); ++i) {
-          rotor_now[i] = aero::step_rotor(rotors[i], rotor_state[i], rotor_in[i], dt);
-          if (!rotor_now[i].force_G.allFinite() || !rotor_now[i].moment_G.allFinite())
-            throw aero::NonFiniteError(fmt::format("the loads of propeller {} became non-finite at step {} (t = {} s)",
-                                                   i, k, static_cast<double>(k) * dt));
+          const std::string what = fmt::format("propeller {} at step {} (t = {} s)", i, k, static_cast<double>(k) * dt);
+          try {
+            next[i] = aero::step_rotor(rotors[i], rotor_state[i], rotor_in[i], dt);
+          } catch (const std::exception& e) {  // a non-finite inflow or angle of attack (polar lookup)
+            throw aero::NonFiniteError(fmt::format("blade elements of {}: {}", what, e.what()));
+          }
+          if (!next[i].force_G.allFinite() || !next[i].moment_G.allFinite())
+            throw aero::NonFiniteError(fmt::format("the loads of {} became non-finite", what));
         }
+        rotor_now = std::move(next);
       }
       record(s);
       if (vtk_every > 0 && k % vtk_every == 0) output::write_vtk(dir, s, grid.nc, grid.ns);
       good = s;
+      rotor_good = rotor_now;
       const auto now = std::chrono::steady_clock::now();
       if (!st.quiet && (std::chrono::duration<double>(now - last_print).count() > 1.0 || k == steps)) {
         last_print = now;
@@ -443,14 +458,17 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
       }
     }
   } catch (const aero::NonFiniteError& e) {
+    rotor_now = rotor_good;
     write_all(good, "stopped: non-finite value");
     throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}",
                                e.what(), good.step, good.t, dir.string()));
   } catch (const aero::ConvergenceError& e) {
+    rotor_now = rotor_good;
     write_all(good, "stopped: solver did not converge");
     throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}",
                                e.what(), good.step, good.t, dir.string()));
   } catch (const aero::CapacityError& e) {
+    rotor_now = rotor_good;
     write_all(good, "stopped: particle capacity");
     throw RunError(fmt::format("{} at step {} (t = {} s); the output of the last good step is in {}",
                                e.what(), good.step + 1, good.t + dt, dir.string()));

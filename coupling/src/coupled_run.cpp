@@ -218,7 +218,11 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       in.omega = rotor_omega[i];
       in.density = o.density;
       in.collective = collective[i];
-      loads[i] = aero::step_rotor(rotors[i], out[i], in, dt);
+      try {
+        loads[i] = aero::step_rotor(rotors[i], out[i], in, dt);
+      } catch (const std::exception& e) {  // a non-finite inflow or angle of attack (polar lookup)
+        throw aero::NonFiniteError(fmt::format("blade elements of propeller {}: {}", i, e.what()));
+      }
       if (!loads[i].force_G.allFinite() || !loads[i].moment_G.allFinite())
         throw aero::NonFiniteError(fmt::format("the loads of propeller {} became non-finite", i));
     }

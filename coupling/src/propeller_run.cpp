@@ -147,9 +147,14 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     keep(0.0, L);
     aero::RotorLoads good = L;
     for (long k = 1; k <= steps; ++k) {
-      L = aero::step_rotor(*rotor, s, in, dt);
       const double t = static_cast<double>(k) * dt;
-      if (!std::isfinite(L.thrust) || !std::isfinite(L.torque) || !L.force_G.allFinite() || !L.moment_G.allFinite()) {
+      bool failed = false;
+      try {
+        L = aero::step_rotor(*rotor, s, in, dt);
+      } catch (const std::exception&) {  // a non-finite inflow or angle of attack (polar lookup)
+        failed = true;
+      }
+      if (failed || !std::isfinite(L.thrust) || !std::isfinite(L.torque) || !L.force_G.allFinite() || !L.moment_G.allFinite()) {
         write_all(good, "stopped: non-finite propeller loads", k - 1, t - dt);
         throw RunError(fmt::format("the propeller loads became non-finite at step {} (t = {} s); the output of the "
                                    "last good step is in {}", k, t, dir.string()));

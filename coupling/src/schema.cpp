@@ -157,7 +157,7 @@ std::vector<Option> build() {
            "pylon station as a fraction of the semi-span (with a wing)")
           .ge(0.0).le(1.0));
   add(Decl("propellers[].hub", Kind::Vector, "m", "hub position [x, y, z] (without a wing)").size(3));
-  add(real("propellers[].pivot_ahead", "m", "pylon pivot distance ahead of the elastic axis")
+  add(real("propellers[].pivot_ahead", "m", "pylon pivot distance ahead of the elastic axis (a rigid wing: of the section's quarter chord)")
           .def("0.0").ge(0.0));
   add(real("propellers[].hub_ahead", "m", "rotor plane distance ahead of the pivot")
           .def("0.0").ge(0.0));

@@ -1,5 +1,7 @@
 #include "swirl/coupling/structure_from_case.hpp"
 
+#include "swirl/aero/wing.hpp"
+#include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 
@@ -21,21 +23,6 @@ multibody::Profile profile(const caseio::Case& c, const std::string& path) {
   return p;
 }
 
-// Leading-edge x and chord of the wing at span station y (m): wing.chord and wing.x_le, or the
-// sections interpolated linearly.
-std::pair<double, double> planform_at(const caseio::Case& c, double y) {
-  const std::size_t ns = c.count("wing.sections");
-  if (ns == 0) return {c.real("wing.x_le"), c.real("wing.chord")};
-  auto sec = [&](std::size_t i, const char* k) { return c.real(fmt::format("wing.sections.{}.{}", i, k)); };
-  for (std::size_t i = 1; i < ns; ++i) {
-    const double y0 = sec(i - 1, "y"), y1 = sec(i, "y");
-    if (y <= y1 || i + 1 == ns) {
-      const double w = std::clamp((y - y0) / (y1 - y0), 0.0, 1.0);
-      return {(1 - w) * sec(i - 1, "x_le") + w * sec(i, "x_le"), (1 - w) * sec(i - 1, "chord") + w * sec(i, "chord")};
-    }
-  }
-  return {sec(0, "x_le"), sec(0, "chord")};
-}
 
 }  // namespace
 
@@ -106,8 +93,11 @@ multibody::StructureSpec structure_spec(const caseio::Case& c, const StructureOp
       if (!c.has(p + "span_fraction")) c.fail(p + "span_fraction", "a propeller on a wing needs its span station");
       y.station_y = c.real(p + "span_fraction") * semi_span;
       if (!spec.beam) {
-        const auto [x_le, chord] = planform_at(c, y.station_y);
-        y.pivot_G = Eigen::Vector3d(x_le + 0.25 * chord - y.pivot_ahead, y.station_y, 0.0);
+        // the quarter chord of the section as the aerodynamic mesh places it (sweep, dihedral,
+        // sections' z_le, twist about the leading edge)
+        const aero::WingSection sec = aero::section_at(wing_spec(c), y.station_y);
+        y.pivot_G = Eigen::Vector3d(sec.x_le + 0.25 * sec.chord * std::cos(sec.twist_rad) - y.pivot_ahead,
+                                    y.station_y, sec.z_le - 0.25 * sec.chord * std::sin(sec.twist_rad));
       }
     } else {
       if (!c.has(p + "hub")) c.fail(p + "hub", "a propeller without a wing needs its hub position");

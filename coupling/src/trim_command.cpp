@@ -125,7 +125,12 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
   if (!why.empty()) throw InputError(fmt::format("'swirl trim' is not available for this case yet: it needs {}", why));
   const double U = c.real("flow.speed"), rho = c.real("flow.density");
   if (!(U > 0)) c.fail("flow.speed", "trim needs a freestream speed > 0");
-  if (c.text("interaction") == "fully_coupled") return run_trim_fully_coupled(c, command_line, quiet);
+  if (c.text("interaction") == "fully_coupled") {
+    for (std::size_t i = 0; i < c.count("propellers"); ++i)
+      if (!(c.real(fmt::format("propellers.{}.rpm", i)) > 0))
+        c.fail(fmt::format("propellers.{}.rpm", i), "trim needs a spinning rotor");
+    return run_trim_fully_coupled(c, command_line, quiet);
+  }
   aero::TrimTarget target;
   if (cond == "thrusting") {
     target.kind = aero::TrimTarget::Kind::thrust;

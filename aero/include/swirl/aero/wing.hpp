@@ -80,6 +80,10 @@ std::vector<double> spacing(Spacing s, int n);
 /// non-finite values, degenerate panels).
 SurfaceGrid build_surface(const WingSpec& spec);
 
+/// The section at span station y (m) as build_surface places it: chord, leading edge (sweep,
+/// dihedral, the elliptic planform's straight quarter-chord line) and twist (incidence included).
+WingSection section_at(const WingSpec& spec, double y);
+
 /// Meshes the closed thick surface of the spec for surface panels (panels.hpp): node(k, j),
 /// k = 0..2 chordwise around the section, from the trailing edge along the lower surface
 /// (k = 0) to the leading edge (k = chordwise) and back along the upper surface to the trailing
