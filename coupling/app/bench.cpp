@@ -187,7 +187,9 @@ nlohmann::json bench_fmm(std::size_t max_n) {
       rows.push_back({{"particles", n}, {"distribution", sheet ? "sheet" : "cube"}, {"wall_s", wall},
                       {"s_per_particle", wall / double(n)}, {"rms_relative_error", std::sqrt(e2 / r2)},
                       {"memory_bytes_per_particle", double(st.bytes) / double(n)},
-                      {"m2l", st.m2l}, {"direct_chosen", st.direct}, {"tree_build_s", st.build_s}});
+                      {"m2l", st.m2l}, {"direct_chosen", st.direct}, {"tree_build_s", st.build_s},
+                      {"upward_s", st.upward_s}, {"downward_s", st.downward_s}, {"leaves_s", st.leaves_s},
+                      {"p2p_interactions_per_target", st.p2p_interactions / double(n)}});
     }
   }
   nlohmann::json j;
@@ -317,13 +319,17 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
   const auto& f = out["fast_summation"];
   fmt::print("fast multipole method (order {}, theta {}, leaf {}), velocity and gradient at every particle:\n",
              f["order"].get<int>(), f["theta"].get<double>(), f["leaf_size"].get<int>());
-  fmt::print("  {:>9} {:<6} {:>9} {:>13} {:>11} {:>12} {:>8}\n", "particles", "cloud", "wall s", "us/particle",
+  fmt::print("  {:>9} {:<6} {:>9} {:>13} {:>11} {:>12} {:>8}   where the time goes (s): tree+plan / P2M+M2M / "
+             "M2L+L2L / L2P+P2P, P2P per target\n", "particles", "cloud", "wall s", "us/particle",
              "rms error", "bytes/part.", "M2L");
   for (const auto& r : f["rows"])
-    fmt::print("  {:>9} {:<6} {:>9.3f} {:>13.2f} {:>11.2e} {:>12.0f} {:>8}{}\n", r["particles"].get<std::size_t>(),
+    fmt::print("  {:>9} {:<6} {:>9.3f} {:>13.2f} {:>11.2e} {:>12.0f} {:>8}   {:.3f} / {:.3f} / {:.3f} / {:.3f}, "
+               "{:.0f}{}\n", r["particles"].get<std::size_t>(),
                r["distribution"].get<std::string>(), r["wall_s"].get<double>(),
                1e6 * r["s_per_particle"].get<double>(), r["rms_relative_error"].get<double>(),
                r["memory_bytes_per_particle"].get<double>(), r["m2l"].get<std::size_t>(),
+               r["tree_build_s"].get<double>(), r["upward_s"].get<double>(), r["downward_s"].get<double>(),
+               r["leaves_s"].get<double>(), r["p2p_interactions_per_target"].get<double>(),
                r["direct_chosen"].get<bool>() ? " (direct)" : "");
   if (out.contains("wing_ar8")) {
     const auto& e = out["wing_ar8"];
