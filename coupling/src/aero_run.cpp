@@ -28,15 +28,7 @@ using aero::Vec3;
 std::string aero_run_missing(const caseio::Case& c) {
   if (c.has("wing.structure")) return "the structural model (this case has wing.structure)";
   if (!c.has("wing")) return "a wing (isolated propellers need the propeller aerodynamics)";
-  if (c.count("propellers") > 0) {
-    if (c.text("interaction") == "none" && c.text("trim.condition") != "none")
-      return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid "
-             "or fully_coupled)";
-    for (std::size_t i = 0; i < c.count("propellers"); ++i)
-      if (c.text("interaction") != "none" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
-        return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: {}", i, c.text("interaction"));
-  }
-  return {};
+  return c.count("propellers") > 0 ? coupling::propeller_aero_missing(c) : std::string();
 }
 
 namespace {

@@ -34,13 +34,7 @@ namespace swirl::coupling {
 
 std::string coupled_run_missing(const caseio::Case& c) {
   if (!c.has("wing.structure")) return "";
-  if (c.text("interaction") == "none" && c.text("trim.condition") != "none")
-    return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid "
-           "or fully_coupled)";
-  for (std::size_t i = 0; i < c.count("propellers"); ++i)
-    if (c.text("interaction") != "none" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
-      return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: {}", i, c.text("interaction"));
-  return "";
+  return propeller_aero_missing(c);
 }
 
 namespace {

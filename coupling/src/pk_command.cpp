@@ -175,14 +175,11 @@ struct Reduced {
   std::vector<Eigen::MatrixXd> T;
 };
 
-Reduced reduce(const Linear& L, const Eigen::MatrixXd& K, int modes) {
-  const Eigen::MatrixXd Ms = 0.5 * (L.M + L.M.transpose()), Ks = 0.5 * (K + K.transpose());
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Ks, Ms);
-  if (es.info() != Eigen::Success) throw RunError("p-k: the structural eigenproblem failed");
-  const int n = static_cast<int>(L.M.rows());
-  const int m = std::min(modes, n);
+// The structure in the basis Phi (columns: shapes over the free coordinates).
+Reduced project(const Linear& L, const Eigen::MatrixXd& K, Eigen::MatrixXd Phi) {
   Reduced r;
-  r.Phi = es.eigenvectors().leftCols(m);
+  r.Phi = std::move(Phi);
+  const Eigen::Index m = r.Phi.cols();
   r.M = r.Phi.transpose() * L.M * r.Phi;
   r.C = r.Phi.transpose() * L.C * r.Phi;
   r.K = r.Phi.transpose() * K * r.Phi;
@@ -198,11 +195,18 @@ Reduced reduce(const Linear& L, const Eigen::MatrixXd& K, int modes) {
   return r;
 }
 
+Reduced reduce(const Linear& L, const Eigen::MatrixXd& K, int modes) {
+  const Eigen::MatrixXd Ms = 0.5 * (L.M + L.M.transpose()), Ks = 0.5 * (K + K.transpose());
+  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> es(Ks, Ms);
+  if (es.info() != Eigen::Success) throw RunError("p-k: the structural eigenproblem failed");
+  const int n = static_cast<int>(L.M.rows());
+  return project(L, K, es.eigenvectors().leftCols(std::min(modes, n)));
+}
+
 // The propeller standing alone: its pylon on a rigid support (every coordinate but the hinges'
 // pitch and yaw clamped), in the basis of the clamped system's two modes. The wing's strips see
 // no motion in this basis, so only the propeller's derivatives act.
 Reduced reduce_pylon(const Linear& L, const Eigen::MatrixXd& K, const Propeller& p) {
-  const int n = static_cast<int>(L.M.rows());
   const std::array<int, 2> q{p.pitch_dof, p.yaw_dof};
   Eigen::Matrix2d Ms, Ks;
   for (int i = 0; i < 2; ++i)
@@ -212,22 +216,9 @@ Reduced reduce_pylon(const Linear& L, const Eigen::MatrixXd& K, const Propeller&
     }
   Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::Matrix2d> es(Ks, Ms);
   if (es.info() != Eigen::Success) throw RunError("whirl map: the pylon's eigenproblem failed");
-  Reduced r;
-  r.Phi = Eigen::MatrixXd::Zero(n, 2);
-  for (int i = 0; i < 2; ++i) r.Phi.row(q[i]) = es.eigenvectors().row(i);
-  r.M = r.Phi.transpose() * L.M * r.Phi;
-  r.C = r.Phi.transpose() * L.C * r.Phi;
-  r.K = r.Phi.transpose() * K * r.Phi;
-  r.wing.strips = L.wing.strips;
-  if (!L.wing.strips.empty()) {
-    r.wing.heave = L.wing.heave * r.Phi;
-    r.wing.pitch = L.wing.pitch * r.Phi;
-  } else {
-    r.wing.heave.resize(0, 2);
-    r.wing.pitch.resize(0, 2);
-  }
-  for (const auto& pr : L.props) r.T.push_back(pr.T * r.Phi);
-  return r;
+  Eigen::MatrixXd Phi = Eigen::MatrixXd::Zero(L.M.rows(), 2);
+  for (int i = 0; i < 2; ++i) Phi.row(q[i]) = es.eigenvectors().row(i);
+  return project(L, K, std::move(Phi));
 }
 
 struct Aero {

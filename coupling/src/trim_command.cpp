@@ -17,6 +17,16 @@
 
 namespace swirl::coupling {
 
+std::string propeller_aero_missing(const caseio::Case& c) {
+  if (c.text("interaction") == "none" && c.text("trim.condition") != "none")
+    return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid "
+           "or fully_coupled)";
+  for (std::size_t i = 0; i < c.count("propellers"); ++i)
+    if (c.text("interaction") != "none" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
+      return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: {}", i, c.text("interaction"));
+  return "";
+}
+
 std::string trim_missing(const caseio::Case& c) {
   if (c.text("interaction") == "fully_coupled" && !c.has("wing"))
     return "interaction: fully_coupled on a wing (the fully coupled trim has the wing present; an isolated "

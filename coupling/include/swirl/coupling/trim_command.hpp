@@ -38,6 +38,10 @@ double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Roto
 double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
                           double U);
 
+/// Empty when the case's propellers can be flown aerodynamically (trim needs interaction hybrid or
+/// fully_coupled; those need spinning rotors); otherwise what is missing.
+std::string propeller_aero_missing(const caseio::Case& c);
+
 /// Empty when this build can trim the case; otherwise what is missing.
 std::string trim_missing(const caseio::Case& c);
 
