@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <sstream>
 
@@ -418,6 +419,41 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   const Output bad = run_swirl("sweep " + quote((work / "noexc.yaml").string()) + " --out " + quote((work / "bad").string()), work);
   CHECK(bad.code == 2);
   CHECK(bad.err.find("key 'excitation'") != std::string::npos);
+}
+
+TEST_CASE("F2: the Goland wing's time-marching flutter (lattice, particle wake, beam) near 166 m/s, not dependent on dt",
+          "[validation][slow]") {
+  // VALIDATION.md F2: SHARPy's 3D unsteady lattice (16 x 32 panels) near 166 m/s, within 6 % and
+  // above strip theory's 147 m/s at rho = 1.02 (derived; the p-k below recomputes it), at 70 rad/s
+  // within 5 %. examples/goland.yaml: 16 x 8 lattice, dt 1.5 ms, 0.6 s per speed, 150..180 m/s.
+  // The same sweep at dt 1 ms must agree to 1 %: the lattice's shedding once made F2 drift
+  // 158 / 165 / 169 m/s at 1.5 / 1 / 0.75 ms.
+  const fs::path work = scratch("f2");
+  const std::string goland = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/goland.yaml");
+  auto flutter = [&](const std::string& sets, const std::string& out) {
+    const Output r = run_swirl("sweep " + goland + " -j 2 -q" + sets + " --out " + quote((work / out).string()), work);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    std::ifstream in(work / out / "flutter.json");
+    const auto j = nlohmann::json::parse(in);
+    REQUIRE(j["flutter_speed_mps"].is_number());
+    return std::pair<double, double>{j["flutter_speed_mps"].get<double>(),
+                                     2.0 * std::numbers::pi * j["flutter_frequency_hz"].get<double>()};
+  };
+  const auto [U, w] = flutter("", "dt1.5ms");
+  const auto [U1, w1] = flutter(" --set time.dt=0.001", "dt1ms");
+  const Output pk = run_swirl("pk " + goland + " --speeds 100:200:5 -q --out " + quote((work / "pk").string()), work);
+  REQUIRE(pk.code == 0);
+  std::ifstream in(work / "pk" / "pk.json");
+  const double Us = nlohmann::json::parse(in)["flutter_speed_mps"].get<double>();
+  std::printf("F2 Goland, rho 1.02, time marching: flutter %.2f m/s at %.2f rad/s (dt 1.5 ms), %.2f m/s at %.2f "
+              "rad/s (dt 1 ms); reference 166 m/s (6 %%), 70 rad/s (5 %%), above strip theory's %.2f m/s\n",
+              U, w, U1, w1, Us);
+  CHECK(U == Approx(166.0).epsilon(0.06));
+  CHECK(w == Approx(70.0).epsilon(0.05));
+  CHECK(U > Us);
+  CHECK(U1 == Approx(U).epsilon(0.01));
+  CHECK(w1 == Approx(w).epsilon(0.01));
 }
 
 TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting lines, as the library does",

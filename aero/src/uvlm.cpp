@@ -64,6 +64,9 @@ UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const Induced
   for (int j = 0; j < ns; ++j) span += (grid_.node(0, j + 1) - grid_.node(0, j)).norm();
   sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius
                                   : std::max(opt_.freestream_G.norm() * opt_.dt, span / ns);
+  // Katz & Plotkin's shedding (sec. 13.8): the newest wake vortex a quarter of the step's travel
+  // behind the trailing edge (lattice only; lifting lines keep the quarter chord)
+  shed_ = opt_.polar ? 0.0 : 0.25 * opt_.freestream_G.norm() * opt_.dt;
   const std::vector<Vec3> zero(grid_.nodes.size(), Vec3::Zero());
   const Kin k = kinematics(grid_.nodes, zero);
   lu_B_.compute(influence(k));
@@ -86,8 +89,13 @@ UvlmModel::Kin UvlmModel::kinematics(const std::vector<Vec3>& P, const std::vect
         k.ring[id(i, j)] = P[id(i, j)] + 0.25 * (P[id(i + 1, j)] - P[id(i, j)]);
         k.ring_vel[id(i, j)] = V[id(i, j)] + 0.25 * (V[id(i + 1, j)] - V[id(i, j)]);
       } else {
-        k.ring[id(i, j)] = P[id(i, j)] + 0.25 * (P[id(i, j)] - P[id(i - 1, j)]);
-        k.ring_vel[id(i, j)] = V[id(i, j)] + 0.25 * (V[id(i, j)] - V[id(i - 1, j)]);
+        // the trailing-edge line (where the newest wake row starts): a quarter of the last panel
+        // behind the trailing edge for lifting lines, a quarter of the step's travel for the lattice
+        const Vec3 d = P[id(i, j)] - P[id(i - 1, j)];
+        const double len = d.norm();
+        const double f = shed_ > 0.0 && len > 0.0 ? shed_ / len : 0.25;
+        k.ring[id(i, j)] = P[id(i, j)] + f * d;
+        k.ring_vel[id(i, j)] = V[id(i, j)] + f * (V[id(i, j)] - V[id(i - 1, j)]);
       }
     }
   const std::size_t np = static_cast<std::size_t>(nc * ns);

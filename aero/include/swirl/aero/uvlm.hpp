@@ -4,8 +4,16 @@
 //
 // Lattice. Panel (i, j) of the mean-surface grid (wing.hpp) carries a vortex ring of circulation
 // Gamma_ij (m^2/s) whose leading segment lies at the panel's quarter chord and whose trailing
-// segment lies at the next panel's quarter chord (a quarter panel behind the trailing edge for the
-// last row). The collocation point is at the panel's three-quarter chord, mid-span; the normal is
+// segment lies at the next panel's quarter chord. The last row's trailing segment, where the newest
+// wake row starts, lies a quarter of one step's travel, |V_inf| dt / 4, behind the trailing edge
+// along the last panel (Katz & Plotkin sec. 13.8: 0.2-0.3 of it): the newest shed vortex is then
+// at the quarter point of its wake panel, as every bound vortex is on its panel. A quarter panel
+// instead (the choice until 2026-12) is right only when U dt equals the last panel's length; at a
+// fixed mesh the loads then drift with dt (A5's wing, plunge k = 0.5, 8 uniform chordwise panels:
+// amplitude -11 / +4 / +11 % from Theodorsen at dt = 2 / 1 / 0.5 x c/(8U)) and with cosine spacing,
+// whose trailing-edge panel is short, fall far below Theodorsen (a 2D model of the same scheme:
+// 0.61 of it at 8 panels and dt = c/(4U)). With |V_inf| = 0 the quarter panel remains. Lifting
+// lines keep their trailing segment a quarter chord behind the trailing edge. The collocation point is at the panel's three-quarter chord, mid-span; the normal is
 // the cross product of the panel diagonals (pointing to the upper side, +z for a flat wing).
 // Neumann condition at each collocation point C_i with normal n_i:
 //   sum_j A_ij Gamma_j = -(V_inf - v_body(C_i) + u_wake(C_i)) . n_i,
@@ -245,6 +253,7 @@ public:
   /// the induced-velocity evaluator the model sums with
   const InducedVelocity& evaluator() const { return *eval_; }
   double sigma_ = 0.0, area_ = 0.0, cref_ = 1.0, guard_ = 1e-6;
+  double shed_ = 0.0;  ///< m behind the trailing edge: the lattice's trailing-edge line (0: a quarter panel)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_B_;
 };
 
