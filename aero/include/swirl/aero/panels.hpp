@@ -65,8 +65,14 @@
 //
 // Wake (time marching; the schemes of uvlm.hpp otherwise). Each strip's trailing edge carries an
 // implicit wake panel fixed to the body: from the trailing edge along the bisector of the two
-// trailing-edge panels, of length |V_inf| dt / 2 (the centroid of the vorticity shed in one
-// step), with the Kutta strength mu_w = mu_upper - mu_lower, part of the linear system. Each step
+// trailing-edge panels, of length |V_inf| dt / 4, with the Kutta strength mu_w = mu_upper -
+// mu_lower, part of the linear system: its end line, the newest shed vortex, sits at the quarter
+// point of the wake panel one step sheds, as in the lattice (Katz & Plotkin sec. 13.8: 0.2-0.3
+// of the step's travel). Half the step's travel, the centroid of the shed vorticity (the choice
+// until 2026-12), overstated the unsteady lift: NACA 0004, AR 20 midspan, plunge k = 0.5, 16
+// cosine panels per side, +17 / +15 / +14 % from Theodorsen at dt = c/8, c/16, c/32 (U = 1),
+// +12.8 % at 32 panels; at a quarter +7.4 / +8.6 % at 16 panels and c/8, c/16, +1.8 % at 32
+// panels and c/8. Each step
 // the implicit panel's end row is released into the free wake with the strength mu_w(t_n) it had
 // (the shed vorticity is the line between the implicit panel and this row), a new end row is
 // attached, and once the free rows exceed max(panel_rows, the rows that span near_wake_length,
