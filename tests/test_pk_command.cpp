@@ -198,9 +198,17 @@ TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]"
   }
 }
 
-TEST_CASE("identified propeller derivatives agree in sign and within 25 % with the quasi-steady ones at low k", "[validation]") {
+TEST_CASE("identified propeller derivatives agree in sign and within 25 % with the quasi-steady ones at low k, "
+          "blade elements under the quasi-steady formulas' assumptions (no tip loss, no swirl)", "[validation]") {
+  // The quasi-steady formulas (derivatives.hpp) have no tip loss, no swirl and no induced flow.
+  // The blade-element rotor identified here is given the same assumptions (its uniform Pitt-Peters
+  // inflow is the only difference left), so the comparison tests the identification. With the
+  // hybrid mode's default losses and swirl the identified derivatives are 34-37 % below the
+  // formulas, as the lifting lines' are (README, #7).
   const fs::path work = scratch("derivatives");
-  const Output r = run_swirl("derivatives " + quote(kExamples + "propeller_whirl.yaml") + " --k 0.05:0.05:1 --out " +
+  const Output r = run_swirl("derivatives " + quote(kExamples + "propeller_whirl.yaml") + " --k 0.05:0.05:1 " +
+                                 "--set propellers.0.blade_elements.tip_loss=false " +
+                                 "--set propellers.0.blade_elements.swirl=false --out " +
                                  quote((work / "out").string()), work);
   INFO(r.err);
   REQUIRE(r.code == 0);

@@ -91,18 +91,30 @@ TEST_CASE("Steady BEM in hover against momentum theory (ideal twist, uniform inf
 
 TEST_CASE("Pitt-Peters inflow converges to the steady momentum/BEM solution (seed propeller, 133 m/s)",
           "[validation]") {
+  // Two checks at the BEM's windmilling and 750 N collectives. (1) Without losses and swirl the
+  // blade elements with the uniform Pitt-Peters inflow against the same elements with annulus
+  // momentum (BEM without losses and swirl): the momentum balance, and the uniform against the
+  // annular inflow. (2) With Prandtl's losses (v = v_i / F) and swirl, the default, against the
+  // full BEM (Prandtl tip and hub loss, swirl): the model the hybrid mode flies.
   const Rotor rotor = seed_rotor();
   const TrimResult wm = trim_collective_bem(rotor, V133, omega2500, rho, {}, BemOptions{});
   const TrimResult th = trim_collective_bem(rotor, V133, omega2500, rho,
                                             {TrimTarget::Kind::thrust, 750.0}, BemOptions{});
+  RotorSpec ps = seed_propeller_spec(RotationSense::counterclockwise, 24);
+  ps.tip_loss = false;
+  ps.swirl = false;
+  const Rotor plain(ps, naca0012());
   for (const auto& [name, coll] : {std::pair{"windmilling", wm.collective}, std::pair{"thrusting", th.collective}}) {
-    RotorState st;
+    RotorState st, sf;
     const RotorInputs in = axial(V133, coll);
-    const MeanLoads m = settle(rotor, st, in);
-    const RotorLoads l = calc_rotor_loads(rotor, st, in);
-    const PittPeters pp = calc_pitt_peters(rotor, st, in);
+    const MeanLoads m = settle(plain, st, in);
+    const MeanLoads mf = settle(rotor, sf, in);
+    const RotorLoads l = calc_rotor_loads(plain, st, in);
+    const PittPeters pp = calc_pitt_peters(plain, st, in);
     const double CT = l.forcing(0), mom = 2 * pp.V_T * st.lambda(0);
-    // the same blade elements with annulus momentum: no losses and no swirl (as Pitt-Peters)
+    const RotorLoads lf = calc_rotor_loads(rotor, sf, in);
+    const double CTf = lf.forcing(0), momf = 2 * calc_pitt_peters(rotor, sf, in).V_T * sf.lambda(0);
+    // the same blade elements with annulus momentum: no losses and no swirl (as plain Pitt-Peters)
     const BemResult b0 = solve_bem(rotor, V133, omega2500, rho, coll, BemOptions{false, false, false});
     const BemResult b1 = solve_bem(rotor, V133, omega2500, rho, coll, BemOptions{});
     const BemResult b2 = solve_bem(rotor, V133, omega2500, rho, coll, BemOptions{false, false, true});
@@ -110,14 +122,17 @@ TEST_CASE("Pitt-Peters inflow converges to the steady momentum/BEM solution (see
     const double dQ = solve_bem(rotor, V133, omega2500, rho, coll + 0.5 * deg, BemOptions{false, false, false}).torque -
                       solve_bem(rotor, V133, omega2500, rho, coll - 0.5 * deg, BemOptions{false, false, false}).torque;
     const double OmR = omega2500 * rotor.radius();
-    std::printf("%s at %.3f deg: Pitt-Peters T = %.2f N, Q = %.3f N m, v0 = %.4f m/s, |ls|,|lc| = %.1e, %.1e; "
-                "C_T = %.6e vs 2 V_T l0 = %.6e\n  BEM no losses, no swirl: T = %.2f N, Q = %.3f N m, mean v = %.4f m/s "
-                "(dQ per deg %.1f N m)\n  BEM no losses, swirl: T = %.2f N, Q = %.3f N m; BEM Prandtl tip+hub, swirl: "
-                "T = %.2f N, Q = %.3f N m\n",
+    std::printf("%s at %.3f deg: Pitt-Peters without losses and swirl T = %.2f N, Q = %.3f N m, v0 = %.4f m/s, "
+                "|ls|,|lc| = %.1e, %.1e; C_T = %.6e vs 2 V_T l0 = %.6e\n  BEM no losses, no swirl: T = %.2f N, "
+                "Q = %.3f N m, mean v = %.4f m/s (dQ per deg %.1f N m)\n  BEM no losses, swirl: T = %.2f N, "
+                "Q = %.3f N m\n  Pitt-Peters with Prandtl losses and swirl T = %.2f N, Q = %.3f N m against BEM with "
+                "them T = %.2f N (%+.2f %%), Q = %.3f N m (%+.2f %% of the larger of |Q| and dQ per deg)\n",
                 name, coll / deg, m.thrust, m.torque, st.lambda(0) * OmR, std::abs(st.lambda(1)),
                 std::abs(st.lambda(2)), CT, mom, b0.thrust, b0.torque, b0.mean_v, dQ, b2.thrust, b2.torque,
-                b1.thrust, b1.torque);
+                mf.thrust, mf.torque, b1.thrust, 100 * (mf.thrust / b1.thrust - 1), b1.torque,
+                100 * (mf.torque - b1.torque) / std::max(std::abs(b1.torque), std::abs(dQ)));
     CHECK(std::abs(CT - mom) <= 1e-6 * std::abs(CT));          // momentum balance reached
+    CHECK(std::abs(CTf - momf) <= 1e-6 * std::abs(CTf));
     CHECK(std::abs(st.lambda(1)) < 1e-9);                       // no harmonic inflow in axial flow
     CHECK(std::abs(st.lambda(2)) < 1e-9);
     // uniform (Pitt-Peters) against annulus (BEM) momentum with the same blade elements:
@@ -126,6 +141,9 @@ TEST_CASE("Pitt-Peters inflow converges to the steady momentum/BEM solution (see
     CHECK(std::abs(m.thrust - b0.thrust) <= 0.05 * std::max(std::abs(b0.thrust), 50.0));
     CHECK(std::abs(m.torque - b0.torque) <= std::max(0.10 * std::abs(b0.torque), 0.1 * std::abs(dQ)));
     CHECK(std::abs(st.lambda(0) * OmR - b0.mean_v) <= 0.10 * std::abs(b0.mean_v));
+    // with losses and swirl against the full BEM: the same bounds
+    CHECK(std::abs(mf.thrust - b1.thrust) <= 0.05 * std::max(std::abs(b1.thrust), 50.0));
+    CHECK(std::abs(mf.torque - b1.torque) <= std::max(0.10 * std::abs(b1.torque), 0.1 * std::abs(dQ)));
   }
 }
 

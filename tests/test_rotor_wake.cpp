@@ -37,8 +37,8 @@ RotorWakeOptions axial_options(double V, double steps_per_rev) {
 }
 }  // namespace
 
-TEST_CASE("lifting lines and particle wake against steady BEM in axial flow: seed propeller at 133 m/s, "
-          "thrusting (750 N) and windmilling",
+TEST_CASE("A9: lifting lines and particle wake against steady BEM and against blade elements with Pitt-Peters "
+          "inflow, seed propeller at 133 m/s, thrusting (750 N) and windmilling",
           "[validation]") {
   // Reference: steady BEM with Prandtl tip and hub loss and swirl (rotor.hpp), the same polar and
   // the same radial elements; its trim gives the collectives. The wake model is converged here:
@@ -68,6 +68,29 @@ TEST_CASE("lifting lines and particle wake against steady BEM in axial flow: see
               "thrusting torque)\n",
               tr_w.collective / deg, wind_run.mean.thrust, tr_w.thrust, 100 * (wind_run.mean.thrust / tr_w.thrust - 1),
               wind_run.mean.torque, tr_w.torque, 100 * std::fabs(wind_run.mean.torque - tr_w.torque) / Qref);
+  // A9 (VALIDATION.md): the hybrid mode's rotor, blade elements with Pitt-Peters inflow (Prandtl
+  // losses and swirl, the default), settled at the same collectives: thrust within 5 %, torque
+  // within 10 % (at windmilling, where the torque crosses zero, 10 % of the thrusting torque)
+  auto pitt_peters = [&](double collective) {
+    RotorInputs in;
+    in.freestream_G = Eigen::Vector3d(V, 0, 0);
+    in.omega = omega2500;
+    in.density = rho;
+    in.collective = collective;
+    RotorState st;
+    return march_revolutions(*rotor, st, in, 30, 72);
+  };
+  const MeanLoads pp_t = pitt_peters(tr_t.collective), pp_w = pitt_peters(tr_w.collective);
+  std::printf("  A9, blade elements with Pitt-Peters inflow at the same collectives: thrusting T %.2f N (lifting lines "
+              "%+.2f %% from it), Q %.2f N m (%+.2f %%); windmilling T %.2f N (%+.2f %%), Q %.3f N m (difference %.2f %% "
+              "of the thrusting torque)\n",
+              pp_t.thrust, 100 * (thrust_run.mean.thrust / pp_t.thrust - 1), pp_t.torque,
+              100 * (thrust_run.mean.torque / pp_t.torque - 1), pp_w.thrust, 100 * (wind_run.mean.thrust / pp_w.thrust - 1),
+              pp_w.torque, 100 * std::fabs(wind_run.mean.torque - pp_w.torque) / Qref);
+  CHECK(std::fabs(thrust_run.mean.thrust / pp_t.thrust - 1) < 0.05);
+  CHECK(std::fabs(thrust_run.mean.torque / pp_t.torque - 1) < 0.10);
+  CHECK(std::fabs(wind_run.mean.thrust / pp_w.thrust - 1) < 0.05);
+  CHECK(std::fabs(wind_run.mean.torque - pp_w.torque) < 0.10 * Qref);
   CHECK(std::fabs(thrust_run.mean.thrust / tr_t.thrust - 1) < 0.05);
   CHECK(std::fabs(thrust_run.mean.torque / tr_t.torque - 1) < 0.10);
   CHECK(std::fabs(wind_run.mean.thrust / tr_w.thrust - 1) < 0.05);

@@ -1,11 +1,14 @@
 #include "swirl/aero/rotor.hpp"
 #include "swirl/aero/table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace swirl::aero {
 namespace {
@@ -40,6 +43,13 @@ ElementLoads element_loads(const Polar& polar, double rho, double c, double beta
 }
 
 }  // namespace
+
+double prandtl_loss(int N, double r, double R, double r_hub, double phi) {
+  const double sp = std::max(std::abs(std::sin(phi)), 1e-9);
+  double F = 2 / pi * std::acos(std::min(1.0, std::exp(-N * (R - r) / (2 * r * sp))));
+  if (r_hub > 0) F *= 2 / pi * std::acos(std::min(1.0, std::exp(-N * (r - r_hub) / (2 * r_hub * sp))));
+  return std::max(F, 1e-3);
+}
 
 Rotor::Rotor(RotorSpec spec, std::shared_ptr<const Polar> polar)
     : spec_(std::move(spec)), polar_(std::move(polar)) {
@@ -88,6 +98,12 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
   const std::size_t ne = rotor.r().size();
   RotorLoads out;
   out.blades.resize(static_cast<std::size_t>(nb));
+  const bool tip_loss = rotor.spec().tip_loss, swirl = rotor.spec().swirl, losses = tip_loss || swirl;
+  constexpr std::size_t slot = 7;  // F, u_t, the Jacobian (4), whether it is set
+  if (losses && st.loss_guess.size() != slot * ne * static_cast<std::size_t>(nb * naz)) {
+    st.loss_guess.assign(slot * ne * static_cast<std::size_t>(nb * naz), 0.0);
+    for (std::size_t q = 0; q < st.loss_guess.size(); q += slot) st.loss_guess[q] = 1.0;
+  }
   for (int b = 0; b < nb; ++b) {
     BladeLoads& bl = out.blades[static_cast<std::size_t>(b)];
     bl.azimuth = avg ? 0.0 : st.azimuth + s * 2.0 * pi * b / N;
@@ -102,10 +118,82 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
         const double r = rotor.r()[i];
         const Eigen::Vector3d rel = Va - w.cross(r * er);
         const double vi = OmR * (st.lambda(0) + r / R * (st.lambda(1) * sn + st.lambda(2) * cs));
-        const double up = rel.x() + vi;
-        const double ut = Om * r - s * rel.dot(eth);
-        const ElementLoads e = element_loads(rotor.polar(), in.density, rotor.chord()[i],
-                                             rotor.pitch(i, in.collective), up, ut);
+        const double up0 = rel.x(), ut0 = Om * r - s * rel.dot(eth);
+        const double c = rotor.chord()[i], beta = rotor.pitch(i, in.collective);
+        ElementLoads e = element_loads(rotor.polar(), in.density, c, beta, up0 + vi, ut0);
+        if (losses) {
+          double* guess = &st.loss_guess[slot * ((static_cast<std::size_t>(b * naz + k)) * ne + i)];
+          // unknowns x = (v, u_t): v = v_i / F and u_t = N dF / (4 pi r rho F U_P) at this
+          // element's own flow angle; damped Newton from the last solve's F and u_t (from
+          // (v_i, 0) the first time), Jacobian by differences
+          auto residual = [&](double v, double uts, double out[2], ElementLoads& el) {
+            const double up = up0 + v, ut = ut0 - uts;
+            el = element_loads(rotor.polar(), in.density, c, beta, up, ut);
+            const double F = tip_loss ? prandtl_loss(N, r, R, rotor.hub_radius(), std::atan2(up, ut)) : 1.0;
+            out[0] = v - vi / F;
+            out[1] = swirl && std::abs(up) > 1e-9 * OmR ? uts - N * el.dF / (4 * pi * r * in.density * F * up) : uts;
+          };
+          const double tol = 1e-10 * OmR, h = 1e-7 * OmR;
+          double x0 = vi / guess[0], x1 = guess[1], f[2];
+          residual(x0, x1, f, e);
+          double norm = std::abs(f[0]) + std::abs(f[1]);
+          double J[4] = {guess[2], guess[3], guess[4], guess[5]};
+          bool fresh = false;  // J evaluated at the current x
+          auto jacobian = [&]() {
+            double fa[2], fb[2];
+            ElementLoads scratch;
+            residual(x0 + h, x1, fa, scratch);
+            residual(x0, x1 + h, fb, scratch);
+            J[0] = (fa[0] - f[0]) / h;
+            J[2] = (fa[1] - f[1]) / h;
+            J[1] = (fb[0] - f[0]) / h;
+            J[3] = (fb[1] - f[1]) / h;
+            fresh = true;
+          };
+          if (guess[6] == 0.0 && norm > tol) jacobian();
+          for (int it = 0; it < 60 && norm > tol; ++it) {
+            const double det = J[0] * J[3] - J[1] * J[2];
+            double d0 = -f[0], d1 = -f[1];  // a plain fixed-point step when the Jacobian is singular
+            if (std::abs(det) > 1e-12) {
+              d0 = -(J[3] * f[0] - J[1] * f[1]) / det;
+              d1 = -(J[0] * f[1] - J[2] * f[0]) / det;
+            }
+            double g[2];
+            ElementLoads eg;
+            residual(x0 + d0, x1 + d1, g, eg);
+            double gn = std::abs(g[0]) + std::abs(g[1]);
+            if (gn >= 0.5 * norm) {
+              if (!fresh) {  // the last solve's Jacobian is stale here: a new one, then retry
+                jacobian();
+                continue;
+              }
+              double lam = 1.0;  // Newton with a fresh Jacobian: backtrack until the residual falls
+              for (int k2 = 0; k2 < 30 && gn >= norm; ++k2) {
+                lam *= 0.5;
+                residual(x0 + lam * d0, x1 + lam * d1, g, eg);
+                gn = std::abs(g[0]) + std::abs(g[1]);
+              }
+              d0 *= lam;
+              d1 *= lam;
+            }
+            x0 += d0;
+            x1 += d1;
+            f[0] = g[0];
+            f[1] = g[1];
+            e = eg;
+            norm = gn;
+            fresh = false;
+          }
+          if (!(norm <= tol))
+            throw std::runtime_error("blade element at r = " + std::to_string(r) +
+                                     " m: the tip-loss and swirl iteration did not converge (residual " +
+                                     std::to_string(norm) + " m/s)");
+          const double Fc = std::abs(x0) > 1e-12 * OmR ? vi / x0 : guess[0];
+          guess[0] = std::isfinite(Fc) && Fc > 1e-3 && Fc <= 1.0 + 1e-9 ? Fc : 1.0;
+          guess[1] = x1;
+          for (int q = 0; q < 4; ++q) guess[2 + q] = J[q];
+          guess[6] = 1.0;
+        }
         const double dr = rotor.dr()[i] * weight;
         out.thrust += e.dT * dr;
         out.torque += r * e.dF * dr;

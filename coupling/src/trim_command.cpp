@@ -88,6 +88,8 @@ aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
   s.rotation = c.text(p + ".rotation") == "clockwise" ? aero::RotationSense::clockwise
                                                        : aero::RotationSense::counterclockwise;
   s.radial_elements = static_cast<int>(c.integer(p + ".aero_mesh.radial"));
+  s.tip_loss = c.boolean(p + ".blade_elements.tip_loss");
+  s.swirl = c.boolean(p + ".blade_elements.swirl");
   try {
     return aero::Rotor(s, shipped_polar(c, p + ".airfoil"));
   } catch (const std::invalid_argument& e) {

@@ -13,7 +13,8 @@
 // Element kinematics (hub frame). Air velocity relative to the hub V_a = R_GH^T V_inf - v_hub;
 // pylon angular velocity w (without the spin); induced velocity v_i along +x_H:
 //   U_P = V_a.x_H - (w x p).x_H + v_i          (axial, through the disc, + downstream)
-//   U_T = Omega r - s (V_a - w x p).e_th       (tangential, against the blade's motion)
+//   U_T = Omega r - s (V_a - w x p).e_th       (tangential, against the blade's motion; less the
+//                                                swirl u_t, see losses and swirl below)
 //   phi = atan2(U_P, U_T), alpha = beta - phi, W^2 = U_P^2 + U_T^2 (radial flow neglected)
 //   beta = collective + twist(r/R) - twist(0.75)
 //   dL = 1/2 rho W^2 c cl(alpha, Re), dD = 1/2 rho W^2 c cd, Re = rho W c / 1.81e-5
@@ -40,6 +41,16 @@
 //   Steady state: 2 V_T l0 = C_T (momentum theory). Small perturbations of l0 in axial flight
 //   relax with the time constant t = M_11 / (Omega (2 V - dC_T/dl0)) (s), the blade loads' own
 //   feedback dC_T/dl0 < 0 included; without it t = (4 / (3 pi)) R / (Omega R V).
+// Losses and swirl (RotorSpec::tip_loss and swirl, both on by default). The Pitt-Peters inflow is the disc's mean
+// momentum; each element then sees v = v_i / F, Prandtl's tip and hub loss F at its own flow angle
+// (the BEM's F below), and the swirl u_t = N dF / (4 pi r rho F U_P) of the angular momentum its
+// torque puts into the annulus, U_T = Omega r - u_t - s (V_a - w x p).e_th. With v = v_i / F the
+// annulus momentum of the BEM, 4 pi r rho F U_P v dr summed over the disc, is the mean momentum
+// 2 rho A U_P v_0 again (exactly where U_P is uniform), so the Pitt-Peters state keeps its meaning.
+// Both come from a damped Newton iteration per element, started from the element's last solution
+// (RotorState::loss_guess), converged to 1e-10 Omega R, else an error naming the radius. Why: without them the blade elements give the seed propeller at
+// 133 m/s 25-31 % more thrust than the BEM with losses and swirl, and than the lifting lines in
+// their particle wake (A9); with them 1-2 % (a steady model of the same equations).
 // Integration: classical fourth-order Runge-Kutta on (lambda, theta_0) over each step, with the
 // inputs held over the step (loads re-evaluated at each stage).
 #include "swirl/aero/polar.hpp"
@@ -64,6 +75,10 @@ struct RotorSpec {
   std::vector<double> twist_r_over_R, twist_rad;   ///< table: r/R, twist (rad); linear between
   RotationSense rotation = RotationSense::counterclockwise;
   int radial_elements = 24;  ///< uniform annuli between hub_radius and radius, loads at midpoints
+  /// Prandtl's tip and hub loss on the Pitt-Peters inflow, v = v_i / F (see the header)
+  bool tip_loss = true;
+  /// the wake's swirl from each element's torque by local angular momentum (see the header)
+  bool swirl = true;
 };
 
 /// Immutable rotor model: geometry on the radial elements and the polar.
@@ -115,6 +130,9 @@ struct RotorState {
   Eigen::Vector3d lambda = Eigen::Vector3d::Zero();  ///< (l0, ls, lc), per Omega R
   double azimuth = 0;  ///< theta_0, rad, blade 0 from +y_H toward +z_H
   double time = 0;     ///< s
+  /// Per sampled element, (F, u_t) of the last loss-and-swirl solve: where the next one starts.
+  /// The loads agree with a cold start within that iteration's tolerance (1e-10 Omega R).
+  mutable std::vector<double> loss_guess;
 };
 
 /// How the blade loads are sampled.
@@ -145,6 +163,10 @@ struct RotorOptions {
   BladeSampling sampling = BladeSampling::actual_azimuth;
   int azimuths = 36;  ///< per revolution, for revolution_average
 };
+
+/// Prandtl's loss F = F_tip F_hub at radius r and flow angle phi (the BEM's form, below), with
+/// |sin phi| at least 1e-9 and F at least 1e-3 (no hub loss when r_hub = 0).
+double prandtl_loss(int blades, double r, double R, double r_hub, double phi);
 
 /// Blade-element loads for the state's inflow and azimuth.
 RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& state, const RotorInputs& in,
@@ -190,7 +212,7 @@ MeanLoads march_revolutions(const Rotor& rotor, RotorState& state, const RotorIn
 // Momentum region only (no turbulent-wake correction): an annulus with v / V < -0.4 (windmill
 // brake beyond the momentum theory's validity) is an error.
 // With swirl = false, u_t = 0 (U_T = Omega r) and the kappa C_t terms drop out: the blade
-// elements then see the same kinematics as the Pitt-Peters model above, which has no swirl.
+// elements then see the same kinematics as the Pitt-Peters model with RotorSpec::swirl = false.
 struct BemOptions {
   bool tip_loss = true, hub_loss = true;
   bool swirl = true;
