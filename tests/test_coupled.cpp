@@ -443,9 +443,12 @@ TEST_CASE("F2: the Goland wing's time-marching flutter (lattice, particle wake, 
   const auto [U, w] = flutter("", "dt1.5ms");
   const auto [U1, w1] = flutter(" --set time.dt=0.001", "dt1ms");
   const Output pk = run_swirl("pk " + goland + " --speeds 100:200:5 -q --out " + quote((work / "pk").string()), work);
+  INFO(pk.err);
   REQUIRE(pk.code == 0);
   std::ifstream in(work / "pk" / "pk.json");
-  const double Us = nlohmann::json::parse(in)["flutter_speed_mps"].get<double>();
+  const auto jpk = nlohmann::json::parse(in);
+  REQUIRE(jpk["flutter_speed_mps"].is_number());
+  const double Us = jpk["flutter_speed_mps"].get<double>();
   std::printf("F2 Goland, rho 1.02, time marching: flutter %.2f m/s at %.2f rad/s (dt 1.5 ms), %.2f m/s at %.2f "
               "rad/s (dt 1 ms); reference 166 m/s (6 %%), 70 rad/s (5 %%), above strip theory's %.2f m/s\n",
               U, w, U1, w1, Us);

@@ -301,10 +301,11 @@ TEST_CASE("derivatives identified from the lifting-line rotor and its particle w
 
 TEST_CASE("swirl pk --derivatives identified: the standalone propeller's whirl flutter with the "
           "identified derivatives, beside the quasi-steady ones", "[validation][slow]") {
-  // The identified derivatives of this rotor are 12-18 % smaller than the quasi-steady strip
-  // formulas (test above; induced inflow and drag weaken them), so the aerodynamic
+  // The identified derivatives of this rotor (blade elements with the default losses and swirl)
+  // are 34-37 % smaller than the quasi-steady strip formulas (12-18 % without losses and swirl,
+  // test above; induced inflow, tip loss and drag weaken them), so the aerodynamic
   // destabilisation of the backward whirl mode is weaker and its flutter speed higher: the ratio
-  // must exceed 1 and, for derivatives within 25 % of each other, stay within 10 %.
+  // must exceed 1, and stay within 10 % (the whirl speed is set mostly by the stiffness).
   const std::string args = quote(kExamples + "propeller_whirl.yaml") + " --speeds 130:160:30 -q";
   const auto qs = pk_json(args, "pk_qs");
   const auto id = pk_json(args + " --derivatives identified", "pk_id");

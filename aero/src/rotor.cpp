@@ -120,10 +120,11 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
         const double vi = OmR * (st.lambda(0) + r / R * (st.lambda(1) * sn + st.lambda(2) * cs));
         const double up0 = rel.x(), ut0 = Om * r - s * rel.dot(eth);
         const double c = rotor.chord()[i], beta = rotor.pitch(i, in.collective);
-        ElementLoads e = element_loads(rotor.polar(), in.density, c, beta, up0 + vi, ut0);
+        ElementLoads e{};
+        if (!losses) e = element_loads(rotor.polar(), in.density, c, beta, up0 + vi, ut0);
         if (losses) {
           double* guess = &st.loss_guess[slot * ((static_cast<std::size_t>(b * naz + k)) * ne + i)];
-          // unknowns x = (v, u_t): v = v_i / F and u_t = N dF / (4 pi r rho F U_P) at this
+          // unknowns x = (v, u_t): v = v_i / F and u_t = N dF / (4 pi r rho F |U_P|) at this
           // element's own flow angle; damped Newton from the last solve's F and u_t (from
           // (v_i, 0) the first time), Jacobian by differences
           auto residual = [&](double v, double uts, double out[2], ElementLoads& el) {
@@ -131,7 +132,10 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
             el = element_loads(rotor.polar(), in.density, c, beta, up, ut);
             const double F = tip_loss ? prandtl_loss(N, r, R, rotor.hub_radius(), std::atan2(up, ut)) : 1.0;
             out[0] = v - vi / F;
-            out[1] = swirl && std::abs(up) > 1e-9 * OmR ? uts - N * el.dF / (4 * pi * r * in.density * F * up) : uts;
+            // the annulus' mass flow carries the swirl, |U_P|, smoothed below 0.02 Omega R (hover's
+            // first steps, the windmill brake): no pole where the flow through the disc stops
+            const double eps = 0.02 * OmR, inv_up = 1.0 / std::sqrt(up * up + eps * eps);
+            out[1] = swirl ? uts - N * el.dF * inv_up / (4 * pi * r * in.density * F) : uts;
           };
           const double tol = 1e-10 * OmR, h = 1e-7 * OmR;
           double x0 = vi / guess[0], x1 = guess[1], f[2];
@@ -173,6 +177,7 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
                 residual(x0 + lam * d0, x1 + lam * d1, g, eg);
                 gn = std::abs(g[0]) + std::abs(g[1]);
               }
+              if (gn >= norm) break;  // no descent: fails below
               d0 *= lam;
               d1 *= lam;
             }
@@ -184,10 +189,18 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
             norm = gn;
             fresh = false;
           }
+          // Newton stalled (a kink of the polar table): relaxed fixed-point steps from where it is
+          for (int it = 0; it < 400 && !(norm <= tol) && std::isfinite(norm); ++it) {
+            x0 -= 0.3 * f[0];
+            x1 -= 0.3 * f[1];
+            residual(x0, x1, f, e);
+            norm = std::abs(f[0]) + std::abs(f[1]);
+          }
           if (!(norm <= tol))
-            throw std::runtime_error("blade element at r = " + std::to_string(r) +
-                                     " m: the tip-loss and swirl iteration did not converge (residual " +
-                                     std::to_string(norm) + " m/s)");
+            throw ConvergenceError("blade element at r = " + std::to_string(r) + " m, azimuth " +
+                                   std::to_string(th) + " rad (U_P " + std::to_string(up0 + x0) +
+                                   " m/s): the tip-loss and swirl iteration did not converge (residual " +
+                                   std::to_string(norm) + " m/s)");
           const double Fc = std::abs(x0) > 1e-12 * OmR ? vi / x0 : guess[0];
           guess[0] = std::isfinite(Fc) && Fc > 1e-3 && Fc <= 1.0 + 1e-9 ? Fc : 1.0;
           guess[1] = x1;

@@ -3,6 +3,7 @@
 //   exit 2  bad input (case file, command line, data file); nothing computed or written
 //   exit 1  failure during the run, with what, when and where; or an internal error
 #include "bench.hpp"
+#include "swirl/aero/errors.hpp"
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/coupled_run.hpp"
@@ -344,6 +345,14 @@ int main(int argc, char** argv) {
     std::cerr << "swirl: error: " << e.what() << "\n";
     return 2;
   } catch (const swirl::RunError& e) {
+    std::fflush(stdout);
+    std::cerr << "swirl: error: " << e.what() << "\n";
+    return 1;
+  } catch (const swirl::aero::NonFiniteError& e) {  // a model failure no command caught itself
+    std::fflush(stdout);
+    std::cerr << "swirl: error: " << e.what() << "\n";
+    return 1;
+  } catch (const swirl::aero::ConvergenceError& e) {
     std::fflush(stdout);
     std::cerr << "swirl: error: " << e.what() << "\n";
     return 1;

@@ -148,16 +148,19 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     aero::RotorLoads good = L;
     for (long k = 1; k <= steps; ++k) {
       const double t = static_cast<double>(k) * dt;
-      bool failed = false;
+      std::string why;
       try {
         L = aero::step_rotor(*rotor, s, in, dt);
-      } catch (const std::exception&) {  // a non-finite inflow or angle of attack (polar lookup)
-        failed = true;
+      } catch (const std::exception& e) {  // a non-finite inflow or angle of attack, a failed loss iteration
+        why = e.what();
       }
-      if (failed || !std::isfinite(L.thrust) || !std::isfinite(L.torque) || !L.force_G.allFinite() || !L.moment_G.allFinite()) {
-        write_all(good, "stopped: non-finite propeller loads", k - 1, t - dt);
-        throw RunError(fmt::format("the propeller loads became non-finite at step {} (t = {} s); the output of the "
-                                   "last good step is in {}", k, t, dir.string()));
+      if (!why.empty() || !std::isfinite(L.thrust) || !std::isfinite(L.torque) || !L.force_G.allFinite() ||
+          !L.moment_G.allFinite()) {
+        write_all(good, why.empty() ? "stopped: non-finite propeller loads" : "stopped: blade elements failed", k - 1,
+                  t - dt);
+        throw RunError(fmt::format("the propeller loads {} at step {} (t = {} s); the output of the last good step is "
+                                   "in {}", why.empty() ? "became non-finite" : "failed (" + why + ")", k, t,
+                                   dir.string()));
       }
       record(t, L, 0, 0);
       keep(t, L);

@@ -194,7 +194,7 @@ std::vector<Option> build() {
   add(real("propellers[].pylon.yaw_damping", "N m s/rad", "yaw hinge damper").def("0.0").ge(0.0));
   add(section("propellers[].blade_elements", "the hybrid mode's blade-element rotor (Pitt-Peters inflow)").implicit());
   add(Decl("propellers[].blade_elements.tip_loss", Kind::Boolean, "",
-           "Prandtl tip and hub loss on the inflow (false: uniform Pitt-Peters inflow)").def("true"));
+           "Prandtl tip and hub loss on the inflow (false: the Pitt-Peters inflow as it is)").def("true"));
   add(Decl("propellers[].blade_elements.swirl", Kind::Boolean, "",
            "the wake's swirl by local angular momentum (false: no swirl)").def("true"));
   add(section("propellers[].aero_mesh", "aerodynamic discretisation of each blade").implicit());

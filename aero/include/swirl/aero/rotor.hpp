@@ -43,16 +43,21 @@
 //   feedback dC_T/dl0 < 0 included; without it t = (4 / (3 pi)) R / (Omega R V).
 // Losses and swirl (RotorSpec::tip_loss and swirl, both on by default). The Pitt-Peters inflow is the disc's mean
 // momentum; each element then sees v = v_i / F, Prandtl's tip and hub loss F at its own flow angle
-// (the BEM's F below), and the swirl u_t = N dF / (4 pi r rho F U_P) of the angular momentum its
+// (the BEM's F below), and the swirl u_t = N dF / (4 pi r rho F |U_P|) of the angular momentum its
 // torque puts into the annulus, U_T = Omega r - u_t - s (V_a - w x p).e_th. With v = v_i / F the
 // annulus momentum of the BEM, 4 pi r rho F U_P v dr summed over the disc, is the mean momentum
-// 2 rho A U_P v_0 again (exactly where U_P is uniform), so the Pitt-Peters state keeps its meaning.
+// 2 rho A U_P v_0 again where U_P and F vary little, so the Pitt-Peters state keeps its meaning.
+// The swirl's 1/U_P is that of the annulus' mass flow, 1/|U_P|, smoothed as
+// 1 / sqrt(U_P^2 + (0.02 Omega R)^2) (the first steps of a hover, the windmill brake): no pole
+// where the flow through the disc stops, the same swirl for either direction of that flow.
 // Both come from a damped Newton iteration per element, started from the element's last solution
-// (RotorState::loss_guess), converged to 1e-10 Omega R, else an error naming the radius. Why: without them the blade elements give the seed propeller at
+// (RotorState::loss_guess), then relaxed fixed-point steps if Newton stalls, converged to
+// 1e-10 Omega R, else a ConvergenceError naming the radius, azimuth and U_P. Why: without them the blade elements give the seed propeller at
 // 133 m/s 25-31 % more thrust than the BEM with losses and swirl, and than the lifting lines in
-// their particle wake (A9); with them 1-2 % (a steady model of the same equations).
+// their particle wake (A9); with them 1-2 % from the BEM and 3-4 % from the lifting lines.
 // Integration: classical fourth-order Runge-Kutta on (lambda, theta_0) over each step, with the
 // inputs held over the step (loads re-evaluated at each stage).
+#include "swirl/aero/errors.hpp"
 #include "swirl/aero/polar.hpp"
 
 #include <Eigen/Dense>
@@ -130,8 +135,10 @@ struct RotorState {
   Eigen::Vector3d lambda = Eigen::Vector3d::Zero();  ///< (l0, ls, lc), per Omega R
   double azimuth = 0;  ///< theta_0, rad, blade 0 from +y_H toward +z_H
   double time = 0;     ///< s
-  /// Per sampled element, (F, u_t) of the last loss-and-swirl solve: where the next one starts.
-  /// The loads agree with a cold start within that iteration's tolerance (1e-10 Omega R).
+  /// Per sampled element, 7 values of the last loss-and-swirl solve (F, u_t, its 2 x 2 Jacobian,
+  /// whether set): where the next one starts. The loads agree with a cold start within that
+  /// iteration's tolerance (1e-10 Omega R). Written by calc_rotor_loads through a const state:
+  /// one state must not be evaluated from two threads at once.
   mutable std::vector<double> loss_guess;
 };
 

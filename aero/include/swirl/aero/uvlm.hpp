@@ -70,6 +70,7 @@
 // ConvergenceError naming the step (beyond stall the solution need not be unique). Loads: quasi-steady from the polar at W_s (no added-mass term), per strip
 // f = 1/2 rho |W_s|^2 c (cl L + cd D) |dl| at P_j, D = W_s/|W_s|, L = D x e_span, and the
 // quarter-chord moment 1/2 rho |W_s|^2 c^2 cm |dl| about e_span (positive nose up).
+#include "swirl/aero/errors.hpp"
 #include "swirl/aero/external.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
@@ -83,18 +84,6 @@
 #include <vector>
 
 namespace swirl::aero {
-
-/// A value became NaN or infinite: what, at which step and where.
-class NonFiniteError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
-
-/// An iterative solve (the lifting lines' Newton iteration) did not converge: what, at which step.
-class ConvergenceError : public std::runtime_error {
-public:
-  using std::runtime_error::runtime_error;
-};
 
 /// Pose and rates of the body frame B in the global frame G at one instant:
 /// x_G = R_GB x_B + p_GB, v_G = v_GB + w_GB x (R_GB x_B).
@@ -147,7 +136,7 @@ struct UvlmState {
   Eigen::VectorXd source;                  ///< surface panels only: source strengths sigma, m/s
   int gamma_history = 0;                   ///< how many of gamma_prev, gamma_prev2 are valid
   int wake_rows = 0;                       ///< panel rows in the wake
-  std::vector<Vec3> wake_nodes;            ///< (wake_rows+1)*(ns+1), row 0 at the trailing edge
+  std::vector<Vec3> wake_nodes;            ///< (wake_rows+1)*(ns+1), row 0 at the trailing-edge line (the lattice: |V_inf| dt / 4 behind the edge)
   std::vector<Vec3> wake_u_prev;           ///< AB2 history per wake node
   std::vector<char> wake_has_prev;
   std::vector<double> wake_gamma;          ///< wake_rows*ns
