@@ -302,79 +302,90 @@ TEST_CASE("A4: impulsive start of an AR 80 flat wing against Wagner's function",
   CHECK(worst <= 0.03);
 }
 
-TEST_CASE("A5: harmonic plunge and pitch of an AR 20 wing against Theodorsen, k = 0.1, 0.3, 0.5",
-          "[validation][slow]") {
-  // Flat rectangular wing, chord 1, semi-span 10 with its mirror image (AR 20), 16 half-cosine
-  // strips, 8 chordwise panels, U = 1, dt = c/(8 U); the panel wake as in A4. Motion: plunge
-  // z = 0.01 sin(w t) (positive up), or pitch 0.5 deg sin(w t) about the quarter chord, k = w b/U.
-  // The midspan strip's lift (positive up) is fitted over the last period, after 10 chords plus a
-  // quarter period of transient, by a sin + b cos + c; Theodorsen (h positive down):
-  //   L = pi rho b^2 (h'' + U alpha' - b a alpha'') + 2 pi rho U b C(k) (h' + U alpha + b (1/2 - a) alpha'),
-  //   C(k) = H1(k) / (H1(k) + i H0(k)),  H_n = J_n - i Y_n,  a = -1/2 (quarter chord).
+namespace {
+// A5's set-up: flat rectangular wing, chord 1, semi-span 10 with its mirror image (AR 20), 16
+// half-cosine strips, 8 chordwise panels, U = 1; the panel wake as in A4. Motion: plunge
+// z = 0.01 sin(w t) (positive up), or pitch 0.5 deg sin(w t) about the quarter chord, k = w b/U.
+// The midspan strip's lift (positive up) is fitted over the last period, after 10 chords plus a
+// quarter period of transient, by a sin + b cos + c; Theodorsen (h positive down):
+//   L = pi rho b^2 (h'' + U alpha' - b a alpha'') + 2 pi rho U b C(k) (h' + U alpha + b (1/2 - a) alpha'),
+//   C(k) = H1(k) / (H1(k) + i H0(k)),  H_n = J_n - i Y_n,  a = -1/2 (quarter chord).
+// Returns the lattice's complex lift over Theodorsen's and prints both.
+std::complex<double> a5_lift_ratio(Spacing chord_spacing, double dt, bool pitch, double k) {
   using cd = std::complex<double>;
   const double U = 1.0, c = 1.0, b = 0.5, rho = 1.225, a = -0.5;
   const int nc = 8;
   WingSpec w = flat_wing(10.0, c, 16, nc, Spacing::half_cosine);
+  w.chord_spacing = chord_spacing;
   UvlmOptions o;
   o.freestream_G = Vec3(U, 0.0, 0.0);
   o.density = rho;
-  o.dt = c / (nc * U);
+  o.dt = dt;
   o.particles = false;
   o.core_radius = 0.5 / nc;
   const UvlmModel m(build_surface(w), o);
   const cd I(0.0, 1.0);
   auto H2 = [](int n, double x) { return cd(std::cyl_bessel_j(n, x), -std::cyl_neumann(n, x)); };
+  const double om = k * U / b, T = 2.0 * pi / om;
+  PrescribedMotion pm;
+  const double th0 = 0.5 * pi / 180.0, z0 = 0.01;
+  if (pitch) {
+    pm.pitch_amplitude_rad = th0;
+    pm.pitch_frequency_hz = 1.0 / T;
+    pm.axis_x = 0.25 * c;  // the leading edge is at x = 0
+  } else {
+    pm.plunge_amplitude_m = z0;
+    pm.plunge_frequency_hz = 1.0 / T;
+  }
+  const double t_fit = 10.0 * c / U + 0.25 * T, t_end = t_fit + T;
+  UvlmState s = m.start(pm.at(0.0));
+  std::vector<double> ts, ls;
+  for (int n = 1; n * o.dt <= t_end + 1e-9; ++n) {
+    m.advance(s, pm.at(n * o.dt));
+    if (s.t >= t_fit - 1e-9) {
+      ts.push_back(s.t);
+      ls.push_back(m.strip_loads(s.loads)[0].force_per_span.z());
+    }
+  }
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(ts.size()), 3);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(ts.size()));
+  for (std::size_t i = 0; i < ts.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    A(r, 0) = std::sin(om * ts[i]);
+    A(r, 1) = std::cos(om * ts[i]);
+    A(r, 2) = 1.0;
+    y(r) = ls[i];
+  }
+  const Eigen::Vector3d fit = A.colPivHouseholderQr().solve(y);
+  const cd L_vlm(fit(1), -fit(0));  // L = Re(L_hat e^{i w t})
+  const cd C = H2(1, k) / (H2(1, k) + I * H2(0, k));
+  cd L_th;
+  if (pitch) {
+    const cd al = -I * th0;  // th0 sin(w t)
+    L_th = (pi * rho * b * b * (I * om * U + b * a * om * om) +
+            2.0 * pi * rho * U * b * C * (U + b * (0.5 - a) * I * om)) * al;
+  } else {
+    const cd h = I * z0;  // h = -z = -z0 sin(w t)
+    L_th = (-pi * rho * b * b * om * om + 2.0 * pi * rho * U * b * C * I * om) * h;
+  }
+  const cd ratio = L_vlm / L_th;
+  std::printf("A5 %-6s k = %.1f, %s chordwise, dt = %.4f c/U: |L| = %.5f N/m, Theodorsen %.5f (%+.2f %%), phase "
+              "%+.2f deg from Theodorsen's (C(k) = %.4f %+.4fi)\n",
+              pitch ? "pitch" : "plunge", k, chord_spacing == Spacing::cosine ? "cosine" : "uniform", dt,
+              std::abs(L_vlm), std::abs(L_th), 100.0 * (std::abs(ratio) - 1.0), std::arg(ratio) * 180.0 / pi,
+              C.real(), C.imag());
+  return ratio;
+}
+}  // namespace
+
+TEST_CASE("A5: harmonic plunge and pitch of an AR 20 wing against Theodorsen, k = 0.1, 0.3, 0.5",
+          "[validation][slow]") {
+  // a5_lift_ratio's set-up with uniform chordwise panels and dt = c/(8 U)
   double worst_amp = 0.0, worst_phase = 0.0;
   for (const bool pitch : {false, true})
     for (const double k : {0.1, 0.3, 0.5}) {
-      const double om = k * U / b, T = 2.0 * pi / om;
-      PrescribedMotion pm;
-      const double th0 = 0.5 * pi / 180.0, z0 = 0.01;
-      if (pitch) {
-        pm.pitch_amplitude_rad = th0;
-        pm.pitch_frequency_hz = 1.0 / T;
-        pm.axis_x = 0.25 * c;  // the leading edge is at x = 0
-      } else {
-        pm.plunge_amplitude_m = z0;
-        pm.plunge_frequency_hz = 1.0 / T;
-      }
-      const double t_fit = 10.0 * c / U + 0.25 * T, t_end = t_fit + T;
-      UvlmState s = m.start(pm.at(0.0));
-      std::vector<double> ts, ls;
-      for (int n = 1; n * o.dt <= t_end + 1e-9; ++n) {
-        m.advance(s, pm.at(n * o.dt));
-        if (s.t >= t_fit - 1e-9) {
-          ts.push_back(s.t);
-          ls.push_back(m.strip_loads(s.loads)[0].force_per_span.z());
-        }
-      }
-      Eigen::MatrixXd A(static_cast<Eigen::Index>(ts.size()), 3);
-      Eigen::VectorXd y(static_cast<Eigen::Index>(ts.size()));
-      for (std::size_t i = 0; i < ts.size(); ++i) {
-        const auto r = static_cast<Eigen::Index>(i);
-        A(r, 0) = std::sin(om * ts[i]);
-        A(r, 1) = std::cos(om * ts[i]);
-        A(r, 2) = 1.0;
-        y(r) = ls[i];
-      }
-      const Eigen::Vector3d fit = A.colPivHouseholderQr().solve(y);
-      const cd L_vlm(fit(1), -fit(0));  // L = Re(L_hat e^{i w t})
-      const cd C = H2(1, k) / (H2(1, k) + I * H2(0, k));
-      cd L_th;
-      if (pitch) {
-        const cd al = -I * th0;  // th0 sin(w t)
-        L_th = (pi * rho * b * b * (I * om * U + b * a * om * om) +
-                2.0 * pi * rho * U * b * C * (U + b * (0.5 - a) * I * om)) * al;
-      } else {
-        const cd h = I * z0;  // h = -z = -z0 sin(w t)
-        L_th = (-pi * rho * b * b * om * om + 2.0 * pi * rho * U * b * C * I * om) * h;
-      }
-      const double amp = std::abs(L_vlm) / std::abs(L_th) - 1.0;
-      const double phase = std::arg(L_vlm / L_th) * 180.0 / pi;
-      std::printf("A5 %-6s k = %.1f: |L| = %.5f N/m, Theodorsen %.5f (%+.2f %%), phase %+.2f deg from "
-                  "Theodorsen's (C(k) = %.4f %+.4fi)\n",
-                  pitch ? "pitch" : "plunge", k, std::abs(L_vlm), std::abs(L_th), 100.0 * amp, phase,
-                  C.real(), C.imag());
+      const std::complex<double> r = a5_lift_ratio(Spacing::uniform, 1.0 / 8.0, pitch, k);
+      const double amp = std::abs(r) - 1.0, phase = std::arg(r) * 180.0 / pi;
       worst_amp = std::max(worst_amp, std::fabs(amp));
       worst_phase = std::max(worst_phase, std::fabs(phase));
       CHECK(std::fabs(amp) <= 0.05);
@@ -382,6 +393,24 @@ TEST_CASE("A5: harmonic plunge and pitch of an AR 20 wing against Theodorsen, k 
     }
   std::printf("A5: largest amplitude error %.2f %% (limit 5 %%), largest phase error %.2f deg (limit 5)\n",
               100.0 * worst_amp, worst_phase);
+}
+
+TEST_CASE("A5 with cosine chordwise panels at two time steps: the newest shed vortex a quarter step behind the "
+          "trailing edge", "[validation]") {
+  // Cosine spacing makes the trailing-edge panel short (0.038 c at 8 panels), so a wake row of
+  // U dt differs from it at any usual step. Shedding a quarter panel behind the edge (the scheme
+  // until 2026-12) gave 0.61 / 0.83 of Theodorsen at dt = c/(4U) / c/(8U) in a 2D model of the
+  // lattice; a quarter step, +1.5 / +1.8 % here. Plunge k = 0.5 at dt = c/(8U) and c/(16U): A5's
+  // tolerances at both, and the two within 2 %.
+  const std::complex<double> r1 = a5_lift_ratio(Spacing::cosine, 1.0 / 8.0, false, 0.5);
+  const std::complex<double> r2 = a5_lift_ratio(Spacing::cosine, 1.0 / 16.0, false, 0.5);
+  for (const auto& r : {r1, r2}) {
+    CHECK(std::fabs(std::abs(r) - 1.0) <= 0.05);
+    CHECK(std::fabs(std::arg(r) * 180.0 / pi) <= 5.0);
+  }
+  std::printf("A5, cosine: |L| ratio %.4f at c/(8U), %.4f at c/(16U) (within 2 %% of each other)\n", std::abs(r1),
+              std::abs(r2));
+  CHECK(std::abs(std::abs(r2) / std::abs(r1) - 1.0) <= 0.02);
 }
 
 TEST_CASE("A6: a thin vortex ring of particles translates at Kelvin's speed", "[validation]") {
