@@ -44,10 +44,11 @@ ElementLoads element_loads(const Polar& polar, double rho, double c, double beta
 
 }  // namespace
 
-double prandtl_loss(int N, double r, double R, double r_hub, double phi) {
+double prandtl_loss(int N, double r, double R, double r_hub, double phi, bool tip, bool hub) {
   const double sp = std::max(std::abs(std::sin(phi)), 1e-9);
-  double F = 2 / pi * std::acos(std::min(1.0, std::exp(-N * (R - r) / (2 * r * sp))));
-  if (r_hub > 0) F *= 2 / pi * std::acos(std::min(1.0, std::exp(-N * (r - r_hub) / (2 * r_hub * sp))));
+  double F = 1.0;
+  if (tip) F *= 2 / pi * std::acos(std::min(1.0, std::exp(-N * (R - r) / (2 * r * sp))));
+  if (hub && r_hub > 0) F *= 2 / pi * std::acos(std::min(1.0, std::exp(-N * (r - r_hub) / (2 * r_hub * sp))));
   return std::max(F, 1e-3);
 }
 
@@ -121,8 +122,9 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
         const double up0 = rel.x(), ut0 = Om * r - s * rel.dot(eth);
         const double c = rotor.chord()[i], beta = rotor.pitch(i, in.collective);
         ElementLoads e{};
-        if (!losses) e = element_loads(rotor.polar(), in.density, c, beta, up0 + vi, ut0);
-        if (losses) {
+        if (!losses) {
+          e = element_loads(rotor.polar(), in.density, c, beta, up0 + vi, ut0);
+        } else {
           double* guess = &st.loss_guess[slot * ((static_cast<std::size_t>(b * naz + k)) * ne + i)];
           // unknowns x = (v, u_t): v = v_i / F and u_t = N dF / (4 pi r rho F |U_P|) at this
           // element's own flow angle; damped Newton from the last solve's F and u_t (from
@@ -323,13 +325,7 @@ BemResult solve_bem(const Rotor& rotor, double V, double omega, double rho, doub
     const double r = rotor.r()[i], c = rotor.chord()[i], beta = rotor.pitch(i, collective);
     const double Or = omega * r;
     // loss factor, C_n, C_t at flow angle phi
-    auto loss = [&](double phi) {
-      const double sp = std::abs(std::sin(phi));
-      double F = 1.0;
-      if (opt.tip_loss) F *= 2 / pi * std::acos(std::exp(-N * (R - r) / (2 * r * sp)));
-      if (opt.hub_loss && rh > 0) F *= 2 / pi * std::acos(std::exp(-N * (r - rh) / (2 * rh * sp)));
-      return F;
-    };
+    auto loss = [&](double phi) { return prandtl_loss(N, r, R, rh, phi, opt.tip_loss, opt.hub_loss); };
     auto coeffs = [&](double phi, double W, double& Cn, double& Ct) {
       const PolarCoefficients k = rotor.polar().at(beta - phi, rho * W * c / air_dynamic_viscosity);
       Cn = k.cl * std::cos(phi) - k.cd * std::sin(phi);

@@ -171,9 +171,10 @@ struct RotorOptions {
   int azimuths = 36;  ///< per revolution, for revolution_average
 };
 
-/// Prandtl's loss F = F_tip F_hub at radius r and flow angle phi (the BEM's form, below), with
-/// |sin phi| at least 1e-9 and F at least 1e-3 (no hub loss when r_hub = 0).
-double prandtl_loss(int blades, double r, double R, double r_hub, double phi);
+/// Prandtl's loss F = F_tip F_hub at radius r and flow angle phi (the form below, shared by the
+/// BEM and the Pitt-Peters elements), with |sin phi| at least 1e-9 and F at least 1e-3 (no hub
+/// loss when r_hub = 0; tip, hub false: that factor is 1).
+double prandtl_loss(int blades, double r, double R, double r_hub, double phi, bool tip = true, bool hub = true);
 
 /// Blade-element loads for the state's inflow and azimuth.
 RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& state, const RotorInputs& in,
