@@ -26,6 +26,9 @@
 
 #include <cstdio>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,6 +36,21 @@
 namespace {
 
 using swirl::InputError;
+
+// glibc serves every block above its mmap threshold (128 KiB at first, adapting upwards) with a
+// fresh mmap and returns it with munmap, and gives the top of the heap back above the trim
+// threshold. A coupled step allocates and frees tens of such blocks (the FMM's target and gradient
+// arrays, the panel system, state copies), and each came back as new pages: zero-filled by the
+// kernel and faulted in again, a third of the wall time of a short fully coupled run (measured
+// 26.4 / 25.3 s against 17.7 / 17.2 s with the thresholds raised, identical output). Heap blocks
+// up to glibc's largest threshold (32 MiB on 64-bit) are reused instead; the memory stays bounded
+// by the largest working set.
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+#endif
+}
 
 // Options shared by the commands that take a case file.
 struct CaseArgs {
@@ -339,6 +357,7 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  keep_freed_memory();
   try {
     return run(argc, argv);
   } catch (const swirl::InputError& e) {
