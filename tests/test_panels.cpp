@@ -144,6 +144,40 @@ TEST_CASE("panel triangle closed forms equal Gauss quadrature", "[unit]") {
   CHECK(z.source_potential == 0.0);
 }
 
+TEST_CASE("panel triangle source velocity gradient, analytic against central differences", "[unit]") {
+  const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Vec3(-1, 2, 0.5).normalized())).toRotationMatrix();
+  const Vec3 a = R * Vec3(0, 0, 0), b = R * Vec3(0.8, 0.1, 0), c = R * Vec3(0.2, 0.6, 0);
+  const Vec3 pts[] = {R * Vec3(0.3, 0.2, 0.15), R * Vec3(0.3, 0.2, -0.02), R * Vec3(1.2, 0.7, 0.3),
+                      R * Vec3(1.1, -0.4, 0.0), R * Vec3(0.4, 0.05, 0.01), R * Vec3(3.0, -2.0, 1.5)};
+  double worst = 0.0;
+  for (double smoothing : {0.0, 0.05}) {
+    for (const Vec3& p : pts) {
+      double g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      const Vec3 u = triangle_influence(p, a, b, c, smoothing, g).source_velocity;
+      // the velocity itself is unchanged by asking for the gradient
+      CHECK(u == triangle_influence(p, a, b, c, smoothing).source_velocity);
+      const double h = 1e-6;
+      double gmax = 0.0, err = 0.0;
+      for (int j = 0; j < 3; ++j) {
+        Vec3 dp = Vec3::Zero();
+        dp[j] = h;
+        const Vec3 fd = (triangle_influence(p + dp, a, b, c, smoothing).source_velocity -
+                         triangle_influence(p - dp, a, b, c, smoothing).source_velocity) / (2 * h);
+        for (int i = 0; i < 3; ++i) {
+          gmax = std::max(gmax, std::fabs(fd[i]));
+          err = std::max(err, std::fabs(fd[i] - g[3 * i + j]));
+        }
+      }
+      std::printf("triangle source gradient, smoothing %.2f, p (%.2f %.2f %.2f): largest entry %.6e, "
+                  "analytic - central difference %.2e\n", smoothing, p.x(), p.y(), p.z(), gmax, err);
+      worst = std::max(worst, err / gmax);
+    }
+  }
+  // central differences with h = 1e-6 carry about 1e-8 relative (truncation and round-off)
+  std::printf("largest relative difference %.2e (bound 1e-6)\n", worst);
+  CHECK(worst <= 1e-6);
+}
+
 TEST_CASE("panel doublet potential closes the body and its gradient is the vortex ring's velocity", "[unit]") {
   for (bool sym : {false, true}) {
     const SurfaceGrid g = build_thick_surface(naca_wing(8, 6, sym));

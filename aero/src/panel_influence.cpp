@@ -127,20 +127,9 @@ void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, dou
     }
     return;
   }
-  auto vel = [&](const Vec3& q) {
-    return Vec3(triangle_influence(q, v[0], v[1], v[2], smoothing).source_velocity +
-                triangle_influence(q, v[0], v[2], v[3], smoothing).source_velocity);
-  };
-  u += vel(p);
-  if (grad) {
-    const double h = std::max(1e-3 * smoothing, 1e-9 * (1.0 + rr));
-    for (int j = 0; j < 3; ++j) {
-      Vec3 dp = Vec3::Zero();
-      dp[j] = h;
-      const Vec3 du = (vel(p + dp) - vel(p - dp)) / (2.0 * h);
-      for (int i = 0; i < 3; ++i) grad[3 * i + j] += du[i];
-    }
-  }
+  // the closed forms, with their analytic gradient
+  u += Vec3(triangle_influence(p, v[0], v[1], v[2], smoothing, grad).source_velocity +
+            triangle_influence(p, v[0], v[2], v[3], smoothing, grad).source_velocity);
 }
 
 }  // namespace panel_detail
@@ -148,7 +137,7 @@ void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, dou
 using namespace panel_detail;
 
 TriangleInfluence triangle_influence(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
-                                     double smoothing) {
+                                     double smoothing, double* source_gradient) {
   TriangleInfluence out;
   const Vec3 nn = (b - a).cross(c - a);
   const double n2 = nn.norm();
@@ -179,9 +168,30 @@ TriangleInfluence triangle_influence(const Vec3& p, const Vec3& a, const Vec3& b
     const double L = std::log((Ra + Rb + l) / lo);
     edge_sum += m.dot(*q[e] - p) * L;
     edge_vec += m * L;
+    if (source_gradient) {
+      // dL/dS times dS/dp = -((q_a - p)/R_a + (q_b - p)/R_b); the guarded branch has dL/dS = 1/(S + l)
+      const double S = Ra + Rb;
+      const double dLdS = S - l > 1e-14 * l ? -2.0 * l / ((S + l) * (S - l)) : 1.0 / (S + l);
+      const Vec3 gL = -dLdS * ((*q[e] - p) / Ra + (*q[e + 1] - p) / Rb);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) source_gradient[3 * i + j] += inv4pi * m[i] * gL[j];
+    }
   }
   out.source_potential = -inv4pi * (edge_sum - h * omega);
   out.source_velocity = inv4pi * (edge_vec + n * omega);
+  if (source_gradient) {
+    // grad Omega = -sum over the edges a -> b of (r1 x r2)(|r1| + |r2|) / (|r1||r2|(|r1||r2| + r1.r2)),
+    // r1 = p - a, r2 = p - b (the unsmoothed Biot-Savart segment times 4 pi)
+    Vec3 gO = Vec3::Zero();
+    for (int e = 0; e < 3; ++e) {
+      const Vec3 s1 = p - *q[e], s2 = p - *q[e + 1];
+      const double m1 = s1.norm(), m2 = s2.norm(), d = m1 * m2 * (m1 * m2 + s1.dot(s2));
+      if (!(d > 1e-300)) continue;  // p on the edge: no finite gradient
+      gO -= s1.cross(s2) * ((m1 + m2) / d);
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) source_gradient[3 * i + j] += inv4pi * n[i] * gO[j];
+  }
   return out;
 }
 

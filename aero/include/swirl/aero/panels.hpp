@@ -114,8 +114,15 @@ struct TriangleInfluence {
   double source_potential = 0.0; ///< S = -1/(4 pi) int dS/r, m
   Vec3 source_velocity = Vec3::Zero();  ///< 1/(4 pi) int (p - q)/|p - q|^3 dS
 };
+/// source_gradient not null: also adds the analytic gradient of source_velocity (as computed,
+/// smoothing included), d u_i / d p_j into source_gradient[3 i + j]. The velocity is
+/// u = 1/(4 pi) (sum_e m_e L_e + n Omega) (m_e the edge's outward in-plane normal,
+/// L_e = ln((R_a + R_b + l)/(R_a + R_b - l))), so
+///   grad L_e = 2 l / (S^2 - l^2) ((q_a - p)/R_a + (q_b - p)/R_b),  S = R_a + R_b,
+/// and grad Omega is minus the Biot-Savart sum of the triangle's edges with circulation 4 pi
+/// (the solid angle's gradient is a closed vortex line's velocity).
 TriangleInfluence triangle_influence(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c,
-                                     double smoothing = 0.0);
+                                     double smoothing = 0.0, double* source_gradient = nullptr);
 
 /// The panels of a closed thick surface, built from a thick grid (build_thick_surface layout).
 struct PanelMesh {
