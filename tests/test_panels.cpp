@@ -148,7 +148,8 @@ TEST_CASE("panel triangle source velocity gradient, analytic against central dif
   const Eigen::Matrix3d R = (Eigen::AngleAxisd(0.7, Vec3(-1, 2, 0.5).normalized())).toRotationMatrix();
   const Vec3 a = R * Vec3(0, 0, 0), b = R * Vec3(0.8, 0.1, 0), c = R * Vec3(0.2, 0.6, 0);
   const Vec3 pts[] = {R * Vec3(0.3, 0.2, 0.15), R * Vec3(0.3, 0.2, -0.02), R * Vec3(1.2, 0.7, 0.3),
-                      R * Vec3(1.1, -0.4, 0.0), R * Vec3(0.4, 0.05, 0.01), R * Vec3(3.0, -2.0, 1.5)};
+                      R * Vec3(1.1, -0.4, 0.0), R * Vec3(0.4, 0.05, 0.01), R * Vec3(3.0, -2.0, 1.5),
+                      R * Vec3(0.35, 0.25, 1e-4)};  // closer than the old differences' step (1e-3 core)
   double worst = 0.0;
   for (double smoothing : {0.0, 0.05}) {
     for (const Vec3& p : pts) {
