@@ -174,6 +174,15 @@ TEST_CASE("panel triangle source velocity gradient, analytic against central dif
       worst = std::max(worst, err / gmax);
     }
   }
+  // on an edge and at a vertex, where differences cannot reach: finite (smoothed, and unsmoothed
+  // at the vertex, whose end of the logarithm has no finite gradient and is left out)
+  for (const auto& [q, sm] : {std::pair{Vec3(0.5 * (a + b)), 0.05}, std::pair{a, 0.0}}) {
+    double g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    triangle_influence(q, a, b, c, sm, g);
+    bool finite = true;
+    for (double x : g) finite = finite && std::isfinite(x);
+    CHECK(finite);
+  }
   // central differences with h = 1e-6 carry about 1e-8 relative (truncation and round-off)
   std::printf("largest relative difference %.2e (bound 1e-6)\n", worst);
   CHECK(worst <= 1e-6);

@@ -172,7 +172,10 @@ TriangleInfluence triangle_influence(const Vec3& p, const Vec3& a, const Vec3& b
       // dL/dS times dS/dp = -((q_a - p)/R_a + (q_b - p)/R_b); the guarded branch has dL/dS = 1/(S + l)
       const double S = Ra + Rb;
       const double dLdS = S - l > 1e-14 * l ? -2.0 * l / ((S + l) * (S - l)) : 1.0 / (S + l);
-      const Vec3 gL = -dLdS * ((*q[e] - p) / Ra + (*q[e + 1] - p) / Rb);
+      // (a vertex at p with no smoothing: R = 0, and that end contributes nothing finite)
+      const Vec3 ga = Ra > 0.0 ? Vec3((*q[e] - p) / Ra) : Vec3::Zero();
+      const Vec3 gb = Rb > 0.0 ? Vec3((*q[e + 1] - p) / Rb) : Vec3::Zero();
+      const Vec3 gL = -dLdS * (ga + gb);
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) source_gradient[3 * i + j] += inv4pi * m[i] * gL[j];
     }
@@ -186,8 +189,11 @@ TriangleInfluence triangle_influence(const Vec3& p, const Vec3& a, const Vec3& b
     for (int e = 0; e < 3; ++e) {
       const Vec3 s1 = p - *q[e], s2 = p - *q[e + 1];
       const double m1 = s1.norm(), m2 = s2.norm(), d = m1 * m2 * (m1 * m2 + s1.dot(s2));
-      if (!(d > 1e-300)) continue;  // p on the edge: no finite gradient
-      gO -= s1.cross(s2) * ((m1 + m2) / d);
+      const Vec3 c = s1.cross(s2);
+      // p on the edge's line (the segment kernel's rule, induced.hpp): zero off the edge, and no
+      // finite gradient on it
+      if (!(d > 1e-300) || c.norm() <= 1e-10 * m1 * m2) continue;
+      gO -= c * ((m1 + m2) / d);
     }
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) source_gradient[3 * i + j] += inv4pi * n[i] * gO[j];

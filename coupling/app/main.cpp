@@ -43,8 +43,8 @@ using swirl::InputError;
 // arrays, the panel system, state copies), and each came back as new pages: zero-filled by the
 // kernel and faulted in again, a third of the wall time of a short fully coupled run (measured
 // 26.4 / 25.3 s against 17.7 / 17.2 s with the thresholds raised, identical output). Heap blocks
-// up to glibc's largest threshold (32 MiB on 64-bit) are reused instead; the memory stays bounded
-// by the largest working set.
+// up to glibc's largest threshold (32 MiB on 64-bit) are reused instead; each arena keeps up to
+// its peak heap (free blocks are not given back; nothing calls malloc_trim).
 void keep_freed_memory() {
 #if defined(__GLIBC__)
   mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);

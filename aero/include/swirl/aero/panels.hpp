@@ -88,8 +88,8 @@
 // far_field_ratio diameters, 1.5 at the default, the three-point Gauss rule on each triangle out
 // to far_field_ratio diameters, point sources beyond; far_field_ratio = 0: the closed forms
 // everywhere), the wake panels as vortex rings, and the particles, all with core sigma; the
-// stretching term uses the full velocity gradient (the sources' by central differences,
-// h = 1e-3 sigma, where the closed forms apply, analytic beyond).
+// stretching term uses the full velocity gradient, analytic for every form (the closed forms'
+// in triangle_influence).
 // Surface protection: a particle whose step crosses a surface panel is reflected across the
 // panel's plane (as in the lattice).
 #include "swirl/aero/induced.hpp"

@@ -36,7 +36,7 @@
 //    with second-order Adams-Bashforth, x_{n+1} = x_n + dt (3/2 u_n - 1/2 u_{n-1}) (Euler on the
 //    first step of each node or particle);
 //  * vortex stretching, transpose scheme d alpha/dt = (grad u)^T alpha (conserves sum alpha);
-//    particle part of grad u analytic, segment part by central differences (h = 1e-3 sigma);
+//    grad u analytic for particles and segments alike (induced.hpp);
 //    integrated with the same AB2;
 //  * viscous diffusion by core spreading: d(sigma^2)/dt = 2 nu (exact for a Gaussian core);
 //  * regularisation: particles with the Winckelmans-Leonard high-order algebraic kernel, core
