@@ -50,7 +50,10 @@
 // rotor plane (upstream, -x_H) to the plane. Vortex lines may end on a body, so particles that
 // enter it are removed. Without it the root vortex of a hovering rotor (its sense opposite to the
 // tip vortex's) climbs the axis by self-induction, gathers into a tight column above the hub and
-// blows up by stretching within a few revolutions; with it the hover cases run steadily. In axial
+// blows up by stretching within a few revolutions. With it a hover run from an impulsive start
+// lasts longer but still blows up by stretching: near revolution 14 with the default core (in the
+// rolled-up starting vortex), by revolution 4 with a 0.1 m core and 5° steps (README, the
+// lifting-line rotor). In axial
 // flow the root vortex leaves downstream and the spinner removes nothing. The blades' lines
 // seen from the wake are smoothed by the particle core radius; seen from the lifting line by a
 // guard of 1e-6 c_ref. A lifting line has no surface, so there is no surface protection: the
