@@ -51,9 +51,9 @@
 // enter it are removed. Without it the root vortex of a hovering rotor (its sense opposite to the
 // tip vortex's) climbs the axis by self-induction, gathers into a tight column above the hub and
 // blows up by stretching within a few revolutions. With it a hover run from an impulsive start
-// lasts longer but still blows up by stretching: near revolution 14 with the default core (in the
-// rolled-up starting vortex), by revolution 4 with a 0.1 m core and 5° steps (README, the
-// lifting-line rotor). In axial
+// lasts longer but still blows up by stretching: at revolution 13.6 with the default core at 10°
+// steps (in the rolled-up starting vortex), at revolution 3.9 with a 0.1 m core at 5° (README,
+// the lifting-line rotor, for runs with a smooth start). In axial
 // flow the root vortex leaves downstream and the spinner removes nothing. The blades' lines
 // seen from the wake are smoothed by the particle core radius; seen from the lifting line by a
 // guard of 1e-6 c_ref. A lifting line has no surface, so there is no surface protection: the
