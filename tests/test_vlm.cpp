@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
-#include <span>
 
 using namespace swirl::aero;
 constexpr double pi = std::numbers::pi;
@@ -90,14 +89,12 @@ TEST_CASE("segment kernel: finite straight vortex against Biot-Savart's closed f
   std::printf("segment: u_z = %.15f, closed form %.15f\n", u[2], -ref);
   CHECK(u[2] == Approx(-ref).epsilon(1e-13));
   CHECK(std::fabs(u[0]) + std::fabs(u[1]) < 1e-15);
-  // smoothing (the particles' kernel along the line): long segment,
-  // u = Gamma/(2 pi) h (h^2 + 2 eps^2)/(h^2 + eps^2)^2
+  // smoothing: long segment, u = Gamma/(2 pi) h/(h^2 + eps^2)
   const double A2[3] = {0, -1e5, 0}, B2[3] = {0, 1e5, 0}, eps = 0.3;
   double v[3] = {0, 0, 0};
   segment_velocity(P, A2, B2, G, eps, v);
-  const double inf_line = G / (2 * pi) * h * (h * h + 2 * eps * eps) / ((h * h + eps * eps) * (h * h + eps * eps));
-  std::printf("smoothed long segment: %.12f, closed form %.12f\n", -v[2], inf_line);
-  CHECK(-v[2] == Approx(inf_line).epsilon(1e-9));
+  std::printf("smoothed long segment: %.12f, closed form %.12f\n", -v[2], G / (2 * pi) * h / (h * h + eps * eps));
+  CHECK(-v[2] == Approx(G / (2 * pi) * h / (h * h + eps * eps)).epsilon(1e-9));
   // a point on the segment's line gets nothing, not NaN
   const double Q[3] = {0, 0.5, 0};
   double w[3] = {0, 0, 0};
@@ -127,70 +124,15 @@ TEST_CASE("segment kernel: finite straight vortex against Biot-Savart's closed f
     CHECK((uu[0][0] == 0.0 && uu[0][1] == 0.0 && uu[0][2] == 0.0));
     CHECK((uv[0][0] == 0.0 && uv[0][1] == 0.0 && uv[0][2] == 0.0));
   }
-  // a point 1e-6 m off the line (10 guards) still sees the smoothed vortex,
-  // Gamma/(2 pi) h (h^2 + 2 eps^2)/(h^2 + eps^2)^2 for a segment long against h (here 1e6 h), within 1e-4
+  // a point 1e-6 m off the line (10 guards) still sees the smoothed vortex: Gamma/(2 pi) h/(h^2+eps^2)
+  // for a segment long against h (here 1e6 h), within 1e-4
   const double hh = 1e-6, far = 1.0;
   const double E[3] = {0, -far, 0}, F[3] = {0, far, 0}, Pn[3] = {hh, 0, 0};
   double un[3] = {0, 0, 0};
   segment_velocity(Pn, E, F, G, guard, un);
-  const double g2 = guard * guard;
-  const double refn = G / (2 * pi) * hh * (hh * hh + 2 * g2) / ((hh * hh + g2) * (hh * hh + g2));
+  const double refn = G / (2 * pi) * hh / (hh * hh + guard * guard);
   std::printf("1e-6 m off the line: %.9g, closed form %.9g\n", -un[2], refn);
   CHECK(-un[2] == Approx(refn).epsilon(1e-4));
-}
-
-TEST_CASE("segment kernel: the line integral of the particle kernel, against quadrature and central differences",
-          "[unit]") {
-  // Reference: the segment as 40 000 particles (midpoint rule) of strength Gamma (B - A) / 40 000
-  // and the segment's core; gradient: central differences of the kernel itself, step 1e-6 m.
-  std::mt19937 rng(2026u);
-  std::uniform_real_distribution<double> U(-1.0, 1.0), S(0.02, 0.4);
-  const double G = 1.7;
-  const int nq = 40000;
-  double worst_u = 0.0, worst_g = 0.0;
-  for (int c = 0; c < 12; ++c) {
-    const double A[3] = {U(rng), U(rng), U(rng)}, B[3] = {U(rng), U(rng), U(rng)};
-    const double P[3] = {U(rng), U(rng), U(rng)}, eps = S(rng);
-    const double ax[1] = {A[0]}, ay[1] = {A[1]}, az[1] = {A[2]}, bx[1] = {B[0]}, by[1] = {B[1]}, bz[1] = {B[2]};
-    const double gam[1] = {G};
-    SourceSpan src;
-    src.segments = SegmentSpan{ax, ay, az, bx, by, bz, gam, eps};
-    auto kernel = [&](const double* Q, double* u, double* g) {
-      double tx[1] = {Q[0]}, ty[1] = {Q[1]}, tz[1] = {Q[2]};
-      DirectEvaluator().evaluate(src, TargetSpan{tx, ty, tz, {u, 1}, {u + 1, 1}, {u + 2, 1}, g ? std::span<double>(g, 9) : std::span<double>()});
-    };
-    double u[3], g[9];
-    kernel(P, u, g);
-    double q[3] = {0, 0, 0};
-    const double al[3] = {G * (B[0] - A[0]) / nq, G * (B[1] - A[1]) / nq, G * (B[2] - A[2]) / nq};
-    for (int k = 0; k < nq; ++k) {
-      const double f = (k + 0.5) / nq;
-      const double X[3] = {A[0] + f * (B[0] - A[0]), A[1] + f * (B[1] - A[1]), A[2] + f * (B[2] - A[2])};
-      particle_velocity(P, X, al, eps, q, nullptr);
-    }
-    const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
-    worst_u = std::max(worst_u, std::sqrt((u[0] - q[0]) * (u[0] - q[0]) + (u[1] - q[1]) * (u[1] - q[1]) +
-                                          (u[2] - q[2]) * (u[2] - q[2])) / qn);
-    double gscale = 0.0, gerr = 0.0;
-    for (int j = 0; j < 3; ++j) {
-      double Pp[3] = {P[0], P[1], P[2]}, Pm[3] = {P[0], P[1], P[2]};
-      Pp[j] += 1e-6;
-      Pm[j] -= 1e-6;
-      double up[3], um[3];
-      kernel(Pp, up, nullptr);
-      kernel(Pm, um, nullptr);
-      for (int i = 0; i < 3; ++i) {
-        const double fd = (up[i] - um[i]) / 2e-6;
-        gerr = std::max(gerr, std::fabs(fd - g[3 * i + j]));
-        gscale = std::max(gscale, std::fabs(g[3 * i + j]));
-      }
-    }
-    worst_g = std::max(worst_g, gerr / gscale);
-  }
-  std::printf("segment kernel against 40 000-particle quadrature: largest relative velocity difference %.2e "
-              "(bound 1e-8); analytic gradient against central differences %.2e (bound 1e-6)\n", worst_u, worst_g);
-  CHECK(worst_u < 1e-8);
-  CHECK(worst_g < 1e-6);
 }
 
 TEST_CASE("particle kernel: singular far field and analytic gradient", "[unit]") {

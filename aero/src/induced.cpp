@@ -69,28 +69,20 @@ void segment_velocity(const double P[3], const double A[3], const double B[3], d
   const double r1x = P[0] - A[0], r1y = P[1] - A[1], r1z = P[2] - A[2];
   const double r2x = P[0] - B[0], r2y = P[1] - B[1], r2z = P[2] - B[2];
   const double r0x = B[0] - A[0], r0y = B[1] - A[1], r0z = B[2] - A[2];
-  const double qx = r1y * r2z - r1z * r2y;
-  const double qy = r1z * r2x - r1x * r2z;
-  const double qz = r1x * r2y - r1y * r2x;
-  const double l1s = r1x * r1x + r1y * r1y + r1z * r1z, l2s = r2x * r2x + r2y * r2y + r2z * r2z;
-  const double L2 = r0x * r0x + r0y * r0y + r0z * r0z;
-  const double qq = qx * qx + qy * qy + qz * qz;
-  if (l1s < tiny || l2s < tiny || L2 < tiny || qq <= on_line2 * l1s * l2s) return;
-  const double L = std::sqrt(L2);
-  const double t[3] = {r0x / L, r0y / L, r0z / L};
-  const double c[3] = {qx / L, qy / L, qz / L};
-  const double e2 = eps * eps;
-  const double C = c[0] * c[0] + c[1] * c[1] + c[2] * c[2] + e2;
-  auto F = [&](double x, double Rs) {
-    const double R = std::sqrt(Rs);
-    return x / (C * R) + e2 * x * (2.0 * x * x + 3.0 * C) / (2.0 * C * C * R * Rs);
-  };
-  const double x1 = -(r1x * t[0] + r1y * t[1] + r1z * t[2]);
-  const double x2 = -(r2x * t[0] + r2y * t[1] + r2z * t[2]);
-  const double k = gamma * inv4pi * (F(x2, l2s + e2) - F(x1, l1s + e2));
-  u[0] += k * c[0];
-  u[1] += k * c[1];
-  u[2] += k * c[2];
+  const double cx = r1y * r2z - r1z * r2y;
+  const double cy = r1z * r2x - r1x * r2z;
+  const double cz = r1x * r2y - r1y * r2x;
+  const double r1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
+  const double r2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
+  const double cc = cx * cx + cy * cy + cz * cz;
+  const double den = cc + eps * eps * (r0x * r0x + r0y * r0y + r0z * r0z);
+  if (r1 < tiny || r2 < tiny || den < tiny || cc <= on_line2 * (r1 * r2) * (r1 * r2)) return;
+  const double dot = r0x * (r1x / r1 - r2x / r2) + r0y * (r1y / r1 - r2y / r2) +
+                     r0z * (r1z / r1 - r2z / r2);
+  const double k = gamma * inv4pi * dot / den;
+  u[0] += k * cx;
+  u[1] += k * cy;
+  u[2] += k * cz;
 }
 
 void particle_velocity(const double P[3], const double X[3], const double alpha[3], double sigma,
@@ -187,40 +179,30 @@ void ScalarReferenceEvaluator::evaluate(const SourceSpan& S, const TargetSpan& T
   using V = Eigen::Vector3d;
   check_sizes(T);
   const bool want_grad = !T.gradient.empty();
-  // u = Gamma/(4 pi) W(P) c(P), c = t x r1, W = F(xi2) - F(xi1), xi_k = -r_k . t, F(xi; C) as in
-  // induced.hpp with C = |c|^2 + eps^2; du/dP = Gamma/(4 pi) (c dW/dP^T + W dc/dP),
-  // dc/dP_j = t x e_j, dW/dP = sum_k +-(dF/dxi (-t) + dF/dC dC/dP), dC/dP = 2 c x t.
+  // u = k(P) c(P), k = Gamma/(4 pi) (r0 . (r1/|r1| - r2/|r2|)) / den, c = r1 x r2:
+  // du/dP_j = c dk/dP_j + k (r0 x e_j), dk/dP_j from the quotient rule.
   auto seg = [](const V& p, const V& a, const V& b, double gam, double eps, Eigen::Matrix3d* G) -> V {
     const V r0 = b - a, r1 = p - a, r2 = p - b;
-    const V q = r1.cross(r2);
+    const V c = r1.cross(r2);
+    const double den = c.squaredNorm() + eps * eps * r0.squaredNorm();
     const double l12 = r1.norm() * r2.norm();
-    if (r1.squaredNorm() < tiny || r2.squaredNorm() < tiny || r0.squaredNorm() < tiny || q.squaredNorm() <= on_line2 * l12 * l12)
+    if (r1.norm() < tiny || r2.norm() < tiny || den < tiny || c.squaredNorm() <= on_line2 * l12 * l12)
       return V::Zero();
-    const V t = r0.normalized();
-    const V c = t.cross(r1);
-    const double s2 = eps * eps, C = c.squaredNorm() + s2;
-    auto F = [&](double x) {
-      const double R = std::sqrt(x * x + C);
-      return x / (C * R) + s2 * x * (2.0 * x * x + 3.0 * C) / (2.0 * C * C * std::pow(R, 3));
-    };
-    const double x1 = -r1.dot(t), x2 = -r2.dot(t);
-    const double W = F(x2) - F(x1);
-    const double k = gam / (4.0 * std::numbers::pi);
+    const double l1 = r1.norm(), l2 = r2.norm();
+    const double num = r0.dot(r1 / l1 - r2 / l2);
+    const double k = gam / (4.0 * std::numbers::pi) * num / den;
     if (G) {
-      auto Fx = [&](double x) { const double R2 = x * x + C; return (R2 + 1.5 * s2) / std::pow(R2, 2.5); };
-      auto FC = [&](double x) {
-        const double R = std::sqrt(x * x + C), w = 2.0 * x * x + 3.0 * C;
-        return -x / (C * C * R) - x / (2.0 * C * std::pow(R, 3)) +
-               0.5 * s2 * x * (3.0 / (C * C * std::pow(R, 3)) - 2.0 * w / (std::pow(C, 3) * std::pow(R, 3)) -
-                               1.5 * w / (C * C * std::pow(R, 5)));
-      };
-      const V dC = 2.0 * c.cross(t);
-      const V dW = -(Fx(x2) - Fx(x1)) * t + (FC(x2) - FC(x1)) * dC;
-      Eigen::Matrix3d dc;
-      for (int j = 0; j < 3; ++j) dc.col(j) = t.cross(V::Unit(j));
-      *G += k * (c * dW.transpose() + W * dc);
+      const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d J1 = (I - r1 * r1.transpose() / (l1 * l1)) / l1;  // d(r1/|r1|)/dP
+      const Eigen::Matrix3d J2 = (I - r2 * r2.transpose() / (l2 * l2)) / l2;
+      const V dnum = (J1 - J2).transpose() * r0;
+      Eigen::Matrix3d dc;  // dc/dP_j = r0 x e_j
+      for (int j = 0; j < 3; ++j) dc.col(j) = r0.cross(V::Unit(j));
+      const V dden = 2.0 * dc.transpose() * c;
+      const V dk = gam / (4.0 * std::numbers::pi) * (dnum / den - num * dden / (den * den));
+      *G += c * dk.transpose() + k * dc;
     }
-    return k * W * c;
+    return k * c;
   };
   auto part = [](const V& p, const V& x, const V& al, double sig, Eigen::Matrix3d* G) -> V {
     const V r = p - x;

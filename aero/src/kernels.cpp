@@ -96,48 +96,32 @@ inline void point_source_sum(const double* x, const double* y, const double* z, 
   }
 }
 
-// One segment A -> B seen from P with the particles' kernel integrated along it (induced.hpp):
-// c = t x r1, W = F(xi2) - F(xi1) (u = Gamma/(4 pi) W c), and for the gradient t, the end
-// differences of K = dF/dxi and F_C = dF/dC, and r1_perp; everything 0 on the line.
-struct HoaSeg {
-  double cx, cy, cz, tx, ty, tz, W, dK, dFC, rpx, rpy, rpz;
+// The geometry of one segment A -> B seen from P (induced.hpp): c = r1 x r2, r0, the unit vectors
+// h1, h2 along r1, r2, their inverse lengths, 1/den and r0 . (h1 - h2); everything 0 on the line.
+struct SegGeom {
+  double cx, cy, cz, r0x, r0y, r0z, h1x, h1y, h1z, h2x, h2y, h2z, i1, i2, iden, dot;
 };
-template <bool Grad>
-inline HoaSeg hoa_seg(double px, double py, double pz, double ax, double ay, double az, double bx,
-                      double by, double bz, double e2) {
-  HoaSeg g;
+inline SegGeom seg_geom(double px, double py, double pz, double ax, double ay, double az,
+                        double bx, double by, double bz, double e2) {
+  SegGeom g;
   const double r1x = px - ax, r1y = py - ay, r1z = pz - az;
   const double r2x = px - bx, r2y = py - by, r2z = pz - bz;
-  const double r0x = bx - ax, r0y = by - ay, r0z = bz - az;
-  const double qx = r1y * r2z - r1z * r2y, qy = r1z * r2x - r1x * r2z, qz = r1x * r2y - r1y * r2x;
-  const double l1s = r1x * r1x + r1y * r1y + r1z * r1z, l2s = r2x * r2x + r2y * r2y + r2z * r2z;
-  const double L2 = r0x * r0x + r0y * r0y + r0z * r0z;
-  const double qq = qx * qx + qy * qy + qz * qz;
-  const bool ok = l1s >= tiny && l2s >= tiny && L2 >= tiny && qq > on_line2 * l1s * l2s;
-  const double iL = ok ? 1.0 / std::sqrt(L2) : 0.0;
-  g.tx = r0x * iL; g.ty = r0y * iL; g.tz = r0z * iL;
-  g.cx = qx * iL; g.cy = qy * iL; g.cz = qz * iL;  // t x r1 = (r1 x r2) / |r0|
-  const double C = g.cx * g.cx + g.cy * g.cy + g.cz * g.cz + e2;
-  const double iC = ok ? 1.0 / C : 0.0;
-  const double x1 = -(r1x * g.tx + r1y * g.ty + r1z * g.tz), x2 = -(r2x * g.tx + r2y * g.ty + r2z * g.tz);
-  const double R1s = l1s + e2, R2s = l2s + e2;  // xi_k^2 + C
-  const double iR1 = ok ? 1.0 / std::sqrt(R1s) : 0.0, iR2 = ok ? 1.0 / std::sqrt(R2s) : 0.0;
-  const double iR13 = iR1 * iR1 * iR1, iR23 = iR2 * iR2 * iR2;
-  const double w1 = 2.0 * x1 * x1 + 3.0 * C, w2 = 2.0 * x2 * x2 + 3.0 * C;
-  const double F1 = x1 * iC * iR1 + 0.5 * e2 * x1 * w1 * iC * iC * iR13;
-  const double F2 = x2 * iC * iR2 + 0.5 * e2 * x2 * w2 * iC * iC * iR23;
-  g.W = F2 - F1;
-  g.dK = g.dFC = g.rpx = g.rpy = g.rpz = 0.0;
-  if constexpr (Grad) {
-    const double iR15 = iR13 * iR1 * iR1, iR25 = iR23 * iR2 * iR2;
-    g.dK = (R2s + 1.5 * e2) * iR25 - (R1s + 1.5 * e2) * iR15;
-    const double FC1 = -x1 * iC * iC * iR1 - 0.5 * x1 * iC * iR13 +
-                       0.5 * e2 * x1 * (3.0 * iC * iC * iR13 - 2.0 * w1 * iC * iC * iC * iR13 - 1.5 * w1 * iC * iC * iR15);
-    const double FC2 = -x2 * iC * iC * iR2 - 0.5 * x2 * iC * iR23 +
-                       0.5 * e2 * x2 * (3.0 * iC * iC * iR23 - 2.0 * w2 * iC * iC * iC * iR23 - 1.5 * w2 * iC * iC * iR25);
-    g.dFC = FC2 - FC1;
-    g.rpx = r1x + x1 * g.tx; g.rpy = r1y + x1 * g.ty; g.rpz = r1z + x1 * g.tz;  // r1 - (r1.t) t
-  }
+  g.r0x = bx - ax; g.r0y = by - ay; g.r0z = bz - az;
+  g.cx = r1y * r2z - r1z * r2y;
+  g.cy = r1z * r2x - r1x * r2z;
+  g.cz = r1x * r2y - r1y * r2x;
+  const double l1 = std::sqrt(r1x * r1x + r1y * r1y + r1z * r1z);
+  const double l2 = std::sqrt(r2x * r2x + r2y * r2y + r2z * r2z);
+  const double cc = g.cx * g.cx + g.cy * g.cy + g.cz * g.cz;
+  const double den = cc + e2 * (g.r0x * g.r0x + g.r0y * g.r0y + g.r0z * g.r0z);
+  const double l12 = l1 * l2;
+  const bool ok = l1 >= tiny && l2 >= tiny && den >= tiny && cc > on_line2 * l12 * l12;
+  g.i1 = ok ? 1.0 / l1 : 0.0;
+  g.i2 = ok ? 1.0 / l2 : 0.0;
+  g.iden = ok ? 1.0 / den : 0.0;
+  g.h1x = r1x * g.i1; g.h1y = r1y * g.i1; g.h1z = r1z * g.i1;
+  g.h2x = r2x * g.i2; g.h2y = r2y * g.i2; g.h2z = r2z * g.i2;
+  g.dot = g.r0x * (g.h1x - g.h2x) + g.r0y * (g.h1y - g.h2y) + g.r0z * (g.h1z - g.h2z);
   return g;
 }
 
@@ -156,22 +140,32 @@ inline void segment_sum(const double* Ax, const double* Ay, const double* Az, co
   for (std::size_t k = 0; k < n; ++k) {
     const double ax = mirror ? Bx[k] : Ax[k], ay = sy * (mirror ? By[k] : Ay[k]), az = mirror ? Bz[k] : Az[k];
     const double bx = mirror ? Ax[k] : Bx[k], by = sy * (mirror ? Ay[k] : By[k]), bz = mirror ? Az[k] : Bz[k];
-    const HoaSeg sg = hoa_seg<Grad>(px, py, pz, ax, ay, az, bx, by, bz, e2);
-    const double cx = sg.cx, cy = sg.cy, cz = sg.cz;
-    const double K = gam[k] * inv4pi;
-    const double kd = K * sg.W;
+    const SegGeom sg = seg_geom(px, py, pz, ax, ay, az, bx, by, bz, e2);
+    const double cx = sg.cx, cy = sg.cy, cz = sg.cz, r0x = sg.r0x, r0y = sg.r0y, r0z = sg.r0z;
+    const double h1x = sg.h1x, h1y = sg.h1y, h1z = sg.h1z, h2x = sg.h2x, h2y = sg.h2y, h2z = sg.h2z;
+    const double i1 = sg.i1, i2 = sg.i2, iden = sg.iden, dot = sg.dot;
+    const double K = gam[k] * inv4pi * iden;  // Gamma / (4 pi den)
+    const double kd = K * dot;
     u0 += kd * cx;
     u1 += kd * cy;
     u2 += kd * cz;
     if constexpr (Grad) {
-      // dW/dP_j = -t_j dK + 2 r1_perp_j dFC
-      const double Ax_ = K * (2.0 * sg.rpx * sg.dFC - sg.tx * sg.dK);
-      const double Ay_ = K * (2.0 * sg.rpy * sg.dFC - sg.ty * sg.dK);
-      const double Az_ = K * (2.0 * sg.rpz * sg.dFC - sg.tz * sg.dK);
+      // d dot/dP_j = (r0_j - (r0.h1) h1_j)/|r1| - (r0_j - (r0.h2) h2_j)/|r2|
+      const double p1 = r0x * h1x + r0y * h1y + r0z * h1z;
+      const double p2 = r0x * h2x + r0y * h2y + r0z * h2z;
+      const double dx = (r0x - p1 * h1x) * i1 - (r0x - p2 * h2x) * i2;
+      const double dy = (r0y - p1 * h1y) * i1 - (r0y - p2 * h2y) * i2;
+      const double dz = (r0z - p1 * h1z) * i1 - (r0z - p2 * h2z) * i2;
+      // d den/dP_j = 2 (c x r0)_j
+      const double ex = 2.0 * (cy * r0z - cz * r0y);
+      const double ey = 2.0 * (cz * r0x - cx * r0z);
+      const double ez = 2.0 * (cx * r0y - cy * r0x);
+      const double q = dot * iden;
+      const double Ax_ = K * (dx - q * ex), Ay_ = K * (dy - q * ey), Az_ = K * (dz - q * ez);
       g00 += Ax_ * cx; g01 += Ay_ * cx; g02 += Az_ * cx;
       g10 += Ax_ * cy; g11 += Ay_ * cy; g12 += Az_ * cy;
       g20 += Ax_ * cz; g21 += Ay_ * cz; g22 += Az_ * cz;
-      k0 += kd * sg.tx; k1 += kd * sg.ty; k2 += kd * sg.tz;
+      k0 += kd * r0x; k1 += kd * r0y; k2 += kd * r0z;
     }
   }
   u[0] += u0;
@@ -179,7 +173,7 @@ inline void segment_sum(const double* Ax, const double* Ay, const double* Az, co
   u[2] += u2;
   if constexpr (Grad) {
     const double S[9] = {g00, g01, g02, g10, g11, g12, g20, g21, g22};
-    add_gradient(g, S, k0, k1, k2);  // k W dc/dP_j = k W (t x e_j)
+    add_gradient(g, S, k0, k1, k2);  // k dc/dP_j = k (r0 x e_j)
   }
 }
 
@@ -231,12 +225,12 @@ void segments_each(const double* ax, const double* ay, const double* az, const d
   const double px = P[0], py = P[1], pz = P[2], e2 = eps * eps;
 #pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
-    const HoaSeg a = hoa_seg<false>(px, py, pz, ax[k], ay[k], az[k], bx[k], by[k], bz[k], e2);
-    double f = inv4pi * a.W;
+    const SegGeom a = seg_geom(px, py, pz, ax[k], ay[k], az[k], bx[k], by[k], bz[k], e2);
+    double f = inv4pi * a.dot * a.iden;
     double ux = f * a.cx, uy = f * a.cy, uz = f * a.cz;
     if (mirror) {  // the image runs from B' to A'
-      const HoaSeg b = hoa_seg<false>(px, py, pz, bx[k], -by[k], bz[k], ax[k], -ay[k], az[k], e2);
-      f = inv4pi * b.W;
+      const SegGeom b = seg_geom(px, py, pz, bx[k], -by[k], bz[k], ax[k], -ay[k], az[k], e2);
+      f = inv4pi * b.dot * b.iden;
       ux += f * b.cx;
       uy += f * b.cy;
       uz += f * b.cz;

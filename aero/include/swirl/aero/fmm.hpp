@@ -30,9 +30,8 @@
 // targets (L2P): u = curl psi, grad u from the Hessian of psi. Images in y = 0 (mirror_y): the
 // images' velocity at P is M u(M P) and their gradient M grad(M P) M, M = diag(1, -1, 1), so the
 // reflected targets are evaluated against the one tree. Segments (lattice and lifting lines, a few
-// thousand, fixed by the surface) are summed directly with the vectorised kernel. Their kernel is
-// the line integral of the particles' (induced.hpp), so their far field is the particles' and
-// could be carried by the expansions (as Gauss points along each segment); that is not done yet.
+// thousand, fixed by the surface) are summed directly with the vectorised kernel: their Rosenhead
+// smoothing has no compact far field.
 //
 // Cost: before any expansion is formed, the plan (P2P interactions, M2L count, L2P and P2M terms)
 // is costed in units of one direct interaction (weights calibrated by profiling, in fmm.cpp)

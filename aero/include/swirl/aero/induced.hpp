@@ -4,28 +4,19 @@
 // scalar reference twin. No hidden factors: every 1/(4 pi) is inside the kernels below.
 //
 // Sources (all in the global frame G, SI units):
-//  * straight vortex segments A -> B of circulation Gamma (m^2/s), regularised by a core eps (m)
-//    with the particles' own kernel (below): the velocity is the line integral of the particle
-//    kernel along the segment, in closed form,
-//      u(P) = Gamma/(4 pi) (t x r1) [F(xi2) - F(xi1)],
-//      F(xi) = xi/(C R) + eps^2 xi (2 xi^2 + 3 C)/(2 C^2 R^3),  R = sqrt(xi^2 + C),
-//    with t = r0/|r0|, r0 = B - A, r1 = P - A, r2 = P - B, xi_k = -r_k . t, C = h^2 + eps^2 and
-//    h = |t x r1| the distance from the segment's line (so R(xi_k) = sqrt(|r_k|^2 + eps^2)). With
-//    eps = 0 this is Biot-Savart's law for a straight segment (Katz & Plotkin eq. 10.115). At
-//    distance h from a long segment u = Gamma/(2 pi) h (h^2 + 2 eps^2)/(h^2 + eps^2)^2: the
-//    singular law to a relative 1 - eps^4/h^4 far away (0.15 % at 5 eps), and solid-body rotation
-//    at Gamma/(pi eps^2) on the line. (A Rosenhead-type smoothing eps^2 |r0|^2 in the
-//    denominator, used before 2026-12-13, is 3.8 % below the singular law at 5 eps.)
-//    u = 0 (and its gradient) when |r1|, |r2| or |r0| is below sqrt(1e-300), or when
-//    |r1 x r2| <= 1e-10 |r1| |r2|: P on the segment's line, where the exact velocity
+//  * straight vortex segments A -> B of circulation Gamma (m^2/s), regularised by a core eps (m):
+//      u(P) = Gamma/(4 pi) (r1 x r2) / (|r1 x r2|^2 + eps^2 |r0|^2) * r0 . (r1/|r1| - r2/|r2|)
+//    with r0 = B - A, r1 = P - A, r2 = P - B (Katz & Plotkin eq. 10.115, with the Rosenhead-type
+//    smoothing eps^2 |r0|^2: at distance h from a long segment u = Gamma/(2 pi) h/(h^2 + eps^2)).
+//    u = 0 when |r1|, |r2| or |r1 x r2|^2 + eps^2 |r0|^2 is below 1e-300, and u = 0 (and its
+//    gradient) when |r1 x r2| <= 1e-10 |r1| |r2|: P on the segment's line, where the exact velocity
 //    is zero but the computed cross product is roundoff, which a small eps would turn into
 //    roundoff / eps^2 (a lifting line's own and collinear neighbouring segments at its control
 //    points; a straight lattice row's midpoints). A point off the line by h has
 //    |r1 x r2| = h |r0|, so only h below 1e-10 |r1| |r2| / |r0| is affected.
-//    Gradient: u = k W c with k = Gamma/(4 pi), c = t x r1, W = F(xi2) - F(xi1);
-//      dc/dP_j = t x e_j,  dW/dP = -t [K(xi2) - K(xi1)] + 2 r1_perp [F_C(xi2) - F_C(xi1)],
-//      K = dF/dxi = (R^2 + 3/2 eps^2)/R^5,  F_C = dF/dC at fixed xi,  r1_perp = r1 - (r1.t) t,
-//      du_i/dP_j = k [W (t x e_j)_i + c_i dW/dP_j].
+//    Gradient: u = k c with c = r1 x r2, k = Gamma/(4 pi) r0.(r1/|r1| - r2/|r2|) / den;
+//      dc/dP_j = r0 x e_j,  d den/dP_j = 2 (c x r0)_j,
+//      d(r/|r|)/dP_j = (e_j - r r_j/|r|^2)/|r|,  du_i/dP_j = c_i dk/dP_j + k (r0 x e_j)_i.
 //  * vortex particles (particles.hpp) with the high-order algebraic kernel of Winckelmans &
 //    Leonard (1993):
 //      zeta(rho) = 15/(8 pi) (rho^2 + 1)^(-7/2),   rho = |r| / sigma,
