@@ -183,18 +183,12 @@ TriangleInfluence triangle_influence(const Vec3& p, const Vec3& a, const Vec3& b
   out.source_potential = -inv4pi * (edge_sum - h * omega);
   out.source_velocity = inv4pi * (edge_vec + n * omega);
   if (source_gradient) {
-    // grad Omega = -sum over the edges a -> b of (r1 x r2)(|r1| + |r2|) / (|r1||r2|(|r1||r2| + r1.r2)),
-    // r1 = p - a, r2 = p - b (the unsmoothed Biot-Savart segment times 4 pi)
-    Vec3 gO = Vec3::Zero();
-    for (int e = 0; e < 3; ++e) {
-      const Vec3 s1 = p - *q[e], s2 = p - *q[e + 1];
-      const double m1 = s1.norm(), m2 = s2.norm(), d = m1 * m2 * (m1 * m2 + s1.dot(s2));
-      const Vec3 c = s1.cross(s2);
-      // p on the edge's line (the segment kernel's rule, induced.hpp): zero off the edge, and no
-      // finite gradient on it
-      if (!(d > 1e-300) || c.norm() <= 1e-10 * m1 * m2) continue;
-      gO -= c * ((m1 + m2) / d);
-    }
+    // grad Omega = minus the velocity of the triangle's edges as a closed vortex line of
+    // circulation 4 pi: the unsmoothed segment kernel, with its on-the-line rule (induced.hpp)
+    double w[3] = {0.0, 0.0, 0.0};
+    for (int e = 0; e < 3; ++e)
+      segment_velocity(p.data(), q[e]->data(), q[e + 1]->data(), -4.0 * std::numbers::pi, 0.0, w);
+    const Vec3 gO(w[0], w[1], w[2]);
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j) source_gradient[3 * i + j] += inv4pi * n[i] * gO[j];
   }
