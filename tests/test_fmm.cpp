@@ -266,6 +266,42 @@ TEST_CASE("fmm: few particles are summed directly (the cost model) and equal dir
   CHECK(worst <= 1e-12 * scale);
 }
 
+TEST_CASE("P2P kernel with eight targets in the SIMD lanes equals the one-target kernel (its twin) "
+          "to 1e-12", "[unit]") {
+  // 1000 particles with cores varied by 30 %; eight targets: inside the cloud, one on a particle,
+  // one far away, and padding lanes that repeat a target
+  const Cloud c(1000, false, 0.3, 11u);
+  constexpr int B = kernels::kTargetLanes;
+  const double tx[B] = {0.5, c.x[17], 0.1, 3.0, 0.9, 0.5, 0.5, 0.5};
+  const double ty[B] = {0.5, c.y[17], 0.9, -2.0, 0.2, 0.5, 0.5, 0.5};
+  const double tz[B] = {0.5, c.z[17], 0.3, 4.0, 0.7, 0.5, 0.5, 0.5};
+  for (bool grad : {false, true}) {
+    double u[3 * B] = {}, g[9 * B] = {};
+    kernels::particles_lanes(tx, ty, tz, c.x.data(), c.y.data(), c.z.data(), c.ax.data(), c.ay.data(),
+                             c.az.data(), c.s.data(), c.x.size(), u, grad ? g : nullptr);
+    double worst = 0.0, scale = 0.0, gworst = 0.0, gscale = 0.0;
+    for (int l = 0; l < B; ++l) {
+      const double P[3] = {tx[l], ty[l], tz[l]};
+      double ur[3] = {0, 0, 0}, gr[9] = {};
+      kernels::particles(c.x.data(), c.y.data(), c.z.data(), c.ax.data(), c.ay.data(), c.az.data(),
+                         c.s.data(), c.x.size(), false, P, ur, grad ? gr : nullptr);
+      for (int r = 0; r < 3; ++r) {
+        worst = std::max(worst, std::fabs(u[r * B + l] - ur[r]));
+        scale = std::max(scale, std::fabs(ur[r]));
+      }
+      for (int r = 0; r < 9; ++r) {
+        gworst = std::max(gworst, std::fabs(g[r * B + l] - gr[r]));
+        gscale = std::max(gscale, std::fabs(gr[r]));
+      }
+    }
+    std::printf("lanes kernel (gradient %d): velocity %.2e of %.2e, gradient %.2e of %.2e (limit 1e-12)\n",
+                grad, worst, scale, gworst, gscale);
+    CHECK(worst <= 1e-12 * scale);
+    if (grad) CHECK(gworst <= 1e-12 * gscale);
+    if (!grad) CHECK(gworst == 0.0);
+  }
+}
+
 TEST_CASE("fmm: bad settings are refused", "[unit]") {
   FmmOptions o;
   o.order = 1;

@@ -178,6 +178,10 @@ struct Indices {
   // of k + n, row-major from row_start[n] (symmetric in k and n)
   std::vector<int> row_start, row_len, row_kn;
   std::vector<double> row_coef;
+  // L2P: the terms of degree <= p - 1 (nd, the first derivatives' polynomials) and <= p - 2 (nh,
+  // the second derivatives'), the first ones in graded order; up[l][q]: the index of k_q + e_l
+  int nd = 0, nh = 0;
+  std::array<std::vector<int>, 3> up;
 
   int at(int a, int b, int c) const {
     if (a < 0 || b < 0 || c < 0 || a + b + c > p) return -1;
@@ -253,6 +257,18 @@ struct Indices {
         ++len;
       }
       row_len[static_cast<std::size_t>(n)] = len;
+    }
+    for (const auto& v : k) {
+      if (v[0] + v[1] + v[2] <= p - 1) ++nd;
+      if (v[0] + v[1] + v[2] <= p - 2) ++nh;
+    }
+    for (int l = 0; l < 3; ++l) {
+      up[static_cast<std::size_t>(l)].resize(static_cast<std::size_t>(nd));
+      for (int q = 0; q < nd; ++q) {
+        std::array<int, 3> a = k[static_cast<std::size_t>(q)];
+        a[static_cast<std::size_t>(l)] += 1;
+        up[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)] = at(a[0], a[1], a[2]);
+      }
     }
   }
 
@@ -517,41 +533,85 @@ void downward(const Indices& I, const Sources& S, Targets& T) {
   }
 }
 
-// velocity and gradient at x of the local expansion L about c: u = curl psi, grad u from the
-// Hessian of psi
-void l2p(const Indices& I, const double* L, const double c[3], const double x[3], double u[3], double* g) {
+// L2P. The velocity is the curl of psi = sum_k L_k d^k (d = x - c) and its gradient follows from
+// the Hessian of psi, so each leaf's local expansion is first turned into the polynomials of its
+// derivatives: dpsi_r/dd_l = sum_q (q_l + 1) L_{q + e_l} d^q (degree p - 1; nine: component r,
+// direction l) and d2psi_r/dd_l dd_m (degree p - 2; eighteen: r and the six pairs l <= m). Then the
+// targets go kBatch at a time, one per SIMD lane: their powers d^q, and the 9 (27) dot products
+// with the polynomials' coefficients. cd: nd x 9, ch: nh x 18, coefficient-major.
+constexpr int kPair[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+
+void derivative_polys(const Indices& I, const double* L, bool grad, double* cd, double* ch) {
   const std::size_t nt = static_cast<std::size_t>(I.nt);
-  double pw[1024];
-  const double d[3] = {x[0] - c[0], x[1] - c[1], x[2] - c[2]};
-  I.powers(d, pw);
-  double D[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}};      // D[comp][l] = d psi_comp / dx_l
-  double H[3][3][3] = {};                                  // H[comp][l][m]
-  for (std::size_t q = 1; q < nt; ++q) {
-    const auto& k = I.k[q];
-    for (int l = 0; l < 3; ++l) {
-      if (k[static_cast<std::size_t>(l)] == 0) continue;
-      const int a = I.m1[q][static_cast<std::size_t>(l)];
-      const double f = k[static_cast<std::size_t>(l)] * pw[a];
-      for (std::size_t r = 0; r < 3; ++r) D[r][l] += f * L[r * nt + q];
-      if (!g) continue;
-      for (int m = 0; m < 3; ++m) {
-        const int km = k[static_cast<std::size_t>(m)] - (m == l ? 1 : 0);
-        if (km <= 0) continue;
-        const int b = I.m1[static_cast<std::size_t>(a)][static_cast<std::size_t>(m)];
-        const double f2 = k[static_cast<std::size_t>(l)] * km * pw[b];
-        for (std::size_t r = 0; r < 3; ++r) H[r][l][m] += f2 * L[r * nt + q];
+  for (int q = 0; q < I.nd; ++q) {
+    const auto& kq = I.k[static_cast<std::size_t>(q)];
+    for (int r = 0; r < 3; ++r)
+      for (int l = 0; l < 3; ++l)
+        cd[9 * q + 3 * r + l] = (kq[static_cast<std::size_t>(l)] + 1) *
+                                L[static_cast<std::size_t>(r) * nt + static_cast<std::size_t>(I.up[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)])];
+  }
+  if (!grad) return;
+  for (int q = 0; q < I.nh; ++q) {
+    const auto& kq = I.k[static_cast<std::size_t>(q)];
+    for (int l = 0; l < 3; ++l)
+      for (int m = l; m < 3; ++m) {
+        const int idx = I.up[static_cast<std::size_t>(m)][static_cast<std::size_t>(I.up[static_cast<std::size_t>(l)][static_cast<std::size_t>(q)])];
+        const double f = l == m ? (kq[static_cast<std::size_t>(l)] + 1.0) * (kq[static_cast<std::size_t>(l)] + 2.0)
+                                : (kq[static_cast<std::size_t>(l)] + 1.0) * (kq[static_cast<std::size_t>(m)] + 1.0);
+        for (int r = 0; r < 3; ++r)
+          ch[18 * q + 6 * r + kPair[l][m]] = f * L[static_cast<std::size_t>(r) * nt + static_cast<std::size_t>(idx)];
       }
+  }
+}
+
+// The local expansion at nb <= kBatch targets (x, y, z) about c: u[3 kBatch] and, with grad,
+// g[9 kBatch] (lane-minor) are overwritten. pw: nd kBatch work entries, 64-byte aligned.
+void l2p_batch(const Indices& I, const double* cd, const double* ch, bool grad, const double c[3],
+               const double* x, const double* y, const double* z, std::size_t nb, double* pw,
+               double* u, double* g) {
+  constexpr int B = kBatch;
+  Lanes dx = {}, dy = {}, dz = {};
+  for (std::size_t l = 0; l < static_cast<std::size_t>(B); ++l) {
+    const std::size_t j = l < nb ? l : 0;  // padding lanes repeat the first target
+    dx[l] = x[j] - c[0];
+    dy[l] = y[j] - c[1];
+    dz[l] = z[j] - c[2];
+  }
+  const Lanes d[3] = {dx, dy, dz};
+  Lanes* P = reinterpret_cast<Lanes*>(pw);
+  P[0] = Lanes{} + 1.0;
+  for (int q = 1; q < I.nd; ++q) {
+    const int i = I.dir[static_cast<std::size_t>(q)];
+    P[q] = P[I.m1[static_cast<std::size_t>(q)][static_cast<std::size_t>(i)]] * d[i];
+  }
+  Lanes D[9] = {};
+  for (int q = 0; q < I.nd; ++q) {
+    const Lanes pq = P[q];
+    const double* cf = cd + 9 * q;
+    for (int o = 0; o < 9; ++o) D[o] += cf[o] * pq;
+  }
+  // D[3 r + l] = dpsi_r / dd_l
+  const Lanes U[3] = {D[7] - D[5], D[2] - D[6], D[3] - D[1]};
+  for (int r = 0; r < 3; ++r)
+    for (int l = 0; l < B; ++l) u[r * B + l] = U[r][l];
+  if (!grad) return;
+  Lanes H[18] = {};
+  for (int q = 0; q < I.nh; ++q) {
+    const Lanes pq = P[q];
+    const double* cf = ch + 18 * q;
+    for (int o = 0; o < 18; ++o) H[o] += cf[o] * pq;
+  }
+  // H[6 r + pair(l, m)] = d2psi_r / dd_l dd_m; g_im = d u_i / dx_m
+  for (int m = 0; m < 3; ++m) {
+    const Lanes g0 = H[12 + kPair[1][m]] - H[6 + kPair[2][m]];
+    const Lanes g1 = H[kPair[2][m]] - H[12 + kPair[0][m]];
+    const Lanes g2 = H[6 + kPair[0][m]] - H[kPair[1][m]];
+    for (int l = 0; l < B; ++l) {
+      g[(0 * 3 + m) * B + l] = g0[l];
+      g[(1 * 3 + m) * B + l] = g1[l];
+      g[(2 * 3 + m) * B + l] = g2[l];
     }
   }
-  u[0] += D[2][1] - D[1][2];
-  u[1] += D[0][2] - D[2][0];
-  u[2] += D[1][0] - D[0][1];
-  if (g)
-    for (int m = 0; m < 3; ++m) {
-      g[0 * 3 + m] += H[2][1][m] - H[1][2][m];
-      g[1 * 3 + m] += H[0][2][m] - H[2][0][m];
-      g[2 * 3 + m] += H[1][0][m] - H[0][1][m];
-    }
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -613,6 +673,10 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   // here), measured by profiling swirl bench's fast-summation case: an M2L costs 0.3 per entry of
   // its table (900 at p = 8; 0.8 before the translations went eight at a time, one per SIMD
   // lane), an L2P 5 per expansion term at each target, a P2M 1 per term at each particle. A pair of leaves cheaper than one M2L is summed directly.
+  // (Since L2P went eight targets at a time its own cost is nearer 0.3 per term; the weight is kept
+  // because it also stands for the tree build and the work per leaf that the model does not count:
+  // with it the choice flips between 2000 particles (a sheet) and 5000 (a cube), where the two
+  // sums measured within 15 % of each other.)
   const double m2l_cost = 0.3 * static_cast<double>(I.row_kn.size());
   Traversal{T, S, o.theta * o.theta, m2l_cost}.pair(0, 0);
   // which expansions are needed: multipoles of M2L sources and everything below them (M2M),
@@ -663,7 +727,17 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   tp = std::chrono::steady_clock::now();
 
   const long nc = static_cast<long>(T.C.cl.size());
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel
+  {
+  // per thread: the derivative polynomials of one leaf, the powers and the lanes' results
+  std::vector<double> work(static_cast<std::size_t>(9 * I.nd + 18 * I.nh + (I.nd + 12) * kBatch) + 8);
+  double* cd = work.data();
+  double* ch = cd + 9 * I.nd;
+  double* pw = ch + 18 * I.nh;
+  while (reinterpret_cast<std::uintptr_t>(pw) % 64 != 0) ++pw;
+  double* ub = pw + I.nd * kBatch;
+  double* gb = ub + 3 * kBatch;
+#pragma omp for schedule(dynamic, 4)
   for (long k = 0; k < nc; ++k) {  // L2P and P2P at the target leaves
     const std::size_t kt = static_cast<std::size_t>(k);
     const Cluster& c = T.C.cl[kt];
@@ -684,21 +758,37 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
         ranges[nr++] = ranges[r];
     }
     ranges.resize(nr);
-    for (std::uint32_t j = c.begin; j < c.end; ++j) {
-      const double X[3] = {T.x[j], T.y[j], T.z[j]};
-      double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-      double* gp = want_grad ? g : nullptr;
-      if (T.has_local[kt]) l2p(I, L, c.c, X, u, gp);
+    const bool local = T.has_local[kt] != 0;
+    if (local) derivative_polys(I, L, want_grad, cd, ch);
+    static_assert(kernels::kTargetLanes == kBatch, "the L2P lanes are the P2P lanes");
+    for (std::uint32_t j0 = c.begin; j0 < c.end; j0 += kBatch) {
+      const std::size_t nb = std::min<std::size_t>(kBatch, c.end - j0);
+      if (local) {
+        l2p_batch(I, cd, ch, want_grad, c.c, &T.x[j0], &T.y[j0], &T.z[j0], nb, pw, ub, gb);
+      } else {
+        std::fill(ub, ub + 3 * kBatch, 0.0);
+        std::fill(gb, gb + 9 * kBatch, 0.0);
+      }
+      double tx[kBatch], ty[kBatch], tz[kBatch];  // padding lanes repeat the first target
+      for (std::size_t l = 0; l < static_cast<std::size_t>(kBatch); ++l) {
+        const std::size_t j = j0 + (l < nb ? l : 0);
+        tx[l] = T.x[j];
+        ty[l] = T.y[j];
+        tz[l] = T.z[j];
+      }
       for (const auto& [b, e] : ranges)
-        kernels::particles(&S.x[b], &S.y[b], &S.z[b], &S.ax[b], &S.ay[b], &S.az[b], &S.s[b],
-                           e - b, false, X, u, gp);
-      const std::size_t i = T.C.perm[j];
-      qu[i] = u[0];
-      qv[i] = u[1];
-      qw[i] = u[2];
-      if (want_grad)
-        for (int r = 0; r < 9; ++r) qg[9 * i + static_cast<std::size_t>(r)] = g[r];
+        kernels::particles_lanes(tx, ty, tz, &S.x[b], &S.y[b], &S.z[b], &S.ax[b], &S.ay[b], &S.az[b],
+                                 &S.s[b], e - b, ub, want_grad ? gb : nullptr);
+      for (std::size_t l = 0; l < nb; ++l) {
+        const std::size_t i = T.C.perm[j0 + l];
+        qu[i] = ub[l];
+        qv[i] = ub[kBatch + l];
+        qw[i] = ub[2 * kBatch + l];
+        if (want_grad)
+          for (std::size_t r = 0; r < 9; ++r) qg[9 * i + r] = gb[r * kBatch + l];
+      }
     }
+  }
   }
   st.leaves_s = seconds_since(tp);
   st.source_clusters = S.C.cl.size();

@@ -64,6 +64,63 @@ inline void particle_sum(const double* x, const double* y, const double* z, cons
   }
 }
 
+// kTargetLanes targets against n particles: the lanes hold the targets, each source is broadcast.
+typedef double TargetLanes __attribute__((vector_size(kTargetLanes * sizeof(double))));
+
+template <bool Grad>
+inline void particle_lanes_sum(const double* tx, const double* ty, const double* tz, const double* x,
+                               const double* y, const double* z, const double* ax, const double* ay,
+                               const double* az, const double* sigma, std::size_t n, double* u,
+                               double* g) {
+  constexpr int B = kTargetLanes;
+  TargetLanes px, py, pz;
+  for (int l = 0; l < B; ++l) {
+    px[l] = tx[l];
+    py[l] = ty[l];
+    pz[l] = tz[l];
+  }
+  TargetLanes u0 = {}, u1 = {}, u2 = {};
+  TargetLanes g00 = {}, g01 = {}, g02 = {}, g10 = {}, g11 = {}, g12 = {}, g20 = {}, g21 = {}, g22 = {};
+  TargetLanes fa0 = {}, fa1 = {}, fa2 = {};
+  for (std::size_t k = 0; k < n; ++k) {
+    const TargetLanes rx = px - x[k], ry = py - y[k], rz = pz - z[k];
+    const double a0 = ax[k], a1 = ay[k], a2 = az[k];
+    const double s2 = sigma[k] * sigma[k];
+    const TargetLanes r2 = rx * rx + ry * ry + rz * rz;
+    const TargetLanes q = r2 + s2;
+    TargetLanes t;
+    for (int l = 0; l < B; ++l) t[l] = 1.0 / std::sqrt(q[l]);  // one vector square root and division
+    const TargetLanes t2 = t * t;
+    const TargetLanes t5 = t2 * t2 * t;
+    const TargetLanes F = inv4pi * (r2 + 2.5 * s2) * t5;
+    const TargetLanes c0 = a1 * rz - a2 * ry;
+    const TargetLanes c1 = a2 * rx - a0 * rz;
+    const TargetLanes c2 = a0 * ry - a1 * rx;
+    u0 += F * c0;
+    u1 += F * c1;
+    u2 += F * c2;
+    if constexpr (Grad) {
+      const TargetLanes G = -inv4pi * (3.0 * r2 + 10.5 * s2) * t5 * t2;
+      const TargetLanes gx = G * rx, gy = G * ry, gz = G * rz;
+      g00 += gx * c0; g01 += gy * c0; g02 += gz * c0;
+      g10 += gx * c1; g11 += gy * c1; g12 += gz * c1;
+      g20 += gx * c2; g21 += gy * c2; g22 += gz * c2;
+      fa0 += F * a0; fa1 += F * a1; fa2 += F * a2;
+    }
+  }
+  for (int l = 0; l < B; ++l) {
+    u[l] += u0[l];
+    u[B + l] += u1[l];
+    u[2 * B + l] += u2[l];
+  }
+  if constexpr (Grad) {
+    // g_ij += S_ij + (F alpha x e_j)_i, as add_gradient()
+    const TargetLanes G9[9] = {g00, g01 - fa2, g02 + fa1, g10 + fa2, g11, g12 - fa0, g20 - fa1, g21 + fa0, g22};
+    for (int r = 0; r < 9; ++r)
+      for (int l = 0; l < B; ++l) g[r * B + l] += G9[r][l];
+  }
+}
+
 template <bool Grad>
 inline void point_source_sum(const double* x, const double* y, const double* z, const double* q, std::size_t n,
                              double sy, const double P[3], double u[3], double* g) {
@@ -227,6 +284,15 @@ void particles(const double* x, const double* y, const double* z, const double* 
     particle_sum<true, false>(x, y, z, ax, ay, az, sigma, 0.0, n, sy, P, u, g);
   else
     particle_sum<false, false>(x, y, z, ax, ay, az, sigma, 0.0, n, sy, P, u, g);
+}
+
+void particles_lanes(const double* tx, const double* ty, const double* tz, const double* x,
+                     const double* y, const double* z, const double* ax, const double* ay,
+                     const double* az, const double* sigma, std::size_t n, double* u, double* g) {
+  if (g)
+    particle_lanes_sum<true>(tx, ty, tz, x, y, z, ax, ay, az, sigma, n, u, g);
+  else
+    particle_lanes_sum<false>(tx, ty, tz, x, y, z, ax, ay, az, sigma, n, u, nullptr);
 }
 
 void point_sources(const double* x, const double* y, const double* z, const double* q, std::size_t n,

@@ -25,9 +25,11 @@
 // particles of the leaves (P2M) and the children (M2M); a dual traversal pairs target and source
 // clusters: a pair is well separated when (r_t + r_s) < theta d (r: half diagonal, d: distance
 // of the centres) and then becomes a multipole-to-local translation (M2L); two leaves that are not
-// become a direct sum (P2P, the vectorised kernel of kernels.hpp); otherwise the larger cluster is
+// become a direct sum (P2P: kernels::particles_lanes, a leaf's targets eight at a time, one per
+// SIMD lane, against each merged range of source particles); otherwise the larger cluster is
 // split. Locals pass down (L2L) and are evaluated with their first and second derivatives at the
-// targets (L2P): u = curl psi, grad u from the Hessian of psi. Images in y = 0 (mirror_y): the
+// targets (L2P): u = curl psi, grad u from the Hessian of psi (each leaf's local expansion becomes
+// the polynomials of its 9 first and 18 second derivatives once, evaluated eight targets at a time). Images in y = 0 (mirror_y): the
 // images' velocity at P is M u(M P) and their gradient M grad(M P) M, M = diag(1, -1, 1), so the
 // reflected targets are evaluated against the one tree.
 //

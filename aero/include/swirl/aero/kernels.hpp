@@ -18,6 +18,17 @@ void particles(const double* x, const double* y, const double* z, const double* 
                const double* ay, const double* az, const double* sigma, std::size_t n,
                bool mirror, const double P[3], double u[3], double* g);
 
+/// Vortex particles at kTargetLanes targets at once, one per SIMD lane (the FMM's near field: a
+/// leaf's targets eight at a time against each source range, so every source is loaded once for
+/// eight interactions and no lane sums are reduced inside the loop). tx, ty, tz: kTargetLanes
+/// target coordinates (padding lanes may repeat a target); u[3 kTargetLanes] and, when g is not
+/// null, g[9 kTargetLanes] accumulate lane-minor (u[r kTargetLanes + lane]). No images. The same
+/// equations as particles(), which is its twin.
+inline constexpr int kTargetLanes = 8;
+void particles_lanes(const double* tx, const double* ty, const double* tz, const double* x,
+                     const double* y, const double* z, const double* ax, const double* ay,
+                     const double* az, const double* sigma, std::size_t n, double* u, double* g);
+
 /// The same with one core radius for all n sources (the treecode's proxy particles).
 void particles_one_core(const double* x, const double* y, const double* z, const double* ax,
                         const double* ay, const double* az, double sigma, std::size_t n,
