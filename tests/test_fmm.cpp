@@ -92,7 +92,9 @@ Errors fast_vs_direct(const Cloud& c, bool mirror, std::size_t samples, const Fm
 TEST_CASE("A7: fast multipole method against direct summation, 1e4 and 1e5 random particles, "
           "default order: rms relative velocity error <= 1e-4", "[validation]") {
   const FmmOptions def;
-  struct Row { std::size_t n; bool sheet; double spread; bool mirror; const char* what; };
+  // second: every other particle's core times this factor (two wakes shed with their own cores,
+  // a wing's and a rotor's: one tree per core, fmm.cpp)
+  struct Row { std::size_t n; bool sheet; double spread; bool mirror; const char* what; double second = 0.0; };
   const Row rows[] = {
       {10000, false, 0.0, false, "cube, one core"},
       {100000, false, 0.0, false, "cube, one core"},
@@ -100,15 +102,22 @@ TEST_CASE("A7: fast multipole method against direct summation, 1e4 and 1e5 rando
       {10000, false, 0.2, false, "cube, cores +-20 %"},
       {10000, true, 0.0, true, "sheet with its mirror image"},
       {100000, true, 0.0, false, "sheet, one core"},
+      {100000, true, 0.0, true, "sheet, two cores 1 : 1.6, mirror", 1.6},
+      {30000, false, 0.0, false, "cube, two cores 1 : 1.6", 1.6},
   };
   std::printf("A7 (order %d, theta %.2f, leaf %d; reference: direct summation, limit 1e-4)\n",
               def.order, def.theta, def.leaf_size);
   for (const Row& r : rows) {
-    const Cloud c(r.n, r.sheet, r.spread, 20261212u + static_cast<unsigned>(r.n));
+    Cloud c(r.n, r.sheet, r.spread, 20261212u + static_cast<unsigned>(r.n));
+    if (r.second > 0.0)
+      for (std::size_t i = 1; i < r.n; i += 2) c.s[i] *= r.second;
     FmmStats st;
     const Errors e = fast_vs_direct(c, r.mirror, 2000, def, &st);
-    std::printf("  N = %6zu %-28s velocity rms rel %.2e, gradient rms rel %.2e (%zu M2L%s)\n", r.n,
-                r.what, e.vel, e.grad, st.m2l, st.direct ? ", direct chosen" : "");
+    std::printf("  N = %6zu %-34s velocity rms rel %.2e, gradient rms rel %.2e (%zu M2L, %zu core group%s, "
+                "%.0f direct interactions a target%s)\n", r.n, r.what, e.vel, e.grad, st.m2l, st.core_groups,
+                st.core_groups == 1 ? "" : "s", st.p2p_interactions / double(r.mirror ? 2 * r.n : r.n),
+                st.direct ? ", direct chosen" : "");
+    if (r.second > 0.0) CHECK(st.core_groups == 2);
     // cores that differ by 20 % keep the far field out of reach (its one core would be wrong):
     // the cost model then sums directly, which is right; every other row must use the FMM
     if (r.spread < 0.1) CHECK(!st.direct);

@@ -618,7 +618,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Velocities (and gradients) of the particles P at the points q (tree-independent order). When the
+// Velocities (and gradients) of the particles P at the points q (tree-independent order), ADDED
+// into qu, qv, qw (qg). When the
 // cost model chooses direct summation, only the first n_direct particles are summed (the rest are
 // the segments' Gauss points, which the caller then replaces by the segments' closed form).
 void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size_t n_direct,
@@ -706,11 +707,11 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
       kernels::particles(P.x.data(), P.y.data(), P.z.data(), P.ax.data(), P.ay.data(), P.az.data(),
                          P.sigma.data(), n_direct, false, X, u, want_grad ? g : nullptr);
       const std::size_t a = static_cast<std::size_t>(i);
-      qu[a] = u[0];
-      qv[a] = u[1];
-      qw[a] = u[2];
+      qu[a] += u[0];
+      qv[a] += u[1];
+      qw[a] += u[2];
       if (want_grad)
-        for (std::size_t r = 0; r < 9; ++r) qg[9 * a + r] = g[r];
+        for (std::size_t r = 0; r < 9; ++r) qg[9 * a + r] += g[r];
     }
     st.source_clusters = S.C.cl.size();
     st.target_clusters = T.C.cl.size();
@@ -781,11 +782,11 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
                                  &S.s[b], e - b, ub, want_grad ? gb : nullptr);
       for (std::size_t l = 0; l < nb; ++l) {
         const std::size_t i = T.C.perm[j0 + l];
-        qu[i] = ub[l];
-        qv[i] = ub[kBatch + l];
-        qw[i] = ub[2 * kBatch + l];
+        qu[i] += ub[l];
+        qv[i] += ub[kBatch + l];
+        qw[i] += ub[2 * kBatch + l];
         if (want_grad)
-          for (std::size_t r = 0; r < 9; ++r) qg[9 * i + r] = gb[r * kBatch + l];
+          for (std::size_t r = 0; r < 9; ++r) qg[9 * i + r] += gb[r * kBatch + l];
       }
     }
   }
@@ -921,6 +922,90 @@ struct SegmentZones {
   }
 };
 
+// Particles of a few distinct cores (a wing's wake and a rotor's, each shed with its own core)
+// go into one tree per core: a shared tree's far field has one core, and clusters whose cores
+// differ from it pass the acceptance test only far away (fmm.hpp), so two cores 0.12 and 0.19 m
+// apart would leave nearly every pair of a 10 m system in the near field. A group holds cores
+// within 1 % of its smallest in sigma^2 (its remaining spread is held to the mismatch test, as in
+// one tree); with more than kMaxCoreGroups groups (cores spread continuously) all particles stay
+// in one tree. Each group lists its particles in input order. Particles of zero strength (targets
+// carried as particles) add nothing and are left out.
+constexpr std::size_t kMaxCoreGroups = 4;
+constexpr double kCoreGroupSpread = 0.01;
+
+struct CoreGroup {
+  std::vector<std::uint32_t> index;
+  double s2mean = 0.0;  // mean sigma^2, m^2
+};
+
+std::vector<CoreGroup> core_groups(const ParticleSpan& P) {
+  const std::size_t n = P.size();
+  std::vector<CoreGroup> groups;
+  if (n == 0) return groups;
+  std::vector<std::uint32_t> order;
+  order.reserve(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0) order.push_back(static_cast<std::uint32_t>(i));
+  if (order.empty()) return groups;
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return P.sigma[a] < P.sigma[b] || (P.sigma[a] == P.sigma[b] && a < b);
+  });
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> group_of(n, kNone);
+  std::vector<double> first;  // smallest sigma^2 of each group
+  for (std::uint32_t i : order) {
+    const double s2 = P.sigma[i] * P.sigma[i];
+    if (first.empty() || s2 > (1.0 + kCoreGroupSpread) * first.back()) first.push_back(s2);
+    group_of[i] = static_cast<std::uint32_t>(first.size() - 1);
+  }
+  const bool one = first.size() > kMaxCoreGroups;
+  groups.resize(one ? 1 : first.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    if (group_of[i] == kNone) continue;
+    CoreGroup& g = groups[one ? 0 : group_of[i]];
+    g.index.push_back(static_cast<std::uint32_t>(i));
+    g.s2mean += P.sigma[i] * P.sigma[i];
+  }
+  for (CoreGroup& g : groups) g.s2mean /= static_cast<double>(g.index.size());
+  return groups;
+}
+
+// the particles of one group, copied in input order
+struct GroupParticles {
+  std::vector<double> x, y, z, ax, ay, az, s;
+  GroupParticles(const ParticleSpan& P, const std::vector<std::uint32_t>& idx, std::size_t extra = 0) {
+    const std::size_t m = idx.size() + extra;
+    for (auto* v : {&x, &y, &z, &ax, &ay, &az, &s}) v->resize(m);
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const std::uint32_t i = idx[k];
+      x[k] = P.x[i]; y[k] = P.y[i]; z[k] = P.z[i];
+      ax[k] = P.ax[i]; ay[k] = P.ay[i]; az[k] = P.az[i];
+      s[k] = P.sigma[i];
+    }
+  }
+  ParticleSpan span() const { return ParticleSpan{x, y, z, ax, ay, az, s}; }
+};
+
+// the statistics of several trees of one evaluation: counts and times add up
+void add_stats(FmmStats& a, const FmmStats& b, bool first) {
+  if (first) {
+    a = b;
+    return;
+  }
+  a.source_clusters += b.source_clusters;
+  a.target_clusters += b.target_clusters;
+  a.m2l += b.m2l;
+  a.p2p_pairs += b.p2p_pairs;
+  a.p2p_interactions += b.p2p_interactions;
+  a.source_depth = std::max(a.source_depth, b.source_depth);
+  a.direct = a.direct && b.direct;
+  a.bytes += b.bytes;
+  a.build_s += b.build_s;
+  a.upward_s += b.upward_s;
+  a.downward_s += b.downward_s;
+  a.leaves_s += b.leaves_s;
+}
+
 }  // namespace
 
 void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
@@ -940,11 +1025,16 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
   // the particles' would hold every cluster of a shared tree to the mixed-core criterion)
   const bool seg_points = ns > 0 && sg.eps * sg.eps >= 1e-300 && n > 0 &&
                           static_cast<double>(ns) * static_cast<double>(nq) >= kSegmentPairs;
-  double s2_particles = 0.0;
-  for (std::size_t k = 0; k < np; ++k) s2_particles += S.particles.sigma[k] * S.particles.sigma[k];
-  if (np > 0) s2_particles /= static_cast<double>(np);
-  const bool merged = np == 0 || std::fabs(sg.eps * sg.eps - s2_particles) <= 0.01 * s2_particles;
   const bool use_fmm = n > 0 && (np > 0 || seg_points);
+  const std::vector<CoreGroup> groups = use_fmm ? core_groups(S.particles) : std::vector<CoreGroup>{};
+  // the group the Gauss points join: the first whose mean core is theirs within 1 % in sigma^2
+  std::size_t seg_group = groups.size();
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    if (std::fabs(sg.eps * sg.eps - groups[g].s2mean) <= 0.01 * groups[g].s2mean) {
+      seg_group = g;
+      break;
+    }
+  const bool merged = np == 0 || seg_group < groups.size();
   FmmStats st;
   std::vector<double> qu, qv, qw, qg;
   bool segments_done = false;
@@ -960,23 +1050,30 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
     }
     qu.assign(nq, 0.0); qv.assign(nq, 0.0); qw.assign(nq, 0.0);
     if (want_grad) qg.assign(9 * nq, 0.0);
-    if (!seg_points || !merged) {
-      if (np > 0) fmm(*cache, opt_, S.particles, np, qx, qy, qz, want_grad, qu, qv, qw, qg, st);
-    }
-    if (seg_points) {
-      // [the particles, when merged,] then the segments' Gauss points (kGauss per segment, consecutive)
-      const std::size_t np0 = merged ? np : 0, ng = kGauss * ns, nall = np0 + ng;
-      std::vector<double> x(nall), y(nall), z(nall), ax(nall), ay(nall), az(nall), sig(nall);
-      if (merged) {
-        const ParticleSpan& pp = S.particles;
-        std::copy(pp.x.begin(), pp.x.end(), x.begin());
-        std::copy(pp.y.begin(), pp.y.end(), y.begin());
-        std::copy(pp.z.begin(), pp.z.end(), z.begin());
-        std::copy(pp.ax.begin(), pp.ax.end(), ax.begin());
-        std::copy(pp.ay.begin(), pp.ay.end(), ay.begin());
-        std::copy(pp.az.begin(), pp.az.end(), az.begin());
-        std::copy(pp.sigma.begin(), pp.sigma.end(), sig.begin());
+    // one tree per core group (one group: the particles as given, so that targets at the
+    // particles reuse the source tree); the group the Gauss points join is summed with them below
+    bool first_stats = true;
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      if (seg_points && g == seg_group) continue;
+      FmmStats gs;
+      if (groups.size() == 1 && groups[0].index.size() == np) {
+        fmm(*cache, opt_, S.particles, np, qx, qy, qz, want_grad, qu, qv, qw, qg, gs);
+      } else {
+        const GroupParticles gp(S.particles, groups[g].index);
+        fmm(*cache, opt_, gp.span(), groups[g].index.size(), qx, qy, qz, want_grad, qu, qv, qw, qg, gs);
       }
+      add_stats(st, gs, first_stats);
+      first_stats = false;
+    }
+    st.core_groups = groups.size();
+    if (seg_points) {
+      // [the particles of the group of their core,] then the segments' Gauss points (kGauss per
+      // segment, consecutive)
+      static const std::vector<std::uint32_t> none;
+      const std::vector<std::uint32_t>& own = merged && np > 0 ? groups[seg_group].index : none;
+      const std::size_t np0 = own.size(), ng = kGauss * ns, nall = np0 + ng;
+      GroupParticles gp(S.particles, own, ng);
+      std::vector<double>&x = gp.x, &y = gp.y, &z = gp.z, &ax = gp.ax, &ay = gp.ay, &az = gp.az, &sig = gp.s;
       for (std::size_t k = 0; k < ns; ++k) {
         const double lx = sg.bx[k] - sg.ax[k], ly = sg.by[k] - sg.ay[k], lz = sg.bz[k] - sg.az[k];
         for (int g = 0; g < kGauss; ++g) {
@@ -993,14 +1090,15 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       FmmStats ss;
       std::vector<double> su, sv, sw, sgr;  // the segments' own tree: its share, added below
       if (merged) {
-        fmm(*cache, opt_, all, np, qx, qy, qz, want_grad, qu, qv, qw, qg, ss);
-        st = ss;
+        fmm(*cache, opt_, all, np0, qx, qy, qz, want_grad, qu, qv, qw, qg, ss);
+        add_stats(st, ss, first_stats);
       } else {
         su.assign(nq, 0.0); sv.assign(nq, 0.0); sw.assign(nq, 0.0);
         if (want_grad) sgr.assign(9 * nq, 0.0);
         fmm(*cache, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss);
         if (np == 0) st = ss;
       }
+      st.core_groups = groups.size();
       if (!ss.direct) {
         std::vector<double>& cu = merged ? qu : su;
         std::vector<double>& cv = merged ? qv : sv;

@@ -151,6 +151,7 @@ nlohmann::json fast_summation_facts(const aero::InducedVelocity& ev) {
                           {"segment_gauss_points", st.segment_points},
                           {"segment_near_pairs", st.near_pairs},
                           {"segment_tree_of_their_own", st.segment_tree},
+                          {"particle_core_groups", st.core_groups},
                           {"memory_bytes", st.bytes}, {"wall_s", st.evaluate_s}};
   if (st.checked > 0)
     j["check"] = {{"sampled_targets", st.checked},

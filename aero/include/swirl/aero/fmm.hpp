@@ -17,7 +17,10 @@
 // 15/8 d4 / r_min^4 relative, is below 1e-5 (r_min: the gap between the two boxes). Uniform cores
 // (a wake: core spreading adds the same 2 nu dt to every sigma^2) put no condition; cores that
 // differ by tens of per cent keep dense clouds in the near field, where the cost model then
-// chooses direct summation (a first-order expansion in sigma^2 would lift this; not done).
+// chooses direct summation (a first-order expansion in sigma^2 would lift this; not done). So
+// particles of a few distinct cores (up to four groups, each within 1 % in sigma^2: a wing's wake
+// and a rotor's, shed with their own cores) get one tree per group, each with its own far-field
+// core, and the groups' sums add; particles of zero strength are left out of the trees.
 //
 // The method: particles and targets are sorted into adaptive binary trees (a cluster splits in two
 // at the middle of the longest side of its tight box, so sheets and lines stay well shaped;
@@ -88,6 +91,7 @@ struct FmmStats {
   std::size_t segment_points = 0, near_pairs = 0;
   double near_s = 0.0;
   bool segment_tree = false;   ///< the segments had a tree of their own (their core differs from the particles')
+  std::size_t core_groups = 0; ///< particle trees: one per group of equal cores (fmm.cpp), 1 when they spread
   // check (accumulated over all evaluations since construction)
   std::size_t checked = 0;     ///< sampled targets compared with direct summation
   double sum_err2 = 0.0, sum_ref2 = 0.0;  ///< sum |u_fast - u_direct|^2, sum |u_direct|^2
