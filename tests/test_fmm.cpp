@@ -311,6 +311,53 @@ TEST_CASE("P2P kernel with eight targets in the SIMD lanes equals the one-target
   }
 }
 
+TEST_CASE("fmm: a source tree kept from an earlier evaluation gives what a fresh evaluator gives, "
+          "and changed particles are not mistaken for it", "[unit]") {
+  // two core groups (a wing's and a rotor's wake), evaluated at two target sets in turn with one
+  // evaluator, then with one particle's strength changed; each result against a fresh evaluator
+  Cloud c(20000, true, 0.0, 99u);
+  for (std::size_t i = 1; i < c.x.size(); i += 2) c.s[i] *= 1.6;
+  std::mt19937_64 rng(3u);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const std::size_t nq = 3000;
+  std::vector<double> qx(nq), qy(nq), qz(nq);
+  for (std::size_t i = 0; i < nq; ++i) {
+    qx[i] = 4.0 * U(rng);
+    qy[i] = U(rng);
+    qz[i] = 0.1 * U(rng);
+  }
+  const FmmEvaluator kept;
+  auto run = [&](const FmmEvaluator& f, bool at_particles, std::vector<double>& u) {
+    SourceSpan S;
+    S.particles = c.span();
+    const std::vector<double>& x = at_particles ? c.x : qx;
+    const std::vector<double>& y = at_particles ? c.y : qy;
+    const std::vector<double>& z = at_particles ? c.z : qz;
+    const std::size_t n = x.size();
+    std::vector<double> v(n), w(n), g(9 * n);
+    u.assign(n, 0.0);
+    f.evaluate(S, TargetSpan{x, y, z, u, v, w, g});
+    for (std::size_t i = 0; i < n; ++i) u[i] += 1e3 * v[i] + 1e6 * w[i] + g[9 * i + 4];  // all in one number
+    return f.stats();
+  };
+  std::vector<double> a, b;
+  const FmmStats s1 = run(kept, false, a);
+  const FmmStats s2 = run(kept, true, a);
+  run(FmmEvaluator(), true, b);
+  std::printf("first evaluation: %zu core groups, %zu source trees reused; second: %zu reused\n",
+              s1.core_groups, s1.source_trees_reused, s2.source_trees_reused);
+  CHECK(s1.core_groups == 2);
+  CHECK(s1.source_trees_reused == 0);
+  CHECK(s2.source_trees_reused == 2);
+  CHECK(a == b);  // bit-identical
+  c.ax[777] += 1e-9;  // one strength changed by a little
+  const FmmStats s3 = run(kept, false, a);
+  run(FmmEvaluator(), false, b);
+  std::printf("after one strength changed: %zu source trees reused (the unchanged group's)\n", s3.source_trees_reused);
+  CHECK(s3.source_trees_reused == 1);  // particle 777 is in one group only
+  CHECK(a == b);
+}
+
 TEST_CASE("fmm: bad settings are refused", "[unit]") {
   FmmOptions o;
   o.order = 1;

@@ -344,6 +344,24 @@ struct Targets {
   double p2p_interactions = 0.0;
 };
 
+// a source tree kept between evaluations (source_tree())
+struct SourceTree {
+  Sources S;
+  int order = 0, leaf_size = 0;
+  std::mutex m;             // guards the multipoles, formed on first use
+  bool multipoles = false;
+};
+
+}  // namespace
+
+struct FmmSourceCache {
+  static constexpr std::size_t kEntries = 6;
+  std::mutex m;
+  std::vector<std::shared_ptr<SourceTree>> entries;  // most recently used last
+};
+
+namespace {
+
 struct Traversal {
   Targets& T;
   const Sources& S;
@@ -622,14 +640,44 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // into qu, qv, qw (qg). When the
 // cost model chooses direct summation, only the first n_direct particles are summed (the rest are
 // the segments' Gauss points, which the caller then replaces by the segments' closed form).
-void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size_t n_direct,
-         const std::vector<double>& qx, const std::vector<double>& qy, const std::vector<double>& qz,
-         bool want_grad, std::vector<double>& qu, std::vector<double>& qv, std::vector<double>& qw,
-         std::vector<double>& qg, FmmStats& st) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::size_t n = P.size(), nq = qx.size(), nt = static_cast<std::size_t>(I.nt);
-  Sources S;
-  S.C = build_clusters(Points{P.x, P.y, P.z}, o.leaf_size);
+// The source side of an evaluation (tree, sorted particles, cores' mismatch, multipoles) depends
+// on the particles alone, and one time step asks for the velocity of the same particles at
+// several target sets (a surface's collocation points at every coupling iteration, a rotor's
+// control points, the particles themselves): the last few source trees are kept and reused when
+// the particles are the same, value for value (compared through the tree's permutation, so no
+// copy is kept), with the same leaf size and order. Multipoles are formed for every cluster the
+// first time a plan needs any (a later target set may need others).
+std::shared_ptr<SourceTree> source_tree(FmmSourceCache* cache, const Indices& I, const ParticleSpan& P, int leaf_size,
+                                        bool& reused) {
+  reused = false;
+  const std::size_t n = P.size();
+  auto same = [&](const SourceTree& e) {
+    const Sources& S = e.S;
+    if (e.order != I.p || e.leaf_size != leaf_size || S.x.size() != n) return false;
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::uint32_t i = S.C.perm[k];
+      if (S.x[k] != P.x[i] || S.y[k] != P.y[i] || S.z[k] != P.z[i] || S.ax[k] != P.ax[i] ||
+          S.ay[k] != P.ay[i] || S.az[k] != P.az[i] || S.s[k] != P.sigma[i])
+        return false;
+    }
+    return true;
+  };
+  if (cache) {
+    std::lock_guard<std::mutex> lock(cache->m);
+    for (std::size_t k = cache->entries.size(); k-- > 0;)
+      if (same(*cache->entries[k])) {
+        auto e = cache->entries[k];
+        cache->entries.erase(cache->entries.begin() + static_cast<long>(k));
+        cache->entries.push_back(e);  // most recent last
+        reused = true;
+        return e;
+      }
+  }
+  auto e = std::make_shared<SourceTree>();
+  e->order = I.p;
+  e->leaf_size = leaf_size;
+  Sources& S = e->S;
+  S.C = build_clusters(Points{P.x, P.y, P.z}, leaf_size);
   S.x.resize(n); S.y.resize(n); S.z.resize(n); S.ax.resize(n); S.ay.resize(n); S.az.resize(n); S.s.resize(n);
   double s2sum = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
@@ -656,6 +704,24 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
     // below round-off of the cores: uniform
     S.d4[k] = d4 > 1e-12 * sf4 ? d4 : 0.0;
   }
+  if (cache) {
+    std::lock_guard<std::mutex> lock(cache->m);
+    cache->entries.push_back(e);
+    if (cache->entries.size() > FmmSourceCache::kEntries) cache->entries.erase(cache->entries.begin());
+  }
+  return e;
+}
+
+void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size_t n_direct,
+         const std::vector<double>& qx, const std::vector<double>& qy, const std::vector<double>& qz,
+         bool want_grad, std::vector<double>& qu, std::vector<double>& qv, std::vector<double>& qw,
+         std::vector<double>& qg, FmmStats& st, FmmSourceCache* cache) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::size_t n = P.size(), nq = qx.size(), nt = static_cast<std::size_t>(I.nt);
+  bool reused = false;
+  const std::shared_ptr<SourceTree> tree = source_tree(cache, I, P, o.leaf_size, reused);
+  st.source_trees_reused = reused ? 1 : 0;
+  Sources& S = tree->S;
 
   Targets T;
   // targets at the particles themselves (the wake's own velocities): the same points give the same
@@ -680,13 +746,8 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   // sums measured within 15 % of each other.)
   const double m2l_cost = 0.3 * static_cast<double>(I.row_kn.size());
   Traversal{T, S, o.theta * o.theta, m2l_cost}.pair(0, 0);
-  // which expansions are needed: multipoles of M2L sources and everything below them (M2M),
-  // locals of M2L targets and everything below them (L2L, L2P); BFS order puts parents first
-  S.need.assign(S.C.cl.size(), 0);
-  for (const auto& v : T.m2l)
-    for (std::int32_t s : v) S.need[static_cast<std::size_t>(s)] = 1;
-  for (std::size_t k = 1; k < S.C.cl.size(); ++k)
-    if (S.need[static_cast<std::size_t>(S.C.cl[k].parent)]) S.need[k] = 1;
+  // which expansions are needed: locals of M2L targets and everything below them (L2L, L2P); BFS
+  // order puts parents first (multipoles: all, once per source tree, see source_tree())
   T.has_local.assign(T.C.cl.size(), 0);
   for (std::size_t k = 0; k < T.C.cl.size(); ++k)
     T.has_local[k] = !T.m2l[k].empty() || (k > 0 && T.has_local[static_cast<std::size_t>(T.C.cl[k].parent)]);
@@ -720,7 +781,14 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
     return;
   }
   auto tp = std::chrono::steady_clock::now();
-  upward(I, S);
+  {
+    std::lock_guard<std::mutex> lock(tree->m);
+    if (!tree->multipoles) {
+      S.need.assign(S.C.cl.size(), 1);
+      upward(I, S);
+      tree->multipoles = true;
+    }
+  }
   st.upward_s = seconds_since(tp);
   tp = std::chrono::steady_clock::now();
   downward(I, S, T);
@@ -809,7 +877,7 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
 
 }  // namespace
 
-FmmEvaluator::FmmEvaluator(FmmOptions o) : opt_(o) {
+FmmEvaluator::FmmEvaluator(FmmOptions o) : opt_(o), cache_(std::make_shared<FmmSourceCache>()) {
   if (opt_.order < 2 || opt_.order > 16)
     throw std::invalid_argument("fmm: order must be 2..16 (got " + std::to_string(opt_.order) + ")");
   if (!(opt_.theta > 0.0 && opt_.theta < 1.0)) throw std::invalid_argument("fmm: theta must be in (0, 1)");
@@ -1004,6 +1072,7 @@ void add_stats(FmmStats& a, const FmmStats& b, bool first) {
   a.upward_s += b.upward_s;
   a.downward_s += b.downward_s;
   a.leaves_s += b.leaves_s;
+  a.source_trees_reused += b.source_trees_reused;
 }
 
 }  // namespace
@@ -1057,10 +1126,10 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       if (seg_points && g == seg_group) continue;
       FmmStats gs;
       if (groups.size() == 1 && groups[0].index.size() == np) {
-        fmm(*cache, opt_, S.particles, np, qx, qy, qz, want_grad, qu, qv, qw, qg, gs);
+        fmm(*cache, opt_, S.particles, np, qx, qy, qz, want_grad, qu, qv, qw, qg, gs, cache_.get());
       } else {
         const GroupParticles gp(S.particles, groups[g].index);
-        fmm(*cache, opt_, gp.span(), groups[g].index.size(), qx, qy, qz, want_grad, qu, qv, qw, qg, gs);
+        fmm(*cache, opt_, gp.span(), groups[g].index.size(), qx, qy, qz, want_grad, qu, qv, qw, qg, gs, cache_.get());
       }
       add_stats(st, gs, first_stats);
       first_stats = false;
@@ -1090,12 +1159,12 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       FmmStats ss;
       std::vector<double> su, sv, sw, sgr;  // the segments' own tree: its share, added below
       if (merged) {
-        fmm(*cache, opt_, all, np0, qx, qy, qz, want_grad, qu, qv, qw, qg, ss);
+        fmm(*cache, opt_, all, np0, qx, qy, qz, want_grad, qu, qv, qw, qg, ss, cache_.get());
         add_stats(st, ss, first_stats);
       } else {
         su.assign(nq, 0.0); sv.assign(nq, 0.0); sw.assign(nq, 0.0);
         if (want_grad) sgr.assign(9 * nq, 0.0);
-        fmm(*cache, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss);
+        fmm(*cache, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss, cache_.get());
         if (np == 0) st = ss;
       }
       st.core_groups = groups.size();

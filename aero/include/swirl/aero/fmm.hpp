@@ -49,6 +49,11 @@
 // own control points), and evaluations the cost model sums directly take the closed form at every
 // target. The statistics (sources, M2L, P2P) are those of the particles' tree.
 //
+// Source trees kept: one time step asks for the velocity of the same particles at several target
+// sets (collocation points at every coupling iteration, control points, the particles themselves),
+// so the evaluator keeps its last six source trees (tree, sorted particles, multipoles) and reuses
+// one when the particles are the same value for value (FmmStats::source_trees_reused).
+//
 // Cost: before any expansion is formed, the plan (P2P interactions, M2L count, L2P and P2M terms)
 // is costed in units of one direct interaction (weights calibrated by profiling, in fmm.cpp)
 // against direct summation; when direct is cheaper (a few thousand particles) the particles are
@@ -63,6 +68,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <memory>
 #include <mutex>
 
 namespace swirl::aero {
@@ -92,6 +98,7 @@ struct FmmStats {
   double near_s = 0.0;
   bool segment_tree = false;   ///< the segments had a tree of their own (their core differs from the particles')
   std::size_t core_groups = 0; ///< particle trees: one per group of equal cores (fmm.cpp), 1 when they spread
+  std::size_t source_trees_reused = 0;  ///< source trees of an earlier evaluation with the same particles, reused
   // check (accumulated over all evaluations since construction)
   std::size_t checked = 0;     ///< sampled targets compared with direct summation
   double sum_err2 = 0.0, sum_ref2 = 0.0;  ///< sum |u_fast - u_direct|^2, sum |u_direct|^2
@@ -102,6 +109,8 @@ struct FmmStats {
     return sum_ref2 > 0 ? max_err / std::sqrt(sum_ref2 / static_cast<double>(checked)) : 0.0;
   }
 };
+
+struct FmmSourceCache;  // the last few source trees, reused for the same particles (fmm.cpp)
 
 class FmmEvaluator final : public InducedVelocity {
 public:
@@ -114,6 +123,7 @@ private:
   FmmOptions opt_;
   mutable std::mutex mu_;
   mutable FmmStats stats_;
+  std::shared_ptr<FmmSourceCache> cache_;
 };
 
 }  // namespace swirl::aero
