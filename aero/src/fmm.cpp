@@ -1009,28 +1009,59 @@ struct CoreGroup {
 std::vector<CoreGroup> core_groups(const ParticleSpan& P) {
   const std::size_t n = P.size();
   std::vector<CoreGroup> groups;
-  if (n == 0) return groups;
-  std::vector<std::uint32_t> order;
-  order.reserve(n);
-  for (std::size_t i = 0; i < n; ++i)
-    if (P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0) order.push_back(static_cast<std::uint32_t>(i));
-  if (order.empty()) return groups;
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-    return P.sigma[a] < P.sigma[b] || (P.sigma[a] == P.sigma[b] && a < b);
-  });
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> group_of(n, kNone);
+  // the distinct cores (a wake sheds a few): one pass, remembering each particle's; only when
+  // there are many does every particle go through the sort
+  constexpr std::size_t kDistinct = 64;
+  std::vector<double> distinct;
+  std::vector<std::uint32_t> value_of(n, kNone);
+  bool many = false;
+  std::size_t last = 0;
+  for (std::size_t i = 0; i < n && !many; ++i) {
+    if (P.ax[i] == 0.0 && P.ay[i] == 0.0 && P.az[i] == 0.0) continue;
+    const double sg = P.sigma[i];
+    if (last < distinct.size() && distinct[last] == sg) {
+      value_of[i] = static_cast<std::uint32_t>(last);
+      continue;
+    }
+    last = std::find(distinct.begin(), distinct.end(), sg) - distinct.begin();
+    if (last == distinct.size()) {
+      if (distinct.size() == kDistinct) {
+        many = true;
+        break;
+      }
+      distinct.push_back(sg);
+    }
+    value_of[i] = static_cast<std::uint32_t>(last);
+  }
+  // the sorted values (distinct ones, or all) open a new group where sigma^2 exceeds the group's
+  // smallest by more than kCoreGroupSpread
+  std::vector<std::uint32_t> order;  // indices into `distinct`, or particles when many
+  if (!many) {
+    for (std::size_t k = 0; k < distinct.size(); ++k) order.push_back(static_cast<std::uint32_t>(k));
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return distinct[a] < distinct[b]; });
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      if (P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0) order.push_back(static_cast<std::uint32_t>(i));
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+      return P.sigma[a] < P.sigma[b] || (P.sigma[a] == P.sigma[b] && a < b);
+    });
+  }
+  if (order.empty()) return groups;
+  std::vector<std::uint32_t> group_of(many ? n : distinct.size(), kNone);
   std::vector<double> first;  // smallest sigma^2 of each group
-  for (std::uint32_t i : order) {
-    const double s2 = P.sigma[i] * P.sigma[i];
+  for (std::uint32_t k : order) {
+    const double sg = many ? P.sigma[k] : distinct[k];
+    const double s2 = sg * sg;
     if (first.empty() || s2 > (1.0 + kCoreGroupSpread) * first.back()) first.push_back(s2);
-    group_of[i] = static_cast<std::uint32_t>(first.size() - 1);
+    group_of[k] = static_cast<std::uint32_t>(first.size() - 1);
   }
   const bool one = first.size() > kMaxCoreGroups;
   groups.resize(one ? 1 : first.size());
   for (std::size_t i = 0; i < n; ++i) {
-    if (group_of[i] == kNone) continue;
-    CoreGroup& g = groups[one ? 0 : group_of[i]];
+    const std::uint32_t k = many ? static_cast<std::uint32_t>(i) : value_of[i];
+    if (k == kNone || group_of[k] == kNone) continue;  // zero strength
+    CoreGroup& g = groups[one ? 0 : group_of[k]];
     g.index.push_back(static_cast<std::uint32_t>(i));
     g.s2mean += P.sigma[i] * P.sigma[i];
   }
