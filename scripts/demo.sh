@@ -11,9 +11,9 @@
 #      blade elements and Pitt-Peters inflow (interaction: hybrid, windmilling trim at every
 #      speed), on a coarse vortex lattice (12 x 6, dt 2 ms, 1.2 s per speed: about a minute on
 #      two cores), with the v-g / v-f plot beside the p-k curves. The fully coupled interaction
-#      (--set interaction=fully_coupled) runs too, but one of its points takes about 15 minutes on
-#      the example's lattice (README, "The seed system, p-k beside the time-domain sweeps"), too
-#      long for a demo.
+#      (--set interaction=fully_coupled) runs too, but one of its points takes about 3 minutes on
+#      two threads with the example's lattice, its three speeds about 10 minutes (README, "The
+#      seed system, p-k beside the time-domain sweeps"), too long for a demo.
 # Outputs go to out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -194,11 +194,20 @@ nlohmann::json bench_fmm(std::size_t max_n) {
       aero::SourceSpan S;
       S.particles = c.span();
       std::vector<double> u(n), v(n), w(n), g(9 * n);
-      const aero::FmmEvaluator f(o);
-      const Timer t;
-      f.evaluate(S, aero::TargetSpan{c.x, c.y, c.z, u, v, w, g});
-      const double wall = t.wall();
-      const aero::FmmStats st = f.stats();
+      // the best of three fresh evaluators up to 1e5 particles (a single 40 ms evaluation moves by
+      // tens of per cent with the machine's state), one above
+      double wall = 1e300;
+      aero::FmmStats st;
+      for (int rep = 0; rep < (n <= 100000 ? 3 : 1); ++rep) {
+        const aero::FmmEvaluator f(o);
+        const Timer t;
+        f.evaluate(S, aero::TargetSpan{c.x, c.y, c.z, u, v, w, g});
+        const double tw = t.wall();
+        if (tw < wall) {
+          wall = tw;
+          st = f.stats();
+        }
+      }
       const std::size_t k = 1000;
       std::vector<double> x(k), y(k), z(k), ud(k), vd(k), wd(k);
       std::vector<std::size_t> idx(k);
