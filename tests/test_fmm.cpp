@@ -134,10 +134,14 @@ TEST_CASE("A7 with segments: a lattice of vortex rings ahead of a particle sheet
   // over the lattice and just off it (the collocation points and shed particles of a wing)
   // the last row: the segments with a guard core (a lattice's, 1e-6 of the chord) beside the
   // particles' cores, so they get a tree of their own
-  struct Row { std::size_t n; bool guard; };
-  for (const Row row : {Row{30000u, false}, Row{100000u, false}, Row{30000u, true}}) {
+  // and a row whose particles have two cores (every other one 1.6 times): the Gauss points join
+  // the group of their own core, the other group has a tree of its own
+  struct Row { std::size_t n; bool guard; bool two_cores = false; };
+  for (const Row row : {Row{30000u, false}, Row{100000u, false}, Row{30000u, true}, Row{30000u, false, true}}) {
     const std::size_t n = row.n;
     Cloud c(n, true, 0.0, 4242u + static_cast<unsigned>(n));
+    if (row.two_cores)
+      for (std::size_t i = 1; i < n; i += 2) c.s[i] *= 1.6;
     const double eps = row.guard ? 1e-6 : c.s[0];
     std::mt19937_64 rng(7u);
     std::uniform_real_distribution<double> U(0.0, 1.0), A(-1.0, 1.0);
@@ -172,10 +176,11 @@ TEST_CASE("A7 with segments: a lattice of vortex rings ahead of a particle sheet
     const SegmentSpan seg{sax, say, saz, sbx, sby, sbz, sg, eps};
     FmmStats st;
     const Errors e = fast_vs_direct(c, true, 3000, FmmOptions{}, &st, &seg);
-    std::printf("  N = %6zu particles + %zu segments, core %.2g m (%zu Gauss points%s, %zu near pairs, %.3f s of "
-                "%.3f s): velocity rms rel %.2e, gradient %.2e (limits 1e-4, 1e-3)\n",
-                n, sg.size(), eps, st.segment_points, st.segment_tree ? " in their own tree" : "", st.near_pairs,
-                st.near_s, st.evaluate_s, e.vel, e.grad);
+    std::printf("  N = %6zu particles (%zu core group%s) + %zu segments, core %.2g m (%zu Gauss points%s, %zu near "
+                "pairs, %.3f s of %.3f s): velocity rms rel %.2e, gradient %.2e (limits 1e-4, 1e-3)\n",
+                n, st.core_groups, st.core_groups == 1 ? "" : "s", sg.size(), eps, st.segment_points,
+                st.segment_tree ? " in their own tree" : "", st.near_pairs, st.near_s, st.evaluate_s, e.vel, e.grad);
+    CHECK(st.core_groups == (row.two_cores ? 2u : 1u));
     CHECK(!st.direct);
     CHECK(st.segment_tree == row.guard);
     CHECK(st.segment_points == 3 * sg.size());

@@ -348,6 +348,7 @@ struct Targets {
 struct SourceTree {
   Sources S;
   int order = 0, leaf_size = 0;
+  std::size_t bytes = 0;    // what it holds once its multipoles are formed
   std::mutex m;             // guards the multipoles, formed on first use
   bool multipoles = false;
 };
@@ -355,9 +356,17 @@ struct SourceTree {
 }  // namespace
 
 struct FmmSourceCache {
+  // at most six trees and, beyond the newest, 512 MiB (six trees of a million particles would
+  // hold about 1.6 GB)
   static constexpr std::size_t kEntries = 6;
+  static constexpr std::size_t kBytes = std::size_t(512) << 20;
   std::mutex m;
   std::vector<std::shared_ptr<SourceTree>> entries;  // most recently used last
+  std::size_t bytes() const {
+    std::size_t b = 0;
+    for (const auto& e : entries) b += e->bytes;
+    return b;
+  }
 };
 
 namespace {
@@ -646,7 +655,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // control points, the particles themselves): the last few source trees are kept and reused when
 // the particles are the same, value for value (compared through the tree's permutation, so no
 // copy is kept), with the same leaf size and order. Multipoles are formed for every cluster the
-// first time a plan needs any (a later target set may need others).
+// first time a plan needs any (a later target set may need others). A tree that carries
+// segments' Gauss points changes with their circulations, so in practice it is the particles'
+// trees that are reused.
 std::shared_ptr<SourceTree> source_tree(FmmSourceCache* cache, const Indices& I, const ParticleSpan& P, int leaf_size,
                                         bool& reused) {
   reused = false;
@@ -704,10 +715,14 @@ std::shared_ptr<SourceTree> source_tree(FmmSourceCache* cache, const Indices& I,
     // below round-off of the cores: uniform
     S.d4[k] = d4 > 1e-12 * sf4 ? d4 : 0.0;
   }
+  e->bytes = 7 * n * 8 + S.C.perm.size() * 4 + S.C.cl.size() * (sizeof(Cluster) + 8 + 1 + sizeof(int)) +
+             3 * static_cast<std::size_t>(I.nt) * S.C.cl.size() * 8;
   if (cache) {
     std::lock_guard<std::mutex> lock(cache->m);
     cache->entries.push_back(e);
-    if (cache->entries.size() > FmmSourceCache::kEntries) cache->entries.erase(cache->entries.begin());
+    while (cache->entries.size() > FmmSourceCache::kEntries ||
+           (cache->entries.size() > 1 && cache->bytes() > FmmSourceCache::kBytes))
+      cache->entries.erase(cache->entries.begin());
   }
   return e;
 }
@@ -1139,8 +1154,8 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
   std::vector<double> qu, qv, qw, qg;
   bool segments_done = false;
   if (use_fmm) {
-    static thread_local std::unique_ptr<Indices> cache;
-    if (!cache || cache->p != opt_.order) cache = std::make_unique<Indices>(opt_.order);
+    static thread_local std::unique_ptr<Indices> indices;
+    if (!indices || indices->p != opt_.order) indices = std::make_unique<Indices>(opt_.order);
     std::vector<double> qx(nq), qy(nq), qz(nq);
     for (std::size_t i = 0; i < n; ++i) {
       qx[i] = Tg.x[i]; qy[i] = Tg.y[i]; qz[i] = Tg.z[i];
@@ -1157,10 +1172,10 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       if (seg_points && g == seg_group) continue;
       FmmStats gs;
       if (groups.size() == 1 && groups[0].index.size() == np) {
-        fmm(*cache, opt_, S.particles, np, qx, qy, qz, want_grad, qu, qv, qw, qg, gs, cache_.get());
+        fmm(*indices, opt_, S.particles, np, qx, qy, qz, want_grad, qu, qv, qw, qg, gs, cache_.get());
       } else {
         const GroupParticles gp(S.particles, groups[g].index);
-        fmm(*cache, opt_, gp.span(), groups[g].index.size(), qx, qy, qz, want_grad, qu, qv, qw, qg, gs, cache_.get());
+        fmm(*indices, opt_, gp.span(), groups[g].index.size(), qx, qy, qz, want_grad, qu, qv, qw, qg, gs, cache_.get());
       }
       add_stats(st, gs, first_stats);
       first_stats = false;
@@ -1190,13 +1205,14 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       FmmStats ss;
       std::vector<double> su, sv, sw, sgr;  // the segments' own tree: its share, added below
       if (merged) {
-        fmm(*cache, opt_, all, np0, qx, qy, qz, want_grad, qu, qv, qw, qg, ss, cache_.get());
+        fmm(*indices, opt_, all, np0, qx, qy, qz, want_grad, qu, qv, qw, qg, ss, cache_.get());
         add_stats(st, ss, first_stats);
       } else {
         su.assign(nq, 0.0); sv.assign(nq, 0.0); sw.assign(nq, 0.0);
         if (want_grad) sgr.assign(9 * nq, 0.0);
-        fmm(*cache, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss, cache_.get());
-        if (np == 0) st = ss;
+        fmm(*indices, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss, cache_.get());
+        if (first_stats) st = ss;  // no particle tree ran (no particles, or none with a strength)
+        else st.source_trees_reused += ss.source_trees_reused;
       }
       st.core_groups = groups.size();
       if (!ss.direct) {
@@ -1314,6 +1330,10 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
     checked = k;
   }
 
+  {
+    std::lock_guard<std::mutex> lock(cache_->m);
+    st.kept_tree_bytes = cache_->bytes();
+  }
   std::lock_guard<std::mutex> lock(mu_);
   const std::size_t prev_checked = stats_.checked;
   const double pe = stats_.sum_err2, pr = stats_.sum_ref2, pm = stats_.max_err;

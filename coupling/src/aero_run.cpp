@@ -152,6 +152,8 @@ nlohmann::json fast_summation_facts(const aero::InducedVelocity& ev) {
                           {"segment_near_pairs", st.near_pairs},
                           {"segment_tree_of_their_own", st.segment_tree},
                           {"particle_core_groups", st.core_groups},
+                          {"source_trees_reused", st.source_trees_reused},
+                          {"kept_source_trees_bytes", st.kept_tree_bytes},
                           {"memory_bytes", st.bytes}, {"wall_s", st.evaluate_s}};
   if (st.checked > 0)
     j["check"] = {{"sampled_targets", st.checked},

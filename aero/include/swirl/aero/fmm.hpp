@@ -51,8 +51,9 @@
 //
 // Source trees kept: one time step asks for the velocity of the same particles at several target
 // sets (collocation points at every coupling iteration, control points, the particles themselves),
-// so the evaluator keeps its last six source trees (tree, sorted particles, multipoles) and reuses
-// one when the particles are the same value for value (FmmStats::source_trees_reused).
+// so the evaluator keeps its last six source trees (tree, sorted particles, multipoles; at most
+// 512 MiB beyond the newest, FmmStats::kept_tree_bytes) and reuses one when the particles are the
+// same value for value (FmmStats::source_trees_reused).
 //
 // Cost: before any expansion is formed, the plan (P2P interactions, M2L count, L2P and P2M terms)
 // is costed in units of one direct interaction (weights calibrated by profiling, in fmm.cpp)
@@ -99,6 +100,7 @@ struct FmmStats {
   bool segment_tree = false;   ///< the segments had a tree of their own (their core differs from the particles')
   std::size_t core_groups = 0; ///< particle trees: one per group of equal cores (fmm.cpp), 1 when they spread
   std::size_t source_trees_reused = 0;  ///< source trees of an earlier evaluation with the same particles, reused
+  std::size_t kept_tree_bytes = 0;  ///< what the kept source trees hold after the evaluation (at most 6, 512 MiB beyond the newest)
   // check (accumulated over all evaluations since construction)
   std::size_t checked = 0;     ///< sampled targets compared with direct summation
   double sum_err2 = 0.0, sum_ref2 = 0.0;  ///< sum |u_fast - u_direct|^2, sum |u_direct|^2
