@@ -172,7 +172,10 @@ struct Indices {
   std::vector<std::array<int, 8>> rec;      // i, j1, j2, a_i, b_i, a_j1, b_j1, a_j2 ... see taylor_batch()
   std::vector<int> rec_b2;
   std::vector<double> sign;                 // (-1)^|k|
-  std::vector<Shift> shift;
+  std::vector<Shift> shift;                 // grouped by hi (M2M sums each row in registers)
+  std::vector<int> shift_hi_start;          // row of hi: shift[shift_hi_start[hi] .. [hi + 1])
+  std::vector<Shift> shift_lo;              // the same grouped by lo (L2L)
+  std::vector<int> shift_lo_start;
   // M2L by rows: local n takes the multipoles k that are the first row_len[n] indices (graded
   // order: |k| <= p - |n|); row_coef / row_kn hold C(k + n, n) = (k + n)! / (k! n!) and the index
   // of k + n, row-major from row_start[n] (symmetric in k and n)
@@ -242,6 +245,15 @@ struct Indices {
         const double c = binom(K[0], M[0]) * binom(K[1], M[1]) * binom(K[2], M[2]);
         shift.push_back({hi, lo, at(K[0] - M[0], K[1] - M[1], K[2] - M[2]), c});
       }
+    // the shifts grouped by hi (the loops above run hi outermost) and, for L2L, by lo
+    shift_hi_start.assign(static_cast<std::size_t>(nt) + 1, 0);
+    for (const Shift& sh : shift) ++shift_hi_start[static_cast<std::size_t>(sh.hi) + 1];
+    for (int q = 0; q < nt; ++q) shift_hi_start[static_cast<std::size_t>(q) + 1] += shift_hi_start[static_cast<std::size_t>(q)];
+    shift_lo = shift;
+    std::stable_sort(shift_lo.begin(), shift_lo.end(), [](const Shift& a, const Shift& b) { return a.lo < b.lo; });
+    shift_lo_start.assign(static_cast<std::size_t>(nt) + 1, 0);
+    for (const Shift& sh : shift_lo) ++shift_lo_start[static_cast<std::size_t>(sh.lo) + 1];
+    for (int q = 0; q < nt; ++q) shift_lo_start[static_cast<std::size_t>(q) + 1] += shift_lo_start[static_cast<std::size_t>(q)];
     row_start.resize(k.size());
     row_len.resize(k.size());
     for (int n = 0; n < nt; ++n) {
@@ -427,16 +439,22 @@ void upward(const Indices& I, Sources& S) {
   for (long k = 0; k < nc; ++k) {  // P2M at the leaves
     const Cluster& c = S.C.cl[static_cast<std::size_t>(k)];
     if (!c.leaf() || !S.need[static_cast<std::size_t>(k)]) continue;
-    double* M = &S.M[3 * nt * static_cast<std::size_t>(k)];
-    std::vector<double> pw(nt);
+    double* __restrict Mx = &S.M[3 * nt * static_cast<std::size_t>(k)];
+    double* __restrict My = Mx + nt;
+    double* __restrict Mz = Mx + 2 * nt;
+    const double* __restrict sg = I.sign.data();
+    std::vector<double> pwv(nt);
+    double* __restrict pw = pwv.data();
     for (std::uint32_t j = c.begin; j < c.end; ++j) {
       const double d[3] = {S.x[j] - c.c[0], S.y[j] - c.c[1], S.z[j] - c.c[2]};
-      I.powers(d, pw.data());
+      I.powers(d, pw);
+      const double a0 = S.ax[j], a1 = S.ay[j], a2 = S.az[j];
+#pragma omp simd
       for (std::size_t q = 0; q < nt; ++q) {
-        const double w = I.sign[q] * pw[q];
-        M[q] += w * S.ax[j];
-        M[nt + q] += w * S.ay[j];
-        M[2 * nt + q] += w * S.az[j];
+        const double w = sg[q] * pw[q];
+        Mx[q] += w * a0;
+        My[q] += w * a1;
+        Mz[q] += w * a2;
       }
     }
   }
@@ -456,9 +474,20 @@ void upward(const Indices& I, Sources& S) {
         const double d[3] = {-(cc.c[0] - c.c[0]), -(cc.c[1] - c.c[1]), -(cc.c[2] - c.c[2])};
         I.powers(d, pw.data());
         const double* Mc = &S.M[3 * nt * kc];
-        for (const Shift& sh : I.shift) {
-          const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
-          for (std::size_t r = 0; r < 3; ++r) M[r * nt + static_cast<std::size_t>(sh.hi)] += w * Mc[r * nt + static_cast<std::size_t>(sh.lo)];
+        // M_hi += sum over its row of C(hi, lo) d^(hi - lo) Mc_lo, summed in registers
+        for (std::size_t hi = 0; hi < nt; ++hi) {
+          double a0 = 0.0, a1 = 0.0, a2 = 0.0;
+          for (int e = I.shift_hi_start[hi]; e < I.shift_hi_start[hi + 1]; ++e) {
+            const Shift& sh = I.shift[static_cast<std::size_t>(e)];
+            const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
+            const std::size_t lo = static_cast<std::size_t>(sh.lo);
+            a0 += w * Mc[lo];
+            a1 += w * Mc[nt + lo];
+            a2 += w * Mc[2 * nt + lo];
+          }
+          M[hi] += a0;
+          M[nt + hi] += a1;
+          M[2 * nt + hi] += a2;
         }
       }
     }
@@ -552,9 +581,20 @@ void downward(const Indices& I, const Sources& S, Targets& T) {
       I.powers(d, pw.data());
       double* L = &T.L[3 * nt * k];
       const double* Lp = &T.L[3 * nt * kp];
-      for (const Shift& sh : I.shift) {
-        const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
-        for (std::size_t r = 0; r < 3; ++r) L[r * nt + static_cast<std::size_t>(sh.lo)] += w * Lp[r * nt + static_cast<std::size_t>(sh.hi)];
+      // L_lo += sum over its row of C(hi, lo) d^(hi - lo) Lp_hi, summed in registers
+      for (std::size_t lo = 0; lo < nt; ++lo) {
+        double a0 = 0.0, a1 = 0.0, a2 = 0.0;
+        for (int e = I.shift_lo_start[lo]; e < I.shift_lo_start[lo + 1]; ++e) {
+          const Shift& sh = I.shift_lo[static_cast<std::size_t>(e)];
+          const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
+          const std::size_t hi = static_cast<std::size_t>(sh.hi);
+          a0 += w * Lp[hi];
+          a1 += w * Lp[nt + hi];
+          a2 += w * Lp[2 * nt + hi];
+        }
+        L[lo] += a0;
+        L[nt + lo] += a1;
+        L[2 * nt + lo] += a2;
       }
     }
   }
