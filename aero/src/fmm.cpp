@@ -435,26 +435,50 @@ void upward(const Indices& I, Sources& S) {
   const std::size_t nt = static_cast<std::size_t>(I.nt);
   S.M.assign(3 * nt * S.C.cl.size(), 0.0);
   const long nc = static_cast<long>(S.C.cl.size());
-#pragma omp parallel for schedule(dynamic, 4)
-  for (long k = 0; k < nc; ++k) {  // P2M at the leaves
-    const Cluster& c = S.C.cl[static_cast<std::size_t>(k)];
-    if (!c.leaf() || !S.need[static_cast<std::size_t>(k)]) continue;
-    double* __restrict Mx = &S.M[3 * nt * static_cast<std::size_t>(k)];
-    double* __restrict My = Mx + nt;
-    double* __restrict Mz = Mx + 2 * nt;
-    const double* __restrict sg = I.sign.data();
-    std::vector<double> pwv(nt);
-    double* __restrict pw = pwv.data();
-    for (std::uint32_t j = c.begin; j < c.end; ++j) {
-      const double d[3] = {S.x[j] - c.c[0], S.y[j] - c.c[1], S.z[j] - c.c[2]};
-      I.powers(d, pw);
-      const double a0 = S.ax[j], a1 = S.ay[j], a2 = S.az[j];
-#pragma omp simd
-      for (std::size_t q = 0; q < nt; ++q) {
-        const double w = sg[q] * pw[q];
-        Mx[q] += w * a0;
-        My[q] += w * a1;
-        Mz[q] += w * a2;
+  // P2M at the leaves: the particles eight at a time, one per SIMD lane (their powers d^k by the
+  // recurrence, the multipoles summed lane by lane), the lanes added in a fixed order at the end
+#pragma omp parallel
+  {
+    constexpr int B = kBatch;
+    std::vector<double> store(4 * nt * B + B);
+    double* base = store.data();
+    while (reinterpret_cast<std::uintptr_t>(base) % 64 != 0) ++base;
+    Lanes* P = reinterpret_cast<Lanes*>(base);
+    Lanes* A = P + nt;  // 3 nt: the three components' sums, lane by lane
+#pragma omp for schedule(dynamic, 4)
+    for (long k = 0; k < nc; ++k) {
+      const Cluster& c = S.C.cl[static_cast<std::size_t>(k)];
+      if (!c.leaf() || !S.need[static_cast<std::size_t>(k)]) continue;
+      for (std::size_t q = 0; q < 3 * nt; ++q) A[q] = Lanes{};
+      for (std::uint32_t j0 = c.begin; j0 < c.end; j0 += B) {
+        const std::size_t nb = std::min<std::size_t>(B, c.end - j0);
+        Lanes d[3] = {}, a0 = {}, a1 = {}, a2 = {};  // padding lanes: no strength
+        for (std::size_t l = 0; l < nb; ++l) {
+          const std::size_t j = j0 + l;
+          d[0][l] = S.x[j] - c.c[0];
+          d[1][l] = S.y[j] - c.c[1];
+          d[2][l] = S.z[j] - c.c[2];
+          a0[l] = S.ax[j];
+          a1[l] = S.ay[j];
+          a2[l] = S.az[j];
+        }
+        P[0] = Lanes{} + 1.0;
+        for (std::size_t q = 1; q < nt; ++q) {
+          const int i = I.dir[q];
+          P[q] = P[I.m1[q][static_cast<std::size_t>(i)]] * d[i];
+        }
+        for (std::size_t q = 0; q < nt; ++q) {
+          const Lanes w = I.sign[q] * P[q];
+          A[q] += w * a0;
+          A[nt + q] += w * a1;
+          A[2 * nt + q] += w * a2;
+        }
+      }
+      double* M = &S.M[3 * nt * static_cast<std::size_t>(k)];
+      for (std::size_t q = 0; q < 3 * nt; ++q) {
+        double acc = 0.0;
+        for (int l = 0; l < B; ++l) acc += A[q][l];
+        M[q] = acc;
       }
     }
   }
