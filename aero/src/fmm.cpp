@@ -431,6 +431,31 @@ std::vector<std::vector<std::int32_t>> by_level(const Clusters& C) {
   return lv;
 }
 
+// The translations along a tree, row by row: M2M (ByHi) adds to each parent coefficient hi the
+// sum over lo <= hi of C(hi, lo) d^(hi - lo) times the child's lo; L2L adds to each child
+// coefficient lo the sum over hi >= lo of the same times the parent's hi. Each row is summed in
+// registers and added once (adding every term into memory chained read-modify-writes).
+template <bool ByHi>
+void shift_rows(const Indices& I, const double* pw, const double* src, double* dst) {
+  const std::size_t nt = static_cast<std::size_t>(I.nt);
+  const std::vector<int>& start = ByHi ? I.shift_hi_start : I.shift_lo_start;
+  const std::vector<Shift>& shifts = ByHi ? I.shift : I.shift_lo;
+  for (std::size_t out = 0; out < nt; ++out) {
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0;
+    for (int e = start[out]; e < start[out + 1]; ++e) {
+      const Shift& sh = shifts[static_cast<std::size_t>(e)];
+      const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
+      const std::size_t in = static_cast<std::size_t>(ByHi ? sh.lo : sh.hi);
+      a0 += w * src[in];
+      a1 += w * src[nt + in];
+      a2 += w * src[2 * nt + in];
+    }
+    dst[out] += a0;
+    dst[nt + out] += a1;
+    dst[2 * nt + out] += a2;
+  }
+}
+
 void upward(const Indices& I, Sources& S) {
   const std::size_t nt = static_cast<std::size_t>(I.nt);
   S.M.assign(3 * nt * S.C.cl.size(), 0.0);
@@ -498,21 +523,7 @@ void upward(const Indices& I, Sources& S) {
         const double d[3] = {-(cc.c[0] - c.c[0]), -(cc.c[1] - c.c[1]), -(cc.c[2] - c.c[2])};
         I.powers(d, pw.data());
         const double* Mc = &S.M[3 * nt * kc];
-        // M_hi += sum over its row of C(hi, lo) d^(hi - lo) Mc_lo, summed in registers
-        for (std::size_t hi = 0; hi < nt; ++hi) {
-          double a0 = 0.0, a1 = 0.0, a2 = 0.0;
-          for (int e = I.shift_hi_start[hi]; e < I.shift_hi_start[hi + 1]; ++e) {
-            const Shift& sh = I.shift[static_cast<std::size_t>(e)];
-            const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
-            const std::size_t lo = static_cast<std::size_t>(sh.lo);
-            a0 += w * Mc[lo];
-            a1 += w * Mc[nt + lo];
-            a2 += w * Mc[2 * nt + lo];
-          }
-          M[hi] += a0;
-          M[nt + hi] += a1;
-          M[2 * nt + hi] += a2;
-        }
+        shift_rows<true>(I, pw.data(), Mc, M);  // M_hi += sum_lo C(hi, lo) d^(hi - lo) Mc_lo
       }
     }
   }
@@ -605,21 +616,7 @@ void downward(const Indices& I, const Sources& S, Targets& T) {
       I.powers(d, pw.data());
       double* L = &T.L[3 * nt * k];
       const double* Lp = &T.L[3 * nt * kp];
-      // L_lo += sum over its row of C(hi, lo) d^(hi - lo) Lp_hi, summed in registers
-      for (std::size_t lo = 0; lo < nt; ++lo) {
-        double a0 = 0.0, a1 = 0.0, a2 = 0.0;
-        for (int e = I.shift_lo_start[lo]; e < I.shift_lo_start[lo + 1]; ++e) {
-          const Shift& sh = I.shift_lo[static_cast<std::size_t>(e)];
-          const double w = sh.coef * pw[static_cast<std::size_t>(sh.diff)];
-          const std::size_t hi = static_cast<std::size_t>(sh.hi);
-          a0 += w * Lp[hi];
-          a1 += w * Lp[nt + hi];
-          a2 += w * Lp[2 * nt + hi];
-        }
-        L[lo] += a0;
-        L[nt + lo] += a1;
-        L[2 * nt + lo] += a2;
-      }
+      shift_rows<false>(I, pw.data(), Lp, L);  // L_lo += sum_hi C(hi, lo) d^(hi - lo) Lp_hi
     }
   }
 }
