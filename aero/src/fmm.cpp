@@ -342,7 +342,6 @@ struct Sources {
   std::vector<double> x, y, z, ax, ay, az, s;  // particles in tree order
   std::vector<double> M;                       // 3 nt per cluster: multipoles (-1)^|k| sum alpha (x - c)^k
   std::vector<double> d4;                      // per cluster: max |sigma_j^4 - sigma_f^4|
-  std::vector<char> need;                      // the cluster or an ancestor is an M2L source
   double sf2 = 0.0;                            // far-field core squared
 };
 
@@ -473,7 +472,7 @@ void upward(const Indices& I, Sources& S) {
 #pragma omp for schedule(dynamic, 4)
     for (long k = 0; k < nc; ++k) {
       const Cluster& c = S.C.cl[static_cast<std::size_t>(k)];
-      if (!c.leaf() || !S.need[static_cast<std::size_t>(k)]) continue;
+      if (!c.leaf()) continue;
       for (std::size_t q = 0; q < 3 * nt; ++q) A[q] = Lanes{};
       for (std::uint32_t j0 = c.begin; j0 < c.end; j0 += B) {
         const std::size_t nb = std::min<std::size_t>(B, c.end - j0);
@@ -514,7 +513,7 @@ void upward(const Indices& I, Sources& S) {
     for (long q = 0; q < nl; ++q) {
       const std::size_t k = static_cast<std::size_t>(lv[l][static_cast<std::size_t>(q)]);
       const Cluster& c = S.C.cl[k];
-      if (c.leaf() || !S.need[k]) continue;
+      if (c.leaf()) continue;
       double* M = &S.M[3 * nt * k];
       std::vector<double> pw(nt);
       for (int ch = 0; ch < c.nchild; ++ch) {
@@ -860,7 +859,6 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   {
     std::lock_guard<std::mutex> lock(tree->m);
     if (!tree->multipoles) {
-      S.need.assign(S.C.cl.size(), 1);
       upward(I, S);
       tree->multipoles = true;
     }
