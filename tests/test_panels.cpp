@@ -8,6 +8,8 @@
 #include "swirl/aero/uvlm.hpp"
 #include "swirl/aero/wing.hpp"
 
+#include "panel_detail.hpp"  // aero/src: the influence matrices and their twin
+
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
@@ -16,6 +18,7 @@
 #include <cstdio>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -519,4 +522,41 @@ TEST_CASE("panels: the exact forms everywhere give the time-marched lift of the 
   CHECK(np[0] == np[1]);
   CHECK(np[0] > 0);
   CHECK(std::fabs(cl[1] / cl[0] - 1.0) <= 0.005);
+}
+
+TEST_CASE("panel influence matrices with shared edges equal their twin panel by panel", "[unit]") {
+  // body_influence shares node distances and edge logarithms between the triangles that meet
+  // them; body_influence_reference evaluates every triangle on its own. On a twisted, bent wing
+  // with non-planar panels (nodes moved at random), with and without the mirror image and the far
+  // fields, at the panel centres (self terms) and at points off the body, the two must agree to
+  // round-off (limit 1e-14 of the largest coefficient; the same arithmetic gives 0)
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (const bool sym : {true, false})
+    for (const double far : {0.0, 5.0}) {
+      SurfaceGrid g = build_thick_surface(naca_wing(10, 8, sym));
+      for (Vec3& x : g.nodes) {
+        const double y = x.y();
+        x += Vec3(0.02 * y * y, 0.0, 0.01 * y * y - 0.03 * y * x.x()) + 2e-3 * Vec3(U(rng), U(rng), U(rng));
+      }
+      const PanelMesh mesh = panel_mesh(g);
+      const PanelGeometry geo = panel_geometry(mesh, g.nodes);
+      std::vector<Vec3> pts = geo.centre;
+      std::vector<int> self(pts.size());
+      for (std::size_t k = 0; k < self.size(); ++k) self[k] = static_cast<int>(k);
+      for (int q = 0; q < 40; ++q) {
+        pts.push_back(Vec3(0.5 + 0.8 * U(rng), 2.0 + 2.5 * U(rng), 0.3 * U(rng)));
+        self.push_back(-1);
+      }
+      Eigen::MatrixXd D0, S0, D1, S1;
+      panel_detail::body_influence_reference(mesh, g.nodes, geo, far, pts, D0, S0, &self);
+      panel_detail::body_influence(mesh, g.nodes, geo, far, pts, D1, S1, &self);
+      const double dd = (D1 - D0).cwiseAbs().maxCoeff(), ds = (S1 - S0).cwiseAbs().maxCoeff();
+      const double md = D0.cwiseAbs().maxCoeff(), ms = S0.cwiseAbs().maxCoeff();
+      std::printf("influence matrices (%s, far field %.0f diameters, %zu points x %d panels): largest "
+                  "difference doublet %.2e of %.3f, source %.2e of %.3f (limit 1e-14 relative)\n",
+                  sym ? "mirror image" : "no mirror", far, pts.size(), mesh.size(), dd, md, ds, ms);
+      CHECK(dd <= 1e-14 * md);
+      CHECK(ds <= 1e-14 * ms);
+    }
 }

@@ -26,7 +26,13 @@ Coeff quad_coeff(const Vec3& p, const Vec3& v1, const Vec3& v2, const Vec3& v3, 
                  const Vec3& centre, const Vec3& normal, double area, double far);
 
 /// Potential coefficients of every body panel (and its image) at points; self[i] = k makes
-/// panel k's own doublet term -1/2 at point i.
+/// panel k's own doublet term -1/2 at point i. Within the far field each panel is its two
+/// triangles' closed forms (triangle_influence), the node distances and edge logarithms shared by
+/// the triangles that meet them; body_influence_reference, its twin for the tests, evaluates every
+/// triangle on its own (quad_coeff). Both give the same numbers.
+void body_influence_reference(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
+                              double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D,
+                              Eigen::MatrixXd& S, const std::vector<int>* self);
 void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
                     double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
                     const std::vector<int>* self);

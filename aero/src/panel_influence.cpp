@@ -19,7 +19,180 @@ Coeff quad_coeff(const Vec3& p, const Vec3& v1, const Vec3& v2, const Vec3& v3, 
   return {(a.solid_angle + b.solid_angle) * inv4pi, a.source_potential + b.source_potential};
 }
 
+namespace {
+
+// One triangle of a panel (or of its mirror image) for body_influence: its nodes in the combined
+// node array (the grid's nodes, then their mirror images), its unit normal, and per edge e (from
+// node e to node e + 1 mod 3) the edge in the combined edge list, its length, its outward in-plane
+// normal m and whether it counts (the tests of triangle_influence, made once per geometry).
+struct Tri {
+  int node[3] = {0, 0, 0}, edge[3] = {0, 0, 0};
+  Vec3 n = Vec3::Zero(), m[3] = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  double l[3] = {0.0, 0.0, 0.0};
+  bool valid = false, edge_ok[3] = {false, false, false};
+};
+
+struct Shared {
+  std::vector<Vec3> X;              // nodes, then (symmetric) their mirror images
+  std::vector<std::array<int, 2>> edges;
+  std::vector<Tri> tri;             // per panel: 2 triangles, then (symmetric) the image's 2
+  int per_panel = 2;
+};
+
+Shared shared_geometry(const PanelMesh& mesh, const std::vector<Vec3>& x) {
+  Shared g;
+  const int nn = static_cast<int>(x.size()), nb = mesh.size();
+  g.X = x;
+  if (mesh.symmetric)
+    for (const Vec3& v : x) g.X.push_back(mirror(v));
+  g.per_panel = mesh.symmetric ? 4 : 2;
+  std::vector<std::vector<std::pair<int, int>>> by_node(g.X.size());  // (other node, edge)
+  auto edge_of = [&](int a, int b) {
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    for (const auto& [o, e] : by_node[static_cast<std::size_t>(lo)])
+      if (o == hi) return e;
+    const int e = static_cast<int>(g.edges.size());
+    g.edges.push_back({lo, hi});
+    by_node[static_cast<std::size_t>(lo)].push_back({hi, e});
+    return e;
+  };
+  auto make = [&](int a, int b, int c) {
+    Tri t;
+    t.node[0] = a; t.node[1] = b; t.node[2] = c;
+    const Vec3 &A = g.X[static_cast<std::size_t>(a)], &B = g.X[static_cast<std::size_t>(b)],
+               &C = g.X[static_cast<std::size_t>(c)];
+    // the same arithmetic as triangle_influence
+    const Vec3 nv = (B - A).cross(C - A);
+    const double n2 = nv.norm();
+    const double edge2 = std::max({(B - A).squaredNorm(), (C - B).squaredNorm(), (A - C).squaredNorm()});
+    t.valid = n2 > 1e-14 * edge2;
+    for (int e = 0; e < 3; ++e) t.edge[e] = edge_of(t.node[e], t.node[(e + 1) % 3]);
+    if (!t.valid) return t;
+    t.n = nv / n2;
+    const Vec3* q[4] = {&A, &B, &C, &A};
+    for (int e = 0; e < 3; ++e) {
+      const Vec3 tv = *q[e + 1] - *q[e];
+      t.l[e] = tv.norm();
+      t.edge_ok[e] = t.l[e] > 1e-12 * std::sqrt(edge2);
+      if (t.edge_ok[e]) t.m[e] = (tv / t.l[e]).cross(t.n);
+    }
+    return t;
+  };
+  g.tri.reserve(static_cast<std::size_t>(g.per_panel * nb));
+  for (int k = 0; k < nb; ++k) {
+    const auto& v = mesh.vertices[static_cast<std::size_t>(k)];
+    g.tri.push_back(make(v[0], v[1], v[2]));
+    g.tri.push_back(make(v[0], v[2], v[3]));
+    if (mesh.symmetric) {  // the image (v0, v3, v2, v1) mirrored: triangles (w0 w1 w2), (w0 w2 w3)
+      g.tri.push_back(make(nn + v[0], nn + v[3], nn + v[2]));
+      g.tri.push_back(make(nn + v[0], nn + v[2], nn + v[1]));
+    }
+  }
+  return g;
+}
+
+}  // namespace
+
+// The node distances and edge logarithms are shared by every triangle that meets them at one
+// point (each computed at most once per point, on first use), with the arithmetic of
+// triangle_influence otherwise unchanged, so the matrices equal body_influence_reference's.
 void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
+                    double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
+                    const std::vector<int>* self) {
+  const int np = static_cast<int>(pts.size()), nb = mesh.size();
+  D.setZero(np, nb);
+  S.setZero(np, nb);
+  const Shared g = shared_geometry(mesh, x);
+  const std::size_t nx = g.X.size(), ne = g.edges.size();
+#pragma omp parallel
+  {
+    std::vector<double> R(nx), L(ne);
+    std::vector<int> r_at(nx, -1), l_at(ne, -1);
+#pragma omp for schedule(static)
+    for (int i = 0; i < np; ++i) {
+      const Vec3& p = pts[static_cast<std::size_t>(i)];
+      auto dist = [&](int a) {
+        const std::size_t u = static_cast<std::size_t>(a);
+        if (r_at[u] != i) {
+          R[u] = (g.X[u] - p).norm();
+          r_at[u] = i;
+        }
+        return R[u];
+      };
+      // the triangle's Omega and S (triangle_influence without smoothing)
+      auto triangle = [&](const Tri& t, double& omega, double& spot) {
+        omega = 0.0;
+        spot = 0.0;
+        if (!t.valid) return;
+        const Vec3& a = g.X[static_cast<std::size_t>(t.node[0])];
+        const Vec3 r1 = a - p, r2 = g.X[static_cast<std::size_t>(t.node[1])] - p,
+                   r3 = g.X[static_cast<std::size_t>(t.node[2])] - p;
+        const double l1 = dist(t.node[0]), l2 = dist(t.node[1]), l3 = dist(t.node[2]);
+        const double num = r1.dot(r2.cross(r3));
+        const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
+        omega = -2.0 * std::atan2(num, den);
+        const double h = (p - a).dot(t.n);
+        const Vec3 rr[3] = {r1, r2, r3};
+        const double ll[3] = {l1, l2, l3};
+        double edge_sum = 0.0;
+        for (int e = 0; e < 3; ++e) {
+          if (!t.edge_ok[e]) continue;
+          const std::size_t ed = static_cast<std::size_t>(t.edge[e]);
+          if (l_at[ed] != i) {
+            const double Ra = ll[e], Rb = ll[(e + 1) % 3], l = t.l[e];
+            const double lo = std::max(Ra + Rb - l, 1e-14 * l);
+            L[ed] = std::log((Ra + Rb + l) / lo);
+            l_at[ed] = i;
+          }
+          edge_sum += t.m[e].dot(rr[e]) * L[ed];
+        }
+        spot = -inv4pi * (edge_sum - h * omega);
+      };
+      for (int k = 0; k < nb; ++k) {
+        const double far = far_ratio * geo.diameter[static_cast<std::size_t>(k)];
+        const Tri* t = &g.tri[static_cast<std::size_t>(g.per_panel * k)];
+        Coeff c;
+        double o1, s1, o2, s2;
+        if (self && (*self)[static_cast<std::size_t>(i)] == k) {
+          triangle(t[0], o1, s1);
+          triangle(t[1], o2, s2);
+          c = {-0.5, s1 + s2};
+        } else {
+          const Vec3 r = p - geo.centre[static_cast<std::size_t>(k)];
+          const double rn = r.norm();
+          if (far > 0.0 && rn > far) {
+            const double area = geo.area[static_cast<std::size_t>(k)];
+            c = {area * geo.normal[static_cast<std::size_t>(k)].dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
+          } else {
+            triangle(t[0], o1, s1);
+            triangle(t[1], o2, s2);
+            c = {(o1 + o2) * inv4pi, s1 + s2};
+          }
+        }
+        if (mesh.symmetric) {
+          const Vec3 mc = mirror(geo.centre[static_cast<std::size_t>(k)]);
+          const Vec3 r = p - mc;
+          const double rn = r.norm();
+          Coeff cm;
+          if (far > 0.0 && rn > far) {
+            const double area = geo.area[static_cast<std::size_t>(k)];
+            cm = {area * mirror(geo.normal[static_cast<std::size_t>(k)]).dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
+          } else {
+            triangle(t[2], o1, s1);
+            triangle(t[3], o2, s2);
+            cm = {(o1 + o2) * inv4pi, s1 + s2};
+          }
+          c.d += cm.d;
+          c.s += cm.s;
+        }
+        D(i, k) = c.d;
+        S(i, k) = c.s;
+      }
+    }
+  }
+}
+
+void body_influence_reference(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
                     double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
                     const std::vector<int>* self) {
   const int np = static_cast<int>(pts.size()), nb = mesh.size();
