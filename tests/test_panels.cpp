@@ -560,3 +560,52 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
       CHECK(ds <= 1e-14 * ms);
     }
 }
+
+TEST_CASE("panels: a bending wing solved with the kept factorisation equals factorising every step", "[regression]") {
+  // nodes set from outside: the wing bends (tip heave up to 4 % of the chord, and back) and
+  // twists, so the doublet system is new every step; keep_factorisation solves it by iterative
+  // refinement with the last factorisation kept (the body frame's at the start), and factorises
+  // afresh when that needs more than 4 corrections. Against factorising every step: the lift at
+  // every step to 1e-10, and both paths taken (a fresh factorisation at least once, not every step)
+  const double a = 5.0 * pi / 180.0;
+  const SurfaceGrid g = build_thick_surface(naca_wing(10, 8));
+  PanelOptions o;
+  o.freestream_G = Vec3(std::cos(a), 0.0, std::sin(a));
+  o.dt = 0.1;
+  o.particle_capacity = 20000;
+  PanelOptions ofull = o;
+  ofull.keep_factorisation = false;
+  const PanelModel mk(g, o), mf(g, ofull);
+  const int steps = 30;
+  auto shape = [&](int k, std::vector<Vec3>& x, std::vector<Vec3>& v) {
+    const double t = k * o.dt, w = 2.0 * pi / (steps * o.dt);
+    const double A = 0.04 * std::sin(w * t), dA = 0.04 * w * std::cos(w * t);  // tip heave, m
+    const double B = 0.01 * std::sin(w * t), dB = 0.01 * w * std::cos(w * t);  // tip twist, rad
+    x = g.nodes;
+    v.assign(x.size(), Vec3::Zero());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double eta = g.nodes[i].y() / 4.0, f = eta * eta, xa = g.nodes[i].x() - 0.3;
+      x[i].z() += A * f - B * eta * xa;
+      v[i].z() = dA * f - dB * eta * xa;
+    }
+  };
+  std::vector<Vec3> x, v;
+  shape(0, x, v);
+  UvlmState sk = mk.start(FrameMotion{}), sf = mf.start(FrameMotion{});
+  double worst = 0.0, lmax = 0.0;
+  for (int k = 1; k <= steps; ++k) {
+    shape(k, x, v);
+    mk.advance(sk, x, v);
+    mf.advance(sf, x, v);
+    const double lk = sk.loads.force.z(), lf = sf.loads.force.z();
+    worst = std::max(worst, std::fabs(lk - lf));
+    lmax = std::max(lmax, std::fabs(lf));
+  }
+  std::printf("bending wing, %d steps: largest lift difference %.2e N of %.4f N (limit 1e-10 relative); "
+              "factorisations: %ld kept-and-refined, %ld every step\n",
+              steps, worst, lmax, sk.panel_factorisations, sf.panel_factorisations);
+  CHECK(worst <= 1e-10 * lmax);
+  CHECK(sf.panel_factorisations == steps);
+  CHECK(sk.panel_factorisations >= 1);
+  CHECK(sk.panel_factorisations < steps / 2);
+}

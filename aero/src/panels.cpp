@@ -23,10 +23,32 @@ struct PanelModel::Pose {
   std::vector<Vec3> te, te_end;  // ns+1: trailing-edge nodes and the implicit panels' end nodes
 };
 
-struct PanelModel::System {
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu;  // body doublets + implicit wake panels
-  Eigen::MatrixXd S;                        // body sources
+}  // namespace swirl::aero
+struct swirl::aero::PanelFactor {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
 };
+namespace swirl::aero {
+
+// The doublet system (body doublets + implicit wake panels) D mu = rhs and the source matrix S.
+// factor: D's own factorisation (exact), or a kept one of an earlier D (then D is held for the
+// refinement's residuals).
+struct PanelModel::System {
+  std::shared_ptr<const PanelFactor> factor;
+  bool exact = false;
+  Eigen::MatrixXd D;
+  Eigen::MatrixXd S;
+};
+
+namespace {
+
+std::shared_ptr<const PanelFactor> factorise(const Eigen::MatrixXd& D, double& rcond) {
+  auto f = std::make_shared<PanelFactor>();
+  f->lu.compute(D);
+  rcond = f->lu.rcond();
+  return f;
+}
+
+}  // namespace
 struct PanelModel::Lazy {
   std::once_flag once;
   System sys;
@@ -100,7 +122,7 @@ PanelModel::Pose PanelModel::pose(const std::vector<Vec3>& x, const std::vector<
   return p;
 }
 
-void PanelModel::build_system(const Pose& p, System& sys) const {
+void PanelModel::build_system(const Pose& p, System& sys, std::shared_ptr<const PanelFactor> kept) const {
   const int nb = mesh_.size(), ns = grid_.ns, nc2 = grid_.nc;
   std::vector<int> self(static_cast<std::size_t>(nb));
   for (int k = 0; k < nb; ++k) self[k] = k;
@@ -114,10 +136,51 @@ void PanelModel::build_system(const Pose& p, System& sys) const {
       D(i, mesh_.index(nc2 - 1, j)) += d;
       D(i, mesh_.index(0, j)) -= d;
     }
-  sys.lu.compute(D);
-  if (!(sys.lu.rcond() > 1e-14))
+  if (kept) {
+    sys.factor = std::move(kept);
+    sys.exact = false;
+    sys.D = std::move(D);
+    return;
+  }
+  double rc = 0.0;
+  sys.factor = factorise(D, rc);
+  sys.exact = true;
+  if (!(rc > 1e-14))
     throw GeometryError("wing.aero_mesh", "the surface-panel influence matrix is singular (rcond " +
-                                              std::to_string(sys.lu.rcond()) + ")");
+                                              std::to_string(rc) + ")");
+}
+
+// D mu = rhs with the system's factorisation: directly when it is D's own; else by iterative
+// refinement with the kept one (mu += F^-1 (rhs - D mu)) until the backward error
+// |rhs - D mu| / (|D| |mu| + |rhs|) (infinity norms) is at most 1e-13. D is factorised (and kept in
+// the state) when that fails in 8 corrections, or after the solution when it took more than 4.
+Eigen::VectorXd PanelModel::solve_system(UvlmState& s, const System& sys, const Eigen::VectorXd& rhs) const {
+  if (sys.exact) return sys.factor->lu.solve(rhs);
+  constexpr int kMax = 8, kRefactor = 4;
+  constexpr double kBackward = 1e-13;
+  const double dn = sys.D.cwiseAbs().rowwise().sum().maxCoeff(), bn = rhs.lpNorm<Eigen::Infinity>();
+  Eigen::VectorXd mu = sys.factor->lu.solve(rhs);
+  int corrections = 0;
+  bool converged = false;
+  for (;;) {
+    const Eigen::VectorXd r = rhs - sys.D * mu;
+    if (r.lpNorm<Eigen::Infinity>() <= kBackward * (dn * mu.lpNorm<Eigen::Infinity>() + bn)) {
+      converged = true;
+      break;
+    }
+    if (corrections == kMax || !r.allFinite()) break;
+    mu += sys.factor->lu.solve(r);
+    ++corrections;
+  }
+  if (converged && corrections <= kRefactor) return mu;
+  double rc = 0.0;
+  auto f = factorise(sys.D, rc);
+  if (!(rc > 1e-14))
+    throw NonFiniteError("the surface-panel influence matrix became singular (rcond " + std::to_string(rc) + ") " +
+                         where(s.step, s.t));
+  s.panel_factor = f;
+  ++s.panel_factorisations;
+  return converged ? mu : Eigen::VectorXd(f->lu.solve(rhs));
 }
 
 PanelSolution PanelModel::solve_steady() const {
@@ -377,7 +440,7 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
         rhs[i] -= mu * wake_panel_potential(p.g.centre[i], N(r, j), N(r, j + 1), N(r + 1, j), N(r + 1, j + 1), sym,
                                             opt_.far_field_ratio);
       }
-  const Eigen::VectorXd mu = sys.lu.solve(rhs);
+  const Eigen::VectorXd mu = solve_system(s, sys, rhs);
   for (int k = 0; k < nb; ++k)
     if (!std::isfinite(mu[k]))
       throw NonFiniteError("non-finite doublet strength on surface panel " + std::to_string(k) + " " +
@@ -446,6 +509,8 @@ UvlmState PanelModel::start(const FrameMotion& m, double t0, std::shared_ptr<con
     System sys;
     build_system(p, sys);
     solve(s, p, sys);
+    if (opt_.keep_factorisation) s.panel_factor = sys.factor;
+    ++s.panel_factorisations;
   }
   return s;
 }
@@ -522,11 +587,19 @@ void PanelModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const s
   if (rigid) {
     solve(s, p_new, system_B());
   } else {
+    // a kept factorisation (the last one, or the body frame's at the start) solves the new system
+    // by iterative refinement (solve_system); without one, or keep_factorisation false, D's own
+    std::shared_ptr<const PanelFactor> kept;
+    if (opt_.keep_factorisation) kept = s.panel_factor ? s.panel_factor : system_B().factor;
     System sys;
     try {
-      build_system(p_new, sys);
+      build_system(p_new, sys, kept);
     } catch (const GeometryError&) {
       throw NonFiniteError("the surface-panel influence matrix became singular " + where(step, t));
+    }
+    if (sys.exact) {
+      if (opt_.keep_factorisation) s.panel_factor = sys.factor;
+      ++s.panel_factorisations;
     }
     solve(s, p_new, sys);
   }

@@ -151,6 +151,13 @@ struct PanelOptions : UvlmOptions {
   double far_field_ratio = 5.0;            ///< 0: exact panel forms everywhere
   double steady_wake_length = 0.0;         ///< m; 0: 100 reference chords
   double near_wake_length = 0.0;           ///< m of panel wake before particles; 0: one reference chord
+  /// A deforming body (nodes set from outside, or a motion that is not rigid in the mirror's
+  /// sense) has a new doublet system every step and every coupling iteration. true: it is solved
+  /// by iterative refinement with the state's kept factorisation (of the last system factorised;
+  /// the body frame's at the start) until the residual's backward error is at most 1e-13, and
+  /// factorised afresh (and kept) when that takes more than 4 corrections or fails in 8; false: every
+  /// system is factorised (the reference).
+  bool keep_factorisation = true;
 };
 
 /// Steady solution: strengths, pressures and loads, frame G (the mirror image's loads are not
@@ -218,7 +225,9 @@ public:
 private:
   struct System;
   Pose pose(const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel) const;
-  void build_system(const Pose& p, System& sys) const;
+  // kept: a factorisation of an earlier system to solve this one with (solve_system); null: factorise
+  void build_system(const Pose& p, System& sys, std::shared_ptr<const PanelFactor> kept = nullptr) const;
+  Eigen::VectorXd solve_system(UvlmState& s, const System& sys, const Eigen::VectorXd& rhs) const;
   void solve(UvlmState& s, const Pose& p, const System& sys) const;
   // u_rot: everything induced at the centres (particles, the converted line, the external
   // field); u_ext: the external field's part, which joins Bernoulli's reference

@@ -128,6 +128,8 @@ struct Loads {
 };
 
 /// Everything that changes in time; a copy is a checkpoint.
+struct PanelFactor;  // panels.cpp: the LU factorisation of a surface-panel system
+
 struct UvlmState {
   double t = 0.0;
   long step = 0;
@@ -147,6 +149,10 @@ struct UvlmState {
   /// Other components' vorticity (external.hpp), frozen over a step and set by the caller: added
   /// at the collocation points, load points, wake nodes and particles; null: none.
   std::shared_ptr<const ExternalField> external;
+  /// Surface panels on a deforming body only: the factorisation of the last system factorised,
+  /// kept to solve the next systems by iterative refinement (panels.hpp); null: none yet.
+  std::shared_ptr<const PanelFactor> panel_factor;
+  long panel_factorisations = 0;  ///< surface panels: systems factorised since the start
 };
 
 /// The wake and particles advanced from t_n to t_n+1 by the velocities at t_n: the costly part
