@@ -358,6 +358,22 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
     MV.resize(static_cast<std::size_t>(nb));
     for (int k = 0; k < nb; ++k) MV[k] = {mirror(V[k][0]), mirror(V[k][3]), mirror(V[k][2]), mirror(V[k][1])};
   }
+  // the intermediate zone's rule (source_unit): three Gauss points on each of a panel's two
+  // triangles, weight area/3; the image's are their mirror images (the kernel's mirror flag)
+  std::vector<double> gqx(6 * static_cast<std::size_t>(nb)), gqy(gqx.size()), gqz(gqx.size()), gqw(gqx.size());
+  for (int k = 0; k < nb; ++k)
+    for (int tri = 0; tri < 2; ++tri) {
+      const Vec3 &a = V[k][0], &b = V[k][tri + 1], &c2 = V[k][tri + 2];
+      const double At = 0.5 * (b - a).cross(c2 - a).norm();
+      const Vec3 g3[3] = {(4.0 * a + b + c2) / 6.0, (a + 4.0 * b + c2) / 6.0, (a + b + 4.0 * c2) / 6.0};
+      for (int q = 0; q < 3; ++q) {
+        const std::size_t j = 6 * static_cast<std::size_t>(k) + 3 * static_cast<std::size_t>(tri) + static_cast<std::size_t>(q);
+        gqx[j] = g3[q].x();
+        gqy[j] = g3[q].y();
+        gqz[j] = g3[q].z();
+        gqw[j] = At / 3.0;
+      }
+    }
   // the box within which a point can be near a panel (or its image)
   Vec3 near_lo = Vec3::Constant(1e300), near_hi = Vec3::Constant(-1e300);
   for (int k = 0; k < nb; ++k) {
@@ -368,44 +384,74 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
       near_hi = near_hi.cwiseMax(c + Vec3::Constant(far));
     }
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 ui = t.vel(i);
-    if (have_sources) {
-      double* gi = gradient ? &grad[9 * i] : nullptr;
-      double us[3] = {0, 0, 0};
-      kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), false,
-                             pts[i].data(), us, gi);
-      if (sym)
-        kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), true,
+#pragma omp parallel
+  {
+    // per image: the intermediate zone's Gauss points and, with minus the strength, the centroids'
+    // point sources they replace (summed by the vectorised kernel once per point)
+    std::vector<double> bx, by, bz, bq;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec3 ui = t.vel(i);
+      if (have_sources) {
+        double* gi = gradient ? &grad[9 * i] : nullptr;
+        double us[3] = {0, 0, 0};
+        kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), false,
                                pts[i].data(), us, gi);
-      ui += Vec3(us[0], us[1], us[2]);
-      // far_field_ratio = 0: the exact forms everywhere (every panel is near)
-      const bool exact = !(opt_.far_field_ratio > 0.0);
-      const bool near_body =
-          exact || ((pts[i].array() >= near_lo.array()).all() && (pts[i].array() <= near_hi.array()).all());
-      for (int k = 0; near_body && k < nb; ++k) {
-        const double sk = s.source[k];
-        if (sk == 0.0) continue;
-        const double far = opt_.far_field_ratio * p.g.diameter[k];
-        for (int img = 0; img < (sym ? 2 : 1); ++img) {
-          const Vec3 c = img ? mirror(p.g.centre[k]) : p.g.centre[k];
-          if (!exact && (pts[i] - c).squaredNorm() > far * far) continue;
-          // the closer form minus the point source already added
-          Vec3 uk = Vec3::Zero();
-          double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-          source_unit(pts[i], img ? MV[k] : V[k], c, p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
-          Vec3 up = Vec3::Zero();
-          double gp[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-          const double cc[3] = {c.x(), c.y(), c.z()}, one = p.g.area[k];
-          kernels::point_sources(&cc[0], &cc[1], &cc[2], &one, 1, false, pts[i].data(), up.data(), gi ? gp : nullptr);
-          ui += sk * (uk - up);
-          if (gi)
-            for (int r = 0; r < 9; ++r) gi[r] += sk * (gk[r] - gp[r]);
+        if (sym)
+          kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), true,
+                                 pts[i].data(), us, gi);
+        ui += Vec3(us[0], us[1], us[2]);
+        // far_field_ratio = 0: the exact forms everywhere (every panel is near)
+        const bool exact = !(opt_.far_field_ratio > 0.0);
+        const bool near_body =
+            exact || ((pts[i].array() >= near_lo.array()).all() && (pts[i].array() <= near_hi.array()).all());
+        for (int img = 0; near_body && img < (sym ? 2 : 1); ++img) {
+          bx.clear();
+          by.clear();
+          bz.clear();
+          bq.clear();
+          for (int k = 0; k < nb; ++k) {
+            const double sk = s.source[k];
+            if (sk == 0.0) continue;
+            const double far = opt_.far_field_ratio * p.g.diameter[k];
+            const Vec3 c = img ? mirror(p.g.centre[k]) : p.g.centre[k];
+            const double rr = (pts[i] - c).norm();  // source_unit's zones
+            if (!exact && rr > far) continue;
+            if (!exact && rr > 0.3 * far) {
+              // the Gauss points minus the point source already added (image: mirrored by the kernel)
+              for (std::size_t j = 6 * static_cast<std::size_t>(k); j < 6 * static_cast<std::size_t>(k) + 6; ++j) {
+                bx.push_back(gqx[j]);
+                by.push_back(gqy[j]);
+                bz.push_back(gqz[j]);
+                bq.push_back(sk * gqw[j]);
+              }
+              bx.push_back(cx[k]);
+              by.push_back(cy[k]);
+              bz.push_back(cz[k]);
+              bq.push_back(-qs[k]);
+              continue;
+            }
+            // the closed form minus the point source already added
+            Vec3 uk = Vec3::Zero();
+            double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+            source_unit(pts[i], img ? MV[k] : V[k], c, p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
+            Vec3 up = Vec3::Zero();
+            double gp[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+            const double cc[3] = {c.x(), c.y(), c.z()}, one = p.g.area[k];
+            kernels::point_sources(&cc[0], &cc[1], &cc[2], &one, 1, false, pts[i].data(), up.data(), gi ? gp : nullptr);
+            ui += sk * (uk - up);
+            if (gi)
+              for (int r = 0; r < 9; ++r) gi[r] += sk * (gk[r] - gp[r]);
+          }
+          if (!bq.empty()) {
+            double ug[3] = {0, 0, 0};
+            kernels::point_sources(bx.data(), by.data(), bz.data(), bq.data(), bq.size(), img == 1, pts[i].data(), ug, gi);
+            ui += Vec3(ug[0], ug[1], ug[2]);
+          }
         }
       }
+      u[i] = ui;
     }
-    u[i] = ui;
   }
   if (gradient) *gradient = std::move(grad);
   return u;
