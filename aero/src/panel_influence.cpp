@@ -192,9 +192,10 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
   }
 }
 
+// The twin: each panel's triangles on their own (quad_coeff, triangle_influence).
 void body_influence_reference(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
-                    double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
-                    const std::vector<int>* self) {
+                              double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D,
+                              Eigen::MatrixXd& S, const std::vector<int>* self) {
   const int np = static_cast<int>(pts.size()), nb = mesh.size();
   D.setZero(np, nb);
   S.setZero(np, nb);

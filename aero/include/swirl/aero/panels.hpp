@@ -24,7 +24,10 @@
 //                                       the panel along n);
 //   S_k(P) = -1/(4 pi) int_k dS / |P - Q|.
 // The Dirichlet condition phi = 0 at every collocation point just inside the body (the panel's
-// own D is -1/2 there) gives a dense system for mu.
+// own D is -1/2 there) gives a dense system for mu. A rigid body keeps its body-frame system's
+// LU factorisation; a deforming one (PanelOptions::keep_factorisation) solves each new system by
+// iterative refinement with the last factorisation kept (to a backward error of 1e-13) and
+// factorises afresh only when that converges slowly.
 //   * Doublet panels: a quadrilateral is split into the triangles (v1, v2, v3) and (v1, v3, v4),
 //     each with the exact solid angle of van Oosterom & Strackee (1983); neighbouring panels then
 //     share their edges, so the surface is closed exactly (sum_k D_k = -1 inside). A constant
