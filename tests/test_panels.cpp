@@ -529,13 +529,18 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
   // them; body_influence_reference evaluates every triangle on its own. On a twisted, bent wing
   // with non-planar panels (nodes moved at random), with and without the mirror image and the far
   // fields, at the panel centres (self terms) and at points off the body, the two must agree to
-  // round-off (limit 1e-14 of the largest coefficient; the same arithmetic gives 0)
+  // round-off, entry by entry (limit 1e-13 relative; the same arithmetic gives 0); also on the grid
+  // as built, whose trailing edge has coincident nodes, and at points on vertices
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (const bool moved : {false, true})
   for (const bool sym : {true, false})
     for (const double far : {0.0, 5.0}) {
+      // unmoved: the grid as built (coincident trailing-edge nodes of different indices, planar
+      // panels); moved: bent, twisted and every node moved at random
       SurfaceGrid g = build_thick_surface(naca_wing(10, 8, sym));
       for (Vec3& x : g.nodes) {
+        if (!moved) break;
         const double y = x.y();
         x += Vec3(0.02 * y * y, 0.0, 0.01 * y * y - 0.03 * y * x.x()) + 2e-3 * Vec3(U(rng), U(rng), U(rng));
       }
@@ -548,16 +553,24 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
         pts.push_back(Vec3(0.5 + 0.8 * U(rng), 2.0 + 2.5 * U(rng), 0.3 * U(rng)));
         self.push_back(-1);
       }
+      for (int q = 0; q < 4; ++q) {  // points on vertices
+        pts.push_back(g.nodes[static_cast<std::size_t>(q * 37) % g.nodes.size()]);
+        self.push_back(-1);
+      }
       Eigen::MatrixXd D0, S0, D1, S1;
       panel_detail::body_influence_reference(mesh, g.nodes, geo, far, pts, D0, S0, &self);
       panel_detail::body_influence(mesh, g.nodes, geo, far, pts, D1, S1, &self);
-      const double dd = (D1 - D0).cwiseAbs().maxCoeff(), ds = (S1 - S0).cwiseAbs().maxCoeff();
-      const double md = D0.cwiseAbs().maxCoeff(), ms = S0.cwiseAbs().maxCoeff();
-      std::printf("influence matrices (%s, far field %.0f diameters, %zu points x %d panels): largest "
-                  "difference doublet %.2e of %.3f, source %.2e of %.3f (limit 1e-14 relative)\n",
-                  sym ? "mirror image" : "no mirror", far, pts.size(), mesh.size(), dd, md, ds, ms);
-      CHECK(dd <= 1e-14 * md);
-      CHECK(ds <= 1e-14 * ms);
+      // entry by entry, relative to the entry (1e-300 where it is zero)
+      const double dd = ((D1 - D0).array().abs() / (D0.array().abs() + 1e-300)).maxCoeff();
+      const double ds = ((S1 - S0).array().abs() / (S0.array().abs() + 1e-300)).maxCoeff();
+      std::printf("influence matrices (%s, %s, far field %.0f diameters, %zu points x %d panels): largest "
+                  "relative difference of an entry: doublet %.2e, source %.2e (limit 1e-13)\n",
+                  moved ? "moved nodes" : "as built", sym ? "mirror image" : "no mirror", far, pts.size(),
+                  mesh.size(), dd, ds);
+      CHECK(D1.allFinite());
+      CHECK(S1.allFinite());
+      CHECK(dd <= 1e-13);
+      CHECK(ds <= 1e-13);
     }
 }
 
@@ -608,4 +621,44 @@ TEST_CASE("panels: a bending wing solved with the kept factorisation equals fact
   CHECK(sf.panel_factorisations == steps);
   CHECK(sk.panel_factorisations >= 1);
   CHECK(sk.panel_factorisations < steps / 2);
+}
+
+TEST_CASE("the panels' sources at wake points equal their panel-by-panel twin", "[unit]") {
+  // SourcePanels::add (point sources by the vectorised kernel, the intermediate zone's Gauss
+  // points gathered per point and image) against add_reference (source_unit panel by panel):
+  // velocity and gradient at points in every zone (on the surface's far side, between 0.3 and 1
+  // far_field_ratio diameters, beyond), with and without the mirror image; limit 1e-12 of the
+  // largest velocity and gradient
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  for (const bool sym : {true, false}) {
+    const SurfaceGrid g = build_thick_surface(naca_wing(10, 8, sym));
+    const PanelMesh mesh = panel_mesh(g);
+    const PanelGeometry geo = panel_geometry(mesh, g.nodes);
+    std::vector<double> sigma(static_cast<std::size_t>(mesh.size()));
+    for (double& v : sigma) v = U(rng);
+    sigma[3] = 0.0;
+    const panel_detail::SourcePanels src(mesh, g.nodes, geo, sigma, 5.0, 0.05);
+    panel_detail::SourcePanels::Scratch work;
+    double du = 0.0, dg = 0.0, mu = 0.0, mg = 0.0;
+    for (int q = 0; q < 300; ++q) {
+      const double r = std::pow(10.0, -2.0 + 3.0 * (0.5 + 0.5 * U(rng)));  // 0.01 to 10 m off the wing
+      const Vec3 P(0.5 + 0.6 * U(rng), 2.0 + 2.0 * U(rng) * (sym ? 1.0 : 2.0), r * (U(rng) > 0 ? 1.0 : -1.0));
+      double u0[3] = {0, 0, 0}, u1[3] = {0, 0, 0}, g0[9] = {}, g1[9] = {};
+      src.add_reference(P, u0, g0);
+      src.add(P, u1, g1, work);
+      for (int a = 0; a < 3; ++a) {
+        du = std::max(du, std::fabs(u1[a] - u0[a]));
+        mu = std::max(mu, std::fabs(u0[a]));
+      }
+      for (int a = 0; a < 9; ++a) {
+        dg = std::max(dg, std::fabs(g1[a] - g0[a]));
+        mg = std::max(mg, std::fabs(g0[a]));
+      }
+    }
+    std::printf("panel sources at 300 wake points (%s): largest difference velocity %.2e of %.3f m/s, "
+                "gradient %.2e of %.3f 1/s (limit 1e-12 relative)\n", sym ? "mirror image" : "no mirror", du, mu, dg, mg);
+    CHECK(du <= 1e-12 * mu);
+    CHECK(dg <= 1e-12 * mg);
+  }
 }

@@ -52,4 +52,32 @@ double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const V
 void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, double area, double far,
                  double smoothing, Vec3& u, double* grad);
 
+/// The body's sources seen from wake points, with their strengths sigma (per panel, m/s): every
+/// panel (and its image) a point source sigma A at its centroid, by the vectorised kernel, and
+/// within far_ratio diameters source_unit's closer forms in its place: its three-point Gauss rule
+/// on each triangle (precomputed here, gathered per point and summed by the same kernel) beyond
+/// 0.3 far_ratio diameters, its closed forms (smoothing) within. add_reference, the twin for the
+/// tests, sums source_unit panel by panel. geo and sigma must outlive the object.
+class SourcePanels {
+public:
+  SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& nodes, const PanelGeometry& geo,
+               const std::vector<double>& sigma, double far_ratio, double smoothing);
+  struct Scratch {  // one per thread
+    std::vector<double> x, y, z, q;
+  };
+  /// adds the velocity at P to u and, when g is not null, its gradient (row-major) to g
+  void add(const Vec3& P, double u[3], double* g, Scratch& work) const;
+  void add_reference(const Vec3& P, double u[3], double* g) const;
+
+private:
+  int nb_ = 0;
+  bool sym_ = false;
+  double far_ratio_ = 0.0, smoothing_ = 0.0;
+  const PanelGeometry* geo_ = nullptr;
+  const std::vector<double>& sigma_;
+  std::vector<std::array<Vec3, 4>> V_, MV_;
+  std::vector<double> cx_, cy_, cz_, q_, gx_, gy_, gz_, gw_;
+  Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
+};
+
 }  // namespace swirl::aero::panel_detail

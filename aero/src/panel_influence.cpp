@@ -1,5 +1,7 @@
 #include "panel_detail.hpp"
 
+#include "swirl/aero/kernels.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -304,6 +306,126 @@ void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, dou
   // the closed forms, with their analytic gradient
   u += Vec3(triangle_influence(p, v[0], v[1], v[2], smoothing, grad).source_velocity +
             triangle_influence(p, v[0], v[2], v[3], smoothing, grad).source_velocity);
+}
+
+SourcePanels::SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
+                           const std::vector<double>& sigma, double far_ratio, double smoothing)
+    : nb_(mesh.size()), sym_(mesh.symmetric), far_ratio_(far_ratio), smoothing_(smoothing), geo_(&geo),
+      sigma_(sigma) {
+  const std::size_t nb = static_cast<std::size_t>(nb_);
+  V_.resize(nb);
+  cx_.resize(nb);
+  cy_.resize(nb);
+  cz_.resize(nb);
+  q_.resize(nb);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const auto& v = mesh.vertices[k];
+    V_[k] = {x[v[0]], x[v[1]], x[v[2]], x[v[3]]};
+    cx_[k] = geo.centre[k].x();
+    cy_[k] = geo.centre[k].y();
+    cz_[k] = geo.centre[k].z();
+    q_[k] = sigma[k] * geo.area[k];
+  }
+  if (sym_) {
+    MV_.resize(nb);
+    for (std::size_t k = 0; k < nb; ++k) MV_[k] = {mirror(V_[k][0]), mirror(V_[k][3]), mirror(V_[k][2]), mirror(V_[k][1])};
+  }
+  // the intermediate zone's rule (source_unit's): three Gauss points on each of a panel's two
+  // triangles, weight area/3; the image's are their mirror images (the kernel's mirror flag)
+  gx_.resize(6 * nb);
+  gy_.resize(6 * nb);
+  gz_.resize(6 * nb);
+  gw_.resize(6 * nb);
+  for (std::size_t k = 0; k < nb; ++k)
+    for (int tri = 0; tri < 2; ++tri) {
+      const Vec3 &a = V_[k][0], &b = V_[k][tri + 1], &c2 = V_[k][tri + 2];
+      const double At = 0.5 * (b - a).cross(c2 - a).norm();
+      const Vec3 g3[3] = {(4.0 * a + b + c2) / 6.0, (a + 4.0 * b + c2) / 6.0, (a + b + 4.0 * c2) / 6.0};
+      for (int q = 0; q < 3; ++q) {
+        const std::size_t j = 6 * k + 3 * static_cast<std::size_t>(tri) + static_cast<std::size_t>(q);
+        gx_[j] = g3[q].x();
+        gy_[j] = g3[q].y();
+        gz_[j] = g3[q].z();
+        gw_[j] = At / 3.0;
+      }
+    }
+  // the box within which a point can be near a panel (or its image)
+  lo_ = Vec3::Constant(1e300);
+  hi_ = Vec3::Constant(-1e300);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const double far = far_ratio * geo.diameter[k];
+    for (int img = 0; img < (sym_ ? 2 : 1); ++img) {
+      const Vec3 c = img ? mirror(geo.centre[k]) : geo.centre[k];
+      lo_ = lo_.cwiseMin(c - Vec3::Constant(far));
+      hi_ = hi_.cwiseMax(c + Vec3::Constant(far));
+    }
+  }
+}
+
+void SourcePanels::add(const Vec3& P, double u[3], double* g, Scratch& w) const {
+  const std::size_t nb = static_cast<std::size_t>(nb_);
+  kernels::point_sources(cx_.data(), cy_.data(), cz_.data(), q_.data(), nb, false, P.data(), u, g);
+  if (sym_) kernels::point_sources(cx_.data(), cy_.data(), cz_.data(), q_.data(), nb, true, P.data(), u, g);
+  // far_ratio = 0: the exact forms everywhere (every panel is near)
+  const bool exact = !(far_ratio_ > 0.0);
+  if (!exact && !((P.array() >= lo_.array()).all() && (P.array() <= hi_.array()).all())) return;
+  for (int img = 0; img < (sym_ ? 2 : 1); ++img) {
+    w.x.clear();
+    w.y.clear();
+    w.z.clear();
+    w.q.clear();
+    for (std::size_t k = 0; k < nb; ++k) {
+      const double sk = sigma_[k];
+      if (sk == 0.0) continue;
+      const double far = far_ratio_ * geo_->diameter[k];
+      const Vec3 c = img ? mirror(geo_->centre[k]) : geo_->centre[k];
+      const double rr = (P - c).norm();  // source_unit's zones
+      if (!exact && rr > far) continue;
+      if (!exact && rr > 0.3 * far) {
+        // the Gauss points minus the point source already added (image: mirrored by the kernel)
+        for (std::size_t j = 6 * k; j < 6 * k + 6; ++j) {
+          w.x.push_back(gx_[j]);
+          w.y.push_back(gy_[j]);
+          w.z.push_back(gz_[j]);
+          w.q.push_back(sk * gw_[j]);
+        }
+        w.x.push_back(cx_[k]);
+        w.y.push_back(cy_[k]);
+        w.z.push_back(cz_[k]);
+        w.q.push_back(-q_[k]);
+        continue;
+      }
+      // the closed form minus the point source already added
+      Vec3 uk = Vec3::Zero();
+      double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      source_unit(P, img ? MV_[k] : V_[k], c, geo_->area[k], far, smoothing_, uk, g ? gk : nullptr);
+      Vec3 up = Vec3::Zero();
+      double gp[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      const double cc[3] = {c.x(), c.y(), c.z()}, one = geo_->area[k];
+      kernels::point_sources(&cc[0], &cc[1], &cc[2], &one, 1, false, P.data(), up.data(), g ? gp : nullptr);
+      for (int a = 0; a < 3; ++a) u[a] += sk * (uk[a] - up[a]);
+      if (g)
+        for (int r = 0; r < 9; ++r) g[r] += sk * (gk[r] - gp[r]);
+    }
+    if (!w.q.empty()) kernels::point_sources(w.x.data(), w.y.data(), w.z.data(), w.q.data(), w.q.size(), img == 1, P.data(), u, g);
+  }
+}
+
+void SourcePanels::add_reference(const Vec3& P, double u[3], double* g) const {
+  for (std::size_t k = 0; k < static_cast<std::size_t>(nb_); ++k) {
+    const double sk = sigma_[k];
+    if (sk == 0.0) continue;
+    const double far = far_ratio_ * geo_->diameter[k];
+    for (int img = 0; img < (sym_ ? 2 : 1); ++img) {
+      const Vec3 c = img ? mirror(geo_->centre[k]) : geo_->centre[k];
+      Vec3 uk = Vec3::Zero();
+      double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      source_unit(P, img ? MV_[k] : V_[k], c, geo_->area[k], far, smoothing_, uk, g ? gk : nullptr);
+      for (int a = 0; a < 3; ++a) u[a] += sk * uk[a];
+      if (g)
+        for (int r = 0; r < 9; ++r) g[r] += sk * gk[r];
+    }
+  }
 }
 
 }  // namespace panel_detail

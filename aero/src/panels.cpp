@@ -24,8 +24,12 @@ struct PanelModel::Pose {
 };
 
 }  // namespace swirl::aero
+// A factorisation with the matrix it factorises, its 1-norm and its condition estimate (for the
+// test that lets it solve a nearby system, PanelModel::solve_system).
 struct swirl::aero::PanelFactor {
+  Eigen::MatrixXd D;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  double norm1 = 0.0, rcond = 0.0;
 };
 namespace swirl::aero {
 
@@ -41,10 +45,15 @@ struct PanelModel::System {
 
 namespace {
 
+double norm1(const Eigen::MatrixXd& A) { return A.cwiseAbs().colwise().sum().maxCoeff(); }
+
 std::shared_ptr<const PanelFactor> factorise(const Eigen::MatrixXd& D, double& rcond) {
   auto f = std::make_shared<PanelFactor>();
+  f->D = D;
   f->lu.compute(D);
-  rcond = f->lu.rcond();
+  f->norm1 = norm1(D);
+  f->rcond = f->lu.rcond();
+  rcond = f->rcond;
   return f;
 }
 
@@ -150,29 +159,40 @@ void PanelModel::build_system(const Pose& p, System& sys, std::shared_ptr<const 
                                               std::to_string(rc) + ")");
 }
 
-// D mu = rhs with the system's factorisation: directly when it is D's own; else by iterative
-// refinement with the kept one (mu += F^-1 (rhs - D mu)) until the backward error
-// |rhs - D mu| / (|D| |mu| + |rhs|) (infinity norms) is at most 1e-13. D is factorised (and kept in
-// the state) when that fails in 8 corrections, or after the solution when it took more than 4.
+// D mu = rhs with the system's factorisation: directly when it is D's own. Else, with the kept
+// factorisation F of D_F, when D is close enough that it must be regular and F must serve,
+//   delta = |D - D_F|_1 |D_F^-1|_1 <= 1/2,  |D_F^-1|_1 ~ 1 / (rcond_F |D_F|_1)
+// (then |D^-1| <= 2 |D_F^-1|: D is as well conditioned as D_F within a factor of about 2, and the
+// refinement contracts), by iterative refinement (mu += F^-1 (rhs - D mu)) until the backward
+// error |rhs - D mu| / (|D| |mu| + |rhs|) (infinity norms) is at most 1e-13. D is factorised (and
+// kept in the state) when delta is larger, when the refinement fails in 8 corrections, or after
+// the solution when it took more than 4; a singular D is reported as before.
 Eigen::VectorXd PanelModel::solve_system(UvlmState& s, const System& sys, const Eigen::VectorXd& rhs) const {
   if (sys.exact) return sys.factor->lu.solve(rhs);
+  if (!rhs.allFinite()) return sys.factor->lu.solve(rhs);  // non-finite: solve() reports it
   constexpr int kMax = 8, kRefactor = 4;
   constexpr double kBackward = 1e-13;
-  const double dn = sys.D.cwiseAbs().rowwise().sum().maxCoeff(), bn = rhs.lpNorm<Eigen::Infinity>();
-  Eigen::VectorXd mu = sys.factor->lu.solve(rhs);
+  const PanelFactor& F = *sys.factor;
+  const double delta = norm1(sys.D - F.D) / (F.rcond * F.norm1);
+  Eigen::VectorXd mu;
   int corrections = 0;
   bool converged = false;
-  for (;;) {
-    const Eigen::VectorXd r = rhs - sys.D * mu;
-    if (r.lpNorm<Eigen::Infinity>() <= kBackward * (dn * mu.lpNorm<Eigen::Infinity>() + bn)) {
-      converged = true;
-      break;
+  if (delta <= 0.5) {
+    const double dn = sys.D.cwiseAbs().rowwise().sum().maxCoeff(), bn = rhs.lpNorm<Eigen::Infinity>();
+    mu = F.lu.solve(rhs);
+    for (;;) {
+      const Eigen::VectorXd r = rhs - sys.D * mu;
+      if (!r.allFinite()) break;
+      if (r.lpNorm<Eigen::Infinity>() <= kBackward * (dn * mu.lpNorm<Eigen::Infinity>() + bn)) {
+        converged = true;
+        break;
+      }
+      if (corrections == kMax) break;
+      mu += F.lu.solve(r);
+      ++corrections;
     }
-    if (corrections == kMax || !r.allFinite()) break;
-    mu += sys.factor->lu.solve(r);
-    ++corrections;
+    if (converged && corrections <= kRefactor) return mu;
   }
-  if (converged && corrections <= kRefactor) return mu;
   double rc = 0.0;
   auto f = factorise(sys.D, rc);
   if (!(rc > 1e-14))
@@ -342,113 +362,23 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
   eval_->evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, grad});
   std::vector<Vec3> u(n);
   // the body's sources: every panel as a point source (the vectorised kernel), then, for the
-  // panels within far_field_ratio diameters, the closer form in place of the point
+  // panels within far_field_ratio diameters, the closer forms in place of the point
   const bool have_sources = s.source.size() == nb;
-  std::vector<std::array<Vec3, 4>> V(static_cast<std::size_t>(nb)), MV;
-  std::vector<double> cx(nb), cy(nb), cz(nb), qs(nb);
-  for (int k = 0; k < nb; ++k) {
-    const auto& q = mesh_.vertices[k];
-    V[k] = {p.nodes[q[0]], p.nodes[q[1]], p.nodes[q[2]], p.nodes[q[3]]};
-    cx[k] = p.g.centre[k].x();
-    cy[k] = p.g.centre[k].y();
-    cz[k] = p.g.centre[k].z();
-    qs[k] = have_sources ? s.source[k] * p.g.area[k] : 0.0;
-  }
-  if (sym) {
-    MV.resize(static_cast<std::size_t>(nb));
-    for (int k = 0; k < nb; ++k) MV[k] = {mirror(V[k][0]), mirror(V[k][3]), mirror(V[k][2]), mirror(V[k][1])};
-  }
-  // the intermediate zone's rule (source_unit): three Gauss points on each of a panel's two
-  // triangles, weight area/3; the image's are their mirror images (the kernel's mirror flag)
-  std::vector<double> gqx(6 * static_cast<std::size_t>(nb)), gqy(gqx.size()), gqz(gqx.size()), gqw(gqx.size());
-  for (int k = 0; k < nb; ++k)
-    for (int tri = 0; tri < 2; ++tri) {
-      const Vec3 &a = V[k][0], &b = V[k][tri + 1], &c2 = V[k][tri + 2];
-      const double At = 0.5 * (b - a).cross(c2 - a).norm();
-      const Vec3 g3[3] = {(4.0 * a + b + c2) / 6.0, (a + 4.0 * b + c2) / 6.0, (a + b + 4.0 * c2) / 6.0};
-      for (int q = 0; q < 3; ++q) {
-        const std::size_t j = 6 * static_cast<std::size_t>(k) + 3 * static_cast<std::size_t>(tri) + static_cast<std::size_t>(q);
-        gqx[j] = g3[q].x();
-        gqy[j] = g3[q].y();
-        gqz[j] = g3[q].z();
-        gqw[j] = At / 3.0;
-      }
-    }
-  // the box within which a point can be near a panel (or its image)
-  Vec3 near_lo = Vec3::Constant(1e300), near_hi = Vec3::Constant(-1e300);
-  for (int k = 0; k < nb; ++k) {
-    const double far = opt_.far_field_ratio * p.g.diameter[k];
-    for (int img = 0; img < (sym ? 2 : 1); ++img) {
-      const Vec3 c = img ? mirror(p.g.centre[k]) : p.g.centre[k];
-      near_lo = near_lo.cwiseMin(c - Vec3::Constant(far));
-      near_hi = near_hi.cwiseMax(c + Vec3::Constant(far));
-    }
-  }
+  std::vector<double> sigma_k(static_cast<std::size_t>(nb), 0.0);
+  if (have_sources)
+    for (int k = 0; k < nb; ++k) sigma_k[k] = s.source[k];
+  const SourcePanels src(mesh_, p.nodes, p.g, sigma_k, opt_.far_field_ratio, sigma_);
 #pragma omp parallel
   {
-    // per image: the intermediate zone's Gauss points and, with minus the strength, the centroids'
-    // point sources they replace (summed by the vectorised kernel once per point)
-    std::vector<double> bx, by, bz, bq;
+    SourcePanels::Scratch work;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 ui = t.vel(i);
       if (have_sources) {
         double* gi = gradient ? &grad[9 * i] : nullptr;
         double us[3] = {0, 0, 0};
-        kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), false,
-                               pts[i].data(), us, gi);
-        if (sym)
-          kernels::point_sources(cx.data(), cy.data(), cz.data(), qs.data(), static_cast<std::size_t>(nb), true,
-                                 pts[i].data(), us, gi);
+        src.add(pts[i], us, gi, work);
         ui += Vec3(us[0], us[1], us[2]);
-        // far_field_ratio = 0: the exact forms everywhere (every panel is near)
-        const bool exact = !(opt_.far_field_ratio > 0.0);
-        const bool near_body =
-            exact || ((pts[i].array() >= near_lo.array()).all() && (pts[i].array() <= near_hi.array()).all());
-        for (int img = 0; near_body && img < (sym ? 2 : 1); ++img) {
-          bx.clear();
-          by.clear();
-          bz.clear();
-          bq.clear();
-          for (int k = 0; k < nb; ++k) {
-            const double sk = s.source[k];
-            if (sk == 0.0) continue;
-            const double far = opt_.far_field_ratio * p.g.diameter[k];
-            const Vec3 c = img ? mirror(p.g.centre[k]) : p.g.centre[k];
-            const double rr = (pts[i] - c).norm();  // source_unit's zones
-            if (!exact && rr > far) continue;
-            if (!exact && rr > 0.3 * far) {
-              // the Gauss points minus the point source already added (image: mirrored by the kernel)
-              for (std::size_t j = 6 * static_cast<std::size_t>(k); j < 6 * static_cast<std::size_t>(k) + 6; ++j) {
-                bx.push_back(gqx[j]);
-                by.push_back(gqy[j]);
-                bz.push_back(gqz[j]);
-                bq.push_back(sk * gqw[j]);
-              }
-              bx.push_back(cx[k]);
-              by.push_back(cy[k]);
-              bz.push_back(cz[k]);
-              bq.push_back(-qs[k]);
-              continue;
-            }
-            // the closed form minus the point source already added
-            Vec3 uk = Vec3::Zero();
-            double gk[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-            source_unit(pts[i], img ? MV[k] : V[k], c, p.g.area[k], far, sigma_, uk, gi ? gk : nullptr);
-            Vec3 up = Vec3::Zero();
-            double gp[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
-            const double cc[3] = {c.x(), c.y(), c.z()}, one = p.g.area[k];
-            kernels::point_sources(&cc[0], &cc[1], &cc[2], &one, 1, false, pts[i].data(), up.data(), gi ? gp : nullptr);
-            ui += sk * (uk - up);
-            if (gi)
-              for (int r = 0; r < 9; ++r) gi[r] += sk * (gk[r] - gp[r]);
-          }
-          if (!bq.empty()) {
-            double ug[3] = {0, 0, 0};
-            kernels::point_sources(bx.data(), by.data(), bz.data(), bq.data(), bq.size(), img == 1, pts[i].data(), ug, gi);
-            ui += Vec3(ug[0], ug[1], ug[2]);
-          }
-        }
       }
       u[i] = ui;
     }
@@ -635,10 +565,11 @@ void PanelModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const s
   } else {
     // a kept factorisation (the last one, or the body frame's at the start) solves the new system
     // by iterative refinement (solve_system); without one, or keep_factorisation false, D's own
-    std::shared_ptr<const PanelFactor> kept;
-    if (opt_.keep_factorisation) kept = s.panel_factor ? s.panel_factor : system_B().factor;
     System sys;
     try {
+      std::shared_ptr<const PanelFactor> kept;
+      if (opt_.keep_factorisation) kept = s.panel_factor ? s.panel_factor : system_B().factor;
+      if (kept && kept->lu.rows() != mesh_.size()) kept = nullptr;
       build_system(p_new, sys, kept);
     } catch (const GeometryError&) {
       throw NonFiniteError("the surface-panel influence matrix became singular " + where(step, t));

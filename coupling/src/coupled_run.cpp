@@ -437,7 +437,17 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       }
       if (lines) t_props += since(ta);
       const auto tw = clock::now();
-      aero_state = aero_chk;
+      {
+        // surface panels: a factorisation made in an earlier iteration is a cache, not part of
+        // the state at t_n, and serves this one (panels.hpp, keep_factorisation)
+        auto factor = aero_state.panel_factor;
+        const long factorised = aero_state.panel_factorisations;
+        aero_state = aero_chk;
+        if (factorised > aero_state.panel_factorisations) {
+          aero_state.panel_factor = std::move(factor);
+          aero_state.panel_factorisations = factorised;
+        }
+      }
       if (lines) aero_state.external = rotors_field(ll_trial, ll.size());
       try {
         aero_model.advance(aero_state, xa, va, *wake);

@@ -27,7 +27,8 @@
 // own D is -1/2 there) gives a dense system for mu. A rigid body keeps its body-frame system's
 // LU factorisation; a deforming one (PanelOptions::keep_factorisation) solves each new system by
 // iterative refinement with the last factorisation kept (to a backward error of 1e-13) and
-// factorises afresh only when that converges slowly.
+// factorises afresh when the matrix has moved too far from the kept one's or the refinement
+// converges slowly or not at all.
 //   * Doublet panels: a quadrilateral is split into the triangles (v1, v2, v3) and (v1, v3, v4),
 //     each with the exact solid angle of van Oosterom & Strackee (1983); neighbouring panels then
 //     share their edges, so the surface is closed exactly (sum_k D_k = -1 inside). A constant
@@ -157,9 +158,10 @@ struct PanelOptions : UvlmOptions {
   /// A deforming body (nodes set from outside, or a motion that is not rigid in the mirror's
   /// sense) has a new doublet system every step and every coupling iteration. true: it is solved
   /// by iterative refinement with the state's kept factorisation (of the last system factorised;
-  /// the body frame's at the start) until the residual's backward error is at most 1e-13, and
-  /// factorised afresh (and kept) when that takes more than 4 corrections or fails in 8; false: every
-  /// system is factorised (the reference).
+  /// the body frame's at the start) until the residual's backward error is at most 1e-13, when
+  /// the new matrix is close enough to the kept one that it must be regular (panels.cpp,
+  /// solve_system); factorised afresh (and kept) when it is not, or when the refinement takes
+  /// more than 4 corrections or fails in 8; false: every system is factorised (the reference).
   bool keep_factorisation = true;
 };
 

@@ -152,7 +152,9 @@ struct UvlmState {
   /// Surface panels on a deforming body only: the factorisation of the last system factorised,
   /// kept to solve the next systems by iterative refinement (panels.hpp); null: none yet.
   std::shared_ptr<const PanelFactor> panel_factor;
-  long panel_factorisations = 0;  ///< surface panels: systems factorised since the start
+  /// surface panels on a deforming body: systems factorised since the start (not the body frame's
+  /// own; a coupled run carries the count and the factorisation across its sub-iterations)
+  long panel_factorisations = 0;
 };
 
 /// The wake and particles advanced from t_n to t_n+1 by the velocities at t_n: the costly part
