@@ -662,3 +662,42 @@ TEST_CASE("the panels' sources at wake points equal their panel-by-panel twin", 
     CHECK(dg <= 1e-12 * mg);
   }
 }
+
+TEST_CASE("the free wake rows' potential with shared node distances equals its panel-by-panel twin", "[unit]") {
+  // wake_rows_potential against wake_panel_potential summed panel by panel in the same order, on
+  // a wavy, sheared wake sheet behind a wing (some strengths zero), at points on and around the
+  // wing and in the sheet's plane, with and without the image and the far field; entry by entry,
+  // limit 1e-13 relative (the same arithmetic gives 0)
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const int rows = 9, ns = 7;
+  std::vector<Vec3> nodes;
+  for (int r = 0; r <= rows; ++r)
+    for (int j = 0; j <= ns; ++j)
+      nodes.push_back(Vec3(1.0 + 0.15 * r, 0.1 + 0.5 * j + 0.02 * r, 0.03 * std::sin(0.7 * r + 0.3 * j) + 1e-3 * U(rng)));
+  std::vector<double> mu(static_cast<std::size_t>(rows * ns));
+  for (double& m : mu) m = U(rng) > -0.6 ? U(rng) : 0.0;
+  std::vector<Vec3> pts;
+  for (int q = 0; q < 200; ++q) pts.push_back(Vec3(0.5 + 1.5 * U(rng), 1.8 + 2.2 * U(rng), 0.5 * U(rng) * std::fabs(U(rng))));
+  pts.push_back(nodes[5]);
+  for (const bool sym : {true, false})
+    for (const double far : {0.0, 5.0}) {
+      Eigen::VectorXd r0 = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(pts.size()), 0.25), r1 = r0;
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        for (int r = 0; r < rows; ++r)
+          for (int j = 0; j < ns; ++j) {
+            const double m = mu[static_cast<std::size_t>(r * ns + j)];
+            if (m == 0.0) continue;
+            const auto N = [&](int rr, int jj) { return nodes[static_cast<std::size_t>(rr * (ns + 1) + jj)]; };
+            r0[static_cast<Eigen::Index>(i)] -=
+                m * panel_detail::wake_panel_potential(pts[i], N(r, j), N(r, j + 1), N(r + 1, j), N(r + 1, j + 1), sym, far);
+          }
+      panel_detail::wake_rows_potential(pts, nodes, rows, ns, mu, sym, far, r1);
+      const double d = ((r1 - r0).array().abs() / (r0.array().abs() + 1e-300)).maxCoeff();
+      std::printf("free wake rows' potential (%s, far field %.0f diameters, %zu points x %d panels): largest "
+                  "relative difference %.2e (limit 1e-13)\n", sym ? "mirror image" : "no mirror", far, pts.size(),
+                  rows * ns, d);
+      CHECK(r1.allFinite());
+      CHECK(d <= 1e-13);
+    }
+}

@@ -46,6 +46,13 @@ double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& fa, const Vec3& fb,
                             bool symmetric, double far_ratio = 0.0);
 
+/// rhs[i] -= sum over the wake panel rows r < rows, strips j < ns, of mu[r ns + j] times the
+/// potential wake_panel_potential gives at pts[i] of the panel with front nodes (r, j), (r, j + 1)
+/// and back nodes (r + 1, j), (r + 1, j + 1) (nodes: (rows + 1) (ns + 1), row-major), in the same
+/// order and with the same arithmetic (panels with mu = 0 skipped), the node distances shared.
+void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& nodes, int rows, int ns,
+                         const std::vector<double>& mu, bool symmetric, double far_ratio, Eigen::VectorXd& rhs);
+
 /// Velocity (and gradient, row-major, added when grad is not null) of unit source strength of a
 /// panel at p: closed form (distances smoothed) within 0.3 far, the three-point Gauss rule on
 /// each triangle out to far, a point source beyond.

@@ -267,6 +267,86 @@ double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return d * inv4pi;
 }
 
+// wake_panel_potential's arithmetic, with each panel's far-field data made once and each node's
+// distance once per point (so the sums equal the panel-by-panel ones)
+void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& nodes, int rows, int ns,
+                         const std::vector<double>& mu, bool symmetric, double far_ratio, Eigen::VectorXd& rhs) {
+  const std::size_t w = static_cast<std::size_t>(ns + 1), nn_nodes = static_cast<std::size_t>(rows + 1) * w;
+  std::vector<Vec3> mx(symmetric ? nn_nodes : 0);
+  for (std::size_t q = 0; q < mx.size(); ++q) mx[q] = mirror(nodes[q]);
+  const std::size_t np = static_cast<std::size_t>(rows) * static_cast<std::size_t>(ns);
+  std::vector<Vec3> pn(np), pc(np);
+  std::vector<double> pd(np);
+  for (int r = 0; r < rows; ++r)
+    for (int j = 0; j < ns; ++j) {
+      const std::size_t k = static_cast<std::size_t>(r * ns + j), q = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(j);
+      const Vec3 &a = nodes[q], &b = nodes[q + 1], &fa = nodes[q + w], &fb = nodes[q + w + 1];
+      pn[k] = (fb - a).cross(b - fa);
+      pc[k] = 0.25 * (a + b + fa + fb);
+      pd[k] = std::max((fb - a).norm(), (b - fa).norm());
+    }
+  const long n = static_cast<long>(pts.size());
+#pragma omp parallel
+  {
+    std::vector<double> R(nn_nodes), MR(mx.size());
+    std::vector<char> have(nn_nodes), mhave(mx.size());
+#pragma omp for schedule(static)
+    for (long i = 0; i < n; ++i) {
+      const Vec3& p = pts[static_cast<std::size_t>(i)];
+      std::fill(have.begin(), have.end(), 0);
+      std::fill(mhave.begin(), mhave.end(), 0);
+      auto dist = [&](std::size_t q, bool img) {
+        std::vector<double>& D = img ? MR : R;
+        std::vector<char>& h = img ? mhave : have;
+        if (!h[q]) {
+          D[q] = ((img ? mx[q] : nodes[q]) - p).norm();
+          h[q] = 1;
+        }
+        return D[q];
+      };
+      // solid_angle with the corners' distances given
+      auto sa = [&](std::size_t qa, std::size_t qb, std::size_t qc, bool img) {
+        const std::vector<Vec3>& X = img ? mx : nodes;
+        const Vec3 r1 = X[qa] - p, r2 = X[qb] - p, r3 = X[qc] - p;
+        const double l1 = dist(qa, img), l2 = dist(qb, img), l3 = dist(qc, img);
+        const double num = r1.dot(r2.cross(r3));
+        const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
+        if (num == 0.0 && !(den < 0.0)) return 0.0;
+        return -2.0 * std::atan2(num, den);
+      };
+      double acc = rhs[i];
+      for (int r = 0; r < rows; ++r)
+        for (int j = 0; j < ns; ++j) {
+          const std::size_t k = static_cast<std::size_t>(r * ns + j);
+          const double m = mu[k];
+          if (m == 0.0) continue;
+          const std::size_t q = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(j);
+          double value = 0.0;
+          bool all_far = far_ratio > 0.0;
+          if (all_far) {
+            double d = 0.0;
+            for (int img = 0; img < (symmetric ? 2 : 1) && all_far; ++img) {
+              const Vec3 rv = p - (img ? mirror(pc[k]) : pc[k]);
+              const double rr = rv.norm();
+              if (!(rr > far_ratio * pd[k])) all_far = false;
+              const Vec3 nv = img ? mirror(pn[k]) : pn[k];
+              d += 0.5 * nv.dot(rv) / (rr * rr * rr);
+            }
+            if (all_far) value = d * inv4pi;
+          }
+          if (!all_far) {
+            // (a, fa, fb) and (a, fb, b); the image's (a', b', fb') and (a', fb', fa')
+            double d = sa(q, q + w, q + w + 1, false) + sa(q, q + w + 1, q + 1, false);
+            if (symmetric) d += sa(q, q + 1, q + w + 1, true) + sa(q, q + w + 1, q + w, true);
+            value = d * inv4pi;
+          }
+          acc -= m * value;
+        }
+      rhs[i] = acc;
+    }
+  }
+}
+
 void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, double area, double far,
                  double smoothing, Vec3& u, double* grad) {
   const Vec3 r = p - c;

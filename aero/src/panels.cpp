@@ -406,16 +406,7 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
   for (int k = 0; k < nb; ++k) sigma[k] = (p.centre_vel[k] - opt_.freestream_G - ue[k]).dot(p.g.normal[k]);
   Eigen::VectorXd rhs = -(sys.S * sigma);
   // the free wake rows' doublets
-  auto N = [&](int rr, int jj) -> const Vec3& { return s.wake_nodes[static_cast<std::size_t>(rr * (ns + 1) + jj)]; };
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < nb; ++i)
-    for (int r = 0; r < s.wake_rows; ++r)
-      for (int j = 0; j < ns; ++j) {
-        const double mu = s.wake_gamma[static_cast<std::size_t>(r * ns + j)];
-        if (mu == 0.0) continue;
-        rhs[i] -= mu * wake_panel_potential(p.g.centre[i], N(r, j), N(r, j + 1), N(r + 1, j), N(r + 1, j + 1), sym,
-                                            opt_.far_field_ratio);
-      }
+  wake_rows_potential(p.g.centre, s.wake_nodes, s.wake_rows, ns, s.wake_gamma, sym, opt_.far_field_ratio, rhs);
   const Eigen::VectorXd mu = solve_system(s, sys, rhs);
   for (int k = 0; k < nb; ++k)
     if (!std::isfinite(mu[k]))
