@@ -6,6 +6,7 @@
 #include "swirl/aero/panels.hpp"
 
 #include <array>
+#include <cmath>
 #include <numbers>
 #include <vector>
 
@@ -39,6 +40,14 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
 
 /// The solid angle of triangle (a, b, c) seen from p (the doublet part of triangle_influence).
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+/// The same from the corners relative to p, r_i = corner_i - p, and their lengths l_i (van
+/// Oosterom & Strackee; 0 where p lies in the triangle's plane outside it).
+inline double solid_angle_from(const Vec3& r1, const Vec3& r2, const Vec3& r3, double l1, double l2, double l3) {
+  const double num = r1.dot(r2.cross(r3));
+  const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
+  if (num == 0.0 && !(den < 0.0)) return 0.0;
+  return -2.0 * std::atan2(num, den);
+}
 
 /// Doublet potential at p of the wake panel a (front, strip j), b (front, j+1), fa, fb (their
 /// back nodes; normal up: vertices a, fa, fb, b), with its image; a point doublet beyond

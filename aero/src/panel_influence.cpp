@@ -150,6 +150,20 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
         }
         spot = -inv4pi * (edge_sum - h * omega);
       };
+      // a panel (or its image: centre, normal and triangles tt) as quad_coeff: the point far field
+      // beyond far, else its two triangles
+      auto panel = [&](const Vec3& centre, const Vec3& normal, int k, double far, const Tri* tt) -> Coeff {
+        const Vec3 r = p - centre;
+        const double rn = r.norm();
+        if (far > 0.0 && rn > far) {
+          const double area = geo.area[static_cast<std::size_t>(k)];
+          return {area * normal.dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
+        }
+        double oa, sa, ob, sb;
+        triangle(tt[0], oa, sa);
+        triangle(tt[1], ob, sb);
+        return {(oa + ob) * inv4pi, sa + sb};
+      };
       for (int k = 0; k < nb; ++k) {
         const double far = far_ratio * geo.diameter[static_cast<std::size_t>(k)];
         const Tri* t = &g.tri[static_cast<std::size_t>(g.per_panel * k)];
@@ -160,30 +174,11 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
           triangle(t[1], o2, s2);
           c = {-0.5, s1 + s2};
         } else {
-          const Vec3 r = p - geo.centre[static_cast<std::size_t>(k)];
-          const double rn = r.norm();
-          if (far > 0.0 && rn > far) {
-            const double area = geo.area[static_cast<std::size_t>(k)];
-            c = {area * geo.normal[static_cast<std::size_t>(k)].dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
-          } else {
-            triangle(t[0], o1, s1);
-            triangle(t[1], o2, s2);
-            c = {(o1 + o2) * inv4pi, s1 + s2};
-          }
+          c = panel(geo.centre[static_cast<std::size_t>(k)], geo.normal[static_cast<std::size_t>(k)], k, far, t);
         }
         if (mesh.symmetric) {
-          const Vec3 mc = mirror(geo.centre[static_cast<std::size_t>(k)]);
-          const Vec3 r = p - mc;
-          const double rn = r.norm();
-          Coeff cm;
-          if (far > 0.0 && rn > far) {
-            const double area = geo.area[static_cast<std::size_t>(k)];
-            cm = {area * mirror(geo.normal[static_cast<std::size_t>(k)]).dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
-          } else {
-            triangle(t[2], o1, s1);
-            triangle(t[3], o2, s2);
-            cm = {(o1 + o2) * inv4pi, s1 + s2};
-          }
+          const Coeff cm = panel(mirror(geo.centre[static_cast<std::size_t>(k)]),
+                                 mirror(geo.normal[static_cast<std::size_t>(k)]), k, far, t + 2);
           c.d += cm.d;
           c.s += cm.s;
         }
@@ -238,11 +233,7 @@ void body_influence_reference(const PanelMesh& mesh, const std::vector<Vec3>& x,
 
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 r1 = a - p, r2 = b - p, r3 = c - p;
-  const double l1 = r1.norm(), l2 = r2.norm(), l3 = r3.norm();
-  const double num = r1.dot(r2.cross(r3));
-  const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
-  if (num == 0.0 && !(den < 0.0)) return 0.0;
-  return -2.0 * std::atan2(num, den);
+  return solid_angle_from(r1, r2, r3, r1.norm(), r2.norm(), r3.norm());
 }
 
 double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& fa, const Vec3& fb,
@@ -304,15 +295,10 @@ void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& 
         }
         return D[q];
       };
-      // solid_angle with the corners' distances given
+      // solid_angle with the corners' distances shared
       auto sa = [&](std::size_t qa, std::size_t qb, std::size_t qc, bool img) {
         const std::vector<Vec3>& X = img ? mx : nodes;
-        const Vec3 r1 = X[qa] - p, r2 = X[qb] - p, r3 = X[qc] - p;
-        const double l1 = dist(qa, img), l2 = dist(qb, img), l3 = dist(qc, img);
-        const double num = r1.dot(r2.cross(r3));
-        const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
-        if (num == 0.0 && !(den < 0.0)) return 0.0;
-        return -2.0 * std::atan2(num, den);
+        return solid_angle_from(X[qa] - p, X[qb] - p, X[qc] - p, dist(qa, img), dist(qb, img), dist(qc, img));
       };
       double acc = rhs[i];
       for (int r = 0; r < rows; ++r)
