@@ -98,6 +98,10 @@ def main(argv):
         fl = read_json(os.path.join(os.path.dirname(sweep_path), "flutter.json"))
         if fl and fl.get("flutter_speed_mps") is not None:
             ax_g.axvline(fl["flutter_speed_mps"], color="k", ls=":", lw=1)
+        if fl and fl.get("divergence_speed_mps") is not None:
+            ax_g.axvline(fl["divergence_speed_mps"], color="b", ls="-.", lw=1)
+            ax_g.annotate(f"time-domain divergence {fl['divergence_speed_mps']:.1f} m/s", (fl["divergence_speed_mps"], 0),
+                          textcoords="offset points", xytext=(5, -15), color="b")
     if flutter:
         ax_g.axvline(flutter[1], color="r", ls="--", lw=1)
         ax_g.annotate(f"p-k flutter {flutter[1]:.1f} m/s, {flutter[2]:.2f} Hz", (flutter[1], 0),

@@ -432,6 +432,72 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   CHECK(bad.err.find("key 'excitation'") != std::string::npos);
 }
 
+TEST_CASE("swirl sweep finds static divergence: a growing real pole, bracket and speed, no flutter from diverging runs",
+          "[regression]") {
+  // The light wing with its centre of gravity ahead of the elastic axis (no flutter) and the axis
+  // at 40 % chord: strip p-k puts divergence at 51.6 m/s (2 pi), 57.7 m/s with the finite-span
+  // slope. The lattice's 3D flow unloads the tip, so its divergence lies above strip theory's.
+  // Above divergence the twist grows without oscillating: the sweep must report divergence there,
+  // not fit those runs for flutter. A coarse sweep (5 m/s, 1 s runs), a fine one (1 m/s, 3 s) and
+  // the coarse one at 1 deg incidence must agree on the divergence speed within 1.5 %.
+  const fs::path work = scratch("sweep_divergence");
+  std::string text = std::string(kWing) +
+      "  structure: {elements: 8, elastic_axis: 0.40, cg: 0.30, mass_per_length: 8.0, inertia_per_length: 0.8,\n"
+      "              EI_flap: 2.0e4, EI_lag: 2.0e6, GJ: 1.0e4}\n"
+      "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
+      "sweep: {speeds: [55, 60, 65, 70, 75, 80], monitor: [tip_heave, tip_pitch], t_start: 0.05}\n" + kWake;
+  text.replace(text.find("alpha: 5.0"), 10, "alpha: 0.0");
+  const fs::path file = work / "div.yaml";
+  std::ofstream(file) << text;
+  const Output pk = run_swirl("pk " + quote(file.string()) + " --speeds 10:120:2 --out " + quote((work / "pk").string()), work);
+  INFO(pk.err);
+  REQUIRE(pk.code == 0);
+  std::ifstream pin(work / "pk" / "pk.json");
+  const auto pj = nlohmann::json::parse(pin);
+  REQUIRE(pj["divergence_speed_mps"].is_number());
+  REQUIRE(pj["flutter_speed_mps"].is_null());
+  const double v_strip = pj["divergence_speed_mps"];
+
+  const auto sweep = [&](const std::string& name, const std::string& sets) {
+    const Output r = run_swirl("sweep " + quote(file.string()) + " -j 2 " + sets + " --out " + quote((work / name).string()), work);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    std::ifstream in(work / name / "flutter.json");
+    return nlohmann::json::parse(in);
+  };
+  const auto coarse = sweep("coarse", "--set time.steps=60");
+  const auto fine = sweep("fine", "--set time.steps=180 --set \"sweep.speeds=[64, 65, 66, 67, 68, 70]\"");
+  REQUIRE(coarse["divergence_speed_mps"].is_number());
+  REQUIRE(fine["divergence_speed_mps"].is_number());
+  const double vc = coarse["divergence_speed_mps"], vf = fine["divergence_speed_mps"];
+  const auto& br = coarse["divergence"]["bracket"];
+  std::printf("static divergence of the light wing: time domain %.2f m/s (5 m/s steps, bracket %s) and %.2f m/s "
+              "(1 m/s steps), %+.2f %% (limit 1.5 %%); strip p-k %.2f m/s (below)\n",
+              vc, br.dump().c_str(), vf, 100.0 * (vc / vf - 1.0), v_strip);
+  CHECK(std::fabs(vc / vf - 1.0) <= 0.015);
+  CHECK(vc > v_strip);
+  // at 1 deg incidence the histories carry a static offset beside the divergence: the same speed
+  const auto tilted = sweep("alpha1", "--set time.steps=60 --set flow.alpha=1.0");
+  REQUIRE(tilted["divergence_speed_mps"].is_number());
+  const double va = tilted["divergence_speed_mps"];
+  std::printf("the same at 1 deg incidence (an offset in the histories): %.2f m/s, %+.2f %% from the fine sweep (limit 1.5 %%)\n",
+              va, 100.0 * (va / vf - 1.0));
+  CHECK(std::fabs(va / vf - 1.0) <= 0.015);
+  CHECK(br[0].get<double>() <= vc);
+  CHECK(vc <= br[1].get<double>());
+  CHECK(coarse["flutter_speed_mps"].is_null());
+  int diverging = 0;
+  for (const auto& k : coarse["critical"]) diverging += k["diverging"].get<bool>();
+  CHECK(diverging >= 1);
+  // every speed above the bracket diverges and is flagged in sweep.csv as a growing real pole
+  std::vector<std::string> names;
+  const auto rows = read_rows(work / "coarse" / "sweep.csv", names);
+  int growing = 0;
+  for (const auto& row : rows)
+    growing += row[col(names, "frequency_hz")] == 0.0 && row[col(names, "critical")] == 1.0 && row[col(names, "rate_per_s")] > 0.0;
+  CHECK(growing == diverging);
+}
+
 TEST_CASE("F2: the Goland wing's time-marching flutter (lattice, particle wake, beam) near 166 m/s, not dependent on dt",
           "[validation][slow]") {
   // VALIDATION.md F2: SHARPy's 3D unsteady lattice (16 x 32 panels) near 166 m/s, within 6 % and

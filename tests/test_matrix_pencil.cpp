@@ -1,6 +1,7 @@
 // Matrix pencil against exact signals (VALIDATION.md M1-M3) and seeded noise (M2).
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
+#include "swirl/coupling/sweep_command.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -184,4 +185,93 @@ TEST_CASE("band, fixed order and bad data", "[unit]") {
   PencilOptions many;
   many.modes = 40;
   CHECK_THROWS_AS(matrix_pencil(y, 0.01, many), swirl::InputError);
+}
+
+TEST_CASE("real poles: a growing exponential and an offset beside a damped mode, rates and amplitudes to 1e-8",
+          "[unit]") {
+  // y_c = a_c e^(0.8 t) + b_c + mode(3 Hz, zeta 0.02): the pencil lists the oscillatory pair as a
+  // mode and the two real poles (0.8 /s and 0, the offset) apart, with signed amplitudes.
+  const double dt = 0.005;
+  const int n = 400;
+  Eigen::MatrixXd y(n, 2);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    y(k, 0) = 0.4 * std::exp(0.8 * t) + 0.05 + mode(t, 3.0, 0.02, 1.0, 0.2);
+    y(k, 1) = -0.1 * std::exp(0.8 * t) + 0.02 + mode(t, 3.0, 0.02, 0.3, 1.1);
+  }
+  const PencilResult r = matrix_pencil(y, dt);
+  REQUIRE(r.modes.size() == 1);
+  REQUIRE(r.real_poles.size() == 2);
+  const auto& g = r.real_poles[0];  // the fastest-growing first
+  const auto& o = r.real_poles[1];
+  std::printf("real poles: %.12f /s (ref 0.8), amplitudes %.12f, %.12f (ref 0.4, -0.1); offset %.3e /s (ref 0), "
+              "amplitudes %.12f, %.12f (ref 0.05, 0.02); mode %.10f Hz (ref 3)\n",
+              g.s, g.amplitude[0] * g.sign[0], g.amplitude[1] * g.sign[1], o.s, o.amplitude[0] * o.sign[0],
+              o.amplitude[1] * o.sign[1], r.modes[0].frequency_hz);
+  CHECK(std::fabs(g.s - 0.8) < 1e-8);
+  CHECK(std::fabs(g.amplitude[0] * g.sign[0] - 0.4) < 1e-8);
+  CHECK(std::fabs(g.amplitude[1] * g.sign[1] + 0.1) < 1e-8);
+  CHECK(std::fabs(o.s) < 1e-8);
+  CHECK(std::fabs(o.amplitude[0] * o.sign[0] - 0.05) < 1e-8);
+  CHECK(std::fabs(o.amplitude[1] * o.sign[1] - 0.02) < 1e-8);
+  CHECK(std::fabs(r.modes[0].frequency_hz - 3.0) < 1e-8);
+}
+
+TEST_CASE("the sweep's reading of a speed: static divergence is a real pole growing by e over the window", "[unit]") {
+  // tip heave and pitch as a sweep sees them: a lightly damped 13 Hz mode, an offset, and a
+  // non-oscillatory term e^(r t) over a 1.4 s window. Diverging only when r x window >= 1. And a
+  // growing response fitted by a pair with under half a cycle in the window counts as a real pole.
+  const double dt = 0.005;
+  const int n = 281;  // window (n - 1) dt = 1.4 s
+  const auto signal = [&](double r) {
+    Eigen::MatrixXd y(n, 2);
+    for (int k = 0; k < n; ++k) {
+      const double t = k * dt;
+      y(k, 0) = mode(t, 13.0, 0.025, 1e-3, 0.3) + 5e-4 * std::exp(r * t) + 2e-4;
+      y(k, 1) = mode(t, 13.0, 0.025, 4e-4, 1.0) + 2e-4 * std::exp(r * t) - 1e-4;
+    }
+    return y;
+  };
+  const std::pair<double, double> band{0.5, 0.4 / dt};
+  struct Case { double r; bool diverging; };
+  for (const Case c : {Case{1.5, true}, Case{0.5, false}, Case{-0.3, false}}) {
+    const swirl::coupling::SpeedModes s = swirl::coupling::analyse_speed(signal(c.r), dt, band);
+    REQUIRE(s.leading_rate_per_s);
+    // a decaying term leaves the offset (rate 0) as the leading real pole
+    const double expect = std::max(c.r, 0.0);
+    std::printf("static term e^(%.1f t) over %.2f s: leading real pole %.10f /s (ref %.1f), diverging %d (ref %d); "
+                "mode %.8f Hz (ref 13)\n",
+                c.r, s.window_s, *s.leading_rate_per_s, expect, int(s.diverging), int(c.diverging),
+                s.pencil.modes.empty() ? 0.0 : s.pencil.modes[0].frequency_hz);
+    CHECK(std::fabs(*s.leading_rate_per_s - expect) < 1e-7);
+    CHECK(s.diverging == c.diverging);
+    // the decaying pole is found beside the offset (it sets the divergence speed's interpolation)
+    if (c.r < 0) {
+      REQUIRE(s.decay_rate_per_s);
+      std::printf("  decaying real pole %.10f /s (ref %.1f)\n", *s.decay_rate_per_s, c.r);
+      CHECK(std::fabs(*s.decay_rate_per_s - c.r) < 1e-7);
+    }
+    REQUIRE(s.pencil.modes.size() == 1);
+    CHECK(std::fabs(s.pencil.modes[0].frequency_hz - 13.0) < 1e-7);
+  }
+}
+
+TEST_CASE("the sweep's reading: a pair with under half a cycle in the window is a non-oscillatory term", "[unit]") {
+  // y = 1e-3 e^(6 t) cos(2 pi 0.2 t + 0.4) + a damped 13 Hz mode over 1 s: 0.2 cycle of the slow
+  // pair, which grows like a static divergence; it must not be read as a growing 0.98 Hz mode.
+  const double dt = 0.005;
+  const int n = 201;
+  Eigen::MatrixXd y(n, 1);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    y(k, 0) = 1e-3 * std::exp(6.0 * t) * std::cos(2 * kPi * 0.2 * t + 0.4) + mode(t, 13.0, 0.025, 1e-2, 0.3);
+  }
+  const swirl::coupling::SpeedModes s = swirl::coupling::analyse_speed(y, dt, {0.5, 80.0});
+  REQUIRE(s.leading_rate_per_s);
+  std::printf("slow growing pair: leading non-oscillatory rate %.10f /s (ref 6), diverging %d (ref 1), modes in the band %zu "
+              "(ref 1: 13 Hz)\n", *s.leading_rate_per_s, int(s.diverging), s.pencil.modes.size());
+  CHECK(std::fabs(*s.leading_rate_per_s - 6.0) < 1e-6);
+  CHECK(s.diverging);
+  REQUIRE(s.pencil.modes.size() == 1);
+  CHECK(std::fabs(s.pencil.modes[0].frequency_hz - 13.0) < 1e-6);
 }

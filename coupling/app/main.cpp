@@ -165,6 +165,15 @@ int run_mpe(const MpeArgs& a) {
       }
       j["modes"].push_back(jm);
     }
+    j["real_poles"] = nlohmann::json::array();
+    for (const auto& rp : r.real_poles) {
+      nlohmann::json jr;
+      jr["rate_per_s"] = rp.s;
+      jr["amplitude"] = rp.amplitude[0] * rp.sign[0];
+      jr["confidence"] = rp.confidence;
+      for (std::size_t c = 0; c < cols.size(); ++c) jr["amplitudes"][a.columns[c]] = rp.amplitude[c] * rp.sign[c];
+      j["real_poles"].push_back(jr);
+    }
     j["fit_residual"] = r.fit_residual;
     j["order"] = r.order;
     j["pencil"] = r.pencil;
@@ -193,6 +202,18 @@ int run_mpe(const MpeArgs& a) {
     fmt::print("\n");
   }
   if (r.modes.empty()) fmt::print("# no oscillatory mode found\n");
+  if (!r.real_poles.empty()) {
+    fmt::print("# real poles (offsets, drifts, static divergence), y = A exp(rate (t - {:.6g} s)); rate > 0 grows\n", t(0));
+    fmt::print("{:>4} {:>14} {:>10}", "pole", "rate_per_s", "confidence");
+    for (const auto& c : a.columns) fmt::print(" {:>16}", "amplitude[" + c + "]");
+    fmt::print("\n");
+    int q = 1;
+    for (const auto& rp : r.real_poles) {
+      fmt::print("{:>4} {:>14.6f} {:>10.3f}", q++, rp.s, rp.confidence);
+      for (std::size_t c = 0; c < cols.size(); ++c) fmt::print(" {:>16.6e}", rp.amplitude[c] * rp.sign[c]);
+      fmt::print("\n");
+    }
+  }
   return 0;
 }
 

@@ -154,6 +154,27 @@ PencilResult matrix_pencil(const Eigen::MatrixXd& y_in, double dt, const PencilO
   }
 
   for (int m = 0; m < M; ++m) {
+    // real poles: EigenSolver returns a real matrix's real eigenvalues with a zero imaginary part
+    if (z[m].imag() == 0.0 && z[m].real() > 0.0) {
+      PencilRealPole rp;
+      rp.s = std::log(z[m].real()) / dt;
+      for (int c = 0; c < C; ++c) {
+        rp.amplitude.push_back(std::abs(R(m, c)));
+        rp.sign.push_back(R(m, c).real() < 0.0 ? -1.0 : 1.0);
+      }
+      double spread = 0.0;
+      const double scale_s = std::max(std::fabs(rp.s), 1.0 / (N * dt));  // rates below 1/window are offsets
+      for (const auto& v : variants) {
+        double best = std::numeric_limits<double>::infinity();
+        for (cd zv : v)
+          if (zv.imag() == 0.0 && zv.real() > 0.0) best = std::min(best, std::fabs(std::log(zv.real()) / dt - rp.s) / scale_s);
+        spread = std::max(spread, best);
+      }
+      rp.pole_spread = spread;
+      rp.confidence = std::isfinite(spread) ? std::exp(-spread / 0.01) : 0.0;
+      out.real_poles.push_back(std::move(rp));
+      continue;
+    }
     if (!(z[m].imag() > 0.0)) continue;
     const cd s = to_s(z[m], dt);
     PencilMode mode;
@@ -180,6 +201,8 @@ PencilResult matrix_pencil(const Eigen::MatrixXd& y_in, double dt, const PencilO
   }
   std::sort(out.modes.begin(), out.modes.end(),
             [](const PencilMode& a, const PencilMode& b) { return a.frequency_hz < b.frequency_hz; });
+  std::sort(out.real_poles.begin(), out.real_poles.end(),
+            [](const PencilRealPole& a, const PencilRealPole& b) { return a.s > b.s; });
   return out;
 }
 

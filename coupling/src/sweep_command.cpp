@@ -81,6 +81,66 @@ pid_t launch(const SweepSettings& s, double speed, const fs::path& dir) {
 
 }  // namespace
 
+SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, double> band) {
+  SpeedModes out;
+  out.pencil = stability::matrix_pencil(y, dt);  // the band is applied below
+  const Eigen::Index n = y.rows();
+  const std::size_t C = static_cast<std::size_t>(y.cols());
+  out.window_s = double(n - 1) * dt;
+  // a pair with less than half a cycle in the window is a non-oscillatory term (a growing static
+  // response is often fitted by such a pair): it is taken as a real pole with rate Re s
+  std::vector<stability::PencilMode> in_band;
+  for (const auto& m : out.pencil.modes) {
+    if (m.damped_frequency_hz * out.window_s < 0.5) {
+      stability::PencilRealPole rp;
+      rp.s = m.s.real();
+      for (std::size_t k = 0; k < C; ++k) {
+        rp.amplitude.push_back(m.amplitude[k] * std::fabs(std::cos(m.phase_rad[k])));
+        rp.sign.push_back(std::cos(m.phase_rad[k]) < 0.0 ? -1.0 : 1.0);
+      }
+      rp.pole_spread = m.pole_spread;
+      rp.confidence = m.confidence;
+      out.pencil.real_poles.push_back(std::move(rp));
+    } else if (m.frequency_hz >= band.first && m.frequency_hz <= band.second) {
+      in_band.push_back(m);
+    }
+  }
+  out.pencil.modes = std::move(in_band);
+  std::sort(out.pencil.real_poles.begin(), out.pencil.real_poles.end(),
+            [](const stability::PencilRealPole& p, const stability::PencilRealPole& q) { return p.s > q.s; });
+  std::vector<double> rms(C);
+  for (std::size_t k = 0; k < C; ++k)
+    rms[k] = std::max(std::sqrt(y.col(static_cast<Eigen::Index>(k)).squaredNorm() / double(n)), 1e-300);
+  // a mode's size: the rms over channels of its amplitude relative to the channel's rms; kept
+  // above 1 % of the largest mode
+  double amax = 0;
+  for (const auto& m : out.pencil.modes) {
+    double a = 0;
+    for (std::size_t k = 0; k < C; ++k) a += std::pow(m.amplitude[k] / rms[k], 2);
+    amax = std::max(amax, out.mode_size.emplace_back(std::sqrt(a / double(C))));
+  }
+  for (double a : out.mode_size) out.mode_kept.push_back(a >= 0.01 * amax);
+  // a real pole's size: the rms over the window of its term A e^(r t), relative to the channel's
+  // rms, rms over channels; kept above 1 % of the signal
+  for (const auto& r : out.pencil.real_poles) {
+    double g = 0;  // mean of e^(2 r t) over the samples
+    for (Eigen::Index i = 0; i < n; ++i) g += std::exp(std::min(2.0 * r.s * double(i) * dt, 700.0));
+    g /= double(n);
+    double a = 0;
+    for (std::size_t k = 0; k < C; ++k) a += std::pow(r.amplitude[k] / rms[k], 2) * g;
+    out.real_size.push_back(std::sqrt(a / double(C)));
+    out.real_kept.push_back(out.real_size.back() >= 0.01);
+    if (!out.real_kept.back()) continue;
+    if (!out.leading_rate_per_s || r.s > *out.leading_rate_per_s) {
+      out.leading_rate_per_s = r.s;
+      out.leading_confidence = r.confidence;
+    }
+    if (r.s * out.window_s <= -0.05 && (!out.decay_rate_per_s || r.s > *out.decay_rate_per_s)) out.decay_rate_per_s = r.s;
+  }
+  out.diverging = out.leading_rate_per_s && *out.leading_rate_per_s * out.window_s >= 1.0;
+  return out;
+}
+
 int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (!c.has("sweep")) c.fail("sweep", "swirl sweep needs a 'sweep' section (speeds, monitor, t_start)");
@@ -147,7 +207,7 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   struct Found { double f, z, amp; };
   std::vector<double> done_speeds;
   std::vector<std::vector<Found>> modes_at;     // modes above 1 % of the largest amplitude
-  std::vector<stability::PencilResult> results;
+  std::vector<SpeedModes> readings;             // each done speed's matrix pencil and static divergence
   nlohmann::json failed = nlohmann::json::array();
   for (double v : speeds) {
     if (exit_code[v] != 0) {
@@ -166,38 +226,36 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
     for (std::size_t k = 0; k < cols.size(); ++k)
       y.col(static_cast<Eigen::Index>(k)) = h.data.col(h.column(cols[k], hist)).segment(first, n);
     const double dt = uniform_step(h.data.col(tcol).segment(first, n), hist);
-    stability::PencilOptions opt;
-    opt.band = c.has("sweep.band") ? std::make_pair(c.reals("sweep.band")[0], c.reals("sweep.band")[1])
-                                   : std::make_pair(0.5, 0.4 / dt);
-    const stability::PencilResult r = stability::matrix_pencil(y, dt, opt);
-    // a mode's size: the rms over channels of its amplitude relative to the channel's rms
-    std::vector<double> amp;
-    double amax = 0;
-    for (const auto& m : r.modes) {
-      double a = 0;
-      for (std::size_t k = 0; k < cols.size(); ++k) {
-        const double rms = std::sqrt(y.col(static_cast<Eigen::Index>(k)).squaredNorm() / double(n));
-        a += std::pow(m.amplitude[k] / std::max(rms, 1e-300), 2);
-      }
-      amp.push_back(std::sqrt(a / double(cols.size())));
-      amax = std::max(amax, amp.back());
-    }
+    const SpeedModes sm =
+        analyse_speed(y, dt, c.has("sweep.band") ? std::make_pair(c.reals("sweep.band")[0], c.reals("sweep.band")[1])
+                                                 : std::make_pair(0.5, 0.4 / dt));
+    const stability::PencilResult& r = sm.pencil;
     std::vector<Found> kept;
     for (std::size_t i = 0; i < r.modes.size(); ++i)
-      if (amp[i] >= 0.01 * amax) kept.push_back({r.modes[i].frequency_hz, r.modes[i].damping_ratio, amp[i]});
+      if (sm.mode_kept[i]) kept.push_back({r.modes[i].frequency_hz, r.modes[i].damping_ratio, sm.mode_size[i]});
+    readings.push_back(sm);
     done_speeds.push_back(v);
     modes_at.push_back(kept);
-    results.push_back(r);
     } catch (const std::exception& e) {  // a history the matrix pencil cannot read
       failed.push_back({{"speed_mps", v}, {"error", e.what()}});
       if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s: the matrix pencil failed: {}\n", v, e.what());
     }
   }
+  // static divergence: the first diverging speed, and below it the highest speed without growth
+  std::optional<std::size_t> first_div;
+  for (std::size_t i = 0; i < done_speeds.size() && !first_div; ++i)
+    if (readings[i].diverging) first_div = i;
+  std::optional<std::size_t> div_low;  // the bracket's lower end
+  if (first_div)
+    for (std::size_t j = *first_div; j-- > 0 && !div_low;)
+      if (!readings[j].leading_rate_per_s || *readings[j].leading_rate_per_s * readings[j].window_s < 0.05) div_low = j;
+  // speeds [0, below) are used for flutter
+  const std::size_t below = !first_div ? done_speeds.size() : div_low ? *div_low + 1 : 0;
   // flutter: the lowest pair of speeds where a mode (followed by its frequency, within 20 %)
   // goes from damped to growing
   std::optional<std::size_t> cross;
   Found fa{}, fb{};
-  for (std::size_t i = 1; i < done_speeds.size() && !cross; ++i)
+  for (std::size_t i = 1; i < below && !cross; ++i)
     for (const Found& b : modes_at[i]) {
       if (!(b.z < 0)) continue;
       const Found* a = nullptr;
@@ -209,33 +267,45 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
         fb = b;
       }
     }
-  // the critical mode of each speed: the one nearest the flutter mode's frequency, or else the
-  // least damped
-  std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical\n";
-  struct Crit { double v, f, z; };
+  // the critical mode of each speed: a diverging speed's growing real pole, else the mode nearest
+  // the flutter mode's frequency, or else the least damped
+  std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical,rate_per_s\n";
+  struct Crit { double v, f, z, rate; bool diverging; };
   std::vector<Crit> crit;
   for (std::size_t s_i = 0; s_i < done_speeds.size(); ++s_i) {
-    const auto& r = results[s_i];
+    const SpeedModes& sm = readings[s_i];
+    const auto& r = sm.pencil;
     int pick = -1;
-    for (std::size_t i = 0; i < r.modes.size(); ++i) {
-      bool kept = false;
-      for (const Found& k : modes_at[s_i]) kept |= k.f == r.modes[i].frequency_hz;
-      if (!kept) continue;
-      const auto better = [&](std::size_t cand, int cur) {
-        if (cur < 0) return true;
-        const auto& A = r.modes[cand];
-        const auto& B = r.modes[static_cast<std::size_t>(cur)];
-        if (cross) return std::fabs(A.frequency_hz - fb.f) < std::fabs(B.frequency_hz - fb.f);
-        return A.damping_ratio < B.damping_ratio;
-      };
-      if (better(i, pick)) pick = static_cast<int>(i);
-    }
+    if (!sm.diverging)
+      for (std::size_t i = 0; i < r.modes.size(); ++i) {
+        if (!sm.mode_kept[i]) continue;
+        const auto better = [&](std::size_t cand, int cur) {
+          if (cur < 0) return true;
+          const auto& A = r.modes[cand];
+          const auto& B = r.modes[static_cast<std::size_t>(cur)];
+          if (cross) return std::fabs(A.frequency_hz - fb.f) < std::fabs(B.frequency_hz - fb.f);
+          return A.damping_ratio < B.damping_ratio;
+        };
+        if (better(i, pick)) pick = static_cast<int>(i);
+      }
     for (std::size_t i = 0; i < r.modes.size(); ++i)
-      csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{:.6g},{}\n", done_speeds[s_i], i + 1, r.modes[i].frequency_hz,
-                         r.modes[i].damping_ratio, r.modes[i].amplitude[0], r.fit_residual, int(i) == pick ? 1 : 0);
-    if (pick >= 0)
+      csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{:.6g},{},{:.10g}\n", done_speeds[s_i], i + 1,
+                         r.modes[i].frequency_hz, r.modes[i].damping_ratio, r.modes[i].amplitude[0], r.fit_residual,
+                         int(i) == pick ? 1 : 0, r.modes[i].s.real());
+    int number = static_cast<int>(r.modes.size());
+    for (std::size_t i = 0; i < r.real_poles.size(); ++i) {
+      if (!sm.real_kept[i] || !(r.real_poles[i].s * sm.window_s >= 1.0)) continue;  // growing real poles
+      const bool critical = sm.diverging && r.real_poles[i].s == *sm.leading_rate_per_s;
+      csv += fmt::format("{:.10g},{},0,-1,{:.6g},{:.6g},{},{:.10g}\n", done_speeds[s_i], ++number,
+                         r.real_poles[i].amplitude[0] * r.real_poles[i].sign[0], r.fit_residual, critical ? 1 : 0,
+                         r.real_poles[i].s);
+    }
+    if (sm.diverging)
+      crit.push_back({done_speeds[s_i], 0.0, -1.0, *sm.leading_rate_per_s, true});
+    else if (pick >= 0)
       crit.push_back({done_speeds[s_i], r.modes[static_cast<std::size_t>(pick)].frequency_hz,
-                      r.modes[static_cast<std::size_t>(pick)].damping_ratio});
+                      r.modes[static_cast<std::size_t>(pick)].damping_ratio,
+                      r.modes[static_cast<std::size_t>(pick)].s.real(), false});
   }
   output::write_file_atomic(dir / "sweep.csv", csv);
 
@@ -251,23 +321,91 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   } else {
     fl["flutter_speed_mps"] = nullptr;
     fl["flutter_frequency_hz"] = nullptr;
-    fl["reason"] = crit.empty() ? std::string("no speed gave a usable history")
-                   : crit.front().z < 0 ? fmt::format("already unstable at the lowest speed, {} m/s", crit.front().v)
-                                        : fmt::format("no mode's damping turns negative up to {} m/s", crit.back().v);
+    std::vector<Crit> used;  // the critical modes of the speeds used for flutter
+    for (const auto& k : crit)
+      if (below > 0 && k.v <= done_speeds[below - 1]) used.push_back(k);
+    if (first_div && below == 0)
+      fl["reason"] = fmt::format("the static response grows already at the lowest speed, {} m/s (static divergence at or "
+                                 "below it)", done_speeds.front());
+    else if (used.empty())
+      fl["reason"] = done_speeds.empty() ? std::string("no speed gave a usable history")
+                                         : std::string("no oscillatory mode found at the speeds used");
+    else if (used.front().z < 0)
+      fl["reason"] = fmt::format("already unstable at the lowest speed, {} m/s", used.front().v);
+    else
+      fl["reason"] = fmt::format("no mode's damping turns negative up to {} m/s{}", done_speeds[below - 1],
+                                 first_div ? fmt::format(" (the speeds above it, where the static response grows, are "
+                                                         "not used: static divergence, see divergence)")
+                                           : std::string());
   }
+  nlohmann::json div;
+  std::optional<double> v_div;
+  if (first_div) {
+    const std::size_t hi = div_low ? *div_low + 1 : 0;
+    div["bracket"] = div_low ? nlohmann::json{done_speeds[*div_low], done_speeds[hi]} : nlohmann::json{nullptr, done_speeds[hi]};
+    div["first_diverging_speed_mps"] = done_speeds[*first_div];
+    if (div_low) {
+      // from the lower end's leading real pole; an offset (rate ~ 0, which hides the slow root) or
+      // no real pole counts as 0, so that the estimate is then the lower end: conservative
+      const auto& lo = readings[*div_low];
+      const double ra = std::min(lo.leading_rate_per_s.value_or(0.0), 0.0), rb = *readings[hi].leading_rate_per_s;
+      const double va = done_speeds[*div_low], vb = done_speeds[hi];
+      v_div = va + (vb - va) * std::clamp(-ra / (rb - ra), 0.0, 1.0);
+      div["divergence_speed_mps"] = *v_div;
+      div["estimate"] = ra < 0.0 ? "the leading real pole's rate, linear between the bracket's ends"
+                                 : "the bracket's lower end: its leading real pole is an offset or absent (rate 0; refine the speeds)";
+    } else {
+      div["divergence_speed_mps"] = nullptr;
+      div["reason"] = fmt::format("the static response grows already at the lowest speed, {} m/s", done_speeds.front());
+    }
+    div["leading_rates"] = nlohmann::json::array();
+    for (std::size_t i = div_low.value_or(0); i <= *first_div; ++i) {
+      const auto& rd = readings[i];
+      div["leading_rates"].push_back(
+          {{"speed_mps", done_speeds[i]},
+           {"leading_real_pole_rate_per_s", rd.leading_rate_per_s ? nlohmann::json(*rd.leading_rate_per_s) : nlohmann::json(nullptr)},
+           {"confidence", rd.leading_rate_per_s ? nlohmann::json(rd.leading_confidence) : nlohmann::json(nullptr)},
+           {"decaying_real_pole_rate_per_s", rd.decay_rate_per_s ? nlohmann::json(*rd.decay_rate_per_s) : nlohmann::json(nullptr)},
+           {"window_s", rd.window_s}});
+    }
+  } else {
+    div = nullptr;
+    fl["divergence_reason"] =
+        done_speeds.empty() ? std::string("no speed gave a usable history")
+                            : fmt::format("no real pole grows by e over the window up to {} m/s{}", done_speeds.back(),
+                                          failed.empty() ? std::string()
+                                                         : std::string(" (some speeds failed, see failed_speeds: a "
+                                                                       "diverging run may have stopped)"));
+  }
+  fl["divergence_speed_mps"] = v_div ? nlohmann::json(*v_div) : nlohmann::json(nullptr);
+  fl["divergence"] = div;
   fl["critical"] = nlohmann::json::array();
-  for (const auto& k : crit) fl["critical"].push_back({{"speed_mps", k.v}, {"frequency_hz", k.f}, {"damping_ratio", k.z}});
+  for (const auto& k : crit)
+    fl["critical"].push_back({{"speed_mps", k.v}, {"frequency_hz", k.f}, {"damping_ratio", k.z}, {"rate_per_s", k.rate},
+                              {"diverging", k.diverging}});
   fl["failed_speeds"] = failed;
   output::write_file_atomic(dir / "flutter.json", fl.dump(2) + "\n");
 
   fmt::print("# time-domain flutter sweep of {} (matrix pencil on {} after t = {} s)\n", c.file(),
              fmt::join(cols, ", "), c.real("sweep.t_start"));
   fmt::print("{:>10} {:>14} {:>14}\n", "speed_mps", "frequency_hz", "damping_ratio");
-  for (const auto& k : crit) fmt::print("{:>10.2f} {:>14.4f} {:>14.5f}\n", k.v, k.f, k.z);
+  for (const auto& k : crit)
+    if (k.diverging)
+      fmt::print("{:>10.2f} {:>14} {:>14}  diverging: a real pole growing at {:.4g} /s\n", k.v, 0, -1, k.rate);
+    else
+      fmt::print("{:>10.2f} {:>14.4f} {:>14.5f}\n", k.v, k.f, k.z);
   if (cross)
     fmt::print("flutter: {:.2f} m/s at {:.3f} Hz\n", fl["flutter_speed_mps"].get<double>(), fl["flutter_frequency_hz"].get<double>());
   else
     fmt::print("flutter: none ({})\n", fl["reason"].get<std::string>());
+  if (first_div) {
+    if (v_div)
+      fmt::print("divergence: {:.2f} m/s (static; between {} and {} m/s, a real pole growing at {:.4g} /s at {} m/s)\n", *v_div,
+                 done_speeds[*div_low], done_speeds[*div_low + 1], *readings[*div_low + 1].leading_rate_per_s,
+                 done_speeds[*div_low + 1]);
+    else
+      fmt::print("divergence: at or below the lowest speed, {} m/s\n", done_speeds.front());
+  }
   output::RunInfo info;
   info.command_line = s.command_line;
   info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

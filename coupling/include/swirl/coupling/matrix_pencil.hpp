@@ -16,7 +16,8 @@
 //   frequency_hz = |s| / (2 pi)          undamped natural frequency
 //   damped_frequency_hz = Im(s) / (2 pi)
 //   damping_ratio = -Re(s) / |s|         negative for a growing mode
-// Real poles (offsets, drifts, divergence) take part in the fit but are not listed.
+// Real poles (Im z = 0, z > 0: offsets, drifts, static divergence) are listed apart, in
+// real_poles, with their rate s (1/s; > 0 grows), amplitude |R_cm| and the same confidence.
 // Confidence: the poles are re-estimated with the pencil parameter at N/3 and N/2 and with the
 // window shortened by 10 % at its start; pole_spread = the largest |s' - s| / |s| of the nearest
 // re-estimated pole; confidence = exp(-pole_spread / 0.01) (1: stable, 0.37: moved by 1 %).
@@ -46,8 +47,16 @@ struct PencilMode {
   std::complex<double> s;          ///< continuous-time pole, 1/s
 };
 
+struct PencilRealPole {
+  double s = 0;                    ///< continuous-time pole, 1/s: > 0 grows, < 0 decays
+  std::vector<double> amplitude;   ///< per channel, |R_cm| in the channel's unit
+  std::vector<double> sign;        ///< per channel, the sign of R_cm (+1 or -1)
+  double pole_spread = 0, confidence = 1;
+};
+
 struct PencilResult {
   std::vector<PencilMode> modes;   ///< sorted by frequency
+  std::vector<PencilRealPole> real_poles;  ///< sorted by s, the fastest-growing first
   double fit_residual = 0;         ///< rms over channels of ||y - fit|| / ||y|| (all poles)
   int order = 0;                   ///< number of poles M
   int pencil = 0;                  ///< pencil parameter L

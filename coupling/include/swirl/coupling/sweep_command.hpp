@@ -9,11 +9,29 @@
 // largest amplitude are noise, not modes. Flutter: the lowest pair of speeds where a mode,
 // followed by its frequency (within 20 %), goes from damped to growing; its speed and frequency
 // by linear interpolation of the damping ratio to zero. The critical mode of each speed is the
-// one nearest the flutter mode's frequency (without flutter: the least damped). Writes sweep.csv
-// (every mode of every speed, the critical one flagged) and flutter.json (null with the reason
-// when no mode crosses).
+// one nearest the flutter mode's frequency (without flutter: the least damped).
+// Static divergence (analyse_speed): the pencil's real poles, and its pairs with under half a
+// cycle in the window (a growing static response is often fitted by one), are non-oscillatory
+// terms A e^(r t); one counts when its rms over the window is >= 1 % of the signal's rms. A speed
+// diverges when its leading rate r has r x window >= 1 (the term grows by e or more; slower ones
+// cannot be told from an offset or a drift). From the first diverging speed down, the bracket's
+// lower end is the highest speed with r x window < 0.05 (no growth), its upper end the next speed
+// (growing, perhaps by less than e); the divergence speed is where r, linear between them, is
+// zero, with the lower end's r taken as min(r, 0) (an offset hides the slow root: the estimate is
+// then the lower end, conservative). Flutter is sought only up to the lower end (above it the
+// response is statically unstable and soon nonlinear); a diverging speed's critical mode is its
+// growing real pole (0 Hz, damping ratio -1, as in pk.csv).
+// Writes sweep.csv (every mode in the band of every speed and the growing real poles, the
+// critical one flagged, rate_per_s = Re s) and flutter.json (null with the reason when no mode
+// crosses; divergence_speed_mps and "divergence", or null with divergence_reason).
+#include <Eigen/Dense>
+
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "swirl/coupling/matrix_pencil.hpp"
 
 namespace swirl::caseio {
 class Case;
@@ -31,6 +49,22 @@ struct SweepSettings {
   std::string command_line;
   bool quiet = false;
 };
+
+/// The matrix pencil's reading of one speed: y holds the monitored channels after t_start
+/// (samples x channels), sampled every dt seconds; band as in PencilOptions.
+struct SpeedModes {
+  stability::PencilResult pencil;
+  std::vector<double> mode_size;      ///< per mode in the band: rms over channels of amplitude / channel rms
+  std::vector<double> real_size;      ///< per real pole: rms over channels of its term's window rms / channel rms
+  std::vector<bool> mode_kept;        ///< mode_size >= 1 % of the largest mode's
+  std::vector<bool> real_kept;        ///< real_size >= 0.01
+  double window_s = 0;                ///< (samples - 1) dt
+  std::optional<double> leading_rate_per_s;  ///< the largest rate among the kept real poles, if any
+  double leading_confidence = 0;      ///< that pole's confidence (as the pencil's modes')
+  std::optional<double> decay_rate_per_s;    ///< the largest kept rate with rate x window <= -0.05
+  bool diverging = false;             ///< leading_rate_per_s x window_s >= 1
+};
+SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, double> band);
 
 int run_sweep(const caseio::Case& c, const SweepSettings& s);
 
