@@ -171,6 +171,7 @@ int run_mpe(const MpeArgs& a) {
       jr["rate_per_s"] = rp.s;
       jr["amplitude"] = rp.amplitude[0] * rp.sign[0];
       jr["confidence"] = rp.confidence;
+      jr["pole_spread"] = rp.pole_spread;
       for (std::size_t c = 0; c < cols.size(); ++c) jr["amplitudes"][a.columns[c]] = rp.amplitude[c] * rp.sign[c];
       j["real_poles"].push_back(jr);
     }
