@@ -11,6 +11,7 @@ add_library(swirl_aero
   src/polar.cpp
   src/rotor.cpp
   src/rotor_wake.cpp
+  src/source_tree.cpp
   src/fmm.cpp
   src/uvlm.cpp
   src/wing.cpp
@@ -21,17 +22,17 @@ swirl_warnings(swirl_aero)
 # the shipped polar tables (aero/data), found by shipped_naca0012_polar_path()
 target_compile_definitions(swirl_aero PRIVATE SWIRL_AERO_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
-# The induced-velocity kernels and the treecode are built for the host's vector instructions
+# The induced-velocity kernels and the trees (particles' FMM, point sources) are built for the host's vector instructions
 # (SWIRL_NATIVE, on by default: the build runs where it is used). The rest of the library keeps
 # the portable baseline so that its numbers do not depend on the machine's instruction set.
-# These two files must not include Eigen: its types would then have a different layout and
+# These files must not include Eigen: its types would then have a different layout and
 # alignment in them than in the rest of the library.
 option(SWIRL_NATIVE "build the induced-velocity kernels with -march=native" ON)
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native SWIRL_HAS_MARCH_NATIVE)
 if(SWIRL_NATIVE AND SWIRL_HAS_MARCH_NATIVE)
-  set_source_files_properties(src/kernels.cpp src/fmm.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-fno-math-errno")
+  set_source_files_properties(src/kernels.cpp src/fmm.cpp src/source_tree.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-fno-math-errno")
 else()
-  set_source_files_properties(src/kernels.cpp src/fmm.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+  set_source_files_properties(src/kernels.cpp src/fmm.cpp src/source_tree.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 endif()
-# scripts/vectorisation_report.sh prints the compiler's vectorisation report for these two files.
+# scripts/vectorisation_report.sh prints the compiler's vectorisation report for kernels.cpp and fmm.cpp.

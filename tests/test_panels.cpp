@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -624,43 +625,115 @@ TEST_CASE("panels: a bending wing solved with the kept factorisation equals fact
 }
 
 TEST_CASE("the panels' sources at wake points equal their panel-by-panel twin", "[unit]") {
-  // SourcePanels::add (point sources by the vectorised kernel, the intermediate zone's Gauss
-  // points gathered per point and image) against add_reference (source_unit panel by panel):
-  // velocity and gradient at points in every zone (on the surface's far side, between 0.3 and 1
-  // far_field_ratio diameters, beyond), with and without the mirror image; limit 1e-12 of the
-  // largest velocity and gradient
+  // SourcePanels::add (point sources by their treecode, the intermediate zone's Gauss points
+  // gathered per point and image, the near panels found by the tree) against add_reference
+  // (source_unit panel by panel): velocity and gradient at points in every zone (on the surface's
+  // far side, between 0.3 and 1 far_field_ratio diameters, beyond), with and without the mirror
+  // image. A coarse mesh, which the treecode sums directly (no cluster above kMinExpand panels),
+  // and a fine one with the expansions off (theta 0): limit 1e-12 of the largest velocity and
+  // gradient; the fine one at the default theta: limit 1e-4 (the fast summation's target)
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
-  for (const bool sym : {true, false}) {
-    const SurfaceGrid g = build_thick_surface(naca_wing(10, 8, sym));
-    const PanelMesh mesh = panel_mesh(g);
-    const PanelGeometry geo = panel_geometry(mesh, g.nodes);
-    std::vector<double> sigma(static_cast<std::size_t>(mesh.size()));
-    for (double& v : sigma) v = U(rng);
-    sigma[3] = 0.0;
-    const panel_detail::SourcePanels src(mesh, g.nodes, geo, sigma, 5.0, 0.05);
-    panel_detail::SourcePanels::Scratch work;
-    double du = 0.0, dg = 0.0, mu = 0.0, mg = 0.0;
-    for (int q = 0; q < 300; ++q) {
-      const double r = std::pow(10.0, -2.0 + 3.0 * (0.5 + 0.5 * U(rng)));  // 0.01 to 10 m off the wing
-      const Vec3 P(0.5 + 0.6 * U(rng), 2.0 + 2.0 * U(rng) * (sym ? 1.0 : 2.0), r * (U(rng) > 0 ? 1.0 : -1.0));
-      double u0[3] = {0, 0, 0}, u1[3] = {0, 0, 0}, g0[9] = {}, g1[9] = {};
-      src.add_reference(P, u0, g0);
-      src.add(P, u1, g1, work);
+  struct Setting {
+    int nc, ns;
+    double theta, limit;
+  };
+  for (const bool sym : {true, false})
+    for (const Setting c : {Setting{10, 8, PointSourceTree::kTheta, 1e-12},
+                            Setting{24, 24, 0.0, 1e-12}, Setting{24, 24, PointSourceTree::kTheta, 1e-4}}) {
+      const SurfaceGrid g = build_thick_surface(naca_wing(c.nc, c.ns, sym));
+      const PanelMesh mesh = panel_mesh(g);
+      const PanelGeometry geo = panel_geometry(mesh, g.nodes);
+      std::vector<double> sigma(static_cast<std::size_t>(mesh.size()));
+      for (double& v : sigma) v = U(rng);
+      sigma[3] = 0.0;
+      const panel_detail::SourcePanels src(mesh, g.nodes, geo, sigma, 5.0, 0.05, c.theta);
+      panel_detail::SourcePanels::Scratch work;
+      double du = 0.0, dg = 0.0, mu = 0.0, mg = 0.0;
+      for (int q = 0; q < 300; ++q) {
+        const double r = std::pow(10.0, -2.0 + 3.0 * (0.5 + 0.5 * U(rng)));  // 0.01 to 10 m off the wing
+        const Vec3 P(0.5 + 0.6 * U(rng) + (U(rng) > 0.5 ? 9.0 * r : 0.0), 2.0 + 2.0 * U(rng) * (sym ? 1.0 : 2.0),
+                     r * (U(rng) > 0 ? 1.0 : -1.0));
+        double u0[3] = {0, 0, 0}, u1[3] = {0, 0, 0}, g0[9] = {}, g1[9] = {};
+        src.add_reference(P, u0, g0);
+        src.add(P, u1, g1, work);
+        for (int a = 0; a < 3; ++a) {
+          du = std::max(du, std::fabs(u1[a] - u0[a]));
+          mu = std::max(mu, std::fabs(u0[a]));
+        }
+        for (int a = 0; a < 9; ++a) {
+          dg = std::max(dg, std::fabs(g1[a] - g0[a]));
+          mg = std::max(mg, std::fabs(g0[a]));
+        }
+      }
+      std::printf("panel sources at 300 wake points (%d panels, %s, theta %.2f): largest difference velocity %.2e of "
+                  "%.3f m/s, gradient %.2e of %.3f 1/s (limit %.0e relative)\n", mesh.size(),
+                  sym ? "mirror image" : "no mirror", c.theta, du, mu, dg, mg, c.limit);
+      CHECK(du <= c.limit * mu);
+      CHECK(dg <= c.limit * mg);
+    }
+}
+
+TEST_CASE("the point sources' treecode converges to the direct sum at its order", "[unit]") {
+  // PointSourceTree (order 4, the expansions allowed down to clusters of 40 sources so that every
+  // level takes part) against kernels::point_sources over all sources: 3000 sources of random
+  // sign on a thin cambered sheet 1 m x 4.5 m, 2000 targets from the sheet's surface to 10 m
+  // behind it, velocity and gradient, the sources and their images in y = 0. Limits: theta 0
+  // equals the direct sum to 1e-13 (only the summation order differs); at the default opening
+  // ratio the rms error is below 1e-4 of the rms value (the fast summation's target);
+  // halving theta lowers it at least 8 times (the truncation error goes as theta^(order + 1),
+  // 32 times for a halving)
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const std::size_t n = 3000, m = 2000;
+  std::vector<double> x(n), y(n), z(n), q(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double s = 0.5 + 0.5 * U(rng);
+    x[k] = s;
+    y[k] = 0.05 + 4.5 * (0.5 + 0.5 * U(rng));
+    z[k] = 0.06 * s * (1.0 - s) * (U(rng) > 0 ? 1.0 : -0.5);
+    q[k] = 0.01 * U(rng);
+  }
+  std::vector<std::array<double, 3>> P(m);
+  for (auto& p : P) {
+    const double d = std::pow(10.0, -2.0 + 3.0 * (0.5 + 0.5 * U(rng)));  // 0.01 to 10 m
+    p = {0.5 + 0.5 * U(rng) + (U(rng) > 0 ? d : 0.0), 2.3 + 2.5 * U(rng), d * U(rng)};
+  }
+  std::vector<double> ref(12 * m);
+  for (std::size_t i = 0; i < m; ++i)
+    for (int img = 0; img < 2; ++img)
+      kernels::point_sources(x.data(), y.data(), z.data(), q.data(), n, img == 1, P[i].data(), &ref[12 * i],
+                             &ref[12 * i + 3]);
+  auto error = [&](double theta) {
+    const PointSourceTree tree(x.data(), y.data(), z.data(), q.data(), n, {}, theta, 40);
+    double eu = 0.0, ru = 0.0, eg = 0.0, rg = 0.0;
+    for (std::size_t i = 0; i < m; ++i) {
+      double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+      tree.add(P[i].data(), false, u, g);
+      tree.add(P[i].data(), true, u, g);
       for (int a = 0; a < 3; ++a) {
-        du = std::max(du, std::fabs(u1[a] - u0[a]));
-        mu = std::max(mu, std::fabs(u0[a]));
+        eu += std::pow(u[a] - ref[12 * i + a], 2);
+        ru += std::pow(ref[12 * i + a], 2);
       }
       for (int a = 0; a < 9; ++a) {
-        dg = std::max(dg, std::fabs(g1[a] - g0[a]));
-        mg = std::max(mg, std::fabs(g0[a]));
+        eg += std::pow(g[a] - ref[12 * i + 3 + a], 2);
+        rg += std::pow(ref[12 * i + 3 + a], 2);
       }
     }
-    std::printf("panel sources at 300 wake points (%s): largest difference velocity %.2e of %.3f m/s, "
-                "gradient %.2e of %.3f 1/s (limit 1e-12 relative)\n", sym ? "mirror image" : "no mirror", du, mu, dg, mg);
-    CHECK(du <= 1e-12 * mu);
-    CHECK(dg <= 1e-12 * mg);
-  }
+    return std::array<double, 2>{std::sqrt(eu / ru), std::sqrt(eg / rg)};
+  };
+  const double th = PointSourceTree::kTheta;
+  const auto e0 = error(0.0), e15 = error(0.5 * th), e30 = error(th);
+  std::printf("point sources' treecode, %zu sources x 2, %zu targets, rms relative error velocity / gradient: "
+              "theta 0: %.2e / %.2e (limit 1e-13); theta %.3f: %.2e / %.2e; theta %.3f: %.2e / %.2e (limit 1e-4; "
+              "ratio %.1f / %.1f, limit >= 8)\n",
+              n, m, e0[0], e0[1], 0.5 * th, e15[0], e15[1], th, e30[0], e30[1], e30[0] / e15[0], e30[1] / e15[1]);
+  CHECK(e0[0] <= 1e-13);
+  CHECK(e0[1] <= 1e-13);
+  CHECK(e30[0] <= 1e-4);
+  CHECK(e30[1] <= 1e-4);
+  CHECK(e30[0] >= 8.0 * e15[0]);
+  CHECK(e30[1] >= 8.0 * e15[1]);
 }
 
 TEST_CASE("the free wake rows' potential with shared node distances equals its panel-by-panel twin", "[unit]") {

@@ -3,6 +3,7 @@
 // the forms) shared by the panel model's steady and time-marching solutions: point far fields,
 // the body's influence matrices with the mirror image, wake doublet panels' potential, a panel's
 // source velocity with its near, intermediate and far forms.
+#include "swirl/aero/source_tree.hpp"
 #include "swirl/aero/panels.hpp"
 
 #include <array>
@@ -69,17 +70,21 @@ void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, dou
                  double smoothing, Vec3& u, double* grad);
 
 /// The body's sources seen from wake points, with their strengths sigma (per panel, m/s): every
-/// panel (and its image) a point source sigma A at its centroid, by the vectorised kernel, and
-/// within far_ratio diameters source_unit's closer forms in its place: its three-point Gauss rule
-/// on each triangle (precomputed here, gathered per point and summed by the same kernel) beyond
-/// 0.3 far_ratio diameters, its closed forms (smoothing) within. add_reference, the twin for the
-/// tests, sums source_unit panel by panel. geo and sigma must outlive the object.
+/// panel (and its image) a point source sigma A at its centroid, summed by the point sources'
+/// treecode (source_tree.hpp; opening ratio theta, 0: the direct sum), and within far_ratio
+/// diameters source_unit's closer forms in its place: its three-point Gauss rule on each triangle
+/// (precomputed here, gathered per point and summed by the vectorised kernel) beyond 0.3 far_ratio
+/// diameters, its closed forms (smoothing) within; the tree finds these panels. far_ratio = 0:
+/// the closed forms for every panel (and theta 0). add_reference, the twin for the tests, sums
+/// source_unit panel by panel. geo and sigma must outlive the object.
 class SourcePanels {
 public:
   SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& nodes, const PanelGeometry& geo,
-               const std::vector<double>& sigma, double far_ratio, double smoothing);
+               const std::vector<double>& sigma, double far_ratio, double smoothing,
+               double theta = PointSourceTree::kTheta);
   struct Scratch {  // one per thread
     std::vector<double> x, y, z, q;
+    std::vector<std::uint32_t> near;
   };
   /// adds the velocity at P to u and, when g is not null, its gradient (row-major) to g
   void add(const Vec3& P, double u[3], double* g, Scratch& work) const;
@@ -94,6 +99,7 @@ private:
   std::vector<std::array<Vec3, 4>> V_, MV_;
   std::vector<double> cx_, cy_, cz_, q_, gx_, gy_, gz_, gw_;
   Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
+  PointSourceTree tree_;
 };
 
 }  // namespace swirl::aero::panel_detail

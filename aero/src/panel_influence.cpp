@@ -375,7 +375,7 @@ void source_unit(const Vec3& p, const std::array<Vec3, 4>& v, const Vec3& c, dou
 }
 
 SourcePanels::SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
-                           const std::vector<double>& sigma, double far_ratio, double smoothing)
+                           const std::vector<double>& sigma, double far_ratio, double smoothing, double theta)
     : nb_(mesh.size()), sym_(mesh.symmetric), far_ratio_(far_ratio), smoothing_(smoothing), geo_(&geo),
       sigma_(sigma) {
   const std::size_t nb = static_cast<std::size_t>(nb_);
@@ -415,6 +415,15 @@ SourcePanels::SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& x, co
         gw_[j] = At / 3.0;
       }
     }
+  // the point sources' tree, with each panel's near zone (far_ratio = 0: every panel is near, and
+  // the far sum is the direct one that the closed forms' corrections then cancel exactly)
+  const bool exact = !(far_ratio > 0.0);
+  std::vector<double> reach;
+  if (!exact) {
+    reach.resize(nb);
+    for (std::size_t k = 0; k < nb; ++k) reach[k] = far_ratio * geo.diameter[k];
+  }
+  tree_ = PointSourceTree(cx_.data(), cy_.data(), cz_.data(), q_.data(), nb, reach, exact ? 0.0 : theta);
   // the box within which a point can be near a panel (or its image)
   lo_ = Vec3::Constant(1e300);
   hi_ = Vec3::Constant(-1e300);
@@ -430,8 +439,8 @@ SourcePanels::SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& x, co
 
 void SourcePanels::add(const Vec3& P, double u[3], double* g, Scratch& w) const {
   const std::size_t nb = static_cast<std::size_t>(nb_);
-  kernels::point_sources(cx_.data(), cy_.data(), cz_.data(), q_.data(), nb, false, P.data(), u, g);
-  if (sym_) kernels::point_sources(cx_.data(), cy_.data(), cz_.data(), q_.data(), nb, true, P.data(), u, g);
+  tree_.add(P.data(), false, u, g);
+  if (sym_) tree_.add(P.data(), true, u, g);
   // far_ratio = 0: the exact forms everywhere (every panel is near)
   const bool exact = !(far_ratio_ > 0.0);
   if (!exact && !((P.array() >= lo_.array()).all() && (P.array() <= hi_.array()).all())) return;
@@ -440,7 +449,15 @@ void SourcePanels::add(const Vec3& P, double u[3], double* g, Scratch& w) const 
     w.y.clear();
     w.z.clear();
     w.q.clear();
-    for (std::size_t k = 0; k < nb; ++k) {
+    // the panels that may be near P (the image's: near the reflected point)
+    w.near.clear();
+    if (exact) {
+      for (std::size_t k = 0; k < nb; ++k) w.near.push_back(static_cast<std::uint32_t>(k));
+    } else {
+      const double Q[3] = {P.x(), img ? -P.y() : P.y(), P.z()};
+      tree_.for_each_near(Q, [&](std::uint32_t k) { w.near.push_back(k); });
+    }
+    for (const std::uint32_t k : w.near) {
       const double sk = sigma_[k];
       if (sk == 0.0) continue;
       const double far = far_ratio_ * geo_->diameter[k];

@@ -4,6 +4,7 @@
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/kernels.hpp"
 #include "swirl/aero/rotor_wake.hpp"
+#include "swirl/aero/source_tree.hpp"
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
@@ -18,6 +19,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <utility>
 #include <unistd.h>
 #include <cmath>
 #include <ctime>
@@ -238,6 +240,79 @@ nlohmann::json bench_fmm(std::size_t max_n) {
   return j;
 }
 
+// (2b) A body's point sources (the surface panels' far field at wake points): the treecode
+// against direct summation, both with the mirror image, at 16384 targets between the body and
+// 10 m behind it; the sources on both sides of a thin wing of chord 1 m and span 4.56 m (nc
+// chordwise, cosine spaced, times ns spanwise), strengths of random sign.
+nlohmann::json bench_sources() {
+  nlohmann::json rows = nlohmann::json::array();
+  const std::size_t m = 16384;
+  std::mt19937_64 rng(3u);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  std::vector<double> tx(m), ty(m), tz(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    tx[i] = -1.0 + 5.5 * (1.0 + U(rng));
+    ty[i] = 2.5 + 2.5 * U(rng);
+    tz[i] = 0.5 * U(rng);
+  }
+  for (const auto& [nc, ns] : {std::pair{24, 24}, std::pair{48, 64}, std::pair{96, 128}}) {
+    std::vector<double> x, y, z, q;
+    for (int i = 0; i < nc; ++i)
+      for (int j = 0; j < ns; ++j) {
+        const int h = nc / 2;
+        const double c = 0.5 * (1.0 - std::cos(std::numbers::pi * ((i % h) + 0.5) / h));
+        x.push_back(c);
+        y.push_back(4.56 * (j + 0.5) / ns);
+        z.push_back((i < h ? 0.06 : -0.06) * std::sqrt(c) * (1.0 - c));
+        q.push_back(0.01 * U(rng));
+      }
+    const std::size_t n = x.size();
+    std::vector<double> ud(3 * m), ut(3 * m);
+    auto timed = [&](auto&& add_one, std::vector<double>& out) {
+      double best = 1e300;
+      for (int rep = 0; rep < 3; ++rep) {
+        const Timer t;
+        const long ml = static_cast<long>(m);
+#pragma omp parallel for schedule(static)
+        for (long i = 0; i < ml; ++i) {
+          const double P[3] = {tx[i], ty[i], tz[i]};
+          double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+          add_one(P, u, g);
+          for (int a = 0; a < 3; ++a) out[3 * i + a] = u[a];
+        }
+        best = std::min(best, t.wall());
+      }
+      return best;
+    };
+    const double td = timed(
+        [&](const double* P, double* u, double* g) {
+          aero::kernels::point_sources(x.data(), y.data(), z.data(), q.data(), n, false, P, u, g);
+          aero::kernels::point_sources(x.data(), y.data(), z.data(), q.data(), n, true, P, u, g);
+        },
+        ud);
+    const aero::PointSourceTree tree(x.data(), y.data(), z.data(), q.data(), n, {}, aero::PointSourceTree::kTheta);
+    const double tt = timed(
+        [&](const double* P, double* u, double* g) {
+          tree.add(P, false, u, g);
+          tree.add(P, true, u, g);
+        },
+        ut);
+    double e2 = 0.0, r2 = 0.0;
+    for (std::size_t i = 0; i < 3 * m; ++i) {
+      e2 += std::pow(ut[i] - ud[i], 2);
+      r2 += ud[i] * ud[i];
+    }
+    rows.push_back({{"sources", n}, {"targets", m}, {"direct_wall_s", td}, {"tree_wall_s", tt},
+                    {"speedup", td / tt}, {"rms_relative_error", std::sqrt(e2 / r2)}});
+  }
+  nlohmann::json j;
+  j["order"] = aero::PointSourceTree::kOrder;
+  j["theta"] = aero::PointSourceTree::kTheta;
+  j["min_expand"] = aero::PointSourceTree::kMinExpand;
+  j["rows"] = rows;
+  return j;
+}
+
 // (3) examples/wing_ar8.yaml end to end, with the fast multipole method and with direct summation.
 nlohmann::json bench_wing(const std::string& file) {
   nlohmann::json j;
@@ -326,6 +401,7 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
   out["matrix_pencil"] = bench_pencil();
   out["direct_kernel"] = bench_direct();
   out["fast_summation"] = bench_fmm(max_particles);
+  out["body_sources"] = bench_sources();
   if (end_to_end) {
     out["wing_ar8"] = bench_wing(SWIRL_SOURCE_DIR "/examples/wing_ar8.yaml");
     out["hover_rotor"] = bench_hover();
@@ -374,6 +450,14 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
                r["tree_build_s"].get<double>(), r["upward_s"].get<double>(), r["downward_s"].get<double>(),
                r["leaves_s"].get<double>(), r["p2p_interactions_per_target"].get<double>(),
                r["direct_chosen"].get<bool>() ? " (direct)" : "");
+  const auto& bs = out["body_sources"];
+  fmt::print("body point sources with their images, velocity and gradient (treecode order {}, theta {}, clusters of "
+             "more than {} sources expanded):\n", bs["order"].get<int>(), bs["theta"].get<double>(),
+             bs["min_expand"].get<int>());
+  for (const auto& r : bs["rows"])
+    fmt::print("  {:>6} sources x 2 at {} targets: direct {:.4f} s, treecode {:.4f} s ({:.2f} x), rms error {:.2e}\n",
+               r["sources"].get<std::size_t>(), r["targets"].get<std::size_t>(), r["direct_wall_s"].get<double>(),
+               r["tree_wall_s"].get<double>(), r["speedup"].get<double>(), r["rms_relative_error"].get<double>());
   if (out.contains("wing_ar8")) {
     const auto& e = out["wing_ar8"];
     for (const char* m : {"fmm", "direct"})

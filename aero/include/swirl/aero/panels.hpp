@@ -90,8 +90,8 @@
 // through u_ext in the source strengths. Wake points see: the body's doublets as vortex rings
 // and its sources (closed forms with the distances smoothed by the wake core within 0.3
 // far_field_ratio diameters, 1.5 at the default, the three-point Gauss rule on each triangle out
-// to far_field_ratio diameters, point sources beyond; far_field_ratio = 0: the closed forms
-// everywhere), the wake panels as vortex rings, and the particles, all with core sigma; the
+// to far_field_ratio diameters, point sources beyond, summed by a treecode (source_tree.hpp);
+// far_field_ratio = 0: the closed forms everywhere), the wake panels as vortex rings, and the particles, all with core sigma; the
 // stretching term uses the full velocity gradient, analytic for every form (the closed forms'
 // in triangle_influence).
 // Surface protection: a particle whose step crosses a surface panel is reflected across the
