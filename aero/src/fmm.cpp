@@ -1083,61 +1083,34 @@ struct CoreGroup {
 std::vector<CoreGroup> core_groups(const ParticleSpan& P) {
   const std::size_t n = P.size();
   std::vector<CoreGroup> groups;
-  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  // the distinct cores (a wake sheds a few): one pass, remembering each particle's; only when
-  // there are many does every particle go through the sort
-  constexpr std::size_t kDistinct = 64;
-  std::vector<double> distinct;
-  std::vector<std::uint32_t> value_of(n, kNone);
-  bool many = false;
-  std::size_t last = 0;
-  for (std::size_t i = 0; i < n && !many; ++i) {
-    if (P.ax[i] == 0.0 && P.ay[i] == 0.0 && P.az[i] == 0.0) continue;
-    const double sg = P.sigma[i];
-    if (last < distinct.size() && distinct[last] == sg) {
-      value_of[i] = static_cast<std::uint32_t>(last);
-      continue;
+  auto live = [&](std::size_t i) { return P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0; };
+  // each group's smallest sigma^2: the smallest of all, then repeatedly the smallest beyond the
+  // last group's reach (1 + kCoreGroupSpread times its smallest). This is the scan of the sorted
+  // values without the sort: a wake whose every cohort has spread its core to its own value has
+  // as many distinct cores as particles, and sorting them was a serial share of every evaluation.
+  std::vector<double> first;
+  double reach = -std::numeric_limits<double>::infinity();
+  while (first.size() <= kMaxCoreGroups) {
+    double m = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+      const double s2 = P.sigma[i] * P.sigma[i];
+      if (s2 > reach && s2 < m && live(i)) m = s2;
     }
-    last = std::find(distinct.begin(), distinct.end(), sg) - distinct.begin();
-    if (last == distinct.size()) {
-      if (distinct.size() == kDistinct) {
-        many = true;
-        break;
-      }
-      distinct.push_back(sg);
-    }
-    value_of[i] = static_cast<std::uint32_t>(last);
+    if (!(m < std::numeric_limits<double>::infinity())) break;
+    first.push_back(m);
+    reach = (1.0 + kCoreGroupSpread) * m;
   }
-  // the sorted values (distinct ones, or all) open a new group where sigma^2 exceeds the group's
-  // smallest by more than kCoreGroupSpread
-  std::vector<std::uint32_t> order;  // indices into `distinct`, or particles when many
-  if (!many) {
-    for (std::size_t k = 0; k < distinct.size(); ++k) order.push_back(static_cast<std::uint32_t>(k));
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return distinct[a] < distinct[b]; });
-  } else {
-    for (std::size_t i = 0; i < n; ++i)
-      if (P.ax[i] != 0.0 || P.ay[i] != 0.0 || P.az[i] != 0.0) order.push_back(static_cast<std::uint32_t>(i));
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
-      return P.sigma[a] < P.sigma[b] || (P.sigma[a] == P.sigma[b] && a < b);
-    });
-  }
-  if (order.empty()) return groups;
-  std::vector<std::uint32_t> group_of(many ? n : distinct.size(), kNone);
-  std::vector<double> first;  // smallest sigma^2 of each group
-  for (std::uint32_t k : order) {
-    const double sg = many ? P.sigma[k] : distinct[k];
-    const double s2 = sg * sg;
-    if (first.empty() || s2 > (1.0 + kCoreGroupSpread) * first.back()) first.push_back(s2);
-    group_of[k] = static_cast<std::uint32_t>(first.size() - 1);
-  }
+  if (first.empty()) return groups;
   const bool one = first.size() > kMaxCoreGroups;
   groups.resize(one ? 1 : first.size());
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t k = many ? static_cast<std::uint32_t>(i) : value_of[i];
-    if (k == kNone || group_of[k] == kNone) continue;  // zero strength
-    CoreGroup& g = groups[one ? 0 : group_of[k]];
-    g.index.push_back(static_cast<std::uint32_t>(i));
-    g.s2mean += P.sigma[i] * P.sigma[i];
+    if (!live(i)) continue;  // zero strength
+    const double s2 = P.sigma[i] * P.sigma[i];
+    std::size_t g = 0;
+    if (!one)
+      while (g + 1 < first.size() && first[g + 1] <= s2) ++g;
+    groups[g].index.push_back(static_cast<std::uint32_t>(i));
+    groups[g].s2mean += s2;
   }
   for (CoreGroup& g : groups) g.s2mean /= static_cast<double>(g.index.size());
   return groups;
@@ -1336,7 +1309,10 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
     }
   }
   const long nt = static_cast<long>(n);
-#pragma omp parallel for schedule(static)
+  // a small evaluation (a lifting line's own few segments at its control points, at every
+  // iteration of its solve) runs on the calling thread: starting the team costs more than the sums
+  const bool team = segments_done || static_cast<double>(n) * static_cast<double>(ns + 1) * (S.mirror_y ? 2.0 : 1.0) > 2e4;
+#pragma omp parallel for schedule(static) if (team)
   for (long i = 0; i < nt; ++i) {
     const double P[3] = {Tg.x[i], Tg.y[i], Tg.z[i]};
     double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
