@@ -10,10 +10,14 @@
 #   5. the time-domain flutter sweep of the seed system at 100-140 m/s with the propeller by
 #      blade elements and Pitt-Peters inflow (interaction: hybrid, windmilling trim at every
 #      speed), on a coarse vortex lattice (12 x 6, dt 2 ms, 1.2 s per speed: about a minute on
-#      two cores), with the v-g / v-f plot beside the p-k curves. The fully coupled interaction
-#      (--set interaction=fully_coupled) runs too, but one of its points takes about 3 minutes on
-#      two threads with the example's lattice, its three speeds about 10 minutes (README, "The
-#      seed system, p-k beside the time-domain sweeps"), too long for a demo.
+#      two cores), with the v-g / v-f plot beside the p-k curves;
+#   6. the fully coupled sweep (the propeller's lifting lines in the wing's particle wake,
+#      windmilling trim with the wing present) at 160 / 165 / 170 m/s, the speeds that bracket the
+#      reconstruction's first instability, static divergence (it has no flutter below it: README,
+#      "The seed system, p-k beside the time-domain sweeps"), on a coarse setting (12 x 6 lattice,
+#      8 radial strips, 1 ms steps, 1 s per speed: about two minutes on two cores). With the
+#      example's own lattice and steps the same sweep takes about 10 minutes; both bracket the
+#      divergence between 165 and 170 m/s.
 # Outputs go to out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -71,3 +75,11 @@ echo "== swirl sweep examples/wing_propeller.yaml -j 2 (hybrid, windmilling, coa
   --set "sweep.monitor=[tip_heave, tip_pitch, pylon_pitch, pylon_yaw]"
 "$swirl" pk examples/wing_propeller.yaml --speeds 100:140:2 --set interaction=hybrid -q --out "$out/pk_hybrid" > /dev/null
 python3 scripts/plot_sweep.py "$out/sweep_hybrid" --pk "$out/pk_hybrid/pk.csv"
+
+echo
+echo "== swirl sweep examples/wing_propeller.yaml -j 2 (fully coupled, windmilling, coarse; about two minutes)"
+"$swirl" sweep examples/wing_propeller.yaml -j 2 -q --out "$out/sweep_fully_coupled" \
+  --set wing.aero_mesh.model=vortex_lattice --set wing.aero_mesh.spanwise=12 --set wing.aero_mesh.chordwise=6 \
+  --set propellers.0.aero_mesh.radial=8 --set time.dt=0.001 --set time.duration=1.0 \
+  --set "sweep.speeds=[160, 165, 170]"
+python3 scripts/plot_sweep.py "$out/sweep_fully_coupled"

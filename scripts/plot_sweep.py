@@ -84,8 +84,13 @@ def main(argv):
             ax_f.plot(v, f, lw=width, alpha=alpha, label=label)
         if pk_json and pk_json.get("flutter_speed_mps") is not None:
             flutter = ("p-k", pk_json["flutter_speed_mps"], pk_json["flutter_frequency_hz"])
+    diverging = []  # speeds whose critical root is a growing real pole (0 Hz, damping -100 %)
     if have_sweep:
         rows = read_csv(sweep_path)
+        real = [r for r in rows if int(r.get("critical", 0)) == 1 and float(r["frequency_hz"]) == 0.0
+                and float(r["damping_ratio"]) <= -0.999]
+        diverging = [float(r["speed_mps"]) for r in real]
+        rows = [r for r in rows if r not in real]
         for critical in (0, 1):
             sel = [r for r in rows if int(r.get("critical", 0)) == critical]
             if not sel:
@@ -109,7 +114,13 @@ def main(argv):
     ax_g.axhline(0, color="k", lw=0.8)
     # overdamped and aperiodic roots sit at +-100 %: keep the axis on the oscillatory ones
     lo, hi = ax_g.get_ylim()
-    ax_g.set_ylim(max(lo, -25.0), min(hi, 25.0))
+    lo, hi = max(lo, -25.0), min(hi, 25.0)
+    ax_g.set_ylim(lo, hi)
+    if diverging:  # off the axis: marked at its lower edge
+        ax_g.scatter(diverging, [lo] * len(diverging), marker="v", s=70, color="b", zorder=6, clip_on=False,
+                     label="time domain, diverging (growing real pole, damping -100 %)")
+        ax_f.scatter(diverging, [0.0] * len(diverging), marker="v", s=70, color="b", zorder=6,
+                     label="time domain, diverging (0 Hz)")
     ax_g.set_xlabel("speed (m/s)")
     ax_g.set_ylabel("damping ratio (%)")
     ax_f.set_xlabel("speed (m/s)")
