@@ -17,6 +17,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <array>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <numbers>
@@ -77,10 +79,16 @@ flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, con
   flutter::PropellerDerivatives d;
   d.K.setZero();
   d.C.setZero();
-  for (int m = 0; m < 4; ++m) {
+  // the four motions are independent runs from the settled state: one thread each (each has its
+  // own copy of the state, so the result does not depend on the thread count)
+  std::array<HarmonicFit, 4> fits;
+  std::array<std::exception_ptr, 4> failed;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int m = 0; m < 4; ++m) try {
     const double A = m < 2 ? 1e-3 : 0.5 * kPi / 180.0;
     aero::RotorState st = settled;
-    HarmonicFit fit{w};
+    HarmonicFit& fit = fits[static_cast<std::size_t>(m)];
+    fit.w = w;
     for (int n = 0; n < 8 * per_period; ++n) {
       const double t = (n + 0.5) * dt;  // the inputs are held over the step: its mid-point
       const double x = A * std::sin(w * t), xd = A * w * std::cos(w * t);
@@ -104,7 +112,12 @@ flutter::PropellerDerivatives identify_derivatives(const aero::Rotor& rotor, con
       if (n < 4 * per_period) continue;
       fit.add((n + 1) * dt, L, k);  // the loads are at the end of the step
     }
-    fit.store(m, A, d);
+  } catch (...) {
+    failed[static_cast<std::size_t>(m)] = std::current_exception();
+  }
+  for (int m = 0; m < 4; ++m) {
+    if (failed[static_cast<std::size_t>(m)]) std::rethrow_exception(failed[static_cast<std::size_t>(m)]);
+    fits[static_cast<std::size_t>(m)].store(m, m < 2 ? 1e-3 : 0.5 * kPi / 180.0, d);
   }
   return d;
 }
