@@ -16,8 +16,8 @@
 #      reconstruction's first instability, static divergence (it has no flutter below it: README,
 #      "The seed system, p-k beside the time-domain sweeps"), on a coarse setting (12 x 6 lattice,
 #      8 radial strips, 1 ms steps, 1 s per speed: about two minutes on two cores). With the
-#      example's own lattice and steps the same sweep takes about 10 minutes; both bracket the
-#      divergence between 165 and 170 m/s.
+#      example's 24 x 12 mesh as a lattice, 16 radial strips and 0.5 ms steps, three speeds of
+#      0.6 s take about 10 minutes; both settings bracket the divergence between 165 and 170 m/s.
 # Outputs go to out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."

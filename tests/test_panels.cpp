@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -675,14 +676,16 @@ TEST_CASE("the panels' sources at wake points equal their panel-by-panel twin", 
 }
 
 TEST_CASE("the point sources' treecode converges to the direct sum at its order", "[unit]") {
-  // PointSourceTree (order 4, the expansions allowed down to clusters of 40 sources so that every
-  // level takes part) against kernels::point_sources over all sources: 3000 sources of random
+  // PointSourceTree (order 4) against kernels::point_sources over all sources: 3000 sources of random
   // sign on a thin cambered sheet 1 m x 4.5 m, 2000 targets from the sheet's surface to 10 m
-  // behind it, velocity and gradient, the sources and their images in y = 0. Limits: theta 0
-  // equals the direct sum to 1e-13 (only the summation order differs); at the default opening
-  // ratio the rms error is below 1e-4 of the rms value (the fast summation's target);
-  // halving theta lowers it at least 8 times (the truncation error goes as theta^(order + 1),
-  // 32 times for a halving)
+  // behind it, velocity and gradient, the sources and their images in y = 0; the errors over the
+  // targets at least 1 m from the sheet (the nearer ones are mostly summed directly). Random
+  // signs are the hard case: the field far away cancels, the truncation error does not. Limits:
+  // at the default settings the rms error is below 1e-4 of the rms value (the fast summation's
+  // target); with clusters of more than 40 sources expanded (all but the smallest take part),
+  // theta 0 equals the direct sum to 1e-13 (only the summation order differs), and halving theta
+  // lowers the error at least 20 times (the truncation error goes as theta^(order + 1), 32 times
+  // for a halving: a wrong term of the highest order would leave theta^order, 16)
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const std::size_t n = 3000, m = 2000;
@@ -695,22 +698,27 @@ TEST_CASE("the point sources' treecode converges to the direct sum at its order"
     q[k] = 0.01 * U(rng);
   }
   std::vector<std::array<double, 3>> P(m);
-  for (auto& p : P) {
+  std::vector<bool> far(m);  // at least 1 m from the sheet: where clusters are expanded
+  for (std::size_t i = 0; i < m; ++i) {
     const double d = std::pow(10.0, -2.0 + 3.0 * (0.5 + 0.5 * U(rng)));  // 0.01 to 10 m
-    p = {0.5 + 0.5 * U(rng) + (U(rng) > 0 ? d : 0.0), 2.3 + 2.5 * U(rng), d * U(rng)};
+    const bool behind = U(rng) > 0;
+    const double h = d * U(rng);
+    P[i] = {0.5 + 0.5 * U(rng) + (behind ? d : 0.0), 2.3 + 2.5 * U(rng), h};
+    far[i] = (behind ? d - 0.5 : std::fabs(h) - 0.02) >= 1.0;
   }
   std::vector<double> ref(12 * m);
   for (std::size_t i = 0; i < m; ++i)
     for (int img = 0; img < 2; ++img)
       kernels::point_sources(x.data(), y.data(), z.data(), q.data(), n, img == 1, P[i].data(), &ref[12 * i],
                              &ref[12 * i + 3]);
-  auto error = [&](double theta) {
-    const PointSourceTree tree(x.data(), y.data(), z.data(), q.data(), n, {}, theta, 40);
+  auto error = [&](double theta, int min_expand = 40) {
+    const PointSourceTree tree(x.data(), y.data(), z.data(), q.data(), n, {}, theta, min_expand);
     double eu = 0.0, ru = 0.0, eg = 0.0, rg = 0.0;
     for (std::size_t i = 0; i < m; ++i) {
       double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
       tree.add(P[i].data(), false, u, g);
       tree.add(P[i].data(), true, u, g);
+      if (!far[i]) continue;
       for (int a = 0; a < 3; ++a) {
         eu += std::pow(u[a] - ref[12 * i + a], 2);
         ru += std::pow(ref[12 * i + a], 2);
@@ -723,17 +731,21 @@ TEST_CASE("the point sources' treecode converges to the direct sum at its order"
     return std::array<double, 2>{std::sqrt(eu / ru), std::sqrt(eg / rg)};
   };
   const double th = PointSourceTree::kTheta;
-  const auto e0 = error(0.0), e15 = error(0.5 * th), e30 = error(th);
-  std::printf("point sources' treecode, %zu sources x 2, %zu targets, rms relative error velocity / gradient: "
-              "theta 0: %.2e / %.2e (limit 1e-13); theta %.3f: %.2e / %.2e; theta %.3f: %.2e / %.2e (limit 1e-4; "
-              "ratio %.1f / %.1f, limit >= 8)\n",
-              n, m, e0[0], e0[1], 0.5 * th, e15[0], e15[1], th, e30[0], e30[1], e30[0] / e15[0], e30[1] / e15[1]);
+  const auto e0 = error(0.0), eh = error(0.5 * th), e1 = error(th);
+  const auto ed = error(th, PointSourceTree::kMinExpand);
+  std::printf("point sources' treecode, %zu sources x 2, %zu targets, rms relative error velocity / gradient at the %zu "
+              "targets 1 m or more away: default (theta %.2f, clusters above %d sources): %.2e / %.2e (limit 1e-4); "
+              "clusters above 40 sources: theta 0: %.2e / %.2e (limit 1e-13), theta %.3f: %.2e / %.2e, theta %.3f: "
+              "%.2e / %.2e (ratio %.1f / %.1f, limit >= 20)\n",
+              n, m, static_cast<std::size_t>(std::count(far.begin(), far.end(), true)), th,
+              PointSourceTree::kMinExpand, ed[0], ed[1], e0[0], e0[1], 0.5 * th, eh[0], eh[1], th, e1[0], e1[1],
+              e1[0] / eh[0], e1[1] / eh[1]);
   CHECK(e0[0] <= 1e-13);
   CHECK(e0[1] <= 1e-13);
-  CHECK(e30[0] <= 1e-4);
-  CHECK(e30[1] <= 1e-4);
-  CHECK(e30[0] >= 8.0 * e15[0]);
-  CHECK(e30[1] >= 8.0 * e15[1]);
+  CHECK(ed[0] <= 1e-4);
+  CHECK(ed[1] <= 1e-4);
+  CHECK(e1[0] >= 20.0 * eh[0]);
+  CHECK(e1[1] >= 20.0 * eh[1]);
 }
 
 TEST_CASE("the free wake rows' potential with shared node distances equals its panel-by-panel twin", "[unit]") {

@@ -1089,8 +1089,13 @@ std::vector<CoreGroup> core_groups(const ParticleSpan& P) {
   // values without the sort: a wake whose every cohort has spread its core to its own value has
   // as many distinct cores as particles, and sorting them was a serial share of every evaluation.
   std::vector<double> first;
+  // a non-finite core: one group of every particle, so that the evaluation passes it on to the
+  // velocities (where the run's non-finite check stops it) instead of leaving the particle out
+  bool finite = true;
+  for (std::size_t i = 0; i < n && finite; ++i)
+    if (live(i) && !std::isfinite(P.sigma[i] * P.sigma[i])) finite = false;
   double reach = -std::numeric_limits<double>::infinity();
-  while (first.size() <= kMaxCoreGroups) {
+  while (finite && first.size() <= kMaxCoreGroups) {
     double m = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < n; ++i) {
       const double s2 = P.sigma[i] * P.sigma[i];
@@ -1100,8 +1105,8 @@ std::vector<CoreGroup> core_groups(const ParticleSpan& P) {
     first.push_back(m);
     reach = (1.0 + kCoreGroupSpread) * m;
   }
-  if (first.empty()) return groups;
-  const bool one = first.size() > kMaxCoreGroups;
+  if (finite && first.empty()) return groups;
+  const bool one = !finite || first.size() > kMaxCoreGroups;
   groups.resize(one ? 1 : first.size());
   for (std::size_t i = 0; i < n; ++i) {
     if (!live(i)) continue;  // zero strength

@@ -416,7 +416,7 @@ SourcePanels::SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& x, co
       }
     }
   // the point sources' tree, with each panel's near zone (far_ratio = 0: every panel is near, and
-  // the far sum is the direct one that the closed forms' corrections then cancel exactly)
+  // the far sum is the direct one that the closed forms' corrections then cancel to round-off)
   const bool exact = !(far_ratio > 0.0);
   std::vector<double> reach;
   if (!exact) {

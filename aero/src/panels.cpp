@@ -361,8 +361,8 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
   S.mirror_y = sym;
   eval_->evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, grad});
   std::vector<Vec3> u(n);
-  // the body's sources: every panel as a point source (the vectorised kernel), then, for the
-  // panels within far_field_ratio diameters, the closer forms in place of the point
+  // the body's sources: every panel as a point source (their treecode, source_tree.hpp), then,
+  // for the panels within far_field_ratio diameters, the closer forms in place of the point
   const bool have_sources = s.source.size() == nb;
   std::vector<double> sigma_k(static_cast<std::size_t>(nb), 0.0);
   if (have_sources)

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <stdexcept>
 
 namespace swirl::aero {
 
@@ -107,7 +108,9 @@ const Tables& tables() {
 
 PointSourceTree::PointSourceTree(const double* x, const double* y, const double* z, const double* q, std::size_t n,
                                  const std::vector<double>& near, double theta, int min_expand)
-    : theta_(theta), min_expand_(static_cast<std::uint32_t>(std::max(min_expand, 1))) {
+    : theta_(theta), min_expand_(static_cast<std::uint32_t>(std::max(min_expand, kLeaf))) {
+  if (!(theta >= 0.0 && theta < 1.0))  // the series diverges where a cluster's sphere holds P
+    throw std::invalid_argument("point-source treecode: the opening ratio must lie in [0, 1)");
   if (n == 0) return;
   const Tables& T = tables();
   perm_.resize(n);
@@ -116,9 +119,10 @@ PointSourceTree::PointSourceTree(const double* x, const double* y, const double*
   struct Work {
     std::int32_t node;
     std::uint32_t begin, end;
+    int depth;
   };
   nodes_.push_back(Node{});
-  std::vector<Work> todo{{0, 0, static_cast<std::uint32_t>(n)}};
+  std::vector<Work> todo{{0, 0, static_cast<std::uint32_t>(n), 0}};
   while (!todo.empty()) {
     const Work w = todo.back();
     todo.pop_back();
@@ -144,7 +148,9 @@ PointSourceTree::PointSourceTree(const double* x, const double* y, const double*
     auto mid = std::partition(perm_.begin() + w.begin, perm_.begin() + w.end,
                               [&](std::uint32_t k) { return coord[k] < cut; });
     std::uint32_t m = static_cast<std::uint32_t>(mid - perm_.begin());
-    if (m == w.begin || m == w.end) {  // coincident coordinates: halve by count
+    // coincident coordinates, or a tree grown deep (graded spacing): halve by count, so that the
+    // depth stays below kMaxDepth + log2(n / kLeaf), within the traversals' fixed stacks
+    if (m == w.begin || m == w.end || w.depth >= kMaxDepth) {
       m = w.begin + (w.end - w.begin) / 2;
       std::nth_element(perm_.begin() + w.begin, perm_.begin() + m, perm_.begin() + w.end,
                        [&](std::uint32_t a, std::uint32_t b) { return coord[a] < coord[b]; });
@@ -153,8 +159,8 @@ PointSourceTree::PointSourceTree(const double* x, const double* y, const double*
     nodes_[static_cast<std::size_t>(w.node)].left = left;  // (nd may move with the push below)
     nodes_.push_back(Node{});
     nodes_.push_back(Node{});
-    todo.push_back({left + 1, m, w.end});
-    todo.push_back({left, w.begin, m});
+    todo.push_back({left + 1, m, w.end, w.depth + 1});
+    todo.push_back({left, w.begin, m, w.depth + 1});
   }
   // the sources in tree order, each cluster's radius, near reach and multipoles
   x_.resize(n);
@@ -240,7 +246,7 @@ void PointSourceTree::add_at(const double P[3], double u[3], double* g) const {
     const std::uint32_t size = c.end - c.begin;
     const double R[3] = {P[0] - c.c[0], P[1] - c.c[1], P[2] - c.c[2]};
     const double r2 = R[0] * R[0] + R[1] * R[1] + R[2] * R[2];
-    if (size <= min_expand_) {
+    if (size <= min_expand_ || c.left < 0) {
       if (c.begin != run_hi) {
         flush();
         run_lo = c.begin;

@@ -267,7 +267,7 @@ nlohmann::json bench_sources() {
         q.push_back(0.01 * U(rng));
       }
     const std::size_t n = x.size();
-    std::vector<double> ud(3 * m), ut(3 * m);
+    std::vector<double> ud(12 * m), ut(12 * m);  // per target: velocity, then gradient
     auto timed = [&](auto&& add_one, std::vector<double>& out) {
       double best = 1e300;
       for (int rep = 0; rep < 3; ++rep) {
@@ -278,7 +278,8 @@ nlohmann::json bench_sources() {
           const double P[3] = {tx[i], ty[i], tz[i]};
           double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
           add_one(P, u, g);
-          for (int a = 0; a < 3; ++a) out[3 * i + a] = u[a];
+          for (int a = 0; a < 3; ++a) out[12 * i + a] = u[a];
+          for (int a = 0; a < 9; ++a) out[12 * i + 3 + a] = g[a];
         }
         best = std::min(best, t.wall());
       }
@@ -297,13 +298,15 @@ nlohmann::json bench_sources() {
           tree.add(P, true, u, g);
         },
         ut);
-    double e2 = 0.0, r2 = 0.0;
-    for (std::size_t i = 0; i < 3 * m; ++i) {
-      e2 += std::pow(ut[i] - ud[i], 2);
-      r2 += ud[i] * ud[i];
+    double e2[2] = {0.0, 0.0}, r2[2] = {0.0, 0.0};  // velocity, gradient
+    for (std::size_t i = 0; i < 12 * m; ++i) {
+      const int part = i % 12 < 3 ? 0 : 1;
+      e2[part] += std::pow(ut[i] - ud[i], 2);
+      r2[part] += ud[i] * ud[i];
     }
     rows.push_back({{"sources", n}, {"targets", m}, {"direct_wall_s", td}, {"tree_wall_s", tt},
-                    {"speedup", td / tt}, {"rms_relative_error", std::sqrt(e2 / r2)}});
+                    {"speedup", td / tt}, {"rms_relative_error", std::sqrt(e2[0] / r2[0])},
+                    {"rms_relative_error_gradient", std::sqrt(e2[1] / r2[1])}});
   }
   nlohmann::json j;
   j["order"] = aero::PointSourceTree::kOrder;
@@ -455,9 +458,11 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
              "more than {} sources expanded):\n", bs["order"].get<int>(), bs["theta"].get<double>(),
              bs["min_expand"].get<int>());
   for (const auto& r : bs["rows"])
-    fmt::print("  {:>6} sources x 2 at {} targets: direct {:.4f} s, treecode {:.4f} s ({:.2f} x), rms error {:.2e}\n",
+    fmt::print("  {:>6} sources x 2 at {} targets: direct {:.4f} s, treecode {:.4f} s ({:.2f} x), rms error velocity "
+               "{:.2e}, gradient {:.2e}\n",
                r["sources"].get<std::size_t>(), r["targets"].get<std::size_t>(), r["direct_wall_s"].get<double>(),
-               r["tree_wall_s"].get<double>(), r["speedup"].get<double>(), r["rms_relative_error"].get<double>());
+               r["tree_wall_s"].get<double>(), r["speedup"].get<double>(), r["rms_relative_error"].get<double>(),
+               r["rms_relative_error_gradient"].get<double>());
   if (out.contains("wing_ar8")) {
     const auto& e = out["wing_ar8"];
     for (const char* m : {"fmm", "direct"})

@@ -7,7 +7,8 @@
 // gradient of phi = -q/(4 pi |r|) (kernels::point_sources, which the leaves use).
 //
 // Tree: binary, each cluster split at the middle of the longest side of its sources' tight box
-// (as the particles' FMM, fmm.hpp), leaves of at most kLeaf sources; the sources are stored in
+// (as the particles' FMM, fmm.hpp; by count deeper than kMaxDepth or where all sources share
+// the coordinate), leaves of at most kLeaf sources; the sources are stored in
 // tree order, so a leaf, and a run of leaves, is one contiguous range.
 //
 // Far field: a cluster with centre c (its box centre), radius rho (its farthest source from c)
@@ -26,10 +27,12 @@
 //
 // Settings, by measurement (swirl bench, "body point sources"): one expansion costs about as
 // much as a few hundred direct interactions (the direct kernel is vectorised, the expansion is
-// not), hence order 4 and no cluster of kMinExpand sources or fewer expanded; theta 0.25 keeps
-// the rms error a few times below the fast summation's 1e-4. Against direct summation, with the
-// images, at 16384 wake points: 576 sources 1.0 times as fast (2.8e-7 rms), 3072 sources 2.4
-// times (5.8e-6), 12288 sources 6.0 times (2.4e-5).
+// not), hence order 4 and no cluster of kMinExpand sources or fewer expanded; theta 0.2 keeps
+// the rms error below the fast summation's 1e-4 for velocity and gradient even where sources of
+// random sign cancel far away (test_panels: 2.8e-5 / 6.1e-5 at points 1 m or more from the sheet;
+// theta 0.25 gave 1.2e-4 / 3.1e-4). Against direct summation, with the images, at 16384 wake
+// points: 576 sources 0.96 times as fast, 3072 sources 1.8 to 1.9 times, 12288 sources 4.1 times
+// (rms velocity error 1.5e-8, 1.4e-6, 5.8e-6).
 //
 // Images (y = 0): the images of the sources induce M u(M P) and M grad(M P) M at P,
 // M = diag(1, -1, 1), so they are evaluated at the reflected target against the same tree.
@@ -44,11 +47,13 @@ public:
   static constexpr int kLeaf = 16;        ///< most sources in a leaf
   static constexpr int kMinExpand = 300;  ///< this many sources or fewer: summed directly
   static constexpr int kOrder = 4;        ///< multipole order (total degree)
-  static constexpr double kTheta = 0.25;  ///< default opening ratio
+  static constexpr double kTheta = 0.2;   ///< default opening ratio
+  static constexpr int kMaxDepth = 32;    ///< to this depth clusters split at the middle, deeper by count
 
   PointSourceTree() = default;
   /// n sources at (x, y, z) with strengths q; near[k] >= 0: source k's near radius (the distance
-  /// within which for_each_near reports it; empty: no near zones); theta: the opening ratio.
+  /// within which for_each_near reports it; empty: no near zones); theta: the opening ratio, in
+  /// [0, 1) (std::invalid_argument otherwise); min_expand: at least kLeaf.
   PointSourceTree(const double* x, const double* y, const double* z, const double* q, std::size_t n,
                   const std::vector<double>& near, double theta, int min_expand = kMinExpand);
 
