@@ -275,3 +275,52 @@ TEST_CASE("the sweep's reading: a pair with under half a cycle in the window is 
   REQUIRE(s.pencil.modes.size() == 1);
   CHECK(std::fabs(s.pencil.modes[0].frequency_hz - 13.0) < 1e-6);
 }
+
+TEST_CASE("the sweep's reading: a rotor's blade-passage harmonic is no candidate for the critical mode", "[unit]") {
+  // y = a 13 Hz mode at 2 % damping + a 30 Hz mode at 3 %, 2 % of its size + the forced response
+  // at 4 blades x 2500 rpm = 166.67 Hz, three times the 13 Hz mode's size and growing slightly
+  // (damping -0.05 %, as a fit of a periodic response can come out), 1 ms samples over 1 s.
+  // Without the harmonics the 166.67 Hz pole is the least damped kept mode (it would be read as
+  // flutter) and the 30 Hz mode falls below 1 % of it; with them it is flagged periodic, left
+  // out, and no longer sets the 1 % scale: the 13 Hz mode is the least damped kept one.
+  const double dt = 0.001, f_bp = 4.0 * 2500.0 / 60.0;
+  const int n = 1001;
+  Eigen::MatrixXd y(n, 1);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    y(k, 0) = mode(t, 13.0, 0.02, 1.0, 0.3) + mode(t, 30.0, 0.03, 0.02, 1.1) + mode(t, f_bp, -0.0005, 3.0, 0.7);
+  }
+  auto least_damped_kept = [](const swirl::coupling::SpeedModes& s) {
+    int pick = -1;
+    for (std::size_t i = 0; i < s.pencil.modes.size(); ++i)
+      if (s.mode_kept[i] && (pick < 0 || s.pencil.modes[i].damping_ratio < s.pencil.modes[static_cast<std::size_t>(pick)].damping_ratio))
+        pick = static_cast<int>(i);
+    return pick;
+  };
+  auto kept_near = [](const swirl::coupling::SpeedModes& s, double f) {
+    for (std::size_t i = 0; i < s.pencil.modes.size(); ++i)
+      if (std::fabs(s.pencil.modes[i].frequency_hz - f) < 0.01 * f) return bool(s.mode_kept[i]);
+    return false;
+  };
+  const swirl::coupling::SpeedModes a = swirl::coupling::analyse_speed(y, dt, {0.5, 400.0});
+  const swirl::coupling::SpeedModes b = swirl::coupling::analyse_speed(y, dt, {0.5, 400.0}, {f_bp});
+  const int pa = least_damped_kept(a), pb = least_damped_kept(b);
+  REQUIRE(pa >= 0);
+  REQUIRE(pb >= 0);
+  const auto& ma = a.pencil.modes[static_cast<std::size_t>(pa)];
+  const auto& mb = b.pencil.modes[static_cast<std::size_t>(pb)];
+  std::printf("blade-passage harmonic %.4f Hz: without the harmonics the least damped kept mode is %.4f Hz at %.5f "
+              "(ref: the harmonic, -0.0005), the 30 Hz mode kept %d (ref 0); with them %.4f Hz at %.5f (ref 13 Hz, "
+              "0.02), the 30 Hz mode kept %d (ref 1)\n",
+              f_bp, ma.frequency_hz, ma.damping_ratio, int(kept_near(a, 30.0)), mb.frequency_hz, mb.damping_ratio,
+              int(kept_near(b, 30.0)));
+  CHECK(std::fabs(ma.frequency_hz - f_bp) < 1e-6 * f_bp);
+  CHECK(!kept_near(a, 30.0));
+  CHECK(std::fabs(mb.frequency_hz - 13.0) < 1e-6);
+  CHECK(std::fabs(mb.damping_ratio - 0.02) < 1e-6);
+  CHECK(kept_near(b, 30.0));
+  bool flagged = false;
+  for (std::size_t i = 0; i < b.pencil.modes.size(); ++i)
+    flagged = flagged || (b.mode_periodic[i] && std::fabs(b.pencil.modes[i].frequency_hz - f_bp) < 1e-6 * f_bp);
+  CHECK(flagged);
+}

@@ -81,7 +81,8 @@ pid_t launch(const SweepSettings& s, double speed, const fs::path& dir) {
 
 }  // namespace
 
-SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, double> band) {
+SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, double> band,
+                         const std::vector<double>& harmonics) {
   SpeedModes out;
   out.pencil = stability::matrix_pencil(y, dt);  // the band is applied below
   const Eigen::Index n = y.rows();
@@ -111,15 +112,29 @@ SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, 
   std::vector<double> rms(C);
   for (std::size_t k = 0; k < C; ++k)
     rms[k] = std::max(std::sqrt(y.col(static_cast<Eigen::Index>(k)).squaredNorm() / double(n)), 1e-300);
-  // a mode's size: the rms over channels of its amplitude relative to the channel's rms; kept
-  // above 1 % of the largest mode
-  double amax = 0;
+  // the rotors' forced harmonics: near a multiple of a base frequency, and undamped
   for (const auto& m : out.pencil.modes) {
+    bool periodic = false;
+    for (const double f0 : harmonics) {
+      if (!(f0 > 0.0)) continue;
+      const double n = std::max(1.0, std::round(m.frequency_hz / f0));
+      periodic = periodic || (std::fabs(m.frequency_hz - n * f0) <= kHarmonicTolerance * n * f0 &&
+                              std::fabs(m.damping_ratio) <= kHarmonicDamping);
+    }
+    out.mode_periodic.push_back(periodic);
+  }
+  // a mode's size: the rms over channels of its amplitude relative to the channel's rms; kept
+  // above 1 % of the largest mode (the forced harmonics neither kept nor setting the scale)
+  double amax = 0;
+  for (std::size_t i = 0; i < out.pencil.modes.size(); ++i) {
+    const auto& m = out.pencil.modes[i];
     double a = 0;
     for (std::size_t k = 0; k < C; ++k) a += std::pow(m.amplitude[k] / rms[k], 2);
-    amax = std::max(amax, out.mode_size.emplace_back(std::sqrt(a / double(C))));
+    out.mode_size.push_back(std::sqrt(a / double(C)));
+    if (!out.mode_periodic[i]) amax = std::max(amax, out.mode_size.back());
   }
-  for (double a : out.mode_size) out.mode_kept.push_back(a >= 0.01 * amax);
+  for (std::size_t i = 0; i < out.mode_size.size(); ++i)
+    out.mode_kept.push_back(!out.mode_periodic[i] && out.mode_size[i] >= 0.01 * amax);
   // a real pole's size: the rms over the window of its term A e^(r t), relative to the channel's
   // rms, rms over channels; kept above 1 % of the signal
   for (const auto& r : out.pencil.real_poles) {
@@ -204,6 +219,12 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   }
 
   // --- the matrix pencil on every completed speed
+  // the rotors' blade-passage frequencies (blades x rev/s), whose multiples force the wing
+  std::vector<double> harmonics;
+  if (c.text("interaction") != "none")
+    for (std::size_t i = 0; i < c.count("propellers"); ++i)
+      harmonics.push_back(double(c.integer(fmt::format("propellers.{}.blades", i))) *
+                          c.real(fmt::format("propellers.{}.rpm", i)) / 60.0);
   struct Found { double f, z, amp; };
   std::vector<double> done_speeds;
   std::vector<std::vector<Found>> modes_at;     // modes above 1 % of the largest amplitude
@@ -228,7 +249,8 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
     const double dt = uniform_step(h.data.col(tcol).segment(first, n), hist);
     const SpeedModes sm =
         analyse_speed(y, dt, c.has("sweep.band") ? std::make_pair(c.reals("sweep.band")[0], c.reals("sweep.band")[1])
-                                                 : std::make_pair(0.5, 0.4 / dt));
+                                                 : std::make_pair(0.5, 0.4 / dt),
+                      harmonics);
     const stability::PencilResult& r = sm.pencil;
     std::vector<Found> kept;
     for (std::size_t i = 0; i < r.modes.size(); ++i)
@@ -269,7 +291,7 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
     }
   // the critical mode of each speed: a diverging speed's growing real pole, else the mode nearest
   // the flutter mode's frequency, or else the least damped
-  std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical,rate_per_s\n";
+  std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical,rate_per_s,rotor_harmonic\n";
   struct Crit { double v, f, z, rate; bool diverging; };
   std::vector<Crit> crit;
   for (std::size_t s_i = 0; s_i < done_speeds.size(); ++s_i) {
@@ -289,14 +311,14 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
         if (better(i, pick)) pick = static_cast<int>(i);
       }
     for (std::size_t i = 0; i < r.modes.size(); ++i)
-      csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{:.6g},{},{:.10g}\n", done_speeds[s_i], i + 1,
+      csv += fmt::format("{:.10g},{},{:.10g},{:.10g},{:.6g},{:.6g},{},{:.10g},{}\n", done_speeds[s_i], i + 1,
                          r.modes[i].frequency_hz, r.modes[i].damping_ratio, r.modes[i].amplitude[0], r.fit_residual,
-                         int(i) == pick ? 1 : 0, r.modes[i].s.real());
+                         int(i) == pick ? 1 : 0, r.modes[i].s.real(), sm.mode_periodic[i] ? 1 : 0);
     int number = static_cast<int>(r.modes.size());
     for (std::size_t i = 0; i < r.real_poles.size(); ++i) {
       if (!sm.real_kept[i] || !(r.real_poles[i].s * sm.window_s >= 1.0)) continue;  // growing real poles
       const bool critical = sm.diverging && r.real_poles[i].s == *sm.leading_rate_per_s;
-      csv += fmt::format("{:.10g},{},0,-1,{:.6g},{:.6g},{},{:.10g}\n", done_speeds[s_i], ++number,
+      csv += fmt::format("{:.10g},{},0,-1,{:.6g},{:.6g},{},{:.10g},0\n", done_speeds[s_i], ++number,
                          r.real_poles[i].amplitude[0] * r.real_poles[i].sign[0], r.fit_residual, critical ? 1 : 0,
                          r.real_poles[i].s);
     }

@@ -51,12 +51,18 @@ struct SweepSettings {
 };
 
 /// The matrix pencil's reading of one speed: y holds the monitored channels after t_start
-/// (samples x channels), sampled every dt seconds; band as in PencilOptions.
+/// (samples x channels), sampled every dt seconds; band as in PencilOptions. harmonics: the
+/// base frequencies (Hz) of the rotors' periodic forcing (blades x revolutions per second, one
+/// per propeller whose blades the run resolves): a mode within kHarmonicTolerance of a multiple
+/// of one, with |damping| <= kHarmonicDamping, is that forced response (an undamped pole at the
+/// forcing frequency), not a structural mode: it is listed but is no candidate for the critical
+/// mode, and does not set the 1 % scale of the modes' sizes.
 struct SpeedModes {
   stability::PencilResult pencil;
   std::vector<double> mode_size;      ///< per mode in the band: rms over channels of amplitude / channel rms
   std::vector<double> real_size;      ///< per real pole: rms over channels of its term's window rms / channel rms
-  std::vector<bool> mode_kept;        ///< mode_size >= 1 % of the largest mode's
+  std::vector<bool> mode_periodic;    ///< a rotor harmonic (see above)
+  std::vector<bool> mode_kept;        ///< not periodic, and mode_size >= 1 % of the largest such mode's
   std::vector<bool> real_kept;        ///< real_size >= 0.01
   double window_s = 0;                ///< (samples - 1) dt
   std::optional<double> leading_rate_per_s;  ///< the largest rate among the kept real poles, if any
@@ -64,7 +70,10 @@ struct SpeedModes {
   std::optional<double> decay_rate_per_s;    ///< the largest kept rate with rate x window <= -0.05
   bool diverging = false;             ///< leading_rate_per_s x window_s >= 1
 };
-SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, double> band);
+inline constexpr double kHarmonicTolerance = 0.01;  ///< relative frequency distance
+inline constexpr double kHarmonicDamping = 0.01;    ///< largest |damping ratio| of a forced response
+SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, double> band,
+                         const std::vector<double>& harmonics = {});
 
 int run_sweep(const caseio::Case& c, const SweepSettings& s);
 
