@@ -98,7 +98,7 @@ struct FmmStats {
   std::size_t segment_points = 0, near_pairs = 0;
   double near_s = 0.0;
   bool segment_tree = false;   ///< the segments had a tree of their own (their core differs from the particles')
-  std::size_t core_groups = 0; ///< particle trees: one per group of equal cores (fmm.cpp), 1 when they spread
+  std::size_t core_groups = 0; ///< particle trees: one per group of equal cores (fmm_inputs.cpp), 1 when they spread
   std::size_t source_trees_reused = 0;  ///< source trees of an earlier evaluation with the same particles, reused
   std::size_t kept_tree_bytes = 0;  ///< what the kept source trees hold after the evaluation (at most 6, 512 MiB beyond the newest)
   // check (accumulated over all evaluations since construction)
