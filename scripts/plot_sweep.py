@@ -91,6 +91,15 @@ def main(argv):
                 and float(r["damping_ratio"]) <= -0.999]
         diverging = [float(r["speed_mps"]) for r in real]
         rows = [r for r in rows if r not in real]
+        # the rotors' forced harmonics (blade passage), never critical: drawn apart
+        harm = [r for r in rows if int(float(r.get("rotor_harmonic", 0) or 0)) == 1]
+        rows = [r for r in rows if r not in harm]
+        if harm:
+            hv = [float(r["speed_mps"]) for r in harm]
+            ax_g.scatter(hv, [100 * float(r["damping_ratio"]) for r in harm], marker="+", s=30, color="0.7",
+                         label="time domain, rotor harmonic (forced, never critical)")
+            ax_f.scatter(hv, [float(r["frequency_hz"]) for r in harm], marker="+", s=30, color="0.7",
+                         label="time domain, rotor harmonic (forced, never critical)")
         for critical in (0, 1):
             sel = [r for r in rows if int(r.get("critical", 0)) == critical]
             if not sel:
