@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -16,9 +17,42 @@
 #include <string>
 #include <vector>
 
+#include <sys/mman.h>
+
 namespace swirl::aero {
 
 namespace {
+
+// Large work arrays (the expansions: tens to hundreds of MB at 1e6 particles) in 2 MiB pages
+// where the kernel allows it (transparent huge pages on request): the M2L reads multipoles from
+// all over them, and each 4 KiB page is a first-touch fault. Measured at 1e6 particles in a
+// cube: the upward and downward passes 5 % (leaves of 128) to 20 % (leaves of 64) faster.
+template <class T>
+struct BigAlloc {
+  using value_type = T;
+  static constexpr std::size_t kPage = std::size_t(2) << 20;
+  BigAlloc() = default;
+  template <class U>
+  BigAlloc(const BigAlloc<U>&) {}
+  T* allocate(std::size_t n) {
+    const std::size_t bytes = n * sizeof(T);
+    void* p = nullptr;
+    if (bytes >= 2 * kPage) {
+      const std::size_t size = (bytes + kPage - 1) / kPage * kPage;
+      p = std::aligned_alloc(kPage, size);
+      if (p) madvise(p, size, MADV_HUGEPAGE);  // advice only: without it, ordinary pages
+    } else {
+      p = std::malloc(bytes > 0 ? bytes : 1);
+    }
+    if (!p) throw std::bad_alloc();
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, std::size_t) { std::free(p); }
+  template <class U>
+  bool operator==(const BigAlloc<U>&) const { return true; }
+};
+template <class T>
+using BigVector = std::vector<T, BigAlloc<T>>;
 
 constexpr double inv4pi = 0.25 / std::numbers::pi;
 // M2L translations evaluated together (one SIMD lane each): the source clusters of one target
@@ -44,37 +78,42 @@ struct Points {
   std::size_t size() const { return x.size(); }
 };
 
-void tight_box(const Points& P, const std::vector<std::uint32_t>& perm, Cluster& c) {
-  for (int d = 0; d < 3; ++d) {
-    c.lo[d] = INFINITY;
-    c.hi[d] = -INFINITY;
-  }
+// the tight box of points [c.begin, c.end) of coordinates already in tree order
+void tight_box(const double* x, const double* y, const double* z, Cluster& c) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
   for (std::uint32_t k = c.begin; k < c.end; ++k) {
-    const std::uint32_t i = perm[k];
-    const double v[3] = {P.x[i], P.y[i], P.z[i]};
-    for (int d = 0; d < 3; ++d) {
-      c.lo[d] = std::min(c.lo[d], v[d]);
-      c.hi[d] = std::max(c.hi[d], v[d]);
-    }
+    lo[0] = std::min(lo[0], x[k]);
+    hi[0] = std::max(hi[0], x[k]);
+    lo[1] = std::min(lo[1], y[k]);
+    hi[1] = std::max(hi[1], y[k]);
+    lo[2] = std::min(lo[2], z[k]);
+    hi[2] = std::max(hi[2], z[k]);
   }
   c.R2 = 0.0;
   for (int d = 0; d < 3; ++d) {
+    c.lo[d] = lo[d];
+    c.hi[d] = hi[d];
     c.c[d] = 0.5 * (c.lo[d] + c.hi[d]);
     const double h = 0.5 * (c.hi[d] - c.lo[d]);
     c.R2 += h * h;
   }
 }
 
-// The adaptive tree over points: clusters in breadth-first order (root first) and the permutation
-// that sorts the points into tree order.
+// The adaptive tree over points: clusters in breadth-first order (root first), the permutation
+// that sorts the points into tree order, and the points' coordinates in that order.
 struct Clusters {
   std::vector<Cluster> cl;
   std::vector<std::uint32_t> perm;
   std::vector<int> level;
+  std::vector<double> x, y, z;  // the points in tree order (callers may move them out)
   int depth = 0;
   std::size_t leaves = 0;
 };
 
+// Level by level: the clusters of one level are split in parallel (each sorts its own range of the
+// permutation and of the coordinates, which travel with it so that every pass reads memory in
+// order), then their children are appended in the clusters' order, so the tree is the one a
+// serial breadth-first build gives, whatever the thread count.
 Clusters build_clusters(const Points& P, int leaf_size) {
   const std::size_t n = P.size();
   if (n >= std::numeric_limits<std::uint32_t>::max())
@@ -82,68 +121,99 @@ Clusters build_clusters(const Points& P, int leaf_size) {
   Clusters T;
   T.perm.resize(n);
   std::vector<std::uint32_t>& perm = T.perm;
+  T.x.assign(P.x.begin(), P.x.end());
+  T.y.assign(P.y.begin(), P.y.end());
+  T.z.assign(P.z.begin(), P.z.end());
+  double* const X[3] = {T.x.data(), T.y.data(), T.z.data()};
   std::vector<std::uint32_t> tmp(n);
+  std::vector<double> tx(n), ty(n), tz(n);
   for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>(i);
   T.cl.reserve(4 * (n / std::max(leaf_size, 1)) + 16);
   Cluster root;
   root.begin = 0;
   root.end = static_cast<std::uint32_t>(n);
-  tight_box(P, perm, root);
+  tight_box(X[0], X[1], X[2], root);
   T.cl.push_back(root);
   T.level.assign(1, 0);
-  std::vector<int>& level = T.level;
-  for (std::size_t k = 0; k < T.cl.size(); ++k) {
-    const Cluster c = T.cl[k];
-    T.depth = std::max(T.depth, level[k]);
-    const std::uint32_t m = c.end - c.begin;
-    double side[3], longest = 0.0;
-    for (int d = 0; d < 3; ++d) {
-      side[d] = c.hi[d] - c.lo[d];
-      longest = std::max(longest, side[d]);
+  const bool team = n >= 16384;
+  // per cluster of the level: the children's ranges (the split is binary, along the longest side
+  // of the box; the code allows up to 8 children)
+  struct Split {
+    std::array<std::uint32_t, 8> start{}, count{};
+    int nchild = 0;
+  };
+  std::vector<Split> sp;
+  for (std::size_t a = 0; a < T.cl.size();) {
+    const std::size_t b = T.cl.size();
+    T.depth = T.level[a];
+    sp.assign(b - a, Split{});
+    const long nl = static_cast<long>(b - a);
+#pragma omp parallel for schedule(dynamic, 8) if (team)
+    for (long q = 0; q < nl; ++q) {
+      const Cluster& c = T.cl[a + static_cast<std::size_t>(q)];
+      Split& out = sp[static_cast<std::size_t>(q)];
+      const std::uint32_t m = c.end - c.begin;
+      double side[3], longest = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        side[d] = c.hi[d] - c.lo[d];
+        longest = std::max(longest, side[d]);
+      }
+      if (m <= static_cast<std::uint32_t>(leaf_size) || !(longest > 0.0)) continue;
+      int dmax = 0;
+      for (int d = 1; d < 3; ++d)
+        if (side[d] > side[dmax]) dmax = d;
+      const double* v = X[dmax];
+      const double mid = c.c[dmax];
+      std::uint32_t below = 0;
+      for (std::uint32_t k = c.begin; k < c.end; ++k) below += v[k] > mid ? 0u : 1u;
+      out.count = {below, m - below};
+      out.start = {c.begin, c.begin + below};
+      out.nchild = (below > 0 ? 1 : 0) + (below < m ? 1 : 0);
+      // stable partition of the range: the lower half first
+      std::uint32_t pos[2] = {c.begin, c.begin + below};
+      for (std::uint32_t k = c.begin; k < c.end; ++k) {
+        const std::uint32_t j = pos[v[k] > mid ? 1 : 0]++;
+        tmp[j] = perm[k];
+        tx[j] = X[0][k];
+        ty[j] = X[1][k];
+        tz[j] = X[2][k];
+      }
+      std::copy(tmp.begin() + c.begin, tmp.begin() + c.end, perm.begin() + c.begin);
+      std::copy(tx.begin() + c.begin, tx.begin() + c.end, X[0] + c.begin);
+      std::copy(ty.begin() + c.begin, ty.begin() + c.end, X[1] + c.begin);
+      std::copy(tz.begin() + c.begin, tz.begin() + c.end, X[2] + c.begin);
     }
-    if (m <= static_cast<std::uint32_t>(leaf_size) || !(longest > 0.0)) {
-      ++T.leaves;
-      continue;
+    // the children's places, in the clusters' order
+    std::size_t next = b;
+    for (std::size_t q = 0; q < sp.size(); ++q) {
+      Cluster& c = T.cl[a + q];
+      if (sp[q].nchild == 0) {
+        ++T.leaves;
+        continue;
+      }
+      c.first_child = static_cast<std::int32_t>(next);
+      c.nchild = sp[q].nchild;
+      next += static_cast<std::size_t>(sp[q].nchild);
     }
-    bool split[3];
-    int dmax = 0;
-    for (int d = 1; d < 3; ++d)
-      if (side[d] > side[dmax]) dmax = d;
-    for (int d = 0; d < 3; ++d) split[d] = (d == dmax);
-    // counting sort of the range into the two children (the code allows up to 8)
-    std::array<std::uint32_t, 8> count{};
-    auto code = [&](std::uint32_t i) {
-      const double v[3] = {P.x[i], P.y[i], P.z[i]};
-      int q = 0;
-      for (int d = 0; d < 3; ++d)
-        if (split[d] && v[d] > c.c[d]) q |= 1 << d;
-      return q;
-    };
-    for (std::uint32_t k2 = c.begin; k2 < c.end; ++k2) ++count[code(perm[k2])];
-    std::array<std::uint32_t, 8> start{};
-    std::uint32_t acc = c.begin;
-    for (int q = 0; q < 8; ++q) {
-      start[q] = acc;
-      acc += count[q];
+    T.cl.resize(next);
+    const int child_level = T.level[a] + 1;
+    T.level.resize(next, child_level);
+#pragma omp parallel for schedule(dynamic, 8) if (team)
+    for (long q = 0; q < nl; ++q) {
+      const std::size_t k = a + static_cast<std::size_t>(q);
+      const Split& s2 = sp[static_cast<std::size_t>(q)];
+      if (s2.nchild == 0) continue;
+      std::size_t j = static_cast<std::size_t>(T.cl[k].first_child);
+      for (int r = 0; r < 8; ++r) {
+        if (s2.count[r] == 0) continue;
+        Cluster& ch = T.cl[j++];
+        ch.begin = s2.start[r];
+        ch.end = s2.start[r] + s2.count[r];
+        ch.parent = static_cast<std::int32_t>(k);
+        tight_box(X[0], X[1], X[2], ch);
+      }
     }
-    std::array<std::uint32_t, 8> pos = start;
-    for (std::uint32_t k2 = c.begin; k2 < c.end; ++k2) tmp[pos[code(perm[k2])]++] = perm[k2];
-    std::copy(tmp.begin() + c.begin, tmp.begin() + c.end, perm.begin() + c.begin);
-    const std::int32_t first = static_cast<std::int32_t>(T.cl.size());
-    std::int32_t nchild = 0;
-    for (int q = 0; q < 8; ++q) {
-      if (count[q] == 0) continue;
-      Cluster ch;
-      ch.begin = start[q];
-      ch.end = start[q] + count[q];
-      ch.parent = static_cast<std::int32_t>(k);
-      tight_box(P, perm, ch);
-      T.cl.push_back(ch);
-      level.push_back(level[k] + 1);
-      ++nchild;
-    }
-    T.cl[k].first_child = first;
-    T.cl[k].nchild = nchild;
+    a = b;
   }
   return T;
 }
@@ -342,7 +412,7 @@ struct Indices {
 struct Sources {
   Clusters C;
   std::vector<double> x, y, z, ax, ay, az, s;  // particles in tree order
-  std::vector<double> M;                       // 3 nt per cluster: multipoles (-1)^|k| sum alpha (x - c)^k
+  BigVector<double> M;                         // 3 nt per cluster: multipoles (-1)^|k| sum alpha (x - c)^k
   std::vector<double> d4;                      // per cluster: max |sigma_j^4 - sigma_f^4|
   double sf2 = 0.0;                            // far-field core squared
 };
@@ -350,7 +420,7 @@ struct Sources {
 struct Targets {
   Clusters C;
   std::vector<double> x, y, z;                 // targets in tree order
-  std::vector<double> L;                       // 3 nt per cluster: locals
+  BigVector<double> L;                         // 3 nt per cluster: locals
   std::vector<std::vector<std::int32_t>> m2l, p2p;  // per target cluster
   std::vector<char> has_local;                 // the cluster or an ancestor receives an M2L
   std::size_t n_m2l = 0, n_p2p = 0;
@@ -384,11 +454,26 @@ struct FmmSourceCache {
 
 namespace {
 
+// The dual tree traversal. It writes each target cluster's lists in a fixed order: run serially
+// from the roots down to the first level of kTaskClusters target clusters or more, where each
+// pair is deferred to its target; then each such target's subtree, from its deferred pairs in
+// order, in parallel. Every pair below a deferred target comes from that target's pairs, and
+// only its task writes the lists of its subtree, so the lists are those of one serial traversal.
+constexpr std::size_t kTaskClusters = 256;
+
 struct Traversal {
   Targets& T;
   const Sources& S;
   double theta2, small_pair;
+  int defer_level = std::numeric_limits<int>::max();
+  std::vector<std::vector<std::int32_t>>* deferred = nullptr;  // per target cluster
+  std::size_t n_m2l = 0, n_p2p = 0;
+  double p2p_interactions = 0.0;  // a sum of integers: exact, whatever the order
   void pair(std::int32_t t, std::int32_t s) {
+    if (T.C.level[static_cast<std::size_t>(t)] >= defer_level) {
+      (*deferred)[static_cast<std::size_t>(t)].push_back(s);
+      return;
+    }
     const Cluster& ct = T.C.cl[static_cast<std::size_t>(t)];
     const Cluster& cs = S.C.cl[static_cast<std::size_t>(s)];
     const double dx = ct.c[0] - cs.c[0], dy = ct.c[1] - cs.c[1], dz = ct.c[2] - cs.c[2];
@@ -403,17 +488,17 @@ struct Traversal {
     if (ct.leaf() && (cs.leaf() || (far && work < small_pair))) {
       if (far && work >= small_pair) {
         T.m2l[static_cast<std::size_t>(t)].push_back(s);
-        ++T.n_m2l;
+        ++n_m2l;
       } else {
         T.p2p[static_cast<std::size_t>(t)].push_back(s);
-        ++T.n_p2p;
-        T.p2p_interactions += work;
+        ++n_p2p;
+        p2p_interactions += work;
       }
       return;
     }
     if (far) {
       T.m2l[static_cast<std::size_t>(t)].push_back(s);
-      ++T.n_m2l;
+      ++n_m2l;
       return;
     }
     if (!cs.leaf() && (ct.leaf() || cs.R2 >= ct.R2)) {
@@ -423,6 +508,45 @@ struct Traversal {
     }
   }
 };
+
+void traverse(Targets& T, const Sources& S, double theta2, double small_pair) {
+  // the first level of kTaskClusters target clusters or more (BFS order: levels are contiguous)
+  int level = std::numeric_limits<int>::max();
+  {
+    std::size_t k = 0;
+    while (k < T.C.cl.size()) {
+      std::size_t e = k;
+      while (e < T.C.cl.size() && T.C.level[e] == T.C.level[k]) ++e;
+      if (e - k >= kTaskClusters) {
+        level = T.C.level[k];
+        break;
+      }
+      k = e;
+    }
+  }
+  std::vector<std::vector<std::int32_t>> deferred(level == std::numeric_limits<int>::max() ? 0 : T.C.cl.size());
+  Traversal top{T, S, theta2, small_pair, level, &deferred};
+  top.pair(0, 0);
+  T.n_m2l = top.n_m2l;
+  T.n_p2p = top.n_p2p;
+  T.p2p_interactions = top.p2p_interactions;
+  if (deferred.empty()) return;
+  std::vector<std::int32_t> roots;
+  for (std::size_t k = 0; k < deferred.size(); ++k)
+    if (!deferred[k].empty()) roots.push_back(static_cast<std::int32_t>(k));
+  std::vector<Traversal> parts(roots.size(), Traversal{T, S, theta2, small_pair});
+  const long nr = static_cast<long>(roots.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (long q = 0; q < nr; ++q) {
+    const std::int32_t t = roots[static_cast<std::size_t>(q)];
+    for (std::int32_t s : deferred[static_cast<std::size_t>(t)]) parts[static_cast<std::size_t>(q)].pair(t, s);
+  }
+  for (const Traversal& p : parts) {
+    T.n_m2l += p.n_m2l;
+    T.n_p2p += p.n_p2p;
+    T.p2p_interactions += p.p2p_interactions;
+  }
+}
 
 // levels of a tree: cluster indices grouped by depth (BFS order keeps each level contiguous)
 std::vector<std::vector<std::int32_t>> by_level(const Clusters& C) {
@@ -751,11 +875,13 @@ std::shared_ptr<SourceTree> source_tree(FmmSourceCache* cache, const Indices& I,
   e->leaf_size = leaf_size;
   Sources& S = e->S;
   S.C = build_clusters(Points{P.x, P.y, P.z}, leaf_size);
-  S.x.resize(n); S.y.resize(n); S.z.resize(n); S.ax.resize(n); S.ay.resize(n); S.az.resize(n); S.s.resize(n);
+  S.x = std::move(S.C.x);
+  S.y = std::move(S.C.y);
+  S.z = std::move(S.C.z);
+  S.ax.resize(n); S.ay.resize(n); S.az.resize(n); S.s.resize(n);
   double s2sum = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = S.C.perm[k];
-    S.x[k] = P.x[i]; S.y[k] = P.y[i]; S.z[k] = P.z[i];
     S.ax[k] = P.ax[i]; S.ay[k] = P.ay[i]; S.az[k] = P.az[i];
     S.s[k] = P.sigma[i];
     s2sum += P.sigma[i] * P.sigma[i];
@@ -805,11 +931,16 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   // tree, so the source tree is reused (exactly what building it again would give)
   const bool at_sources = nq == n && std::equal(qx.begin(), qx.end(), P.x.begin()) &&
                           std::equal(qy.begin(), qy.end(), P.y.begin()) && std::equal(qz.begin(), qz.end(), P.z.begin());
-  T.C = at_sources ? S.C : build_clusters(Points{qx, qy, qz}, o.leaf_size);
-  T.x.resize(nq); T.y.resize(nq); T.z.resize(nq);
-  for (std::size_t k = 0; k < nq; ++k) {
-    const std::uint32_t i = T.C.perm[k];
-    T.x[k] = qx[i]; T.y[k] = qy[i]; T.z[k] = qz[i];
+  if (at_sources) {
+    T.C = S.C;  // (its coordinates were moved into S)
+    T.x = S.x;
+    T.y = S.y;
+    T.z = S.z;
+  } else {
+    T.C = build_clusters(Points{qx, qy, qz}, o.leaf_size);
+    T.x = std::move(T.C.x);
+    T.y = std::move(T.C.y);
+    T.z = std::move(T.C.z);
   }
   T.m2l.resize(T.C.cl.size());
   T.p2p.resize(T.C.cl.size());
@@ -822,7 +953,7 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   // with it the choice flips between 2000 particles (a sheet) and 5000 (a cube), where the two
   // sums measured within 15 % of each other.)
   const double m2l_cost = 0.3 * static_cast<double>(I.row_kn.size());
-  Traversal{T, S, o.theta * o.theta, m2l_cost}.pair(0, 0);
+  traverse(T, S, o.theta * o.theta, m2l_cost);
   // which expansions are needed: locals of M2L targets and everything below them (L2L, L2P); BFS
   // order puts parents first (multipoles: all, once per source tree, see source_tree())
   T.has_local.assign(T.C.cl.size(), 0);
