@@ -418,8 +418,12 @@ struct Sources {
 };
 
 struct Targets {
-  Clusters C;
-  std::vector<double> x, y, z;                 // targets in tree order
+  // the targets' tree and their coordinates in tree order: their own, or the source tree's when
+  // the targets are the sources (the wake's own velocities)
+  Clusters own;
+  std::vector<double> own_x, own_y, own_z;
+  const Clusters* C = nullptr;
+  std::span<const double> x, y, z;
   BigVector<double> L;                         // 3 nt per cluster: locals
   std::vector<std::vector<std::int32_t>> m2l, p2p;  // per target cluster
   std::vector<char> has_local;                 // the cluster or an ancestor receives an M2L
@@ -470,11 +474,11 @@ struct Traversal {
   std::size_t n_m2l = 0, n_p2p = 0;
   double p2p_interactions = 0.0;  // a sum of integers: exact, whatever the order
   void pair(std::int32_t t, std::int32_t s) {
-    if (T.C.level[static_cast<std::size_t>(t)] >= defer_level) {
+    if (T.C->level[static_cast<std::size_t>(t)] >= defer_level) {
       (*deferred)[static_cast<std::size_t>(t)].push_back(s);
       return;
     }
-    const Cluster& ct = T.C.cl[static_cast<std::size_t>(t)];
+    const Cluster& ct = T.C->cl[static_cast<std::size_t>(t)];
     const Cluster& cs = S.C.cl[static_cast<std::size_t>(s)];
     const double dx = ct.c[0] - cs.c[0], dy = ct.c[1] - cs.c[1], dz = ct.c[2] - cs.c[2];
     const double d2 = dx * dx + dy * dy + dz * dz;
@@ -514,17 +518,17 @@ void traverse(Targets& T, const Sources& S, double theta2, double small_pair) {
   int level = std::numeric_limits<int>::max();
   {
     std::size_t k = 0;
-    while (k < T.C.cl.size()) {
+    while (k < T.C->cl.size()) {
       std::size_t e = k;
-      while (e < T.C.cl.size() && T.C.level[e] == T.C.level[k]) ++e;
+      while (e < T.C->cl.size() && T.C->level[e] == T.C->level[k]) ++e;
       if (e - k >= kTaskClusters) {
-        level = T.C.level[k];
+        level = T.C->level[k];
         break;
       }
       k = e;
     }
   }
-  std::vector<std::vector<std::int32_t>> deferred(level == std::numeric_limits<int>::max() ? 0 : T.C.cl.size());
+  std::vector<std::vector<std::int32_t>> deferred(level == std::numeric_limits<int>::max() ? 0 : T.C->cl.size());
   Traversal top{T, S, theta2, small_pair, level, &deferred};
   top.pair(0, 0);
   T.n_m2l = top.n_m2l;
@@ -654,96 +658,101 @@ void upward(const Indices& I, Sources& S) {
   }
 }
 
-void downward(const Indices& I, const Sources& S, Targets& T) {
-  const std::size_t nt = static_cast<std::size_t>(I.nt);
-  T.L.assign(3 * nt * T.C.cl.size(), 0.0);
-  const long nc = static_cast<long>(T.C.cl.size());
-  // M2L: L_n += sum_k C(k + n, n) T_{k+n}(c_t - c_s) M_k, |k| + |n| <= p. The sources of one
-  // target go kBatch at a time, one per SIMD lane (lane-minor arrays: no gathers in the inner
-  // loop); for each local n the multipoles k are the first row_len[n] (graded order), summed in
-  // registers; the lanes are added in a fixed order at the end (results independent of threads).
-#pragma omp parallel
-  {
+// Per-thread work space of the downward pass and the leaves: the M2L lanes (64-byte aligned,
+// lane-minor), the powers of one L2L shift, a leaf's derivative polynomials and L2P lanes, its
+// merged direct ranges, and the locals of one subtree walk (one per level below its root).
+struct DownWork {
+  std::vector<double> m2l_store, pw, leaf_store, stack;
+  double *Tb, *hb, *tb, *Mb, *Lb;
+  double *cd, *ch, *lpw, *ub, *gb;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
+  DownWork(const Indices& I, std::size_t levels) {
     constexpr int B = kBatch;
-    // 64-byte aligned work arrays, lane-minor
-    std::vector<double> store((nt * B) + 2 * ((nt + 1) * B) + 2 * (3 * nt * B) + B);
-    double* base = store.data();
+    const std::size_t nt = static_cast<std::size_t>(I.nt);
+    m2l_store.resize((nt * B) + 2 * ((nt + 1) * B) + 2 * (3 * nt * B) + B);
+    double* base = m2l_store.data();
     while (reinterpret_cast<std::uintptr_t>(base) % 64 != 0) ++base;
-    double* Tb = base;
-    double* hb = Tb + nt * B;
-    double* tb = hb + (nt + 1) * B;
-    double* Mb = tb + (nt + 1) * B;
-    double* Lb = Mb + 3 * nt * B;
-    const Lanes* Tv = reinterpret_cast<const Lanes*>(Tb);
-    const Lanes* Mxv = reinterpret_cast<const Lanes*>(Mb);
-    const Lanes* Myv = Mxv + nt;
-    const Lanes* Mzv = Mxv + 2 * nt;
-    Lanes* Lv = reinterpret_cast<Lanes*>(Lb);
-#pragma omp for schedule(dynamic, 2)
-    for (long k = 0; k < nc; ++k) {
-      const std::size_t kt = static_cast<std::size_t>(k);
-      const auto& list = T.m2l[kt];
-      if (list.empty()) continue;
-      const Cluster& ct = T.C.cl[kt];
-      std::fill(Lb, Lb + 3 * nt * B, 0.0);
-      for (std::size_t b0 = 0; b0 < list.size(); b0 += B) {
-        const std::size_t nb = std::min<std::size_t>(B, list.size() - b0);
-        alignas(64) double R[3 * B];
-        for (int l = 0; l < B; ++l) {
-          // padding lanes repeat the first source with zero multipoles
-          const bool live = static_cast<std::size_t>(l) < nb;
-          const std::size_t q = live ? b0 + static_cast<std::size_t>(l) : b0;
-          const Cluster& cs = S.C.cl[static_cast<std::size_t>(list[q])];
-          for (int d = 0; d < 3; ++d) R[d * B + l] = ct.c[d] - cs.c[d];
-          const double* M = &S.M[3 * nt * static_cast<std::size_t>(list[q])];
-          if (live)
-            for (std::size_t i = 0; i < 3 * nt; ++i) Mb[i * B + static_cast<std::size_t>(l)] = M[i];
-          else
-            for (std::size_t i = 0; i < 3 * nt; ++i) Mb[i * B + static_cast<std::size_t>(l)] = 0.0;
-        }
-        I.taylor_batch(R, S.sf2, Tb, hb, tb);
-        for (std::size_t n = 0; n < nt; ++n) {
-          const int len = I.row_len[n];
-          const double* cf = &I.row_coef[static_cast<std::size_t>(I.row_start[n])];
-          const int* kn = &I.row_kn[static_cast<std::size_t>(I.row_start[n])];
-          Lanes ax = {}, ay = {}, az = {};
-          for (int j = 0; j < len; ++j) {
-            const Lanes w = cf[j] * Tv[kn[j]];
-            ax += w * Mxv[j];
-            ay += w * Myv[j];
-            az += w * Mzv[j];
-          }
-          Lv[n] += ax;
-          Lv[nt + n] += ay;
-          Lv[2 * nt + n] += az;
-        }
+    Tb = base;
+    hb = Tb + nt * B;
+    tb = hb + (nt + 1) * B;
+    Mb = tb + (nt + 1) * B;
+    Lb = Mb + 3 * nt * B;
+    pw.resize(nt);
+    leaf_store.resize(static_cast<std::size_t>(9 * I.nd + 18 * I.nh + (I.nd + 12) * kBatch) + 8);
+    cd = leaf_store.data();
+    ch = cd + 9 * I.nd;
+    lpw = ch + 18 * I.nh;
+    while (reinterpret_cast<std::uintptr_t>(lpw) % 64 != 0) ++lpw;
+    ub = lpw + I.nd * kBatch;
+    gb = ub + 3 * kBatch;
+    stack.resize(3 * nt * levels);
+  }
+};
+
+// M2L: L_n += sum_k C(k + n, n) T_{k+n}(c_t - c_s) M_k, |k| + |n| <= p, over the source clusters
+// of target cluster kt, added into its local L. The sources go kBatch at a time, one per SIMD
+// lane (lane-minor arrays: no gathers in the inner loop); for each local n the multipoles k are
+// the first row_len[n] (graded order), summed in registers; the lanes are added in a fixed order at
+// the end (results independent of threads).
+void m2l_into(const Indices& I, const Sources& S, const Targets& T, std::size_t kt, double* L, DownWork& w) {
+  constexpr int B = kBatch;
+  const std::size_t nt = static_cast<std::size_t>(I.nt);
+  const auto& list = T.m2l[kt];
+  if (list.empty()) return;
+  const Cluster& ct = T.C->cl[kt];
+  double* const Tb = w.Tb;
+  double* const Mb = w.Mb;
+  double* const Lb = w.Lb;
+  const Lanes* Tv = reinterpret_cast<const Lanes*>(Tb);
+  const Lanes* Mxv = reinterpret_cast<const Lanes*>(Mb);
+  const Lanes* Myv = Mxv + nt;
+  const Lanes* Mzv = Mxv + 2 * nt;
+  Lanes* Lv = reinterpret_cast<Lanes*>(Lb);
+  std::fill(Lb, Lb + 3 * nt * B, 0.0);
+  for (std::size_t b0 = 0; b0 < list.size(); b0 += B) {
+    const std::size_t nb = std::min<std::size_t>(B, list.size() - b0);
+    alignas(64) double R[3 * B];
+    for (int l = 0; l < B; ++l) {
+      // padding lanes repeat the first source with zero multipoles
+      const bool live = static_cast<std::size_t>(l) < nb;
+      const std::size_t q = live ? b0 + static_cast<std::size_t>(l) : b0;
+      const Cluster& cs = S.C.cl[static_cast<std::size_t>(list[q])];
+      for (int d = 0; d < 3; ++d) R[d * B + l] = ct.c[d] - cs.c[d];
+      const double* M = &S.M[3 * nt * static_cast<std::size_t>(list[q])];
+      if (live)
+        for (std::size_t i = 0; i < 3 * nt; ++i) Mb[i * B + static_cast<std::size_t>(l)] = M[i];
+      else
+        for (std::size_t i = 0; i < 3 * nt; ++i) Mb[i * B + static_cast<std::size_t>(l)] = 0.0;
+    }
+    I.taylor_batch(R, S.sf2, Tb, w.hb, w.tb);
+    for (std::size_t n = 0; n < nt; ++n) {
+      const int len = I.row_len[n];
+      const double* cf = &I.row_coef[static_cast<std::size_t>(I.row_start[n])];
+      const int* kn = &I.row_kn[static_cast<std::size_t>(I.row_start[n])];
+      Lanes ax = {}, ay = {}, az = {};
+      for (int j = 0; j < len; ++j) {
+        const Lanes wt = cf[j] * Tv[kn[j]];
+        ax += wt * Mxv[j];
+        ay += wt * Myv[j];
+        az += wt * Mzv[j];
       }
-      double* L = &T.L[3 * nt * kt];
-      for (std::size_t i = 0; i < 3 * nt; ++i) {
-        double acc = 0.0;
-        for (int l = 0; l < B; ++l) acc += Lb[i * B + static_cast<std::size_t>(l)];
-        L[i] += acc;
-      }
+      Lv[n] += ax;
+      Lv[nt + n] += ay;
+      Lv[2 * nt + n] += az;
     }
   }
-  const auto lv = by_level(T.C);
-  for (std::size_t l = 1; l < lv.size(); ++l) {  // L2L, root first
-    const long nl = static_cast<long>(lv[l].size());
-#pragma omp parallel for schedule(dynamic, 4)
-    for (long q = 0; q < nl; ++q) {
-      const std::size_t k = static_cast<std::size_t>(lv[l][static_cast<std::size_t>(q)]);
-      const Cluster& c = T.C.cl[k];
-      const std::size_t kp = static_cast<std::size_t>(c.parent);
-      if (!T.has_local[kp]) continue;
-      const Cluster& cp = T.C.cl[kp];
-      const double d[3] = {c.c[0] - cp.c[0], c.c[1] - cp.c[1], c.c[2] - cp.c[2]};
-      std::vector<double> pw(nt);
-      I.powers(d, pw.data());
-      double* L = &T.L[3 * nt * k];
-      const double* Lp = &T.L[3 * nt * kp];
-      shift_rows<false>(I, pw.data(), Lp, L);  // L_lo += sum_hi C(hi, lo) d^(hi - lo) Lp_hi
-    }
+  for (std::size_t i = 0; i < 3 * nt; ++i) {
+    double acc = 0.0;
+    for (int l = 0; l < B; ++l) acc += Lb[i * B + static_cast<std::size_t>(l)];
+    L[i] += acc;
   }
+}
+
+// L2L: the parent's local Lp shifted to the child's centre, added into the child's L
+void l2l_into(const Indices& I, const Cluster& c, const Cluster& cp, const double* Lp, double* L, DownWork& w) {
+  const double d[3] = {c.c[0] - cp.c[0], c.c[1] - cp.c[1], c.c[2] - cp.c[2]};
+  I.powers(d, w.pw.data());
+  shift_rows<false>(I, w.pw.data(), Lp, L);  // L_lo += sum_hi C(hi, lo) d^(hi - lo) Lp_hi
 }
 
 // L2P. The velocity is the curl of psi = sum_k L_k d^k (d = x - c) and its gradient follows from
@@ -829,6 +838,164 @@ void l2p_batch(const Indices& I, const double* cd, const double* ch, bool grad, 
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The results of one evaluation, indexed as the targets were given
+struct Outputs {
+  std::vector<double>&u, &v, &w, &g;
+  bool grad;
+};
+
+// L2P and P2P at target leaf kt: its local L (null: no far field reaches it) at its targets,
+// eight at a time, then the direct sources, as ranges of the sorted particles with neighbours
+// merged (fewer, longer loops)
+void leaf_into(const Indices& I, const Sources& S, const Targets& T, std::size_t kt, const double* L, Outputs& out,
+               DownWork& w) {
+  const Cluster& c = T.C->cl[kt];
+  auto& ranges = w.ranges;
+  ranges.clear();
+  for (std::int32_t s : T.p2p[kt]) {
+    const Cluster& cs = S.C.cl[static_cast<std::size_t>(s)];
+    ranges.emplace_back(cs.begin, cs.end);
+  }
+  std::sort(ranges.begin(), ranges.end());
+  std::size_t nr = 0;
+  for (std::size_t r = 0; r < ranges.size(); ++r) {
+    if (nr > 0 && ranges[nr - 1].second == ranges[r].first)
+      ranges[nr - 1].second = ranges[r].second;
+    else
+      ranges[nr++] = ranges[r];
+  }
+  ranges.resize(nr);
+  const bool grad = out.grad;
+  double *ub = w.ub, *gb = w.gb;
+  if (L) derivative_polys(I, L, grad, w.cd, w.ch);
+  static_assert(kernels::kTargetLanes == kBatch, "the L2P lanes are the P2P lanes");
+  for (std::uint32_t j0 = c.begin; j0 < c.end; j0 += kBatch) {
+    const std::size_t nb = std::min<std::size_t>(kBatch, c.end - j0);
+    if (L) {
+      l2p_batch(I, w.cd, w.ch, grad, c.c, &T.x[j0], &T.y[j0], &T.z[j0], nb, w.lpw, ub, gb);
+    } else {
+      std::fill(ub, ub + 3 * kBatch, 0.0);
+      std::fill(gb, gb + 9 * kBatch, 0.0);
+    }
+    double tx[kBatch], ty[kBatch], tz[kBatch];  // padding lanes repeat the first target
+    for (std::size_t l = 0; l < static_cast<std::size_t>(kBatch); ++l) {
+      const std::size_t j = j0 + (l < nb ? l : 0);
+      tx[l] = T.x[j];
+      ty[l] = T.y[j];
+      tz[l] = T.z[j];
+    }
+    for (const auto& [b, e] : ranges)
+      kernels::particles_lanes(tx, ty, tz, &S.x[b], &S.y[b], &S.z[b], &S.ax[b], &S.ay[b], &S.az[b], &S.s[b], e - b,
+                               ub, grad ? gb : nullptr);
+    for (std::size_t l = 0; l < nb; ++l) {
+      const std::size_t i = T.C->perm[j0 + l];
+      out.u[i] += ub[l];
+      out.v[i] += ub[kBatch + l];
+      out.w[i] += ub[2 * kBatch + l];
+      if (grad)
+        for (std::size_t r = 0; r < 9; ++r) out.g[9 * i + r] += gb[r * kBatch + l];
+    }
+  }
+}
+
+// The target tree's locals and leaves. Locals are kept only above the first level of
+// kTaskClusters clusters or more (the top: M2L, then L2L level by level, as a whole); below it each
+// subtree is walked depth first by one thread, a cluster's local (its M2L into zeros, then its
+// parent's shifted in: the order of the top) on a stack of one local per level, used by its
+// children and its leaves' L2P and dropped. So the locals' memory is that of the top, not one per
+// cluster (at 1e6 particles with leaves of 64: 130 MB), and every sum has the same fixed order at
+// any thread count. The time is split between downward (M2L, L2L) and leaves (L2P, P2P) by the
+// threads' own clocks.
+void downward_and_leaves(const Indices& I, const Sources& S, Targets& T, Outputs& out, double& down_s,
+                         double& leaves_s) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const std::size_t nt = static_cast<std::size_t>(I.nt);
+  const std::size_t ncl = T.C->cl.size();
+  // the top: the clusters above the first level of kTaskClusters clusters (BFS order)
+  std::size_t top = ncl, top_end = ncl;
+  {
+    std::size_t k = 0;
+    while (k < ncl) {
+      std::size_t e = k;
+      while (e < ncl && T.C->level[e] == T.C->level[k]) ++e;
+      if (e - k >= kTaskClusters) {
+        top = k;
+        top_end = e;
+        break;
+      }
+      k = e;
+    }
+  }
+  T.L.assign(3 * nt * top, 0.0);
+  const long ntop = static_cast<long>(top);
+  double t_down = 0.0, t_leaves = 0.0;
+#pragma omp parallel reduction(+ : t_down, t_leaves)
+  {
+    DownWork w(I, static_cast<std::size_t>(T.C->depth + 1));
+    auto t = clock::now();
+    auto lap = [&](double& acc) {
+      const auto now = clock::now();
+      acc += std::chrono::duration<double>(now - t).count();
+      t = now;
+    };
+#pragma omp for schedule(dynamic, 2)
+    for (long k = 0; k < ntop; ++k) m2l_into(I, S, T, static_cast<std::size_t>(k), &T.L[3 * nt * static_cast<std::size_t>(k)], w);
+    lap(t_down);
+    // L2L within the top, root first (each level's parents are complete before their children)
+    for (int lvl = 1; lvl <= T.C->depth; ++lvl) {
+#pragma omp for schedule(dynamic, 4)
+      for (long k = 1; k < ntop; ++k) {
+        const std::size_t kc = static_cast<std::size_t>(k);
+        if (T.C->level[kc] != lvl) continue;
+        const Cluster& c = T.C->cl[kc];
+        const std::size_t kp = static_cast<std::size_t>(c.parent);
+        if (!T.has_local[kp]) continue;
+        l2l_into(I, c, T.C->cl[kp], &T.L[3 * nt * kp], &T.L[3 * nt * kc], w);
+      }
+    }
+    lap(t_down);
+    // the top's own leaves
+#pragma omp for schedule(dynamic, 4)
+    for (long k = 0; k < ntop; ++k) {
+      const std::size_t kc = static_cast<std::size_t>(k);
+      if (!T.C->cl[kc].leaf()) continue;
+      leaf_into(I, S, T, kc, T.has_local[kc] ? &T.L[3 * nt * kc] : nullptr, out, w);
+    }
+    lap(t_leaves);
+    // the subtrees below, depth first
+    const int root_level = top < ncl ? T.C->level[top] : 0;
+    auto walk = [&](auto&& self, std::size_t k, const double* Lp) -> void {
+      const Cluster& c = T.C->cl[k];
+      double* L = nullptr;
+      if (T.has_local[k]) {
+        L = &w.stack[3 * nt * static_cast<std::size_t>(T.C->level[k] - root_level)];
+        std::fill(L, L + 3 * nt, 0.0);
+        m2l_into(I, S, T, k, L, w);
+        if (Lp) l2l_into(I, c, T.C->cl[static_cast<std::size_t>(c.parent)], Lp, L, w);
+        lap(t_down);
+      }
+      if (c.leaf()) {
+        leaf_into(I, S, T, k, L, out, w);
+        lap(t_leaves);
+        return;
+      }
+      for (int q = 0; q < c.nchild; ++q) self(self, static_cast<std::size_t>(c.first_child + q), L);
+    };
+    const long nroot = static_cast<long>(top_end - top);
+#pragma omp for schedule(dynamic, 1)
+    for (long q = 0; q < nroot; ++q) {
+      const std::size_t k = top + static_cast<std::size_t>(q);
+      const std::size_t kp = static_cast<std::size_t>(T.C->cl[k].parent);
+      walk(walk, k, T.has_local[kp] ? &T.L[3 * nt * kp] : nullptr);
+    }
+  }
+  const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+  const double busy = t_down + t_leaves;
+  down_s = busy > 0.0 ? wall * t_down / busy : 0.0;
+  leaves_s = wall - down_s;
 }
 
 // Velocities (and gradients) of the particles P at the points q (tree-independent order), ADDED
@@ -932,18 +1099,22 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   const bool at_sources = nq == n && std::equal(qx.begin(), qx.end(), P.x.begin()) &&
                           std::equal(qy.begin(), qy.end(), P.y.begin()) && std::equal(qz.begin(), qz.end(), P.z.begin());
   if (at_sources) {
-    T.C = S.C;  // (its coordinates were moved into S)
+    T.C = &S.C;
     T.x = S.x;
     T.y = S.y;
     T.z = S.z;
   } else {
-    T.C = build_clusters(Points{qx, qy, qz}, o.leaf_size);
-    T.x = std::move(T.C.x);
-    T.y = std::move(T.C.y);
-    T.z = std::move(T.C.z);
+    T.own = build_clusters(Points{qx, qy, qz}, o.leaf_size);
+    T.own_x = std::move(T.own.x);
+    T.own_y = std::move(T.own.y);
+    T.own_z = std::move(T.own.z);
+    T.C = &T.own;
+    T.x = T.own_x;
+    T.y = T.own_y;
+    T.z = T.own_z;
   }
-  T.m2l.resize(T.C.cl.size());
-  T.p2p.resize(T.C.cl.size());
+  T.m2l.resize(T.C->cl.size());
+  T.p2p.resize(T.C->cl.size());
   // The cost model, in units of one direct interaction with gradient (about 1.2 ns on one core
   // here), measured by profiling swirl bench's fast-summation case: an M2L costs 0.3 per entry of
   // its table (900 at p = 8; 0.8 before the translations went eight at a time, one per SIMD
@@ -956,9 +1127,9 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   traverse(T, S, o.theta * o.theta, m2l_cost);
   // which expansions are needed: locals of M2L targets and everything below them (L2L, L2P); BFS
   // order puts parents first (multipoles: all, once per source tree, see source_tree())
-  T.has_local.assign(T.C.cl.size(), 0);
-  for (std::size_t k = 0; k < T.C.cl.size(); ++k)
-    T.has_local[k] = !T.m2l[k].empty() || (k > 0 && T.has_local[static_cast<std::size_t>(T.C.cl[k].parent)]);
+  T.has_local.assign(T.C->cl.size(), 0);
+  for (std::size_t k = 0; k < T.C->cl.size(); ++k)
+    T.has_local[k] = !T.m2l[k].empty() || (k > 0 && T.has_local[static_cast<std::size_t>(T.C->cl[k].parent)]);
   st.build_s = seconds_since(t0);
   // when the plan costs more than summing everything directly (few particles), sum directly (in
   // the input order, so still independent of the thread count)
@@ -983,9 +1154,9 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
         for (std::size_t r = 0; r < 9; ++r) qg[9 * a + r] += g[r];
     }
     st.source_clusters = S.C.cl.size();
-    st.target_clusters = T.C.cl.size();
+    st.target_clusters = T.C->cl.size();
     st.source_depth = S.C.depth;
-    st.bytes = 7 * S.x.capacity() * 8 + S.C.cl.capacity() * sizeof(Cluster) + T.C.cl.capacity() * sizeof(Cluster);
+    st.bytes = 7 * S.x.capacity() * 8 + S.C.cl.capacity() * sizeof(Cluster) + T.own.cl.capacity() * sizeof(Cluster);
     return;
   }
   auto tp = std::chrono::steady_clock::now();
@@ -997,78 +1168,10 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
     }
   }
   st.upward_s = seconds_since(tp);
-  tp = std::chrono::steady_clock::now();
-  downward(I, S, T);
-  st.downward_s = seconds_since(tp);
-  tp = std::chrono::steady_clock::now();
-
-  const long nc = static_cast<long>(T.C.cl.size());
-#pragma omp parallel
-  {
-  // per thread: the derivative polynomials of one leaf, the powers and the lanes' results
-  std::vector<double> work(static_cast<std::size_t>(9 * I.nd + 18 * I.nh + (I.nd + 12) * kBatch) + 8);
-  double* cd = work.data();
-  double* ch = cd + 9 * I.nd;
-  double* pw = ch + 18 * I.nh;
-  while (reinterpret_cast<std::uintptr_t>(pw) % 64 != 0) ++pw;
-  double* ub = pw + I.nd * kBatch;
-  double* gb = ub + 3 * kBatch;
-#pragma omp for schedule(dynamic, 4)
-  for (long k = 0; k < nc; ++k) {  // L2P and P2P at the target leaves
-    const std::size_t kt = static_cast<std::size_t>(k);
-    const Cluster& c = T.C.cl[kt];
-    if (!c.leaf()) continue;
-    const double* L = &T.L[3 * nt * kt];
-    // the direct sources as ranges of the sorted particles, neighbours merged (fewer, longer loops)
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
-    for (std::int32_t s : T.p2p[kt]) {
-      const Cluster& cs = S.C.cl[static_cast<std::size_t>(s)];
-      ranges.emplace_back(cs.begin, cs.end);
-    }
-    std::sort(ranges.begin(), ranges.end());
-    std::size_t nr = 0;
-    for (std::size_t r = 0; r < ranges.size(); ++r) {
-      if (nr > 0 && ranges[nr - 1].second == ranges[r].first)
-        ranges[nr - 1].second = ranges[r].second;
-      else
-        ranges[nr++] = ranges[r];
-    }
-    ranges.resize(nr);
-    const bool local = T.has_local[kt] != 0;
-    if (local) derivative_polys(I, L, want_grad, cd, ch);
-    static_assert(kernels::kTargetLanes == kBatch, "the L2P lanes are the P2P lanes");
-    for (std::uint32_t j0 = c.begin; j0 < c.end; j0 += kBatch) {
-      const std::size_t nb = std::min<std::size_t>(kBatch, c.end - j0);
-      if (local) {
-        l2p_batch(I, cd, ch, want_grad, c.c, &T.x[j0], &T.y[j0], &T.z[j0], nb, pw, ub, gb);
-      } else {
-        std::fill(ub, ub + 3 * kBatch, 0.0);
-        std::fill(gb, gb + 9 * kBatch, 0.0);
-      }
-      double tx[kBatch], ty[kBatch], tz[kBatch];  // padding lanes repeat the first target
-      for (std::size_t l = 0; l < static_cast<std::size_t>(kBatch); ++l) {
-        const std::size_t j = j0 + (l < nb ? l : 0);
-        tx[l] = T.x[j];
-        ty[l] = T.y[j];
-        tz[l] = T.z[j];
-      }
-      for (const auto& [b, e] : ranges)
-        kernels::particles_lanes(tx, ty, tz, &S.x[b], &S.y[b], &S.z[b], &S.ax[b], &S.ay[b], &S.az[b],
-                                 &S.s[b], e - b, ub, want_grad ? gb : nullptr);
-      for (std::size_t l = 0; l < nb; ++l) {
-        const std::size_t i = T.C.perm[j0 + l];
-        qu[i] += ub[l];
-        qv[i] += ub[kBatch + l];
-        qw[i] += ub[2 * kBatch + l];
-        if (want_grad)
-          for (std::size_t r = 0; r < 9; ++r) qg[9 * i + r] += gb[r * kBatch + l];
-      }
-    }
-  }
-  }
-  st.leaves_s = seconds_since(tp);
+  Outputs out{qu, qv, qw, qg, want_grad};
+  downward_and_leaves(I, S, T, out, st.downward_s, st.leaves_s);
   st.source_clusters = S.C.cl.size();
-  st.target_clusters = T.C.cl.size();
+  st.target_clusters = T.C->cl.size();
   st.source_depth = S.C.depth;
   st.m2l = T.n_m2l;
   st.p2p_pairs = T.n_p2p;
@@ -1077,9 +1180,9 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   for (const auto& v : T.m2l) lists += v.capacity() * 4 + sizeof(v);
   for (const auto& v : T.p2p) lists += v.capacity() * 4 + sizeof(v);
   st.bytes = 7 * S.x.capacity() * 8 + S.C.perm.capacity() * 4 + S.C.cl.capacity() * sizeof(Cluster) +
-             S.M.capacity() * 8 + S.d4.capacity() * 8 + 3 * T.x.capacity() * 8 +
-             T.C.perm.capacity() * 4 + T.C.cl.capacity() * sizeof(Cluster) + T.L.capacity() * 8 + lists +
-             (S.C.level.capacity() + T.C.level.capacity()) * sizeof(int);
+             S.M.capacity() * 8 + S.d4.capacity() * 8 + 3 * T.own_x.capacity() * 8 +
+             T.own.perm.capacity() * 4 + T.own.cl.capacity() * sizeof(Cluster) + T.L.capacity() * 8 + lists +
+             (S.C.level.capacity() + T.own.level.capacity()) * sizeof(int);
 }
 
 }  // namespace
