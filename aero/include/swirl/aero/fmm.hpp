@@ -62,9 +62,13 @@
 // leaves stay near leaf_size; an octree's fall to an eighth).
 //
 // Accuracy: one parameter, the expansion order p (default 8; theta = 0.55 and leaf size 128 were
-// chosen by measurement, see swirl bench): rms relative velocity error 6e-5 on 1e5 random particles
-// in a cube (the hardest case), 2e-5 to 4e-5 on sheets. Results do not depend on the thread count:
-// every sum has a fixed order.
+// chosen by measurement, see swirl bench and the README): rms relative velocity error 5e-5 on 1e5
+// random particles in a cube (the hardest case; 7e-5 at 1e6), 4e-5 to 5e-5 on sheets. Results do
+// not depend on the thread count: every sum has a fixed order.
+//
+// Memory: the multipoles of every source cluster are kept; locals only at the top of the target
+// tree (above its first level of 256 clusters), below which each subtree is walked depth first
+// with one local per level (fmm.cpp).
 #include "swirl/aero/induced.hpp"
 
 #include <cmath>
@@ -91,7 +95,9 @@ struct FmmStats {
   std::size_t bytes = 0;       ///< trees, sorted particles, expansions, lists of the last call
   double build_s = 0.0, evaluate_s = 0.0;
   /// where the time of the last evaluation went: expansions up the source tree (P2M, M2M),
-  /// translations and down the target tree (M2L, L2L), the target leaves (L2P and P2P)
+  /// translations and down the target tree (M2L, L2L), the target leaves (L2P and P2P); below the
+  /// top of the target tree the last two run interleaved, and their wall time is split in the
+  /// ratio of the threads' own time in each
   double upward_s = 0.0, downward_s = 0.0, leaves_s = 0.0;
   /// segments: Gauss points carried with the particles, target-segment pairs in each other's near
   /// zone (closed form instead), and the time of that correction, s
