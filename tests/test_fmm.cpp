@@ -280,6 +280,49 @@ TEST_CASE("fmm: few particles are summed directly (the cost model) and equal dir
   CHECK(worst <= 1e-12 * scale);
 }
 
+TEST_CASE("fmm: a cluster of particles one ulp apart stays a leaf (its midpoint rounds onto an end)",
+          "[regression]") {
+  // x takes two neighbouring doubles, whose midpoint rounds up to the larger: a split at the
+  // middle would put every particle on one side, the same range again, without end
+  const double lo = 1.0 + std::ldexp(1.0, -52), hi = std::nextafter(lo, 2.0);
+  REQUIRE(0.5 * (lo + hi) == hi);
+  // 400 such particles, alone and inside a cloud of 6000 (strengths 1/20 of the cloud's); beside
+  // the second, the same 400 spread over 0.1 mm, which the tree splits as usual. A cluster of
+  // (nearly) coincident targets takes translations up to the acceptance limit from every side, so
+  // its error is well above the cloud's own (1.8e-5 without it); the test asks that the
+  // coincident cluster be as accurate as the spread one (within 50 %: two different trees)
+  auto with_cluster = [&](std::size_t cloud, bool spread) {
+    Cloud c(cloud, false, 0.0, 12u);
+    const double h = cloud ? 1.0 / std::cbrt(double(cloud)) : 0.05;
+    std::mt19937_64 rng(11u);
+    std::uniform_real_distribution<double> U(0.0, 1.0), A(-1.0, 1.0);
+    for (int i = 0; i < 400; ++i) {
+      c.x.push_back(spread ? lo - 1e-4 * U(rng) : (i % 2 ? hi : lo));
+      c.y.push_back(0.5);
+      c.z.push_back(0.5);
+      c.ax.push_back(0.05 * h * h * A(rng));
+      c.ay.push_back(0.05 * h * h * A(rng));
+      c.az.push_back(0.05 * h * h * A(rng));
+      c.s.push_back(1.5 * h);
+    }
+    return c;
+  };
+  FmmStats st;
+  const Errors alone = fast_vs_direct(with_cluster(0, false), false, 400, FmmOptions{}, &st);
+  std::printf("400 particles one ulp apart: %zu source cluster(s), direct chosen %d, rms error %.2e (limit 1e-12)\n",
+              st.source_clusters, st.direct, alone.vel);
+  CHECK(st.source_clusters == 1);  // the root is the leaf
+  CHECK(alone.vel <= 1e-12);
+  const Errors tight = fast_vs_direct(with_cluster(6000, false), false, 800, FmmOptions{}, &st);
+  CHECK(!st.direct);
+  const Errors spread = fast_vs_direct(with_cluster(6000, true), false, 800, FmmOptions{});
+  std::printf("in a cloud of 6000: rms error %.2e / %.2e (velocity / gradient); spread over 0.1 mm "
+              "%.2e / %.2e (limit: 1.5 times these)\n",
+              tight.vel, tight.grad, spread.vel, spread.grad);
+  CHECK(tight.vel <= 1.5 * spread.vel);
+  CHECK(tight.grad <= 1.5 * spread.grad);
+}
+
 TEST_CASE("P2P kernel with eight targets in the SIMD lanes equals the one-target kernel (its twin) "
           "to 1e-12", "[unit]") {
   // 1000 particles with cores varied by 30 %; eight targets: inside the cloud, one on a particle,

@@ -17,7 +17,9 @@
 #include <string>
 #include <vector>
 
+#if defined(__linux__)
 #include <sys/mman.h>
+#endif
 
 namespace swirl::aero {
 
@@ -40,7 +42,9 @@ struct BigAlloc {
     if (bytes >= 2 * kPage) {
       const std::size_t size = (bytes + kPage - 1) / kPage * kPage;
       p = std::aligned_alloc(kPage, size);
+#ifdef MADV_HUGEPAGE
       if (p) madvise(p, size, MADV_HUGEPAGE);  // advice only: without it, ordinary pages
+#endif
     } else {
       p = std::malloc(bytes > 0 ? bytes : 1);
     }
@@ -166,9 +170,12 @@ Clusters build_clusters(const Points& P, int leaf_size) {
       const double mid = c.c[dmax];
       std::uint32_t below = 0;
       for (std::uint32_t k = c.begin; k < c.end; ++k) below += v[k] > mid ? 0u : 1u;
+      // points a few ulps apart: the midpoint rounds onto an end and one side would take them
+      // all, the same range again (for ever); such a cluster stays a leaf
+      if (below == 0 || below == m) continue;
       out.count = {below, m - below};
       out.start = {c.begin, c.begin + below};
-      out.nchild = (below > 0 ? 1 : 0) + (below < m ? 1 : 0);
+      out.nchild = 2;
       // stable partition of the range: the lower half first
       std::uint32_t pos[2] = {c.begin, c.begin + below};
       for (std::uint32_t k = c.begin; k < c.end; ++k) {
@@ -424,11 +431,14 @@ struct Targets {
   std::vector<double> own_x, own_y, own_z;
   const Clusters* C = nullptr;
   std::span<const double> x, y, z;
-  BigVector<double> L;                         // 3 nt per cluster: locals
+  BigVector<double> L;                         // 3 nt per cluster of the top levels: locals (downward_and_leaves)
   std::vector<std::vector<std::int32_t>> m2l, p2p;  // per target cluster
   std::vector<char> has_local;                 // the cluster or an ancestor receives an M2L
   std::size_t n_m2l = 0, n_p2p = 0;
   double p2p_interactions = 0.0;
+  Targets() = default;
+  Targets(const Targets&) = delete;  // C and the spans may point into this object
+  Targets& operator=(const Targets&) = delete;
 };
 
 // a source tree kept between evaluations (source_tree())
@@ -513,22 +523,24 @@ struct Traversal {
   }
 };
 
-void traverse(Targets& T, const Sources& S, double theta2, double small_pair) {
-  // the first level of kTaskClusters target clusters or more (BFS order: levels are contiguous)
-  int level = std::numeric_limits<int>::max();
-  {
-    std::size_t k = 0;
-    while (k < T.C->cl.size()) {
-      std::size_t e = k;
-      while (e < T.C->cl.size() && T.C->level[e] == T.C->level[k]) ++e;
-      if (e - k >= kTaskClusters) {
-        level = T.C->level[k];
-        break;
-      }
-      k = e;
-    }
+// The first level of a tree with kTaskClusters clusters or more, as the range [begin, end) of its
+// clusters (BFS order: each level is contiguous); {size, size} when no level is that wide.
+std::pair<std::size_t, std::size_t> first_wide_level(const Clusters& C) {
+  const std::size_t n = C.cl.size();
+  std::size_t k = 0;
+  while (k < n) {
+    std::size_t e = k;
+    while (e < n && C.level[e] == C.level[k]) ++e;
+    if (e - k >= kTaskClusters) return {k, e};
+    k = e;
   }
-  std::vector<std::vector<std::int32_t>> deferred(level == std::numeric_limits<int>::max() ? 0 : T.C->cl.size());
+  return {n, n};
+}
+
+void traverse(Targets& T, const Sources& S, double theta2, double small_pair) {
+  const auto [wide, wide_end] = first_wide_level(*T.C);
+  const int level = wide < T.C->cl.size() ? T.C->level[wide] : std::numeric_limits<int>::max();
+  std::vector<std::vector<std::int32_t>> deferred(wide < T.C->cl.size() ? T.C->cl.size() : 0);
   Traversal top{T, S, theta2, small_pair, level, &deferred};
   top.pair(0, 0);
   T.n_m2l = top.n_m2l;
@@ -538,17 +550,25 @@ void traverse(Targets& T, const Sources& S, double theta2, double small_pair) {
   std::vector<std::int32_t> roots;
   for (std::size_t k = 0; k < deferred.size(); ++k)
     if (!deferred[k].empty()) roots.push_back(static_cast<std::int32_t>(k));
-  std::vector<Traversal> parts(roots.size(), Traversal{T, S, theta2, small_pair});
+  // each task's counts, added in the tasks' order (the traversal itself runs on a local object:
+  // counters of neighbouring tasks would share cache lines)
+  struct Counts {
+    std::size_t m2l = 0, p2p = 0;
+    double interactions = 0.0;
+  };
+  std::vector<Counts> parts(roots.size());
   const long nr = static_cast<long>(roots.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (long q = 0; q < nr; ++q) {
     const std::int32_t t = roots[static_cast<std::size_t>(q)];
-    for (std::int32_t s : deferred[static_cast<std::size_t>(t)]) parts[static_cast<std::size_t>(q)].pair(t, s);
+    Traversal sub{T, S, theta2, small_pair};
+    for (std::int32_t s : deferred[static_cast<std::size_t>(t)]) sub.pair(t, s);
+    parts[static_cast<std::size_t>(q)] = {sub.n_m2l, sub.n_p2p, sub.p2p_interactions};
   }
-  for (const Traversal& p : parts) {
-    T.n_m2l += p.n_m2l;
-    T.n_p2p += p.n_p2p;
-    T.p2p_interactions += p.p2p_interactions;
+  for (const Counts& p : parts) {
+    T.n_m2l += p.m2l;
+    T.n_p2p += p.p2p;
+    T.p2p_interactions += p.interactions;
   }
 }
 
@@ -660,7 +680,7 @@ void upward(const Indices& I, Sources& S) {
 
 // Per-thread work space of the downward pass and the leaves: the M2L lanes (64-byte aligned,
 // lane-minor), the powers of one L2L shift, a leaf's derivative polynomials and L2P lanes, its
-// merged direct ranges, and the locals of one subtree walk (one per level below its root).
+// merged direct ranges, and the locals of one subtree walk (one per level, from the walk's root down).
 struct DownWork {
   std::vector<double> m2l_store, pw, leaf_store, stack;
   double *Tb, *hb, *tb, *Mb, *Lb;
@@ -906,8 +926,8 @@ void leaf_into(const Indices& I, const Sources& S, const Targets& T, std::size_t
 // parent's shifted in: the order of the top) on a stack of one local per level, used by its
 // children and its leaves' L2P and dropped. So the locals' memory is that of the top, not one per
 // cluster (at 1e6 particles with leaves of 64: 130 MB), and every sum has the same fixed order at
-// any thread count. The time is split between downward (M2L, L2L) and leaves (L2P, P2P) by the
-// threads' own clocks.
+// any thread count. The pass's wall time is split between downward (M2L, L2L) and leaves (L2P,
+// P2P) in the ratio of the threads' own time in each (an estimate: waits count in neither).
 void downward_and_leaves(const Indices& I, const Sources& S, Targets& T, Outputs& out, double& down_s,
                          double& leaves_s) {
   using clock = std::chrono::steady_clock;
@@ -915,26 +935,18 @@ void downward_and_leaves(const Indices& I, const Sources& S, Targets& T, Outputs
   const std::size_t nt = static_cast<std::size_t>(I.nt);
   const std::size_t ncl = T.C->cl.size();
   // the top: the clusters above the first level of kTaskClusters clusters (BFS order)
-  std::size_t top = ncl, top_end = ncl;
-  {
-    std::size_t k = 0;
-    while (k < ncl) {
-      std::size_t e = k;
-      while (e < ncl && T.C->level[e] == T.C->level[k]) ++e;
-      if (e - k >= kTaskClusters) {
-        top = k;
-        top_end = e;
-        break;
-      }
-      k = e;
-    }
-  }
+  const auto [top, top_end] = first_wide_level(*T.C);
+  // where each level of the top begins (levels are contiguous), and one past the last
+  std::vector<std::size_t> level_start;
+  for (std::size_t k = 0; k < top; ++k)
+    if (k == 0 || T.C->level[k] != T.C->level[k - 1]) level_start.push_back(k);
+  level_start.push_back(top);
   T.L.assign(3 * nt * top, 0.0);
   const long ntop = static_cast<long>(top);
   double t_down = 0.0, t_leaves = 0.0;
 #pragma omp parallel reduction(+ : t_down, t_leaves)
   {
-    DownWork w(I, static_cast<std::size_t>(T.C->depth + 1));
+    DownWork w(I, static_cast<std::size_t>(T.C->depth - (top < ncl ? T.C->level[top] : 0) + 1));
     auto t = clock::now();
     auto lap = [&](double& acc) {
       const auto now = clock::now();
@@ -944,12 +956,13 @@ void downward_and_leaves(const Indices& I, const Sources& S, Targets& T, Outputs
 #pragma omp for schedule(dynamic, 2)
     for (long k = 0; k < ntop; ++k) m2l_into(I, S, T, static_cast<std::size_t>(k), &T.L[3 * nt * static_cast<std::size_t>(k)], w);
     lap(t_down);
-    // L2L within the top, root first (each level's parents are complete before their children)
-    for (int lvl = 1; lvl <= T.C->depth; ++lvl) {
+    // L2L within the top, level by level from the root's children (each level's parents are
+    // complete before their children)
+    for (std::size_t lv = 1; lv + 1 < level_start.size(); ++lv) {
+      const long k0 = static_cast<long>(level_start[lv]), k1 = static_cast<long>(level_start[lv + 1]);
 #pragma omp for schedule(dynamic, 4)
-      for (long k = 1; k < ntop; ++k) {
+      for (long k = k0; k < k1; ++k) {
         const std::size_t kc = static_cast<std::size_t>(k);
-        if (T.C->level[kc] != lvl) continue;
         const Cluster& c = T.C->cl[kc];
         const std::size_t kp = static_cast<std::size_t>(c.parent);
         if (!T.has_local[kp]) continue;

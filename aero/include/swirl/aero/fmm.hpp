@@ -95,9 +95,9 @@ struct FmmStats {
   std::size_t bytes = 0;       ///< trees, sorted particles, expansions, lists of the last call
   double build_s = 0.0, evaluate_s = 0.0;
   /// where the time of the last evaluation went: expansions up the source tree (P2M, M2M),
-  /// translations and down the target tree (M2L, L2L), the target leaves (L2P and P2P); below the
-  /// top of the target tree the last two run interleaved, and their wall time is split in the
-  /// ratio of the threads' own time in each
+  /// translations and down the target tree (M2L, L2L), the target leaves (L2P and P2P); the last
+  /// two run interleaved, and their pass's wall time is split between them in the ratio of the
+  /// threads' own time in each
   double upward_s = 0.0, downward_s = 0.0, leaves_s = 0.0;
   /// segments: Gauss points carried with the particles, target-segment pairs in each other's near
   /// zone (closed form instead), and the time of that correction, s
