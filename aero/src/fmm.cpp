@@ -1,6 +1,7 @@
 #include "swirl/aero/fmm.hpp"
 
 #include "fmm_inputs.hpp"
+#include "fmm_tree.hpp"
 #include "swirl/aero/kernels.hpp"
 
 #include <algorithm>
@@ -17,46 +18,17 @@
 #include <string>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 namespace swirl::aero {
 
 namespace {
 
-// Large work arrays (the expansions: tens to hundreds of MB at 1e6 particles) in 2 MiB pages
-// where the kernel allows it (transparent huge pages on request): the M2L reads multipoles from
-// all over them, and each 4 KiB page is a first-touch fault. Measured at 1e6 particles in a
-// cube: the upward and downward passes 5 % (leaves of 128) to 20 % (leaves of 64) faster.
-template <class T>
-struct BigAlloc {
-  using value_type = T;
-  static constexpr std::size_t kPage = std::size_t(2) << 20;
-  BigAlloc() = default;
-  template <class U>
-  BigAlloc(const BigAlloc<U>&) {}
-  T* allocate(std::size_t n) {
-    const std::size_t bytes = n * sizeof(T);
-    void* p = nullptr;
-    if (bytes >= 2 * kPage) {
-      const std::size_t size = (bytes + kPage - 1) / kPage * kPage;
-      p = std::aligned_alloc(kPage, size);
-#ifdef MADV_HUGEPAGE
-      if (p) madvise(p, size, MADV_HUGEPAGE);  // advice only: without it, ordinary pages
-#endif
-    } else {
-      p = std::malloc(bytes > 0 ? bytes : 1);
-    }
-    if (!p) throw std::bad_alloc();
-    return static_cast<T*>(p);
-  }
-  void deallocate(T* p, std::size_t) { std::free(p); }
-  template <class U>
-  bool operator==(const BigAlloc<U>&) const { return true; }
-};
-template <class T>
-using BigVector = std::vector<T, BigAlloc<T>>;
+using fmm_detail::BigVector;
+using fmm_detail::build_clusters;
+using fmm_detail::Cluster;
+using fmm_detail::Clusters;
+using fmm_detail::first_wide_level;
+using fmm_detail::kTaskClusters;
+using fmm_detail::Points;
 
 constexpr double inv4pi = 0.25 / std::numbers::pi;
 // M2L translations evaluated together (one SIMD lane each): the source clusters of one target
@@ -64,166 +36,6 @@ constexpr int kBatch = 8;
 // one value per lane (GCC/Clang vector extension: the compiler keeps the sums in registers and
 // splits the vector where the machine's are narrower)
 typedef double Lanes __attribute__((vector_size(kBatch * sizeof(double))));
-
-// ---- adaptive trees ------------------------------------------------------------------------------
-
-struct Cluster {
-  double lo[3], hi[3];  // tight bounding box, m
-  double c[3];          // centre of the box: the expansion centre
-  double R2;            // squared half diagonal
-  std::uint32_t begin, end;
-  std::int32_t first_child = -1, nchild = 0, parent = -1;
-  std::uint32_t size() const { return end - begin; }
-  bool leaf() const { return nchild == 0; }
-};
-
-struct Points {
-  std::span<const double> x, y, z;
-  std::size_t size() const { return x.size(); }
-};
-
-// the tight box of points [c.begin, c.end) of coordinates already in tree order
-void tight_box(const double* x, const double* y, const double* z, Cluster& c) {
-  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  for (std::uint32_t k = c.begin; k < c.end; ++k) {
-    lo[0] = std::min(lo[0], x[k]);
-    hi[0] = std::max(hi[0], x[k]);
-    lo[1] = std::min(lo[1], y[k]);
-    hi[1] = std::max(hi[1], y[k]);
-    lo[2] = std::min(lo[2], z[k]);
-    hi[2] = std::max(hi[2], z[k]);
-  }
-  c.R2 = 0.0;
-  for (int d = 0; d < 3; ++d) {
-    c.lo[d] = lo[d];
-    c.hi[d] = hi[d];
-    c.c[d] = 0.5 * (c.lo[d] + c.hi[d]);
-    const double h = 0.5 * (c.hi[d] - c.lo[d]);
-    c.R2 += h * h;
-  }
-}
-
-// The adaptive tree over points: clusters in breadth-first order (root first), the permutation
-// that sorts the points into tree order, and the points' coordinates in that order.
-struct Clusters {
-  std::vector<Cluster> cl;
-  std::vector<std::uint32_t> perm;
-  std::vector<int> level;
-  std::vector<double> x, y, z;  // the points in tree order (callers may move them out)
-  int depth = 0;
-  std::size_t leaves = 0;
-};
-
-// Level by level: the clusters of one level are split in parallel (each sorts its own range of the
-// permutation and of the coordinates, which travel with it so that every pass reads memory in
-// order), then their children are appended in the clusters' order, so the tree is the one a
-// serial breadth-first build gives, whatever the thread count.
-Clusters build_clusters(const Points& P, int leaf_size) {
-  const std::size_t n = P.size();
-  if (n >= std::numeric_limits<std::uint32_t>::max())
-    throw std::length_error("treecode: too many particles (" + std::to_string(n) + ")");
-  Clusters T;
-  T.perm.resize(n);
-  std::vector<std::uint32_t>& perm = T.perm;
-  T.x.assign(P.x.begin(), P.x.end());
-  T.y.assign(P.y.begin(), P.y.end());
-  T.z.assign(P.z.begin(), P.z.end());
-  double* const X[3] = {T.x.data(), T.y.data(), T.z.data()};
-  std::vector<std::uint32_t> tmp(n);
-  std::vector<double> tx(n), ty(n), tz(n);
-  for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>(i);
-  T.cl.reserve(4 * (n / std::max(leaf_size, 1)) + 16);
-  Cluster root;
-  root.begin = 0;
-  root.end = static_cast<std::uint32_t>(n);
-  tight_box(X[0], X[1], X[2], root);
-  T.cl.push_back(root);
-  T.level.assign(1, 0);
-  const bool team = n >= 16384;
-  // per cluster of the level: the children's ranges (the split is binary, along the longest side
-  // of the box; the code allows up to 8 children)
-  struct Split {
-    std::array<std::uint32_t, 8> start{}, count{};
-    int nchild = 0;
-  };
-  std::vector<Split> sp;
-  for (std::size_t a = 0; a < T.cl.size();) {
-    const std::size_t b = T.cl.size();
-    T.depth = T.level[a];
-    sp.assign(b - a, Split{});
-    const long nl = static_cast<long>(b - a);
-#pragma omp parallel for schedule(dynamic, 8) if (team)
-    for (long q = 0; q < nl; ++q) {
-      const Cluster& c = T.cl[a + static_cast<std::size_t>(q)];
-      Split& out = sp[static_cast<std::size_t>(q)];
-      const std::uint32_t m = c.end - c.begin;
-      double side[3], longest = 0.0;
-      for (int d = 0; d < 3; ++d) {
-        side[d] = c.hi[d] - c.lo[d];
-        longest = std::max(longest, side[d]);
-      }
-      if (m <= static_cast<std::uint32_t>(leaf_size) || !(longest > 0.0)) continue;
-      int dmax = 0;
-      for (int d = 1; d < 3; ++d)
-        if (side[d] > side[dmax]) dmax = d;
-      const double* v = X[dmax];
-      const double mid = c.c[dmax];
-      std::uint32_t below = 0;
-      for (std::uint32_t k = c.begin; k < c.end; ++k) below += v[k] > mid ? 0u : 1u;
-      // points a few ulps apart: the midpoint rounds onto an end and one side would take them
-      // all, the same range again (for ever); such a cluster stays a leaf
-      if (below == 0 || below == m) continue;
-      out.count = {below, m - below};
-      out.start = {c.begin, c.begin + below};
-      out.nchild = 2;
-      // stable partition of the range: the lower half first
-      std::uint32_t pos[2] = {c.begin, c.begin + below};
-      for (std::uint32_t k = c.begin; k < c.end; ++k) {
-        const std::uint32_t j = pos[v[k] > mid ? 1 : 0]++;
-        tmp[j] = perm[k];
-        tx[j] = X[0][k];
-        ty[j] = X[1][k];
-        tz[j] = X[2][k];
-      }
-      std::copy(tmp.begin() + c.begin, tmp.begin() + c.end, perm.begin() + c.begin);
-      std::copy(tx.begin() + c.begin, tx.begin() + c.end, X[0] + c.begin);
-      std::copy(ty.begin() + c.begin, ty.begin() + c.end, X[1] + c.begin);
-      std::copy(tz.begin() + c.begin, tz.begin() + c.end, X[2] + c.begin);
-    }
-    // the children's places, in the clusters' order
-    std::size_t next = b;
-    for (std::size_t q = 0; q < sp.size(); ++q) {
-      Cluster& c = T.cl[a + q];
-      if (sp[q].nchild == 0) {
-        ++T.leaves;
-        continue;
-      }
-      c.first_child = static_cast<std::int32_t>(next);
-      c.nchild = sp[q].nchild;
-      next += static_cast<std::size_t>(sp[q].nchild);
-    }
-    T.cl.resize(next);
-    const int child_level = T.level[a] + 1;
-    T.level.resize(next, child_level);
-#pragma omp parallel for schedule(dynamic, 8) if (team)
-    for (long q = 0; q < nl; ++q) {
-      const std::size_t k = a + static_cast<std::size_t>(q);
-      const Split& s2 = sp[static_cast<std::size_t>(q)];
-      if (s2.nchild == 0) continue;
-      std::size_t j = static_cast<std::size_t>(T.cl[k].first_child);
-      for (int r = 0; r < 8; ++r) {
-        if (s2.count[r] == 0) continue;
-        Cluster& ch = T.cl[j++];
-        ch.begin = s2.start[r];
-        ch.end = s2.start[r] + s2.count[r];
-        ch.parent = static_cast<std::int32_t>(k);
-        tight_box(X[0], X[1], X[2], ch);
-      }
-    }
-    a = b;
-  }
-  return T;
-}
 
 // ---- multi-indices ---------------------------------------------------------------------------------
 // All k = (k1, k2, k3) with |k| <= p in graded order, and the tables of the translations.
@@ -473,8 +285,6 @@ namespace {
 // pair is deferred to its target; then each such target's subtree, from its deferred pairs in
 // order, in parallel. Every pair below a deferred target comes from that target's pairs, and
 // only its task writes the lists of its subtree, so the lists are those of one serial traversal.
-constexpr std::size_t kTaskClusters = 256;
-
 struct Traversal {
   Targets& T;
   const Sources& S;
@@ -522,20 +332,6 @@ struct Traversal {
     }
   }
 };
-
-// The first level of a tree with kTaskClusters clusters or more, as the range [begin, end) of its
-// clusters (BFS order: each level is contiguous); {size, size} when no level is that wide.
-std::pair<std::size_t, std::size_t> first_wide_level(const Clusters& C) {
-  const std::size_t n = C.cl.size();
-  std::size_t k = 0;
-  while (k < n) {
-    std::size_t e = k;
-    while (e < n && C.level[e] == C.level[k]) ++e;
-    if (e - k >= kTaskClusters) return {k, e};
-    k = e;
-  }
-  return {n, n};
-}
 
 void traverse(Targets& T, const Sources& S, double theta2, double small_pair) {
   const auto [wide, wide_end] = first_wide_level(*T.C);

@@ -1,0 +1,157 @@
+#include "fmm_tree.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace swirl::aero::fmm_detail {
+
+namespace {
+
+// the tight box of points [c.begin, c.end) of coordinates already in tree order
+void tight_box(const double* x, const double* y, const double* z, Cluster& c) {
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  for (std::uint32_t k = c.begin; k < c.end; ++k) {
+    lo[0] = std::min(lo[0], x[k]);
+    hi[0] = std::max(hi[0], x[k]);
+    lo[1] = std::min(lo[1], y[k]);
+    hi[1] = std::max(hi[1], y[k]);
+    lo[2] = std::min(lo[2], z[k]);
+    hi[2] = std::max(hi[2], z[k]);
+  }
+  c.R2 = 0.0;
+  for (int d = 0; d < 3; ++d) {
+    c.lo[d] = lo[d];
+    c.hi[d] = hi[d];
+    c.c[d] = 0.5 * (c.lo[d] + c.hi[d]);
+    const double h = 0.5 * (c.hi[d] - c.lo[d]);
+    c.R2 += h * h;
+  }
+}
+
+}  // namespace
+
+Clusters build_clusters(const Points& P, int leaf_size) {
+  const std::size_t n = P.size();
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("treecode: too many particles (" + std::to_string(n) + ")");
+  Clusters T;
+  T.perm.resize(n);
+  std::vector<std::uint32_t>& perm = T.perm;
+  T.x.assign(P.x.begin(), P.x.end());
+  T.y.assign(P.y.begin(), P.y.end());
+  T.z.assign(P.z.begin(), P.z.end());
+  double* const X[3] = {T.x.data(), T.y.data(), T.z.data()};
+  std::vector<std::uint32_t> tmp(n);
+  std::vector<double> tx(n), ty(n), tz(n);
+  for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>(i);
+  T.cl.reserve(4 * (n / std::max(leaf_size, 1)) + 16);
+  Cluster root;
+  root.begin = 0;
+  root.end = static_cast<std::uint32_t>(n);
+  tight_box(X[0], X[1], X[2], root);
+  T.cl.push_back(root);
+  T.level.assign(1, 0);
+  const bool team = n >= 16384;
+  // per cluster of the level: the children's ranges (the split is binary, along the longest side
+  // of the box; the code allows up to 8 children)
+  struct Split {
+    std::array<std::uint32_t, 8> start{}, count{};
+    int nchild = 0;
+  };
+  std::vector<Split> sp;
+  for (std::size_t a = 0; a < T.cl.size();) {
+    const std::size_t b = T.cl.size();
+    T.depth = T.level[a];
+    sp.assign(b - a, Split{});
+    const long nl = static_cast<long>(b - a);
+#pragma omp parallel for schedule(dynamic, 8) if (team)
+    for (long q = 0; q < nl; ++q) {
+      const Cluster& c = T.cl[a + static_cast<std::size_t>(q)];
+      Split& out = sp[static_cast<std::size_t>(q)];
+      const std::uint32_t m = c.end - c.begin;
+      double side[3], longest = 0.0;
+      for (int d = 0; d < 3; ++d) {
+        side[d] = c.hi[d] - c.lo[d];
+        longest = std::max(longest, side[d]);
+      }
+      if (m <= static_cast<std::uint32_t>(leaf_size) || !(longest > 0.0)) continue;
+      int dmax = 0;
+      for (int d = 1; d < 3; ++d)
+        if (side[d] > side[dmax]) dmax = d;
+      const double* v = X[dmax];
+      const double mid = c.c[dmax];
+      std::uint32_t below = 0;
+      for (std::uint32_t k = c.begin; k < c.end; ++k) below += v[k] > mid ? 0u : 1u;
+      // points a few ulps apart: the midpoint rounds onto an end and one side would take them
+      // all, the same range again (for ever); such a cluster stays a leaf
+      if (below == 0 || below == m) continue;
+      out.count = {below, m - below};
+      out.start = {c.begin, c.begin + below};
+      out.nchild = 2;
+      // stable partition of the range: the lower half first
+      std::uint32_t pos[2] = {c.begin, c.begin + below};
+      for (std::uint32_t k = c.begin; k < c.end; ++k) {
+        const std::uint32_t j = pos[v[k] > mid ? 1 : 0]++;
+        tmp[j] = perm[k];
+        tx[j] = X[0][k];
+        ty[j] = X[1][k];
+        tz[j] = X[2][k];
+      }
+      std::copy(tmp.begin() + c.begin, tmp.begin() + c.end, perm.begin() + c.begin);
+      std::copy(tx.begin() + c.begin, tx.begin() + c.end, X[0] + c.begin);
+      std::copy(ty.begin() + c.begin, ty.begin() + c.end, X[1] + c.begin);
+      std::copy(tz.begin() + c.begin, tz.begin() + c.end, X[2] + c.begin);
+    }
+    // the children's places, in the clusters' order
+    std::size_t next = b;
+    for (std::size_t q = 0; q < sp.size(); ++q) {
+      Cluster& c = T.cl[a + q];
+      if (sp[q].nchild == 0) {
+        ++T.leaves;
+        continue;
+      }
+      c.first_child = static_cast<std::int32_t>(next);
+      c.nchild = sp[q].nchild;
+      next += static_cast<std::size_t>(sp[q].nchild);
+    }
+    T.cl.resize(next);
+    const int child_level = T.level[a] + 1;
+    T.level.resize(next, child_level);
+#pragma omp parallel for schedule(dynamic, 8) if (team)
+    for (long q = 0; q < nl; ++q) {
+      const std::size_t k = a + static_cast<std::size_t>(q);
+      const Split& s2 = sp[static_cast<std::size_t>(q)];
+      if (s2.nchild == 0) continue;
+      std::size_t j = static_cast<std::size_t>(T.cl[k].first_child);
+      for (int r = 0; r < 8; ++r) {
+        if (s2.count[r] == 0) continue;
+        Cluster& ch = T.cl[j++];
+        ch.begin = s2.start[r];
+        ch.end = s2.start[r] + s2.count[r];
+        ch.parent = static_cast<std::int32_t>(k);
+        tight_box(X[0], X[1], X[2], ch);
+      }
+    }
+    a = b;
+  }
+  return T;
+}
+
+std::pair<std::size_t, std::size_t> first_wide_level(const Clusters& C) {
+  const std::size_t n = C.cl.size();
+  std::size_t k = 0;
+  while (k < n) {
+    std::size_t e = k;
+    while (e < n && C.level[e] == C.level[k]) ++e;
+    if (e - k >= kTaskClusters) return {k, e};
+    k = e;
+  }
+  return {n, n};
+}
+
+
+}  // namespace swirl::aero::fmm_detail
