@@ -9,7 +9,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -368,14 +367,6 @@ void traverse(Targets& T, const Sources& S, double theta2, double small_pair) {
   }
 }
 
-// levels of a tree: cluster indices grouped by depth (BFS order keeps each level contiguous)
-std::vector<std::vector<std::int32_t>> by_level(const Clusters& C) {
-  std::vector<std::vector<std::int32_t>> lv(static_cast<std::size_t>(C.depth + 1));
-  for (std::size_t k = 0; k < C.cl.size(); ++k)
-    lv[static_cast<std::size_t>(C.level[k])].push_back(static_cast<std::int32_t>(k));
-  return lv;
-}
-
 // The translations along a tree, row by row: M2M (ByHi) adds to each parent coefficient hi the
 // sum over lo <= hi of C(hi, lo) d^(hi - lo) times the child's lo; L2L adds to each child
 // coefficient lo the sum over hi >= lo of the same times the parent's hi. Each row is summed in
@@ -452,12 +443,12 @@ void upward(const Indices& I, Sources& S) {
       }
     }
   }
-  const auto lv = by_level(S.C);
-  for (std::size_t l = lv.size(); l-- > 0;) {  // M2M, deepest level first
-    const long nl = static_cast<long>(lv[l].size());
+  const std::vector<std::size_t>& lb = S.C.level_begin;
+  for (std::size_t l = lb.size() - 1; l-- > 0;) {  // M2M, deepest level first
+    const long k0 = static_cast<long>(lb[l]), k1 = static_cast<long>(lb[l + 1]);
 #pragma omp parallel for schedule(dynamic, 4)
-    for (long q = 0; q < nl; ++q) {
-      const std::size_t k = static_cast<std::size_t>(lv[l][static_cast<std::size_t>(q)]);
+    for (long q = k0; q < k1; ++q) {
+      const std::size_t k = static_cast<std::size_t>(q);
       const Cluster& c = S.C.cl[k];
       if (c.leaf()) continue;
       double* M = &S.M[3 * nt * k];
@@ -732,10 +723,10 @@ void downward_and_leaves(const Indices& I, const Sources& S, Targets& T, Outputs
   const std::size_t ncl = T.C->cl.size();
   // the top: the clusters above the first level of kTaskClusters clusters (BFS order)
   const auto [top, top_end] = first_wide_level(*T.C);
-  // where each level of the top begins (levels are contiguous), and one past the last
+  // where each level of the top begins, and one past the last
   std::vector<std::size_t> level_start;
-  for (std::size_t k = 0; k < top; ++k)
-    if (k == 0 || T.C->level[k] != T.C->level[k - 1]) level_start.push_back(k);
+  for (const std::size_t k : T.C->level_begin)
+    if (k < top) level_start.push_back(k);
   level_start.push_back(top);
   T.L.assign(3 * nt * top, 0.0);
   const long ntop = static_cast<long>(top);

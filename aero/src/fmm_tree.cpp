@@ -65,6 +65,7 @@ Clusters build_clusters(const Points& P, int leaf_size) {
   std::vector<Split> sp;
   for (std::size_t a = 0; a < T.cl.size();) {
     const std::size_t b = T.cl.size();
+    T.level_begin.push_back(a);
     T.depth = T.level[a];
     sp.assign(b - a, Split{});
     const long nl = static_cast<long>(b - a);
@@ -138,19 +139,14 @@ Clusters build_clusters(const Points& P, int leaf_size) {
     }
     a = b;
   }
+  T.level_begin.push_back(T.cl.size());
   return T;
 }
 
 std::pair<std::size_t, std::size_t> first_wide_level(const Clusters& C) {
-  const std::size_t n = C.cl.size();
-  std::size_t k = 0;
-  while (k < n) {
-    std::size_t e = k;
-    while (e < n && C.level[e] == C.level[k]) ++e;
-    if (e - k >= kTaskClusters) return {k, e};
-    k = e;
-  }
-  return {n, n};
+  for (std::size_t l = 0; l + 1 < C.level_begin.size(); ++l)
+    if (C.level_begin[l + 1] - C.level_begin[l] >= kTaskClusters) return {C.level_begin[l], C.level_begin[l + 1]};
+  return {C.cl.size(), C.cl.size()};
 }
 
 

@@ -72,6 +72,7 @@ struct Clusters {
   std::vector<Cluster> cl;
   std::vector<std::uint32_t> perm;
   std::vector<int> level;
+  std::vector<std::size_t> level_begin;  // the first cluster of each level, then cl.size()
   std::vector<double> x, y, z;  // the points in tree order (callers may move them out)
   int depth = 0;
   std::size_t leaves = 0;
