@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -59,7 +60,7 @@ struct Indices {
   std::vector<double> c1h, c2h, c1t, c2t;   // (2k_i - 2 + 2nu)/k_i, (k_i - 2 + 2nu)/k_i, nu = 1/2, 3/2
   // the recurrence without branches: the own direction i and the two others j1, j2, with
   // missing neighbours pointing at the zero entry nt of the work arrays
-  std::vector<std::array<int, 8>> rec;      // i, j1, j2, a_i, b_i, a_j1, b_j1, a_j2 ... see taylor_batch()
+  std::vector<std::array<int, 8>> rec;      // i, j1, j2, a_i, b_i, a_j1, b_j1, a_j2 ... see derivatives_batch()
   std::vector<int> rec_b2;
   std::vector<double> sign;                 // (-1)^|k|
   std::vector<Shift> shift;                 // grouped by hi (M2M sums each row in registers)
@@ -67,14 +68,18 @@ struct Indices {
   std::vector<Shift> shift_lo;              // the same grouped by lo (L2L)
   std::vector<int> shift_lo_start;
   // M2L by rows: local n takes the multipoles k that are the first row_len[n] indices (graded
-  // order: |k| <= p - |n|); row_coef / row_kn hold C(k + n, n) = (k + n)! / (k! n!) and the index
-  // of k + n, row-major from row_start[n] (symmetric in k and n)
+  // order: |k| <= p - |n|, the same for every n of one degree); row_kn holds the index of k + n,
+  // row-major from row_start[n]
   std::vector<int> row_start, row_len, row_kn;
-  std::vector<double> row_coef;
   // L2P: the terms of degree <= p - 1 (nd, the first derivatives' polynomials) and <= p - 2 (nh,
   // the second derivatives'), the first ones in graded order; up[l][q]: the index of k_q + e_l
   int nd = 0, nh = 0;
   std::array<std::vector<int>, 3> up;
+  // 1 / k! (k! = k1! k2! k3!) and inv4pi k!, which scales the recurrence's Taylor coefficients
+  // into the M2L's derivatives D^k G (derivatives_batch); deg_start[d]: the first index of
+  // degree d (graded order)
+  std::vector<double> inv_fact, d_scale;
+  std::vector<int> deg_start;
 
   int at(int a, int b, int c) const {
     if (a < 0 || b < 0 || c < 0 || a + b + c > p) return -1;
@@ -155,7 +160,6 @@ struct Indices {
         const int kn = at(K[0] + N[0], K[1] + N[1], K[2] + N[2]);
         if (kn < 0) break;  // graded order: every later k is of higher degree
         row_kn.push_back(kn);
-        row_coef.push_back(binom(K[0] + N[0], N[0]) * binom(K[1] + N[1], N[1]) * binom(K[2] + N[2], N[2]));
         ++len;
       }
       row_len[static_cast<std::size_t>(n)] = len;
@@ -163,7 +167,15 @@ struct Indices {
     for (const auto& v : k) {
       if (v[0] + v[1] + v[2] <= p - 1) ++nd;
       if (v[0] + v[1] + v[2] <= p - 2) ++nh;
+      double f = 1.0;
+      for (int d = 0; d < 3; ++d)
+        for (int i = 2; i <= v[static_cast<std::size_t>(d)]; ++i) f *= i;
+      inv_fact.push_back(1.0 / f);
+      d_scale.push_back(inv4pi * f);
     }
+    deg_start.assign(static_cast<std::size_t>(p) + 2, 0);
+    for (const auto& v : k) ++deg_start[static_cast<std::size_t>(v[0] + v[1] + v[2]) + 1];
+    for (int d = 0; d <= p; ++d) deg_start[static_cast<std::size_t>(d) + 1] += deg_start[static_cast<std::size_t>(d)];
     for (int l = 0; l < 3; ++l) {
       up[static_cast<std::size_t>(l)].resize(static_cast<std::size_t>(nd));
       for (int q = 0; q < nd; ++q) {
@@ -183,10 +195,10 @@ struct Indices {
     }
   }
 
-  /// Taylor coefficients T_k = D^k G(R)/k! of the vector-potential kernel with core s = sigma^2
-  /// (the recurrence of the header), for kBatch separations at once, lane-minor: R[d * kBatch + lane], T[idx * kBatch +
-  /// lane]; h, t: work arrays of (nt + 1) kBatch entries.
-  void taylor_batch(const double* R, double s, double* T, double* h, double* t) const {
+  /// Derivatives D^k G(R) = k! T_k of the vector-potential kernel with core s = sigma^2 (T_k: the
+  /// Taylor coefficients of the recurrence of the header), for kBatch separations at once,
+  /// lane-minor: R[d * kBatch + lane], D[idx * kBatch + lane]; h, t: work arrays of (nt + 1) kBatch entries.
+  void derivatives_batch(const double* R, double s, double* D, double* h, double* t) const {
     constexpr int B = kBatch;
     double iq[B];
 #pragma omp simd
@@ -220,8 +232,14 @@ struct Indices {
       }
     }
     const double hs = 0.5 * s;
+    for (int idx = 0; idx < nt; ++idx) {
+      const double f = d_scale[static_cast<std::size_t>(idx)];
+      const double* hi = h + idx * B;
+      const double* ti = t + idx * B;
+      double* o = D + idx * B;
 #pragma omp simd
-    for (int q = 0; q < nt * B; ++q) T[q] = inv4pi * (h[q] + hs * t[q]);
+      for (int l = 0; l < B; ++l) o[l] = f * (hi[l] + hs * ti[l]);
+    }
   }
 };
 
@@ -230,7 +248,7 @@ struct Indices {
 struct Sources {
   Clusters C;
   std::vector<double> x, y, z, ax, ay, az, s;  // particles in tree order
-  BigVector<double> M;                         // 3 nt per cluster: multipoles (-1)^|k| sum alpha (x - c)^k
+  BigVector<double> M;                         // 3 nt per cluster: multipoles (-1)^|k| sum alpha (x - c)^k / k! (upward)
   std::vector<double> d4;                      // per cluster: max |sigma_j^4 - sigma_f^4|
   double sf2 = 0.0;                            // far-field core squared
 };
@@ -463,14 +481,21 @@ void upward(const Indices& I, Sources& S) {
       }
     }
   }
+  // the M2L's form: every multipole divided by k!, once all the shifts are done
+#pragma omp parallel for schedule(static)
+  for (long k = 0; k < nc; ++k) {
+    double* M = &S.M[3 * nt * static_cast<std::size_t>(k)];
+    for (std::size_t r = 0; r < 3; ++r)
+      for (std::size_t q = 0; q < nt; ++q) M[r * nt + q] *= I.inv_fact[q];
+  }
 }
 
 // Per-thread work space of the downward pass and the leaves: the M2L lanes (64-byte aligned,
 // lane-minor), the powers of one L2L shift, a leaf's derivative polynomials and L2P lanes, its
 // merged direct ranges, and the locals of one subtree walk (one per level, from the walk's root down).
 struct DownWork {
-  std::vector<double> m2l_store, pw, leaf_store, stack;
-  double *Tb, *hb, *tb, *Mb, *Lb;
+  std::vector<double> m2l_store, pw, leaf_store, stack, zeros;
+  double *Db, *hb, *tb, *Mb, *Lb;
   double *cd, *ch, *lpw, *ub, *gb;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> ranges;
   DownWork(const Indices& I, std::size_t levels) {
@@ -479,8 +504,8 @@ struct DownWork {
     m2l_store.resize((nt * B) + 2 * ((nt + 1) * B) + 2 * (3 * nt * B) + B);
     double* base = m2l_store.data();
     while (reinterpret_cast<std::uintptr_t>(base) % 64 != 0) ++base;
-    Tb = base;
-    hb = Tb + nt * B;
+    Db = base;
+    hb = Db + nt * B;
     tb = hb + (nt + 1) * B;
     Mb = tb + (nt + 1) * B;
     Lb = Mb + 3 * nt * B;
@@ -493,24 +518,83 @@ struct DownWork {
     ub = lpw + I.nd * kBatch;
     gb = ub + 3 * kBatch;
     stack.resize(3 * nt * levels);
+    zeros.assign(3 * nt, 0.0);  // the M2L's padding lanes
   }
 };
 
+// 8 x 8 doubles transposed: src[l][i0 + i] (l, i < 8) -> dst[(i0 + i) kBatch + l], in registers
+// (three rounds of two-vector shuffles), for the M2L's lane-minor copy of eight clusters' multipoles
+inline void transpose8(const double* const* src, std::size_t i0, double* dst) {
+  static_assert(kBatch == 8);
+  Lanes v[8], a[8], b[8];
+  for (int l = 0; l < 8; ++l) std::memcpy(&v[l], src[l] + i0, sizeof(Lanes));
+  // rows 2q, 2q + 1 interleaved: a[2q] their even columns, a[2q + 1] the odd ones
+  for (int q = 0; q < 4; ++q) {
+    a[2 * q] = __builtin_shufflevector(v[2 * q], v[2 * q + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    a[2 * q + 1] = __builtin_shufflevector(v[2 * q], v[2 * q + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  // four rows: b[4h + c] holds columns c and c + 4 of rows 4h .. 4h + 3 (c < 4)
+  for (int h = 0; h < 2; ++h)
+    for (int c = 0; c < 2; ++c) {
+      b[4 * h + c] = __builtin_shufflevector(a[4 * h + c], a[4 * h + 2 + c], 0, 1, 8, 9, 4, 5, 12, 13);
+      b[4 * h + 2 + c] = __builtin_shufflevector(a[4 * h + c], a[4 * h + 2 + c], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  for (int c = 0; c < 4; ++c) {
+    const Lanes x = __builtin_shufflevector(b[c], b[4 + c], 0, 1, 2, 3, 8, 9, 10, 11);
+    const Lanes y = __builtin_shufflevector(b[c], b[4 + c], 4, 5, 6, 7, 12, 13, 14, 15);
+    std::memcpy(dst + (i0 + static_cast<std::size_t>(c)) * kBatch, &x, sizeof(Lanes));
+    std::memcpy(dst + (i0 + static_cast<std::size_t>(c) + 4) * kBatch, &y, sizeof(Lanes));
+  }
+}
+
 // M2L: L_n += sum_k C(k + n, n) T_{k+n}(c_t - c_s) M_k, |k| + |n| <= p, over the source clusters
-// of target cluster kt, added into its local L. The sources go kBatch at a time, one per SIMD
-// lane (lane-minor arrays: no gathers in the inner loop); for each local n the multipoles k are
-// the first row_len[n] (graded order), summed in registers; the lanes are added in a fixed order at
-// the end (results independent of threads).
+// of target cluster kt, added into its local L. With C(k + n, n) T_{k+n} = D^(k+n) G / (k! n!) it is
+// summed as n! L_n = sum_k D^(k+n) G (M_k / k!): the multipoles are stored divided by k! (upward),
+// derivatives_batch gives D^m G, and the sum is divided by n! at the end, so each term is one
+// multiply-add a component. The sources go kBatch at a time, one per SIMD lane (lane-minor
+// arrays: no gathers in the inner loop); the locals of one degree (the same multipoles k, the
+// first row_len[n] in graded order) go kRows at a time, so each multipole loaded from memory
+// serves kRows rows; the lanes are added in a fixed order at the end (results independent of threads).
+constexpr int kRows = 4;
+
+template <int NR>
+inline void m2l_rows(const Indices& I, std::size_t n0, std::size_t nt, const Lanes* Dv, const Lanes* Mxv,
+                     const Lanes* Myv, const Lanes* Mzv, Lanes* Lv) {
+  const int len = I.row_len[n0];
+  const int* kn[NR];
+  for (int r = 0; r < NR; ++r) kn[r] = &I.row_kn[static_cast<std::size_t>(I.row_start[n0 + static_cast<std::size_t>(r)])];
+  Lanes ax[NR] = {}, ay[NR] = {}, az[NR] = {};
+  for (int j = 0; j < len; ++j) {
+    Lanes mx = Mxv[j], my = Myv[j], mz = Mzv[j];
+#if defined(__AVX512F__) && defined(__GNUC__)
+    // keep the multipoles in registers (one 512-bit register each): otherwise GCC folds a load of
+    // the same multipole into every multiply-add
+    asm("" : "+v"(mx), "+v"(my), "+v"(mz));
+#endif
+    for (int r = 0; r < NR; ++r) {
+      const Lanes d = Dv[kn[r][j]];
+      ax[r] += d * mx;
+      ay[r] += d * my;
+      az[r] += d * mz;
+    }
+  }
+  for (int r = 0; r < NR; ++r) {
+    Lv[n0 + static_cast<std::size_t>(r)] += ax[r];
+    Lv[nt + n0 + static_cast<std::size_t>(r)] += ay[r];
+    Lv[2 * nt + n0 + static_cast<std::size_t>(r)] += az[r];
+  }
+}
+
 void m2l_into(const Indices& I, const Sources& S, const Targets& T, std::size_t kt, double* L, DownWork& w) {
   constexpr int B = kBatch;
   const std::size_t nt = static_cast<std::size_t>(I.nt);
   const auto& list = T.m2l[kt];
   if (list.empty()) return;
   const Cluster& ct = T.C->cl[kt];
-  double* const Tb = w.Tb;
+  double* const Db = w.Db;
   double* const Mb = w.Mb;
   double* const Lb = w.Lb;
-  const Lanes* Tv = reinterpret_cast<const Lanes*>(Tb);
+  const Lanes* Dv = reinterpret_cast<const Lanes*>(Db);
   const Lanes* Mxv = reinterpret_cast<const Lanes*>(Mb);
   const Lanes* Myv = Mxv + nt;
   const Lanes* Mzv = Mxv + 2 * nt;
@@ -519,40 +603,39 @@ void m2l_into(const Indices& I, const Sources& S, const Targets& T, std::size_t 
   for (std::size_t b0 = 0; b0 < list.size(); b0 += B) {
     const std::size_t nb = std::min<std::size_t>(B, list.size() - b0);
     alignas(64) double R[3 * B];
+    const double* src[B];
     for (int l = 0; l < B; ++l) {
       // padding lanes repeat the first source with zero multipoles
       const bool live = static_cast<std::size_t>(l) < nb;
       const std::size_t q = live ? b0 + static_cast<std::size_t>(l) : b0;
       const Cluster& cs = S.C.cl[static_cast<std::size_t>(list[q])];
       for (int d = 0; d < 3; ++d) R[d * B + l] = ct.c[d] - cs.c[d];
-      const double* M = &S.M[3 * nt * static_cast<std::size_t>(list[q])];
-      if (live)
-        for (std::size_t i = 0; i < 3 * nt; ++i) Mb[i * B + static_cast<std::size_t>(l)] = M[i];
-      else
-        for (std::size_t i = 0; i < 3 * nt; ++i) Mb[i * B + static_cast<std::size_t>(l)] = 0.0;
+      src[l] = live ? &S.M[3 * nt * static_cast<std::size_t>(list[q])] : w.zeros.data();
     }
-    I.taylor_batch(R, S.sf2, Tb, w.hb, w.tb);
-    for (std::size_t n = 0; n < nt; ++n) {
-      const int len = I.row_len[n];
-      const double* cf = &I.row_coef[static_cast<std::size_t>(I.row_start[n])];
-      const int* kn = &I.row_kn[static_cast<std::size_t>(I.row_start[n])];
-      Lanes ax = {}, ay = {}, az = {};
-      for (int j = 0; j < len; ++j) {
-        const Lanes wt = cf[j] * Tv[kn[j]];
-        ax += wt * Mxv[j];
-        ay += wt * Myv[j];
-        az += wt * Mzv[j];
+    std::size_t i0 = 0;
+    for (; i0 + B <= 3 * nt; i0 += B) transpose8(src, i0, Mb);
+    for (; i0 < 3 * nt; ++i0)
+      for (int l = 0; l < B; ++l) Mb[i0 * B + static_cast<std::size_t>(l)] = src[l][i0];
+    I.derivatives_batch(R, S.sf2, Db, w.hb, w.tb);
+    for (int d = 0; d <= I.p; ++d) {
+      std::size_t n = static_cast<std::size_t>(I.deg_start[static_cast<std::size_t>(d)]);
+      const std::size_t e = static_cast<std::size_t>(I.deg_start[static_cast<std::size_t>(d) + 1]);
+      for (; n + kRows <= e; n += kRows) m2l_rows<kRows>(I, n, nt, Dv, Mxv, Myv, Mzv, Lv);
+      switch (e - n) {
+        case 3: m2l_rows<3>(I, n, nt, Dv, Mxv, Myv, Mzv, Lv); break;
+        case 2: m2l_rows<2>(I, n, nt, Dv, Mxv, Myv, Mzv, Lv); break;
+        case 1: m2l_rows<1>(I, n, nt, Dv, Mxv, Myv, Mzv, Lv); break;
+        default: break;
       }
-      Lv[n] += ax;
-      Lv[nt + n] += ay;
-      Lv[2 * nt + n] += az;
     }
   }
-  for (std::size_t i = 0; i < 3 * nt; ++i) {
-    double acc = 0.0;
-    for (int l = 0; l < B; ++l) acc += Lb[i * B + static_cast<std::size_t>(l)];
-    L[i] += acc;
-  }
+  for (std::size_t r = 0; r < 3; ++r)
+    for (std::size_t q = 0; q < nt; ++q) {
+      const std::size_t i = r * nt + q;
+      double acc = 0.0;
+      for (int l = 0; l < B; ++l) acc += Lb[i * B + static_cast<std::size_t>(l)];
+      L[i] += acc * I.inv_fact[q];
+    }
 }
 
 // L2L: the parent's local Lp shifted to the child's centre, added into the child's L
@@ -919,6 +1002,9 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   // here), measured by profiling swirl bench's fast-summation case: an M2L costs 0.3 per entry of
   // its table (900 at p = 8; 0.8 before the translations went eight at a time, one per SIMD
   // lane), an L2P 5 per expansion term at each target, a P2M 1 per term at each particle. A pair of leaves cheaper than one M2L is summed directly.
+  // (Kept when the M2L became one multiply-add a term, session 17: in runs an M2L, with its L2L
+  // share, now costs about 560 direct interactions at 1e6 particles in a cube and about 1600 in the
+  // fully coupled wake of 16 000, against 1300-2100 before; 900 lies between.)
   // (Since L2P went eight targets at a time its own cost is nearer 0.3 per term; the weight is kept
   // because it also stands for the tree build and the work per leaf that the model does not count:
   // with it the choice flips between 2000 particles (a sheet) and 5000 (a cube), where the two
