@@ -61,9 +61,9 @@
 // summed directly. Binary trees measured 1.5 to 2 times faster than octrees here (their
 // leaves stay near leaf_size; an octree's fall to an eighth).
 //
-// Accuracy: one parameter, the expansion order p (default 8; theta = 0.55 and leaf size 128 were
-// chosen by measurement, see swirl bench and the README): rms relative velocity error 5e-5 on 1e5
-// random particles in a cube (the hardest case; 7e-5 at 1e6), 4e-5 to 5e-5 on sheets. Results do
+// Accuracy: one parameter, the expansion order p (default 8; theta = 0.55 and leaf size 96 were
+// chosen by measurement, see swirl bench and the README): rms relative velocity error 7e-5 on 1e5
+// random particles in a cube (the hardest case; 9e-5 at 1e6), 5e-5 to 7e-5 on sheets. Results do
 // not depend on the thread count: every sum has a fixed order.
 //
 // Memory: the multipoles of every source cluster are kept; locals only at the top of the target
@@ -81,7 +81,7 @@ namespace swirl::aero {
 struct FmmOptions {
   int order = 8;              ///< expansion order p (total degree of multipoles and locals)
   double theta = 0.55;        ///< opening ratio of the multipole acceptance criterion
-  int leaf_size = 128;        ///< most particles in a leaf
+  int leaf_size = 96;         ///< most particles in a leaf
   std::size_t check_samples = 0;  ///< > 0: every evaluation also sums this many targets directly
 };
 
