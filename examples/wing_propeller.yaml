@@ -5,7 +5,13 @@
 # Every value, where it comes from:
 #   flow          130 m/s (the middle speed of the seed's sweep), sea-level density 1.225 kg/m^3,
 #                 alpha 0 deg.
-#   time          dt 0.5 ms, 1 s simulated (about 7 cycles of the first bending mode per 1 s).
+#   time          dt 1 ms (15 deg of the rotor a step), 1 s simulated (about 7 cycles of the first
+#                 bending mode). Step convergence (README, "The time step of the seed system"):
+#                 the fully coupled 130 m/s windmilling point on the 24 x 12 lattice, 0.6 s, gives
+#                 the critical mode (in-plane bending 1) 13.3558 Hz, damping 2.420 % at 1 ms against
+#                 13.3560 Hz, 2.445 % at 0.5 ms, and the trimmed collective 36.1562 deg against
+#                 36.1567 deg, at a third of the cost (45.6 s against 140.9 s on two cores). The
+#                 finer step is --set time.dt=0.0005.
 #   wing          rectangular, semi-span 4.56 m, chord 1.0 m (full-span aspect ratio 9.12),
 #                 NACA 0012, 0 deg incidence, leading edge at x = 0 (VALIDATION.md).
 #   wing.structure
@@ -44,7 +50,7 @@
 #                 excited); the matrix pencil skips the first 0.1 s.
 case: wing_propeller
 flow: {speed: 130.0, density: 1.225, alpha: 0.0}
-time: {dt: 0.0005, duration: 1.0}
+time: {dt: 0.001, duration: 1.0}
 wing:
   semi_span: 4.56
   root: symmetry

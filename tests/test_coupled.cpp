@@ -276,11 +276,13 @@ TEST_CASE("hybrid: the coupled run trims and flies the propeller by blade elemen
   const fs::path work = scratch("hybrid");
   const std::string seed = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_propeller.yaml");
   const std::string sets = " --set interaction=hybrid --set wing.aero_mesh.model=vortex_lattice"
-                           " --set wing.aero_mesh.spanwise=8 --set wing.aero_mesh.chordwise=4 --set time.steps=40";
+                           " --set wing.aero_mesh.spanwise=8 --set wing.aero_mesh.chordwise=4 --set time.dt=0.0005"
+                           " --set time.steps=40";
   const Output r = run_swirl("run " + seed + sets + " -q --out " + quote((work / "run").string()), work);
   INFO(r.err);
   REQUIRE(r.code == 0);
-  const Output t = run_swirl("trim " + seed + " --set interaction=hybrid --out " + quote((work / "trim").string()), work);
+  const Output t = run_swirl("trim " + seed + " --set interaction=hybrid --set time.dt=0.0005 --out " +
+                                 quote((work / "trim").string()), work);
   REQUIRE(t.code == 0);
   std::ifstream rj(work / "run" / "run.json"), tj(work / "trim" / "trim.json");
   const double run_col = nlohmann::json::parse(rj)["propellers"][0]["collective_deg"];
@@ -309,7 +311,7 @@ TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its
   const int steps = 40;
   const std::string sets = " --set wing.aero_mesh.model=vortex_lattice --set wing.aero_mesh.spanwise=12"
                            " --set wing.aero_mesh.chordwise=4 --set trim.condition=none --set propellers.0.collective=38.576"
-                           " --set time.steps=" + std::to_string(steps) + " -q";
+                           " --set time.dt=0.0005 --set time.steps=" + std::to_string(steps) + " -q";
   const Output h = run_swirl("run " + seed + sets + " --set interaction=hybrid --out " + quote((work / "h").string()), work);
   INFO(h.err);
   REQUIRE(h.code == 0);
