@@ -14,10 +14,10 @@
 #   6. the fully coupled sweep (the propeller's lifting lines in the wing's particle wake,
 #      windmilling trim with the wing present) at 160 / 165 / 170 m/s, the speeds that bracket the
 #      reconstruction's first instability, static divergence (it has no flutter below it: README,
-#      "The seed system, p-k beside the time-domain sweeps"), on a coarse setting (12 x 6 lattice,
-#      8 radial strips, 1 ms steps, 1 s per speed: about two minutes on two cores). With the
-#      example's 24 x 12 mesh as a lattice, 16 radial strips and 0.5 ms steps, three speeds of
-#      0.6 s take about 10 minutes; both settings bracket the divergence between 165 and 170 m/s.
+#      "The seed system, p-k beside the time-domain sweeps"), on the example's own mesh and step
+#      with the wing as a vortex lattice (24 x 12, 16 radial strips, 1 ms steps, 1 s per speed:
+#      about three minutes on two cores; the example's surface panels cost about twice as much).
+#      It brackets the divergence between 165 and 170 m/s, as 0.5 ms steps do.
 # Outputs go to out/demo/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -77,9 +77,7 @@ echo "== swirl sweep examples/wing_propeller.yaml -j 2 (hybrid, windmilling, coa
 python3 scripts/plot_sweep.py "$out/sweep_hybrid" --pk "$out/pk_hybrid/pk.csv"
 
 echo
-echo "== swirl sweep examples/wing_propeller.yaml -j 2 (fully coupled, windmilling, coarse; about two minutes)"
+echo "== swirl sweep examples/wing_propeller.yaml -j 2 (fully coupled, windmilling, the example's lattice; about three minutes)"
 "$swirl" sweep examples/wing_propeller.yaml -j 2 -q --out "$out/sweep_fully_coupled" \
-  --set wing.aero_mesh.model=vortex_lattice --set wing.aero_mesh.spanwise=12 --set wing.aero_mesh.chordwise=6 \
-  --set propellers.0.aero_mesh.radial=8 --set time.dt=0.001 --set time.duration=1.0 \
-  --set "sweep.speeds=[160, 165, 170]"
+  --set wing.aero_mesh.model=vortex_lattice --set time.duration=1.0 --set "sweep.speeds=[160, 165, 170]"
 python3 scripts/plot_sweep.py "$out/sweep_fully_coupled"
