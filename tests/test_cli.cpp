@@ -275,11 +275,15 @@ output: {dir: out/lines}
   CHECK(std::fabs(cl_run / cl_lib - 1.0) <= 1e-8);
   const std::string loads = slurp(work / "out" / "loads.csv");
   CHECK(std::count(loads.begin(), loads.end(), '\n') == 13);  // header and 12 strips
-  // beyond stall (18 deg) this wing's lifting lines have no converging Newton iteration at the
-  // ninth step: exit 1, the step named, the last good step's output kept (the reporting path; a
-  // more robust solver would need another way to fail here)
-  const Output stall = run_swirl("run " + quote(file.string()) + " --set flow.alpha=18 -q --out " +
-                                     quote((work / "stall").string()), work);
+  // beyond stall (18 deg) this wing's lifting lines with 48 strips have no converging Newton
+  // iteration at step 8: exit 1, the step named, the last good step's output kept (the reporting
+  // path; a more robust solver would need another way to fail here). With 12 strips it failed at
+  // the ninth step until the wing kept a chord of wake panels before the particles (2026-12-14);
+  // now it converges.
+  const Output stall = run_swirl("run " + quote(file.string()) +
+                                     " --set flow.alpha=18 --set wing.aero_mesh.spanwise=48 -q --out " +
+                                     quote((work / "stall").string()),
+                                 work);
   std::printf("lifting lines at 18 deg: exit %d: %s", stall.code, stall.err.c_str());
   CHECK(stall.code == 1);
   CHECK(stall.err.find("did not converge") != std::string::npos);

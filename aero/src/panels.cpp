@@ -88,7 +88,7 @@ PanelModel::PanelModel(SurfaceGrid thick, PanelOptions options, std::shared_ptr<
   sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius : std::max(opt_.freestream_G.norm() * opt_.dt, span / ns);
   implicit_length_ = 0.25 * opt_.freestream_G.norm() * opt_.dt;
   const double near = opt_.near_wake_length > 0.0 ? opt_.near_wake_length : cref_;
-  rows_ = std::max(opt_.panel_rows, static_cast<int>(std::ceil(near / (opt_.freestream_G.norm() * opt_.dt) - 1e-9)));
+  rows_ = detail::near_wake_rows(opt_.panel_rows, near, opt_.freestream_G.norm() * opt_.dt);
   sys_B_ = std::make_shared<Lazy>();
 }
 

@@ -48,6 +48,7 @@ UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const Induced
   if (opt_.polar && grid_.nc != 1)
     throw std::invalid_argument("UVLM: lifting lines need a grid with one chordwise panel");
   if (opt_.panel_rows < 1) throw std::invalid_argument("UVLM: at least one wake panel row");
+  if (!(opt_.near_wake_length >= 0.0)) throw std::invalid_argument("UVLM: near_wake_length must be >= 0");
   const int nc = grid_.nc, ns = grid_.ns;
   double chord_sum = 0.0;
   for (int j = 0; j <= ns; ++j) chord_sum += (grid_.node(nc, j) - grid_.node(0, j)).norm();
@@ -60,6 +61,8 @@ UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const Induced
       area_ += 0.5 * std::fabs(d1.cross(d2).z());
     }
   guard_ = 1e-6 * cref_;
+  rows_ = detail::near_wake_rows(opt_.panel_rows, opt_.near_wake_length > 0.0 ? opt_.near_wake_length : cref_,
+                                 opt_.freestream_G.norm() * opt_.dt);
   double span = 0.0;  // leading-edge length, frame-invariant
   for (int j = 0; j < ns; ++j) span += (grid_.node(0, j + 1) - grid_.node(0, j)).norm();
   sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius
@@ -263,7 +266,7 @@ void UvlmModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const st
   for (int j = 0; j < ns; ++j) shed[static_cast<std::size_t>(j)] = s.gamma((nc - 1) * ns + j);
   s.wake_gamma.insert(s.wake_gamma.begin(), shed.begin(), shed.end());
   s.wake_rows += 1;
-  if (opt_.particles && s.wake_rows > opt_.panel_rows) convert_last_row(s);
+  if (opt_.particles && s.wake_rows > rows_) convert_last_row(s);
 
   // deletion outside the box
   s.particles_deleted += delete_outside_box(s.particles, s.nodes, opt_.freestream_G, opt_.box_length);

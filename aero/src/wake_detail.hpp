@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -206,6 +207,20 @@ inline ConvectedWake convected(UvlmState& tmp, long step, double t, std::vector<
   w.wake_has_prev = std::move(tmp.wake_has_prev);
   w.particles = std::move(tmp.particles);
   return w;
+}
+
+// The wake panel rows a surface keeps before the oldest turns into particles: at least
+// panel_rows, and enough rows of the free stream's travel per step to span near_length behind the
+// trailing edge (particles right behind the edge copy the shed sheet poorly, uvlm.hpp); with no
+// free stream (travel 0) panel_rows.
+inline int near_wake_rows(int panel_rows, double near_length, double travel_per_step) {
+  if (!(travel_per_step > 0.0) || !(near_length > 0.0)) return panel_rows;
+  const double rows = std::ceil(near_length / travel_per_step - 1e-9);
+  if (!(rows < 1e6))
+    throw std::invalid_argument("wake: " + std::to_string(rows) + " panel rows would span the near wake (" +
+                                std::to_string(near_length) + " m at " + std::to_string(travel_per_step) +
+                                " m a step)");
+  return std::max(panel_rows, static_cast<int>(rows));
 }
 
 // Whether a pose keeps the mirror plane y = 0 of a symmetric surface (so that the body frame's

@@ -342,10 +342,8 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     info.extra["moment_reference_point_m"] = {p_ref.x(), p_ref.y(), p_ref.z()};
     info.extra["wake_core_radius_m"] = m.core_radius();
     info.extra["fast_summation"] = fast_summation_facts(m.evaluator());
-    if constexpr (panels) {
-      info.extra["wake_panel_rows"] = m.wake_panel_rows();
-      info.extra["panels"] = m.mesh().size();
-    }
+    info.extra["wake_panel_rows"] = m.wake_panel_rows();
+    if constexpr (panels) info.extra["panels"] = m.mesh().size();
     info.extra["schemes"] = {
         {"model", panels ? "surface panels: constant source + doublet, Dirichlet (Morino), implicit Kutta "
                            "panels, unsteady Bernoulli pressures"

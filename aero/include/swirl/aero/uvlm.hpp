@@ -24,12 +24,20 @@
 // Kutta condition and wake. Each step the trailing-edge ring's circulation of the previous step is
 // shed into a new wake panel row attached to the trailing-edge segment (explicit Katz & Plotkin
 // shedding: the newest wake row carries Gamma_TE(t - dt), so the trailing-edge segment carries the
-// newly shed vorticity Gamma_TE(t) - Gamma_TE(t - dt)). After `panel_rows` rows the oldest row is
-// converted into particles (particles.hpp), one per strip at the ring's centroid carrying the row's
+// newly shed vorticity Gamma_TE(t) - Gamma_TE(t - dt)). Once the rows exceed
+// max(panel_rows, the rows of |V_inf| dt that span near_wake_length, one reference chord by
+// default; wake_panel_rows()) the oldest row is converted into particles (particles.hpp), one per strip at the ring's centroid carrying the row's
 // back-edge line and half of each interior side line, and one at the tip (and, with root: free, the
 // root) side-line midpoint carrying that trailing line: alpha = sum Gamma_net l, so the total
 // vector circulation of the lattice is conserved exactly; the remaining last panel row's back edge
-// carries Gamma_last - Gamma_converted.
+// carries Gamma_last - Gamma_converted. Why a chord of panel wake (as the surface panels'):
+// particles right behind the trailing edge copy the shed sheet poorly (one per strip, spaced a
+// strip apart, within a core or two of the last collocation points), and how poorly depends on
+// the step. Harmonic plunge at k = 0.3 of a flat wing of semi-span 4.56 c with its mirror image,
+// 24 x 12 cosine panels, core 0.19 c (the seed example's lattice in chords), midspan lift against
+// Theodorsen: with one row, |L| 0.974 / 0.997 / 1.025 and phase +1.4 / +2.1 / +3.6 deg at
+// dt = 0.13 / 0.065 / 0.0325 c/U; with a chord of rows 0.990 / 0.998 and +2.08 / +2.09 deg, and
+// the panel wake without particles 1.001 and +2.04 deg at 0.065 c/U.
 //
 // Wake kinematics, each step (stated schemes):
 //  * convection of wake nodes and particles by the total local velocity V_inf + u (all sources)
@@ -107,7 +115,8 @@ struct UvlmOptions {
   Vec3 freestream_G = Vec3(1.0, 0.0, 0.0);  ///< m/s
   double density = 1.225;                  ///< kg/m^3
   double dt = 0.01;                        ///< s
-  int panel_rows = 1;                      ///< wake panel rows before particles
+  int panel_rows = 1;                      ///< wake panel rows before particles (at least)
+  double near_wake_length = 0.0;           ///< m of panel wake before particles; 0: one reference chord
   bool particles = true;                   ///< false: the panel wake grows without end
   double box_length = 10.0;                ///< m downstream of the surface
   double core_radius = 0.0;                ///< m; 0: max(|V_inf| dt, leading-edge length / ns)
@@ -195,6 +204,9 @@ public:
   double core_radius() const { return sigma_; }
   double reference_area() const { return area_; }  ///< planform area of the modelled half, m^2
   double reference_chord() const { return cref_; }
+  /// wake panel rows kept before the oldest turns into particles: panel_rows, or more to span
+  /// near_wake_length at the free stream's speed
+  int wake_panel_rows() const { return rows_; }
 
   /// Impulsive start at time t0 in pose m: no wake yet, circulation solved (in the external
   /// field, when given, which the state keeps).
@@ -250,6 +262,7 @@ public:
   /// the induced-velocity evaluator the model sums with
   const InducedVelocity& evaluator() const { return *eval_; }
   double sigma_ = 0.0, area_ = 0.0, cref_ = 1.0, guard_ = 1e-6;
+  int rows_ = 1;
   double shed_ = 0.0;  ///< m behind the trailing edge: the lattice's trailing-edge line (0: a quarter panel)
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_B_;
 };
