@@ -6,15 +6,12 @@
 #   flow          130 m/s (the middle speed of the seed's sweep), sea-level density 1.225 kg/m^3,
 #                 alpha 0 deg.
 #   time          dt 1 ms (15 deg of the rotor a step), 1 s simulated (about 7 cycles of the first
-#                 bending mode). Step study (README, "The seed system's time step"):
-#                 the fully coupled 130 m/s windmilling point on the 24 x 12 lattice, 0.6 s, gives
-#                 the critical mode (in-plane bending 1) 13.3558 Hz, damping 2.420 % at 1 ms against
-#                 13.3560 Hz, 2.445 % at 0.5 ms, and the trimmed collective 36.1562 deg against
-#                 36.1567 deg, at a third of the cost (45.6 s against 140.9 s on two cores).
-#                 Thrusting, the slipstream's static lift on the wing moves by 6 % (-87.6 N
-#                 against -93.3 N): for it, and for differences of hundredths of a point of
-#                 damping, take the finer step, --set time.dt=0.0005. The damping is not
-#                 converged in the step: 0.25 ms gives 2.506 % (README).
+#                 bending mode). Step study (README, "The seed system's time step"), the 130 m/s
+#                 windmilling point on the 24 x 12 lattice, 0.6 s, critical mode in-plane bending
+#                 1: fully coupled 13.3546 Hz, damping 2.437 % at 1 ms against 13.3549 Hz,
+#                 2.428 % at 0.5 ms (48 s against 135 s on two cores); hybrid 2.445 / 2.441 /
+#                 2.448 % at 1 / 0.5 / 0.25 ms. The wing keeps a chord of wake panels before its
+#                 particles (8 rows at 1 ms); with one row the damping drifted with the step.
 #   wing          rectangular, semi-span 4.56 m, chord 1.0 m (full-span aspect ratio 9.12),
 #                 NACA 0012, 0 deg incidence, leading edge at x = 0 (VALIDATION.md).
 #   wing.structure

@@ -77,7 +77,7 @@ echo "== swirl sweep examples/wing_propeller.yaml -j 2 (hybrid, windmilling, coa
 python3 scripts/plot_sweep.py "$out/sweep_hybrid" --pk "$out/pk_hybrid/pk.csv"
 
 echo
-echo "== swirl sweep examples/wing_propeller.yaml -j 2 (fully coupled, windmilling, the example's lattice; about three minutes)"
+echo "== swirl sweep examples/wing_propeller.yaml -j 2 (fully coupled, windmilling, the example's lattice; about four minutes)"
 "$swirl" sweep examples/wing_propeller.yaml -j 2 -q --out "$out/sweep_fully_coupled" \
   --set wing.aero_mesh.model=vortex_lattice --set time.duration=1.0 --set "sweep.speeds=[160, 165, 170]"
 python3 scripts/plot_sweep.py "$out/sweep_fully_coupled"

@@ -2,6 +2,7 @@
 // equivalent paths and the validation cases A2, A4, A5, A6 of VALIDATION.md. (A1 is a lifting-line
 // case, in test_lifting_line.cpp: the converged lattice gives the lifting-surface value
 // 4.807 /rad on the elliptic AR 8 wing, 4.4 % below lifting-line theory's 5.027.)
+#include "swirl/aero/fmm.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/particles.hpp"
 #include "swirl/aero/uvlm.hpp"
@@ -314,20 +315,29 @@ namespace {
 // quarter period of transient, by a sin + b cos + c; Theodorsen (h positive down):
 //   L = pi rho b^2 (h'' + U alpha' - b a alpha'') + 2 pi rho U b C(k) (h' + U alpha + b (1/2 - a) alpha'),
 //   C(k) = H1(k) / (H1(k) + i H0(k)),  H_n = J_n - i Y_n,  a = -1/2 (quarter chord).
-// Returns the lattice's complex lift over Theodorsen's and prints both.
-std::complex<double> a5_lift_ratio(Spacing chord_spacing, double dt, bool pitch, double k) {
+// Returns the lattice's complex lift over Theodorsen's and prints both. A5Wing changes the wing
+// and the wake (the particle wake with the model's default core, for instance).
+struct A5Wing {
+  double semi_span = 10.0;
+  int spanwise = 16, chordwise = 8;
+  bool particles = false;
+  double core = 0.0;  // 0: 0.5 c / chordwise
+};
+std::complex<double> a5_lift_ratio(Spacing chord_spacing, double dt, bool pitch, double k, const A5Wing& wing = {}) {
   using cd = std::complex<double>;
   const double U = 1.0, c = 1.0, b = 0.5, rho = 1.225, a = -0.5;
-  const int nc = 8;
-  WingSpec w = flat_wing(10.0, c, 16, nc, Spacing::half_cosine);
+  const int nc = wing.chordwise;
+  WingSpec w = flat_wing(wing.semi_span, c, wing.spanwise, nc, Spacing::half_cosine);
   w.chord_spacing = chord_spacing;
   UvlmOptions o;
   o.freestream_G = Vec3(U, 0.0, 0.0);
   o.density = rho;
   o.dt = dt;
-  o.particles = false;
-  o.core_radius = 0.5 / nc;
-  const UvlmModel m(build_surface(w), o);
+  o.particles = wing.particles;
+  o.core_radius = wing.particles ? wing.core : (wing.core > 0.0 ? wing.core : 0.5 / nc);
+  if (wing.particles) o.box_length = 30.0;  // the particles kept over the fitted period's 23 chords
+  const UvlmModel m(build_surface(w), o,
+                    wing.particles ? std::shared_ptr<const InducedVelocity>(std::make_shared<FmmEvaluator>()) : nullptr);
   const cd I(0.0, 1.0);
   auto H2 = [](int n, double x) { return cd(std::cyl_bessel_j(n, x), -std::cyl_neumann(n, x)); };
   const double om = k * U / b, T = 2.0 * pi / om;
@@ -373,9 +383,10 @@ std::complex<double> a5_lift_ratio(Spacing chord_spacing, double dt, bool pitch,
     L_th = (-pi * rho * b * b * om * om + 2.0 * pi * rho * U * b * C * I * om) * h;
   }
   const cd ratio = L_vlm / L_th;
-  std::printf("A5 %-6s k = %.1f, %s chordwise, dt = %.4f c/U: |L| = %.5f N/m, Theodorsen %.5f (%+.2f %%), phase "
+  std::printf("A5 %-6s k = %.1f, %s chordwise, dt = %.4f c/U%s: |L| = %.5f N/m, Theodorsen %.5f (%+.2f %%), phase "
               "%+.2f deg from Theodorsen's (C(k) = %.4f %+.4fi)\n",
               pitch ? "pitch" : "plunge", k, chord_spacing == Spacing::cosine ? "cosine" : "uniform", dt,
+              wing.particles ? (", particles after " + std::to_string(m.wake_panel_rows()) + " rows").c_str() : "",
               std::abs(L_vlm), std::abs(L_th), 100.0 * (std::abs(ratio) - 1.0), std::arg(ratio) * 180.0 / pi,
               C.real(), C.imag());
   return ratio;
@@ -415,6 +426,34 @@ TEST_CASE("A5 with cosine chordwise panels at two time steps: the newest shed vo
   std::printf("A5, cosine: |L| ratio %.4f at c/(8U), %.4f at c/(16U) (within 2 %% of each other)\n", std::abs(r1),
               std::abs(r2));
   CHECK(std::abs(std::abs(r2) / std::abs(r1) - 1.0) <= 0.02);
+}
+
+TEST_CASE("A5 with the particle wake: a chord of wake panels before the particles keeps the plunge lift "
+          "independent of the step", "[validation]") {
+  // The seed example's lattice in chords: semi-span 4.56 c with its mirror image, 24 strips, 12
+  // cosine chordwise panels, the default core (the strip width, 0.19 c), particles after a chord
+  // of wake panels (8 / 16 rows). Plunge at k = 0.3 (the seed's critical mode: 0.32), dt = 0.13
+  // and 0.065 c/U (the example's 1 ms and 0.5 ms at 130 m/s). Midspan lift of this AR 9.1 wing
+  // against Theodorsen: A5's tolerances at both steps, and the two within 1.5 % and 0.5 deg of
+  // each other. With one row (the lattice until 2026-12-14) they were 0.974 / 0.997 and +1.38 /
+  // +2.08 deg (and 1.025, +3.61 deg at 0.0325 c/U): 2.3 % and 0.7 deg apart.
+  A5Wing wing;
+  wing.semi_span = 4.56;
+  wing.spanwise = 24;
+  wing.chordwise = 12;
+  wing.particles = true;
+  const std::complex<double> r1 = a5_lift_ratio(Spacing::cosine, 0.13, false, 0.3, wing);
+  const std::complex<double> r2 = a5_lift_ratio(Spacing::cosine, 0.065, false, 0.3, wing);
+  for (const auto& r : {r1, r2}) {
+    CHECK(std::fabs(std::abs(r) - 1.0) <= 0.05);
+    CHECK(std::fabs(std::arg(r) * 180.0 / pi) <= 5.0);
+  }
+  const double d_amp = std::abs(r2) / std::abs(r1) - 1.0, d_phase = (std::arg(r2) - std::arg(r1)) * 180.0 / pi;
+  std::printf("A5 with particles: |L| ratio %.4f / %.4f, phase %+.3f / %+.3f deg at 0.13 / 0.065 c/U: %+.2f %% "
+              "(limit 1.5 %%), %+.3f deg (limit 0.5) apart\n",
+              std::abs(r1), std::abs(r2), std::arg(r1) * 180.0 / pi, std::arg(r2) * 180.0 / pi, 100.0 * d_amp, d_phase);
+  CHECK(std::fabs(d_amp) <= 0.015);
+  CHECK(std::fabs(d_phase) <= 0.5);
 }
 
 TEST_CASE("A6: a thin vortex ring of particles translates at Kelvin's speed", "[validation]") {

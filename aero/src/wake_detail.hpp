@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <iomanip>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -212,14 +213,18 @@ inline ConvectedWake convected(UvlmState& tmp, long step, double t, std::vector<
 // The wake panel rows a surface keeps before the oldest turns into particles: at least
 // panel_rows, and enough rows of the free stream's travel per step to span near_length behind the
 // trailing edge (particles right behind the edge copy the shed sheet poorly, uvlm.hpp); with no
-// free stream (travel 0) panel_rows.
+// free stream (travel 0: a body moving in still air) panel_rows. More than 1e6 rows is a
+// GeometryError of time.dt.
 inline int near_wake_rows(int panel_rows, double near_length, double travel_per_step) {
   if (!(travel_per_step > 0.0) || !(near_length > 0.0)) return panel_rows;
   const double rows = std::ceil(near_length / travel_per_step - 1e-9);
-  if (!(rows < 1e6))
-    throw std::invalid_argument("wake: " + std::to_string(rows) + " panel rows would span the near wake (" +
-                                std::to_string(near_length) + " m at " + std::to_string(travel_per_step) +
-                                " m a step)");
+  if (!(rows <= 1e6)) {
+    std::ostringstream m;
+    m << "the wake panels before the particles must span " << near_length << " m behind the trailing edge, "
+      << "and at " << travel_per_step << " m of free-stream travel a step (flow.speed times time.dt) that is "
+      << std::setprecision(0) << std::fixed << rows << " rows, more than 1000000: take a larger time.dt";
+    throw GeometryError("time.dt", m.str());
+  }
   return std::max(panel_rows, static_cast<int>(rows));
 }
 

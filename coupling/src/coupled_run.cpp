@@ -336,6 +336,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
                               {"max_iterations_in_a_step", worst_iterations}};
     info.extra["structure_substeps_per_step"] = structure_model->substeps(dt);
     info.extra["aerodynamics"] = model_name(aero_model);
+    info.extra["wake_panel_rows"] = aero_model.wake_panel_rows();
     if constexpr (std::is_same_v<std::decay_t<decltype(aero_model)>, aero::PanelModel>)
       info.extra["surface_panel_factorisations"] = s.panel_factorisations;  // the rest: refinement (panels.hpp)
     if (!rotors.empty()) {

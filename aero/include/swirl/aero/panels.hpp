@@ -149,12 +149,11 @@ struct PanelGeometry {
 };
 PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& nodes);
 
-/// The lattice's options (free stream, density, dt, wake rows, particles, box, core, viscosity,
-/// capacity) and the panels' own.
+/// The lattice's options (free stream, density, dt, wake rows and near-wake length, particles,
+/// box, core, viscosity, capacity) and the panels' own.
 struct PanelOptions : UvlmOptions {
   double far_field_ratio = 5.0;            ///< 0: exact panel forms everywhere
   double steady_wake_length = 0.0;         ///< m; 0: 100 reference chords
-  double near_wake_length = 0.0;           ///< m of panel wake before particles; 0: one reference chord
   /// A deforming body (nodes set from outside, or a motion that is not rigid in the mirror's
   /// sense) has a new doublet system every step and every coupling iteration. true: it is solved
   /// by iterative refinement with the state's kept factorisation (of the last system factorised;

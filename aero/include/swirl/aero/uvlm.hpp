@@ -26,7 +26,8 @@
 // shedding: the newest wake row carries Gamma_TE(t - dt), so the trailing-edge segment carries the
 // newly shed vorticity Gamma_TE(t) - Gamma_TE(t - dt)). Once the rows exceed
 // max(panel_rows, the rows of |V_inf| dt that span near_wake_length, one reference chord by
-// default; wake_panel_rows()) the oldest row is converted into particles (particles.hpp), one per strip at the ring's centroid carrying the row's
+// default; wake_panel_rows(); with no free stream, a body moving in still air, panel_rows) the
+// oldest row is converted into particles (particles.hpp), one per strip at the ring's centroid carrying the row's
 // back-edge line and half of each interior side line, and one at the tip (and, with root: free, the
 // root) side-line midpoint carrying that trailing line: alpha = sum Gamma_net l, so the total
 // vector circulation of the lattice is conserved exactly; the remaining last panel row's back edge
