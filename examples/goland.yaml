@@ -11,8 +11,10 @@
 #       swirl pk examples/goland.yaml --speeds 100:200:5 --set flow.density=1.225
 #   gives the strip-theory flutter speed 137.2-138.1 m/s at 70.0-70.7 rad/s (Goland & Luke;
 #   Patil et al.) and divergence near 253 m/s (--speeds 100:300:5).
-#   Time marching (swirl run / sweep, when the coupled solver lands): 0.5 ms steps, 1 s; an impulse
-#   at the tip a quarter chord ahead of the elastic axis excites bending and torsion.
+#   Time marching (swirl run / sweep; VALIDATION.md F2): 1.5 ms steps, 0.6 s; an impulse at the
+#   tip a quarter chord ahead of the elastic axis excites bending and torsion. swirl sweep gives
+#   flutter at 171.70 m/s, 70.12 rad/s (171.28 / 171.21 / 171.27 m/s at 1 / 0.75 / 0.5 ms steps;
+#   README, validation status).
 case: goland
 flow: {speed: 150.0, density: 1.02, alpha: 0.0}
 time: {dt: 0.0015, duration: 0.6}
