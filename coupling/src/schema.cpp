@@ -216,8 +216,9 @@ std::vector<Option> build() {
   add(section("wake", "wake model").implicit());
   add(Decl("wake.particles", Kind::Boolean, "", "convert the wake panels into vortex particles")
           .def("true"));
-  add(integer("wake.panel_rows", "rows of trailing-edge wake panels before particles (at least; the "
-                                 "wing keeps the rows that span one reference chord at flow.speed)")
+  add(integer("wake.panel_rows", "rows of trailing-edge wake panels before particles (the wing: at "
+                                 "least, and the rows that span one reference chord at flow.speed; "
+                                 "propellers' lifting lines: exactly)")
           .def("1").ge(1).le(100));
   add(real("wake.box_length", "m", "particles farther downstream of the geometry are deleted")
           .def("10.0").gt(0.0));

@@ -27,18 +27,19 @@
 // newly shed vorticity Gamma_TE(t) - Gamma_TE(t - dt)). Once the rows exceed
 // max(panel_rows, the rows of |V_inf| dt that span near_wake_length, one reference chord by
 // default; wake_panel_rows(); with no free stream, a body moving in still air, panel_rows) the
-// oldest row is converted into particles (particles.hpp), one per strip at the ring's centroid carrying the row's
-// back-edge line and half of each interior side line, and one at the tip (and, with root: free, the
-// root) side-line midpoint carrying that trailing line: alpha = sum Gamma_net l, so the total
-// vector circulation of the lattice is conserved exactly; the remaining last panel row's back edge
-// carries Gamma_last - Gamma_converted. Why a chord of panel wake (as the surface panels'):
-// particles right behind the trailing edge copy the shed sheet poorly (one per strip, spaced a
-// strip apart, within a core or two of the last collocation points), and how poorly depends on
-// the step. Harmonic plunge at k = 0.3 of a flat wing of semi-span 4.56 c with its mirror image,
-// 24 x 12 cosine panels, core 0.19 c (the seed example's lattice in chords), midspan lift against
-// Theodorsen: with one row, |L| 0.974 / 0.997 / 1.025 and phase +1.4 / +2.1 / +3.6 deg at
-// dt = 0.13 / 0.065 / 0.0325 c/U; with a chord of rows 0.990 / 0.998 and +2.08 / +2.09 deg, and
-// the panel wake without particles 1.001 and +2.04 deg at 0.065 c/U.
+// oldest row is converted into particles (particles.hpp), one per strip at the ring's centroid
+// carrying the row's back-edge line and half of each interior side line, and one at the tip (and,
+// with root: free, the root) side-line midpoint carrying that trailing line: alpha = sum
+// Gamma_net l, so the total vector circulation of the lattice is conserved exactly; the remaining
+// last panel row's back edge carries Gamma_last - Gamma_converted. Why a chord of panel wake (as
+// the surface panels'): particles right behind the trailing edge copy the shed sheet poorly (one
+// per strip, spaced a strip apart, within a core or two of the last collocation points), and how
+// poorly depends on the step. Harmonic plunge at k = 0.3 of a flat wing of semi-span 4.56 c with
+// its mirror image, 24 x 12 cosine panels, core 0.19 c (the seed example's lattice in chords),
+// midspan lift against Theodorsen: with one row, |L| 0.974 / 0.997 / 1.025 and phase +1.4 / +2.1 /
+// +3.6 deg at dt = 0.13 / 0.065 / 0.0325 c/U; with a chord of rows 0.990 / 0.998 and +2.08 / +2.09
+// deg, and the panel wake without particles 1.001 and +2.04 deg at 0.065 c/U.
+// (tests/test_vlm.cpp, "A5 with the particle wake", holds the chord of rows to this.)
 //
 // Wake kinematics, each step (stated schemes):
 //  * convection of wake nodes and particles by the total local velocity V_inf + u (all sources)
