@@ -321,7 +321,7 @@ struct A5Wing {
   double semi_span = 10.0;
   int spanwise = 16, chordwise = 8;
   bool particles = false;
-  double core = 0.0;  // 0: 0.5 c / chordwise
+  double core = 0.0;  // 0: the model's default with particles, 0.5 c / chordwise without
 };
 std::complex<double> a5_lift_ratio(Spacing chord_spacing, double dt, bool pitch, double k, const A5Wing& wing = {}) {
   using cd = std::complex<double>;
@@ -334,7 +334,7 @@ std::complex<double> a5_lift_ratio(Spacing chord_spacing, double dt, bool pitch,
   o.density = rho;
   o.dt = dt;
   o.particles = wing.particles;
-  o.core_radius = wing.particles ? wing.core : (wing.core > 0.0 ? wing.core : 0.5 / nc);
+  o.core_radius = wing.core > 0.0 || wing.particles ? wing.core : 0.5 / nc;
   if (wing.particles) o.box_length = 30.0;  // the particles kept over the fitted period's 23 chords
   const UvlmModel m(build_surface(w), o,
                     wing.particles ? std::shared_ptr<const InducedVelocity>(std::make_shared<FmmEvaluator>()) : nullptr);

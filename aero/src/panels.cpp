@@ -88,8 +88,7 @@ PanelModel::PanelModel(SurfaceGrid thick, PanelOptions options, std::shared_ptr<
   for (int j = 0; j < ns; ++j) span += (grid_.node(nc, j + 1) - grid_.node(nc, j)).norm();
   sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius : std::max(opt_.freestream_G.norm() * opt_.dt, span / ns);
   implicit_length_ = 0.25 * opt_.freestream_G.norm() * opt_.dt;
-  const double near = opt_.near_wake_length > 0.0 ? opt_.near_wake_length : cref_;
-  rows_ = detail::near_wake_rows(opt_.panel_rows, near, opt_.freestream_G.norm() * opt_.dt);
+  rows_ = detail::near_wake_rows(opt_.panel_rows, opt_.near_wake_length, cref_, opt_.freestream_G.norm() * opt_.dt);
   sys_B_ = std::make_shared<Lazy>();
 }
 

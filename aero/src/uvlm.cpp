@@ -61,8 +61,7 @@ UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const Induced
       area_ += 0.5 * std::fabs(d1.cross(d2).z());
     }
   guard_ = 1e-6 * cref_;
-  rows_ = detail::near_wake_rows(opt_.panel_rows, opt_.near_wake_length > 0.0 ? opt_.near_wake_length : cref_,
-                                 opt_.freestream_G.norm() * opt_.dt);
+  rows_ = detail::near_wake_rows(opt_.panel_rows, opt_.near_wake_length, cref_, opt_.freestream_G.norm() * opt_.dt);
   double span = 0.0;  // leading-edge length, frame-invariant
   for (int j = 0; j < ns; ++j) span += (grid_.node(0, j + 1) - grid_.node(0, j)).norm();
   sigma_ = opt_.core_radius > 0.0 ? opt_.core_radius

@@ -212,10 +212,11 @@ inline ConvectedWake convected(UvlmState& tmp, long step, double t, std::vector<
 
 // The wake panel rows a surface keeps before the oldest turns into particles: at least
 // panel_rows, and enough rows of the free stream's travel per step to span near_length behind the
-// trailing edge (particles right behind the edge copy the shed sheet poorly, uvlm.hpp); with no
-// free stream (travel 0: a body moving in still air) panel_rows. More than 1e6 rows is a
-// GeometryError of time.dt.
-inline int near_wake_rows(int panel_rows, double near_length, double travel_per_step) {
+// trailing edge (0: one reference chord; particles right behind the edge copy the shed sheet
+// poorly, uvlm.hpp); with no free stream (travel 0: a body moving in still air) panel_rows. More
+// than 1e6 rows is a GeometryError of time.dt.
+inline int near_wake_rows(int panel_rows, double near_length, double reference_chord, double travel_per_step) {
+  if (!(near_length > 0.0)) near_length = reference_chord;
   if (!(travel_per_step > 0.0) || !(near_length > 0.0)) return panel_rows;
   const double rows = std::ceil(near_length / travel_per_step - 1e-9);
   if (!(rows <= 1e6)) {
