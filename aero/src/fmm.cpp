@@ -23,6 +23,7 @@ namespace swirl::aero {
 
 namespace {
 
+using fmm_detail::assign_parallel;
 using fmm_detail::BigVector;
 using fmm_detail::build_clusters;
 using fmm_detail::Cluster;
@@ -41,7 +42,7 @@ using fmm_detail::Shift;
 
 struct Sources {
   Clusters C;
-  std::vector<double> x, y, z, ax, ay, az, s;  // particles in tree order
+  BigVector<double> x, y, z, ax, ay, az, s;    // particles in tree order
   BigVector<double> M;                         // 3 nt per cluster: multipoles (-1)^|k| sum alpha (x - c)^k / k! (upward)
   std::vector<double> d4;                      // per cluster: max |sigma_j^4 - sigma_f^4|
   double sf2 = 0.0;                            // far-field core squared
@@ -51,7 +52,7 @@ struct Targets {
   // the targets' tree and their coordinates in tree order: their own, or the source tree's when
   // the targets are the sources (the wake's own velocities)
   Clusters own;
-  std::vector<double> own_x, own_y, own_z;
+  BigVector<double> own_x, own_y, own_z;
   const Clusters* C = nullptr;
   std::span<const double> x, y, z;
   BigVector<double> L;                         // 3 nt per cluster of the top levels: locals (downward_and_leaves)
@@ -206,7 +207,7 @@ void shift_rows(const Indices& I, const double* pw, const double* src, double* d
 
 void upward(const Indices& I, Sources& S) {
   const std::size_t nt = static_cast<std::size_t>(I.nt);
-  S.M.assign(3 * nt * S.C.cl.size(), 0.0);
+  S.M.resize(3 * nt * S.C.cl.size());  // unset: P2M writes every leaf's, M2M zeroes its parents' first
   const long nc = static_cast<long>(S.C.cl.size());
   // P2M at the leaves: the particles eight at a time, one per SIMD lane (their powers d^k by the
   // recurrence, the multipoles summed lane by lane), the lanes added in a fixed order at the end
@@ -264,6 +265,7 @@ void upward(const Indices& I, Sources& S) {
       const Cluster& c = S.C.cl[k];
       if (c.leaf()) continue;
       double* M = &S.M[3 * nt * k];
+      std::fill(M, M + 3 * nt, 0.0);
       std::vector<double> pw(nt);
       for (int ch = 0; ch < c.nchild; ++ch) {
         const std::size_t kc = static_cast<std::size_t>(c.first_child + ch);
@@ -526,7 +528,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // The results of one evaluation, indexed as the targets were given
 struct Outputs {
-  std::vector<double>&u, &v, &w, &g;
+  BigVector<double>&u, &v, &w, &g;
   bool grad;
 };
 
@@ -723,13 +725,16 @@ std::shared_ptr<SourceTree> source_tree(FmmSourceCache* cache, const Indices& I,
   S.y = std::move(S.C.y);
   S.z = std::move(S.C.z);
   S.ax.resize(n); S.ay.resize(n); S.az.resize(n); S.s.resize(n);
-  double s2sum = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (n >= 16384)
+  for (long q = 0; q < nl; ++q) {
+    const std::size_t k = static_cast<std::size_t>(q);
     const std::uint32_t i = S.C.perm[k];
     S.ax[k] = P.ax[i]; S.ay[k] = P.ay[i]; S.az[k] = P.az[i];
     S.s[k] = P.sigma[i];
-    s2sum += P.sigma[i] * P.sigma[i];
   }
+  double s2sum = 0.0;  // in tree order, by one thread: the same far-field core at any thread count
+  for (std::size_t k = 0; k < n; ++k) s2sum += S.s[k] * S.s[k];
   S.sf2 = s2sum / static_cast<double>(n);
   const double sf4 = S.sf2 * S.sf2;
   S.d4.assign(S.C.cl.size(), 0.0);
@@ -760,9 +765,9 @@ std::shared_ptr<SourceTree> source_tree(FmmSourceCache* cache, const Indices& I,
 }
 
 void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size_t n_direct,
-         const std::vector<double>& qx, const std::vector<double>& qy, const std::vector<double>& qz,
-         bool want_grad, std::vector<double>& qu, std::vector<double>& qv, std::vector<double>& qw,
-         std::vector<double>& qg, FmmStats& st, FmmSourceCache* cache) {
+         std::span<const double> qx, std::span<const double> qy, std::span<const double> qz,
+         bool want_grad, BigVector<double>& qu, BigVector<double>& qv, BigVector<double>& qw,
+         BigVector<double>& qg, FmmStats& st, FmmSourceCache* cache) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::size_t n = P.size(), nq = qx.size(), nt = static_cast<std::size_t>(I.nt);
   bool reused = false;
@@ -941,20 +946,27 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
     }
   const bool merged = np == 0 || seg_group < groups.size();
   FmmStats st;
-  std::vector<double> qu, qv, qw, qg;
+  BigVector<double> qu, qv, qw, qg;
   bool segments_done = false;
   if (use_fmm) {
     static thread_local std::unique_ptr<Indices> indices;
     if (!indices || indices->p != opt_.order) indices = std::make_unique<Indices>(opt_.order);
-    std::vector<double> qx(nq), qy(nq), qz(nq);
-    for (std::size_t i = 0; i < n; ++i) {
-      qx[i] = Tg.x[i]; qy[i] = Tg.y[i]; qz[i] = Tg.z[i];
-      if (S.mirror_y) {
-        qx[n + i] = Tg.x[i]; qy[n + i] = -Tg.y[i]; qz[n + i] = Tg.z[i];
+    // the targets as given, or followed by their reflections
+    BigVector<double> mx, my, mz;
+    std::span<const double> qx = Tg.x, qy = Tg.y, qz = Tg.z;
+    if (S.mirror_y) {
+      mx.resize(nq); my.resize(nq); mz.resize(nq);
+      const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (n >= 16384)
+      for (long q = 0; q < nl; ++q) {
+        const std::size_t i = static_cast<std::size_t>(q);
+        mx[i] = Tg.x[i]; my[i] = Tg.y[i]; mz[i] = Tg.z[i];
+        mx[n + i] = Tg.x[i]; my[n + i] = -Tg.y[i]; mz[n + i] = Tg.z[i];
       }
+      qx = mx; qy = my; qz = mz;
     }
-    qu.assign(nq, 0.0); qv.assign(nq, 0.0); qw.assign(nq, 0.0);
-    if (want_grad) qg.assign(9 * nq, 0.0);
+    assign_parallel(qu, nq, 0.0); assign_parallel(qv, nq, 0.0); assign_parallel(qw, nq, 0.0);
+    if (want_grad) assign_parallel(qg, 9 * nq, 0.0);
     // one tree per core group (one group: the particles as given, so that targets at the
     // particles reuse the source tree); the group the Gauss points join is summed with them below
     bool first_stats = true;
@@ -993,23 +1005,23 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       }
       const ParticleSpan all{x, y, z, ax, ay, az, sig};
       FmmStats ss;
-      std::vector<double> su, sv, sw, sgr;  // the segments' own tree: its share, added below
+      BigVector<double> su, sv, sw, sgr;  // the segments' own tree: its share, added below
       if (merged) {
         fmm(*indices, opt_, all, np0, qx, qy, qz, want_grad, qu, qv, qw, qg, ss, cache_.get());
         add_stats(st, ss, first_stats);
       } else {
-        su.assign(nq, 0.0); sv.assign(nq, 0.0); sw.assign(nq, 0.0);
-        if (want_grad) sgr.assign(9 * nq, 0.0);
+        assign_parallel(su, nq, 0.0); assign_parallel(sv, nq, 0.0); assign_parallel(sw, nq, 0.0);
+        if (want_grad) assign_parallel(sgr, 9 * nq, 0.0);
         fmm(*indices, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss, cache_.get());
         if (first_stats) st = ss;  // no particle tree ran (no particles, or none with a strength)
         else st.source_trees_reused += ss.source_trees_reused;
       }
       st.core_groups = groups.size();
       if (!ss.direct) {
-        std::vector<double>& cu = merged ? qu : su;
-        std::vector<double>& cv = merged ? qv : sv;
-        std::vector<double>& cw = merged ? qw : sw;
-        std::vector<double>& cg = merged ? qg : sgr;
+        BigVector<double>& cu = merged ? qu : su;
+        BigVector<double>& cv = merged ? qv : sv;
+        BigVector<double>& cw = merged ? qw : sw;
+        BigVector<double>& cg = merged ? qg : sgr;
         // near zones: the closed form instead of the Gauss points
         const auto tc = std::chrono::steady_clock::now();
         const SegmentZones zones(sg);

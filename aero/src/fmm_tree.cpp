@@ -39,15 +39,25 @@ Clusters build_clusters(const Points& P, int leaf_size) {
   if (n >= std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("treecode: too many particles (" + std::to_string(n) + ")");
   Clusters T;
+  const bool team = n >= 16384;
   T.perm.resize(n);
-  std::vector<std::uint32_t>& perm = T.perm;
-  T.x.assign(P.x.begin(), P.x.end());
-  T.y.assign(P.y.begin(), P.y.end());
-  T.z.assign(P.z.begin(), P.z.end());
+  T.x.resize(n);
+  T.y.resize(n);
+  T.z.resize(n);
+  BigVector<std::uint32_t>& perm = T.perm;
   double* const X[3] = {T.x.data(), T.y.data(), T.z.data()};
-  std::vector<std::uint32_t> tmp(n);
-  std::vector<double> tx(n), ty(n), tz(n);
-  for (std::size_t i = 0; i < n; ++i) perm[i] = static_cast<std::uint32_t>(i);
+  const long nl0 = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (team)
+  for (long q = 0; q < nl0; ++q) {
+    const std::size_t i = static_cast<std::size_t>(q);
+    perm[i] = static_cast<std::uint32_t>(i);
+    X[0][i] = P.x[i];
+    X[1][i] = P.y[i];
+    X[2][i] = P.z[i];
+  }
+  // the partitions' scratch (each range is written before it is copied back)
+  BigVector<std::uint32_t> tmp(n);
+  BigVector<double> tx(n), ty(n), tz(n);
   T.cl.reserve(4 * (n / std::max(leaf_size, 1)) + 16);
   Cluster root;
   root.begin = 0;
@@ -55,7 +65,6 @@ Clusters build_clusters(const Points& P, int leaf_size) {
   tight_box(X[0], X[1], X[2], root);
   T.cl.push_back(root);
   T.level.assign(1, 0);
-  const bool team = n >= 16384;
   // per cluster of the level: the children's ranges (the split is binary, along the longest side
   // of the box; the code allows up to 8 children)
   struct Split {
@@ -141,6 +150,13 @@ Clusters build_clusters(const Points& P, int leaf_size) {
   }
   T.level_begin.push_back(T.cl.size());
   return T;
+}
+
+void assign_parallel(BigVector<double>& v, std::size_t n, double value) {
+  v.resize(n);
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (n >= 65536)
+  for (long i = 0; i < nl; ++i) v[static_cast<std::size_t>(i)] = value;
 }
 
 std::pair<std::size_t, std::size_t> first_wide_level(const Clusters& C) {

@@ -43,11 +43,26 @@ struct BigAlloc {
     return static_cast<T*>(p);
   }
   void deallocate(T* p, std::size_t) { std::free(p); }
+  // Elements are default-initialised: resize(n) leaves doubles and indices unset, so a large array
+  // is not zeroed by one thread before the threads write it (every array that needs zeros gets
+  // them from assign or assign_parallel); the pages are then first touched by the threads that
+  // fill them.
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
   template <class U>
   bool operator==(const BigAlloc<U>&) const { return true; }
 };
 template <class T>
 using BigVector = std::vector<T, BigAlloc<T>>;
+
+// v = n copies of value, written in static blocks by the threads when the array is large
+void assign_parallel(BigVector<double>& v, std::size_t n, double value);
 
 // ---- adaptive trees ------------------------------------------------------------------------------
 
@@ -70,10 +85,10 @@ struct Points {
 // that sorts the points into tree order, and the points' coordinates in that order.
 struct Clusters {
   std::vector<Cluster> cl;
-  std::vector<std::uint32_t> perm;
+  BigVector<std::uint32_t> perm;
   std::vector<int> level;
   std::vector<std::size_t> level_begin;  // the first cluster of each level, then cl.size()
-  std::vector<double> x, y, z;  // the points in tree order (callers may move them out)
+  BigVector<double> x, y, z;  // the points in tree order (callers may move them out)
   int depth = 0;
   std::size_t leaves = 0;
 };
