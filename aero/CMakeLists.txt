@@ -13,6 +13,8 @@ add_library(swirl_aero
   src/rotor_wake.cpp
   src/source_tree.cpp
   src/fmm.cpp
+  src/fmm_evaluator.cpp
+  src/fmm_sources.cpp
   src/fmm_inputs.cpp
   src/fmm_tree.cpp
   src/uvlm.cpp
@@ -33,8 +35,8 @@ option(SWIRL_NATIVE "build the induced-velocity kernels with -march=native" ON)
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag(-march=native SWIRL_HAS_MARCH_NATIVE)
 if(SWIRL_NATIVE AND SWIRL_HAS_MARCH_NATIVE)
-  set_source_files_properties(src/kernels.cpp src/fmm.cpp src/fmm_inputs.cpp src/fmm_tree.cpp src/source_tree.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-fno-math-errno")
+  set_source_files_properties(src/kernels.cpp src/fmm.cpp src/fmm_evaluator.cpp src/fmm_sources.cpp src/fmm_inputs.cpp src/fmm_tree.cpp src/source_tree.cpp PROPERTIES COMPILE_OPTIONS "-march=native;-fno-math-errno")
 else()
-  set_source_files_properties(src/kernels.cpp src/fmm.cpp src/fmm_inputs.cpp src/fmm_tree.cpp src/source_tree.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+  set_source_files_properties(src/kernels.cpp src/fmm.cpp src/fmm_evaluator.cpp src/fmm_sources.cpp src/fmm_inputs.cpp src/fmm_tree.cpp src/source_tree.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 endif()
 # scripts/vectorisation_report.sh prints the compiler's vectorisation report for kernels.cpp and fmm.cpp.

@@ -93,7 +93,7 @@ TEST_CASE("A7: fast multipole method against direct summation, 1e4 and 1e5 rando
           "default order: rms relative velocity error <= 1e-4", "[validation]") {
   const FmmOptions def;
   // second: every other particle's core times this factor (two wakes shed with their own cores,
-  // a wing's and a rotor's: one tree per core, fmm.cpp)
+  // a wing's and a rotor's: one tree per core, fmm_evaluator.cpp)
   struct Row { std::size_t n; bool sheet; double spread; bool mirror; const char* what; double second = 0.0; };
   const Row rows[] = {
       {10000, false, 0.0, false, "cube, one core"},

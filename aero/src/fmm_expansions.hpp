@@ -2,7 +2,7 @@
 // Internal to swirl_aero: the algebra of the particles' FMM (fmm.hpp states the method): the
 // multi-indices of the Cartesian expansions in graded order, the tables of the shifts (M2M, L2L)
 // and of the M2L's rows, the L2P's derivative indices, and the kernel's derivatives by the
-// recurrence of fmm.hpp, eight separations at a time. Included by fmm.cpp only, which is built
+// recurrence of fmm.hpp, eight separations at a time. Included by the FMM's sources, which are built
 // for the host's vector instructions (aero/CMakeLists.txt).
 #include <algorithm>
 #include <array>

@@ -119,7 +119,7 @@ struct FmmStats {
   }
 };
 
-struct FmmSourceCache;  // the last few source trees, reused for the same particles (fmm.cpp)
+struct FmmSourceCache;  // the last few source trees, reused for the same particles (fmm_method.hpp)
 
 class FmmEvaluator final : public InducedVelocity {
 public:
