@@ -231,8 +231,8 @@ std::vector<Option> build() {
              "cheaper) or direct summation")
           .def("fmm"));
   add(integer("wake.fmm_order", "expansion order of the fast multipole method: its one accuracy "
-                                "setting (8: rms velocity error about 1e-4 or less)")
-          .def("8").ge(2).le(16));
+                                "setting (9: rms velocity error about 1e-4 or less)")
+          .def("9").ge(2).le(16));
   add(integer("wake.fmm_check", "targets per evaluation also summed directly, to report the fast "
                                 "summation's error (0: none; --check-fast sets 64)")
           .def("0").ge(0).le(100000));

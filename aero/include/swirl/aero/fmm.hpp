@@ -61,10 +61,11 @@
 // summed directly. Binary trees measured 1.5 to 2 times faster than octrees here (their
 // leaves stay near leaf_size; an octree's fall to an eighth).
 //
-// Accuracy: one parameter, the expansion order p (default 8; theta = 0.55 and leaf size 96 were
-// chosen by measurement, see swirl bench and the README): rms relative velocity error 7e-5 on 1e5
-// random particles in a cube (the hardest case; 9e-5 at 1e6), 5e-5 to 7e-5 on sheets. Results do
-// not depend on the thread count: every sum has a fixed order.
+// Accuracy: one parameter, the expansion order p (default 9; theta = 0.6 and leaf size 96 were
+// chosen by measurement, see swirl bench and the README: against order 8 at theta 0.55, the same
+// error with a fifth fewer direct interactions): rms relative velocity error 7e-5 on 1e5 random
+// particles in a cube (the hardest case; 9e-5 at 1e6), 4e-5 to 5e-5 on sheets. Results do not
+// depend on the thread count: every sum has a fixed order.
 //
 // Memory: the multipoles of every source cluster are kept; locals only at the top of the target
 // tree (above its first level of 256 clusters), below which each subtree is walked depth first
@@ -79,8 +80,8 @@
 namespace swirl::aero {
 
 struct FmmOptions {
-  int order = 8;              ///< expansion order p (total degree of multipoles and locals)
-  double theta = 0.55;        ///< opening ratio of the multipole acceptance criterion
+  int order = 9;              ///< expansion order p (total degree of multipoles and locals)
+  double theta = 0.6;         ///< opening ratio of the multipole acceptance criterion
   int leaf_size = 96;         ///< most particles in a leaf
   std::size_t check_samples = 0;  ///< > 0: every evaluation also sums this many targets directly
 };
