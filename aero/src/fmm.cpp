@@ -10,24 +10,19 @@
 #include "swirl/aero/kernels.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <memory>
-#include <numbers>
 #include <span>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 namespace swirl::aero {
 
 namespace {
 
-using fmm_detail::assign_parallel;
 using fmm_detail::BigVector;
 using fmm_detail::build_clusters;
 using fmm_detail::Cluster;
@@ -37,7 +32,6 @@ using fmm_detail::kTaskClusters;
 using fmm_detail::Points;
 
 using fmm_detail::Indices;
-using fmm_detail::inv4pi;
 using fmm_detail::kBatch;
 using fmm_detail::Lanes;
 using fmm_detail::Shift;
@@ -689,7 +683,8 @@ void fmm(const Indices& I, const FmmOptions& o, const ParticleSpan& P, std::size
   // lane), an L2P 5 per expansion term at each target, a P2M 1 per term at each particle. A pair of leaves cheaper than one M2L is summed directly.
   // (Kept when the M2L became one multiply-add a term, session 17: in runs an M2L, with its L2L
   // share, now costs about 560 direct interactions at 1e6 particles in a cube and about 1600 in the
-  // fully coupled wake of 16 000, against 1300-2100 before; 900 lies between.)
+  // fully coupled wake of 16 000, against 1300-2100 before; 900 lies between. These figures were
+  // measured at p = 8; at the default p = 9 the weight is about 1500, for dearer translations.)
   // (Since L2P went eight targets at a time its own cost is nearer 0.3 per term; the weight is kept
   // because it also stands for the tree build and the work per leaf that the model does not count:
   // with it the choice flips between 2000 particles (a sheet) and 5000 (a cube), where the two

@@ -1,7 +1,7 @@
 #pragma once
 // Internal to swirl_aero: the multipole method on one set of particles at one set of targets
-// (fmm.cpp: trees, expansions, traversal, the kept source trees), as FmmEvaluator::evaluate
-// (fmm_evaluator.cpp) calls it once per tree. fmm.hpp states the method.
+// (fmm.cpp: traversal, passes, translations, leaves; fmm_sources.cpp: the kept source trees), as
+// FmmEvaluator::evaluate (fmm_evaluator.cpp) calls it once per tree. fmm.hpp states the method.
 #include "fmm_expansions.hpp"
 #include "fmm_tree.hpp"
 #include "swirl/aero/fmm.hpp"

@@ -1,10 +1,12 @@
 // The particles' source trees (fmm_method.hpp): built, and kept between evaluations.
 #include "fmm_method.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <utility>
 
 namespace swirl::aero::fmm_detail {
 

@@ -46,18 +46,19 @@ Clusters build_clusters(const Points& P, int leaf_size) {
   T.z.resize(n);
   BigVector<std::uint32_t>& perm = T.perm;
   double* const X[3] = {T.x.data(), T.y.data(), T.z.data()};
+  // the partitions' scratch (each range is written before it is copied back; filled here only so
+  // that its pages are first touched by the threads, like the rest)
+  BigVector<std::uint32_t> tmp(n);
+  BigVector<double> tx(n), ty(n), tz(n);
   const long nl0 = static_cast<long>(n);
 #pragma omp parallel for schedule(static) if (team)
   for (long q = 0; q < nl0; ++q) {
     const std::size_t i = static_cast<std::size_t>(q);
-    perm[i] = static_cast<std::uint32_t>(i);
-    X[0][i] = P.x[i];
-    X[1][i] = P.y[i];
-    X[2][i] = P.z[i];
+    perm[i] = tmp[i] = static_cast<std::uint32_t>(i);
+    X[0][i] = tx[i] = P.x[i];
+    X[1][i] = ty[i] = P.y[i];
+    X[2][i] = tz[i] = P.z[i];
   }
-  // the partitions' scratch (each range is written before it is copied back)
-  BigVector<std::uint32_t> tmp(n);
-  BigVector<double> tx(n), ty(n), tz(n);
   T.cl.reserve(4 * (n / std::max(leaf_size, 1)) + 16);
   Cluster root;
   root.begin = 0;

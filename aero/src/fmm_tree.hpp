@@ -45,8 +45,8 @@ struct BigAlloc {
   void deallocate(T* p, std::size_t) { std::free(p); }
   // Elements are default-initialised: resize(n) leaves doubles and indices unset, so a large array
   // is not zeroed by one thread before the threads write it (every array that needs zeros gets
-  // them from assign or assign_parallel); the pages are then first touched by the threads that
-  // fill them.
+  // them from assign or assign_parallel, or has them written explicitly); the pages are then first
+  // touched by the threads that fill them.
   template <class U>
   void construct(U* p) noexcept {
     ::new (static_cast<void*>(p)) U;
