@@ -1,5 +1,5 @@
 #pragma once
-// Internal to swirl_aero: the adaptive binary trees of the particles' FMM (fmm.hpp states the
+// Internal to swirl_aero: the adaptive trees of the particles' FMM (fmm.hpp states the
 // method) and the allocator of its large arrays. Built with fmm.cpp for the host's vector
 // instructions (aero/CMakeLists.txt).
 #include <cstddef>

@@ -22,8 +22,9 @@
 // and a rotor's, shed with their own cores) get one tree per group, each with its own far-field
 // core, and the groups' sums add; particles of zero strength are left out of the trees.
 //
-// The method: particles and targets are sorted into adaptive binary trees (a cluster splits in two
-// at the middle of the longest side of its tight box, so sheets and lines stay well shaped;
+// The method: particles and targets are sorted into adaptive trees (a cluster splits along the
+// longest side of its tight box, so sheets and lines stay well shaped, in halves, or in thirds
+// where that makes the leaves come out near cubes at the cluster's density: fmm_tree.cpp;
 // leaves hold at most `leaf_size`). Multipoles (order p, total degree) come from the
 // particles of the leaves (P2M) and the children (M2M); a dual traversal pairs target and source
 // clusters: a pair is well separated when (r_t + r_s) < theta d (r: half diagonal, d: distance
@@ -58,8 +59,9 @@
 // Cost: before any expansion is formed, the plan (P2P interactions, M2L count, L2P and P2M terms)
 // is costed in units of one direct interaction (weights calibrated by profiling, in fmm.cpp)
 // against direct summation; when direct is cheaper (a few thousand particles) the particles are
-// summed directly. Binary trees measured 1.5 to 2 times faster than octrees here (their
-// leaves stay near leaf_size; an octree's fall to an eighth).
+// summed directly. Splits in two or three measured 1.5 to 2 times faster than octrees here
+// (their leaves stay near leaf_size; an octree's fall to an eighth), and halves alone 1.2 to 1.3
+// times slower at 1e5 and 1e6 particles in a cube, whose leaves then are 2:1:1 rods.
 //
 // Accuracy: one parameter, the expansion order p (default 9; theta = 0.6 and leaf size 96 were
 // chosen by measurement, see swirl bench and the README: against order 8 at theta 0.55, about the
