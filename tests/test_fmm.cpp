@@ -280,10 +280,12 @@ TEST_CASE("fmm: few particles are summed directly (the cost model) and equal dir
   CHECK(worst <= 1e-12 * scale);
 }
 
-TEST_CASE("fmm: a cluster of particles one ulp apart stays a leaf (its midpoint rounds onto an end)",
+TEST_CASE("fmm: a cluster of particles one ulp apart stays a leaf when halved (its midpoint rounds onto an end)",
           "[regression]") {
   // x takes two neighbouring doubles, whose midpoint rounds up to the larger: a split at the
-  // middle would put every particle on one side, the same range again, without end
+  // middle would put every particle on one side, the same range again, without end. The tree
+  // halves this line of 400 points when leaves of 100 fit it four times (thirds at the default
+  // 96: 400 / 96 leaves round up to 6, and thirds keep the two ends apart: two leaves)
   const double lo = 1.0 + std::ldexp(1.0, -52), hi = std::nextafter(lo, 2.0);
   REQUIRE(0.5 * (lo + hi) == hi);
   // 400 such particles, alone and inside a cloud of 6000 (strengths 1/20 of the cloud's); beside
@@ -308,11 +310,18 @@ TEST_CASE("fmm: a cluster of particles one ulp apart stays a leaf (its midpoint 
     return c;
   };
   FmmStats st;
-  const Errors alone = fast_vs_direct(with_cluster(0, false), false, 400, FmmOptions{}, &st);
-  std::printf("400 particles one ulp apart: %zu source cluster(s), direct chosen %d, rms error %.2e (limit 1e-12)\n",
+  FmmOptions halves;
+  halves.leaf_size = 100;
+  const Errors alone = fast_vs_direct(with_cluster(0, false), false, 400, halves, &st);
+  std::printf("400 particles one ulp apart, leaves of 100: %zu source cluster(s), direct chosen %d, rms error %.2e (limit 1e-12)\n",
               st.source_clusters, st.direct, alone.vel);
   CHECK(st.source_clusters == 1);  // the root is the leaf
   CHECK(alone.vel <= 1e-12);
+  const Errors thirds = fast_vs_direct(with_cluster(0, false), false, 400, FmmOptions{}, &st);
+  std::printf("the same, leaves of 96: %zu source cluster(s), rms error %.2e (limit 1e-12)\n", st.source_clusters,
+              thirds.vel);
+  CHECK(st.source_clusters == 3);  // the root and its two ends
+  CHECK(thirds.vel <= 1e-12);
   const Errors tight = fast_vs_direct(with_cluster(6000, false), false, 800, FmmOptions{}, &st);
   CHECK(!st.direct);
   const Errors spread = fast_vs_direct(with_cluster(6000, true), false, 800, FmmOptions{});

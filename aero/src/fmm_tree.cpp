@@ -44,14 +44,17 @@ void tight_box(const double* x, const double* y, const double* z, Cluster& c) {
 int split_parts(const double side[3], std::uint32_t m, int leaf_size) {
   double s[3] = {side[0], side[1], side[2]};
   std::sort(s, s + 3, [](double a, double b) { return a > b; });
+  if (!(s[0] > 0.0)) return 2;
+  // in units of the longest side, so that no product over- or underflows
+  const double a = s[1] / s[0], b = s[2] / s[0];
   const double f = static_cast<double>(leaf_size) / static_cast<double>(m);
-  double h = std::cbrt(s[0] * s[1] * s[2] * f);
-  if (s[2] <= 0.5 * h) {  // <=: a plane (s[2] = 0, h = 0) is a sheet
-    h = std::sqrt(s[0] * s[1] * f);
-    if (s[1] <= 0.5 * h) h = s[0] * f;
+  double h = std::cbrt(a * b * f);
+  if (b <= 0.5 * h) {  // <=: a plane (b = 0, h = 0) is a sheet
+    h = std::sqrt(a * f);
+    if (a <= 0.5 * h) h = f;
   }
   if (!(h > 0.0)) return 2;
-  const double n = s[0] / h;
+  const double n = 1.0 / h;
   // the smallest 2^a 3^b at least n
   double best = INFINITY;
   bool three = false;
@@ -91,7 +94,7 @@ Clusters build_clusters(const Points& P, int leaf_size) {
     X[1][i] = ty[i] = P.y[i];
     X[2][i] = tz[i] = P.z[i];
   }
-  T.cl.reserve(4 * (n / std::max(leaf_size, 1)) + 16);
+  T.cl.reserve(6 * (n / std::max(leaf_size, 1)) + 16);  // leaves down to a third of leaf_size
   Cluster root;
   root.begin = 0;
   root.end = static_cast<std::uint32_t>(n);
@@ -126,18 +129,19 @@ Clusters build_clusters(const Points& P, int leaf_size) {
       for (int d = 1; d < 3; ++d)
         if (side[d] > side[dmax]) dmax = d;
       const double* v = X[dmax];
-      // halves at the middle, thirds at the third points of the tight box
+      // halves at the middle, thirds at the third points of the tight box (cuts computed once, so
+      // both passes below put every point in the same part)
       const int parts = split_parts(side, m, leaf_size);
-      const double lo = c.lo[dmax], mid = c.c[dmax], w = side[dmax];
+      const double mid = c.c[dmax], t1 = c.lo[dmax] + side[dmax] / 3.0, t2 = c.lo[dmax] + 2.0 * side[dmax] / 3.0;
       auto part = [&](double val) -> int {
         if (parts == 2) return val > mid ? 1 : 0;
-        const double f = 3.0 * (val - lo) / w;
-        return f < 1.0 ? 0 : (f < 2.0 ? 1 : 2);
+        return val < t1 ? 0 : (val < t2 ? 1 : 2);
       };
       std::uint32_t cnt[3] = {0, 0, 0};
       for (std::uint32_t k = c.begin; k < c.end; ++k) ++cnt[part(v[k])];
-      // points a few ulps apart: the cut rounds onto an end and one part would take them all, the
-      // same range again (for ever); such a cluster stays a leaf
+      // points a few ulps apart: the middle rounds onto an end and one half would take them all,
+      // the same range again (for ever); such a cluster stays a leaf (thirds always keep the two
+      // ends apart: lo < t1 or t2 <= hi)
       int nonempty = 0;
       for (int r = 0; r < parts; ++r) nonempty += cnt[r] > 0 ? 1 : 0;
       if (nonempty < 2) continue;

@@ -66,7 +66,7 @@
 // Accuracy: one parameter, the expansion order p (default 9; theta = 0.6 and leaf size 96 were
 // chosen by measurement, see swirl bench and the README: against order 8 at theta 0.55, about the
 // same error with a quarter fewer direct interactions): rms relative velocity error 7e-5 to 8e-5 on
-// 1e5 random particles in a cube (the hardest case; 9e-5 at 1e6), 4e-5 to 5.5e-5 on sheets. Results do not
+// random particles in a cube from 3e4 to 1e6 (the hardest case), 4e-5 to 6e-5 on sheets. Results do not
 // depend on the thread count: every sum has a fixed order.
 //
 // Memory: the multipoles of every source cluster are kept; locals only at the top of the target
