@@ -121,10 +121,13 @@ nlohmann::json bench_direct() {
   const aero::DirectEvaluator d;
   d.evaluate(S, aero::TargetSpan{c.x, c.y, c.z, u, v, w, g});  // warm-up
   const double inter = double(n) * double(n);
-  // the best of three evaluations at every particle, with or without the gradient
-  auto best_of_3 = [&](const aero::SourceSpan& src, bool grad) {
+  // the best of seven evaluations at every particle, with or without the gradient (each takes
+  // 0.07-0.15 s; a best of three once came out at 40 % of the others', the machine busy for
+  // that half second)
+  constexpr int kReps = 7;
+  auto best_of = [&](const aero::SourceSpan& src, bool grad) {
     double b = 1e300;
-    for (int rep = 0; rep < 3; ++rep) {
+    for (int rep = 0; rep < kReps; ++rep) {
       const Timer t;
       d.evaluate(src, aero::TargetSpan{c.x, c.y, c.z, u, v, w, grad ? std::span<double>(g) : std::span<double>()});
       b = std::min(b, t.wall());
@@ -132,7 +135,7 @@ nlohmann::json bench_direct() {
     return b;
   };
   for (bool grad : {false, true}) {
-    const double best = best_of_3(S, grad);
+    const double best = best_of(S, grad);
     const int flops = grad ? aero::kernels::particle_flops_gradient : aero::kernels::particle_flops_velocity;
     j[grad ? "with_gradient" : "velocity"] = {
         {"interactions", inter}, {"wall_s", best}, {"interactions_per_s", inter / best},
@@ -141,7 +144,7 @@ nlohmann::json bench_direct() {
   // the peak: independent multiply-add chains on every thread
   const long it = 20000000;
   double best = 1e300, sink = 0.0;
-  for (int rep = 0; rep < 3; ++rep) {
+  for (int rep = 0; rep < kReps; ++rep) {
     const Timer t;
     double r = 0.0;
 #pragma omp parallel reduction(+ : r)
@@ -173,7 +176,7 @@ nlohmann::json bench_direct() {
     const double si = double(ns) * double(n);
     nlohmann::json sj;
     for (bool grad : {false, true}) {
-      const double b = best_of_3(G, grad);
+      const double b = best_of(G, grad);
       sj[grad ? "with_gradient" : "velocity"] = {{"interactions", si}, {"wall_s", b}, {"interactions_per_s", si / b}};
     }
     sj["segments"] = ns;
