@@ -42,6 +42,7 @@ swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody TIERS 
 swirl_test(test_structure_case SOURCES test_structure_case.cpp LIBS swirl_coupling TIERS regression validation)
 swirl_test(test_vlm SOURCES test_vlm.cpp LIBS swirl_aero TIERS unit regression validation slow)
 swirl_test(test_fmm SOURCES test_fmm.cpp LIBS swirl_aero TIERS unit regression validation)
+target_include_directories(test_fmm PRIVATE ${CMAKE_SOURCE_DIR}/aero/src)  # fmm_tree.hpp: the trees' shape
 
 # Module direction: aero never sees Simbody, multibody or coupling; multibody never sees aero or
 # coupling. The targets enforce it at link time; this test also checks every #include.

@@ -5,6 +5,7 @@
 #include "swirl/aero/fmm.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/kernels.hpp"
+#include "fmm_tree.hpp"  // the trees themselves (aero/src)
 
 #include <catch2/catch.hpp>
 #include <omp.h>
@@ -330,6 +331,46 @@ TEST_CASE("fmm: a cluster of particles one ulp apart stays a leaf when halved (i
               tight.vel, tight.grad, spread.vel, spread.grad);
   CHECK(tight.vel <= 1.5 * spread.vel);
   CHECK(tight.grad <= 1.5 * spread.grad);
+}
+
+TEST_CASE("fmm trees: the leaves of a uniform cloud are near cubes (squares on a plane) at any size",
+          "[unit]") {
+  // Halves alone give 2:1:1 rods at 1e5 and 1e6 points in a cube (2^11 and 2^14 leaves) and 2:1
+  // rectangles at 1e5 on a 4 x 1 plane (2^10); with thirds where they fit, the leaves of 96 come
+  // out as the 12^3 and 24^3 cells of the cube and squares on the plane. The measure: each leaf's
+  // tight box, longest side over shortest (over the middle one on the plane), averaged over the
+  // leaves; 1 for cubes, 2 for the rods. Limit 1.2 (measured 1.06 / 1.04 / 1.05; with halves alone
+  // 2.00 / 2.00 / 1.69).
+  auto mean_aspect = [](std::size_t n, bool plane) {
+    std::mt19937_64 rng(5u);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    std::vector<double> x(n), y(n), z(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] = (plane ? 4.0 : 1.0) * U(rng);
+      y[i] = U(rng);
+      z[i] = plane ? 0.0 : U(rng);
+    }
+    const fmm_detail::Clusters T = fmm_detail::build_clusters(fmm_detail::Points{x, y, z}, 96);
+    double sum = 0.0;
+    std::size_t leaves = 0, largest = 0;
+    for (const fmm_detail::Cluster& c : T.cl) {
+      if (!c.leaf()) continue;
+      double side[3] = {c.hi[0] - c.lo[0], c.hi[1] - c.lo[1], c.hi[2] - c.lo[2]};
+      std::sort(side, side + 3);
+      sum += side[2] / (plane ? side[1] : side[0]);
+      ++leaves;
+      largest = std::max<std::size_t>(largest, c.size());
+    }
+    const double a = sum / static_cast<double>(leaves);
+    std::printf("%7zu points %s: %zu leaves (%.1f points each, at most %zu), mean aspect %.3f (limit 1.2)\n", n,
+                plane ? "on a 4 x 1 plane" : "in a cube", leaves, static_cast<double>(n) / static_cast<double>(leaves),
+                largest, a);
+    CHECK(largest <= 96);
+    return a;
+  };
+  CHECK(mean_aspect(100000, false) <= 1.2);
+  CHECK(mean_aspect(1000000, false) <= 1.2);
+  CHECK(mean_aspect(100000, true) <= 1.2);
 }
 
 TEST_CASE("P2P kernel with eight targets in the SIMD lanes equals the one-target kernel (its twin) "
