@@ -335,9 +335,10 @@ TEST_CASE("fmm: a cluster of particles one ulp apart stays a leaf when halved (i
 
 TEST_CASE("fmm trees: the leaves of a uniform cloud are near cubes (squares on a plane) at any size",
           "[unit]") {
-  // Halves alone give 2:1:1 rods at 1e5 and 1e6 points in a cube (2^11 and 2^14 leaves) and 2:1
-  // rectangles at 1e5 on a 4 x 1 plane (2^10); with thirds where they fit, the leaves of 96 come
-  // out as the 12^3 and 24^3 cells of the cube and squares on the plane. The measure: each leaf's
+  // Halves alone give 2:1:1 rods at 1e5 and 1e6 points in a cube (about 2^11 and 2^14 leaves) and
+  // mostly 2:1 rectangles at 1e5 on a 4 x 1 plane; with thirds where they fit, the leaves of 96
+  // come out close to the 12^3 and 24^3 cells of the cube (1693 and 13866 leaves) and to squares
+  // on the plane. The measure: each leaf's
   // tight box, longest side over shortest (over the middle one on the plane), averaged over the
   // leaves; 1 for cubes, 2 for the rods. Limit 1.2 (measured 1.06 / 1.04 / 1.05; with halves alone
   // 2.00 / 2.00 / 1.69).

@@ -140,8 +140,8 @@ Clusters build_clusters(const Points& P, int leaf_size) {
       std::uint32_t cnt[3] = {0, 0, 0};
       for (std::uint32_t k = c.begin; k < c.end; ++k) ++cnt[part(v[k])];
       // points a few ulps apart: the middle rounds onto an end and one half would take them all,
-      // the same range again (for ever); such a cluster stays a leaf (thirds always keep the two
-      // ends apart: lo < t1 or t2 <= hi)
+      // the same range again (for ever); such a cluster stays a leaf (thirds put the two ends
+      // apart whenever a third of the side is representable beside lo)
       int nonempty = 0;
       for (int r = 0; r < parts; ++r) nonempty += cnt[r] > 0 ? 1 : 0;
       if (nonempty < 2) continue;
