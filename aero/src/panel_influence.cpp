@@ -110,7 +110,7 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
   {
     std::vector<double> R(nx), L(ne);
     std::vector<int> r_at(nx, -1), l_at(ne, -1);
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 8)
     for (int i = 0; i < np; ++i) {
       const Vec3& p = pts[static_cast<std::size_t>(i)];
       auto dist = [&](int a) {
@@ -281,7 +281,7 @@ void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& 
   {
     std::vector<double> R(nn_nodes), MR(mx.size());
     std::vector<char> have(nn_nodes), mhave(mx.size());
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 8)
     for (long i = 0; i < n; ++i) {
       const Vec3& p = pts[static_cast<std::size_t>(i)];
       std::fill(have.begin(), have.end(), 0);

@@ -371,7 +371,7 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
 #pragma omp parallel
   {
     SourcePanels::Scratch work;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 64)
     for (std::size_t i = 0; i < n; ++i) {
       Vec3 ui = t.vel(i);
       if (have_sources) {
@@ -617,7 +617,12 @@ void PanelModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Pose&
     return (b - a).cross(f - a).dot(n) >= 0 && (c - b).cross(f - b).dot(n) >= 0 && (a - c).cross(f - c).dot(n) >= 0;
   };
   const int nb = mesh_.size();
-  for (std::size_t q = 0; q < np; ++q) {
+  // each particle on its own (those near the body cost more: dynamic chunks); the count summed
+  long reflected = 0;
+  const long npl = static_cast<long>(np);
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : reflected) if (npl >= 256)
+  for (long ql = 0; ql < npl; ++ql) {
+    const std::size_t q = static_cast<std::size_t>(ql);
     Vec3 xn(P.x[q], P.y[q], P.z[q]);
     const Vec3& xo = old[q];
     const double pad = hmax + (xn - xo).norm();
@@ -635,10 +640,11 @@ void PanelModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Pose&
       P.x[q] = xn.x();
       P.y[q] = xn.y();
       P.z[q] = xn.z();
-      ++s.particles_reflected;
+      ++reflected;
       break;
     }
   }
+  s.particles_reflected += reflected;
 }
 
 std::vector<StripLoad> PanelModel::strip_loads(const Loads& l) const {

@@ -170,15 +170,11 @@ void LiftingLineRotor::solve(RotorWakeState& s, const Geo& g) const {
   std::vector<Vec3> u0w(np);  // with the free stream and the blade's own motion
   for (std::size_t i = 0; i < np; ++i) u0w[i] = opt_.freestream_G + u0[i] - g.vp[i];
   // influence of each blade ring (unit circulation) at every control point
-  std::vector<Vec3> A(np * np);
-  for (std::size_t e = 0; e < np; ++e) {
+  const std::vector<Vec3> A = ring_influence(np, g.p, guard_, opt_.mirror_y, [&](std::size_t e, Lines& one) {
     std::vector<double> unit(np, 0.0);
     unit[e] = 1.0;
-    Lines one;
     add_blades(one, nb, ns, g.q, g.t, unit);
-    const auto u = induced(*eval_, one, guard_, nullptr, opt_.mirror_y, g.p);
-    for (std::size_t i = 0; i < np; ++i) A[i * np + e] = u[i];
-  }
+  });
   std::vector<double> chord(np);
   for (std::size_t i = 0; i < np; ++i) chord[i] = ro.chord()[i % static_cast<std::size_t>(ns)];
   const LineSolution sol = solve_polar_lines(

@@ -342,17 +342,13 @@ void UvlmModel::solve_lines(UvlmState& s, const Kin& k) const {
   std::vector<Vec3> u0(n);
   for (std::size_t q = 0; q < n; ++q) u0[q] = opt_.freestream_G - vb[q] + uw[q];
   // the rings at unit circulation (with their images), at every control point
-  std::vector<Vec3> A(n * n);
-  for (std::size_t e = 0; e < n; ++e) {
+  const std::vector<Vec3> A = ring_influence(n, P, guard_, sym, [&](std::size_t e, Lines& one) {
     const int j = static_cast<int>(e);
-    Lines one;
     one.add(k.ring[id(0, j)], k.ring[id(0, j + 1)], 1.0);
     one.add(k.ring[id(0, j + 1)], k.ring[id(1, j + 1)], 1.0);
     one.add(k.ring[id(1, j + 1)], k.ring[id(1, j)], 1.0);
     one.add(k.ring[id(1, j)], k.ring[id(0, j)], 1.0);
-    const auto u = induced(*eval_, one, guard_, nullptr, sym, P);
-    for (std::size_t i = 0; i < n; ++i) A[i * n + e] = u[i];
-  }
+  });
   std::vector<double> G0(n, 0.0);
   if (s.gamma.size() == static_cast<Eigen::Index>(n))
     for (std::size_t q = 0; q < n; ++q) G0[q] = s.gamma(static_cast<Eigen::Index>(q));
@@ -538,7 +534,12 @@ void UvlmModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Kin& k
     return (b - a).cross(f - a).dot(n) >= 0 && (c - b).cross(f - b).dot(n) >= 0 &&
            (a - c).cross(f - c).dot(n) >= 0;
   };
-  for (std::size_t q = 0; q < np; ++q) {
+  // each particle on its own (those near the body cost more: dynamic chunks); the count summed
+  long reflected = 0;
+  const long npl = static_cast<long>(np);
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : reflected) if (npl >= 256)
+  for (long ql = 0; ql < npl; ++ql) {
+    const std::size_t q = static_cast<std::size_t>(ql);
     Vec3 xn(P.x[q], P.y[q], P.z[q]);
     const Vec3& xo = old[q];
     const double pad = hmax + (xn - xo).norm();
@@ -559,10 +560,11 @@ void UvlmModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Kin& k
       P.x[q] = xn.x();
       P.y[q] = xn.y();
       P.z[q] = xn.z();
-      ++s.particles_reflected;
+      ++reflected;
       break;
     }
   }
+  s.particles_reflected += reflected;
 }
 
 void UvlmModel::convert_last_row(UvlmState& s) const {

@@ -105,6 +105,32 @@ inline std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, doub
   return out;
 }
 
+// The influence matrix of n rings at unit circulation: A[i*n + e] is the velocity at pts[i] of the
+// lines that ring(e, L) adds to an empty L (with their images when mirror), by the closed form
+// summed directly (add_segments: what the evaluators do with so few segments, so A is the same),
+// the rings shared among the threads. Each entry is summed on its own: no order depends on them.
+template <class Ring>
+std::vector<Vec3> ring_influence(std::size_t n, const std::vector<Vec3>& pts, double eps, bool mirror,
+                                 const Ring& ring) {
+  const std::size_t m = pts.size();
+  std::vector<Vec3> A(m * n);
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(dynamic, 4) if (static_cast<double>(n) * static_cast<double>(m) >= 256.0)
+  for (long el = 0; el < nl; ++el) {
+    const std::size_t e = static_cast<std::size_t>(el);
+    Lines one;
+    ring(e, one);
+    const SegmentSpan sg = one.span(eps);
+    for (std::size_t i = 0; i < m; ++i) {
+      const double P[3] = {pts[i].x(), pts[i].y(), pts[i].z()};
+      double u[3] = {0.0, 0.0, 0.0};
+      add_segments(sg, mirror, P, u, nullptr);
+      A[i * n + e] = Vec3(u[0], u[1], u[2]);
+    }
+  }
+  return A;
+}
+
 // Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme,
 // from the analytic velocity gradient of every source (particles and lattice lines), plus an
 // external field's velocity and gradient when ext is not null.
