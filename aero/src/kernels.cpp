@@ -3,6 +3,19 @@
 #include <cmath>
 #include <numbers>
 
+// glibc (2.35 on) ships SIMD versions of atan2 and log in libmvec under the x86-64 vector function
+// ABI; its headers declare them only under -ffast-math, so they are declared here for the `omp
+// simd` loops of atan2_each and log_each (libm.so links libmvec as needed).
+#if defined(__x86_64__) && defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
+#define SWIRL_LIBMVEC 1
+extern "C" {
+#pragma omp declare simd notinbranch
+double atan2(double, double) noexcept;
+#pragma omp declare simd notinbranch
+double log(double) noexcept;
+}
+#endif
+
 namespace swirl::aero::kernels {
 
 namespace {
@@ -358,6 +371,24 @@ double fma_peak_loop(long iterations, double seed) {
   double s = 0.0;
   for (int l = 0; l < fma_peak_lanes; ++l) s += acc[l];
   return s;
+}
+
+void atan2_each(const double* y, const double* x, double* out, std::size_t n) {
+#if SWIRL_LIBMVEC
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) out[i] = ::atan2(y[i], x[i]);
+#else
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::atan2(y[i], x[i]);
+#endif
+}
+
+void log_each(const double* x, double* out, std::size_t n) {
+#if SWIRL_LIBMVEC
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) out[i] = ::log(x[i]);
+#else
+  for (std::size_t i = 0; i < n; ++i) out[i] = std::log(x[i]);
+#endif
 }
 
 }  // namespace swirl::aero::kernels

@@ -96,20 +96,33 @@ Shared shared_geometry(const PanelMesh& mesh, const std::vector<Vec3>& x) {
 }  // namespace
 
 // The node distances and edge logarithms are shared by every triangle that meets them at one
-// point (each computed at most once per point, on first use), with the arithmetic of
-// triangle_influence otherwise unchanged, so the matrices equal body_influence_reference's.
+// point (each computed at most once per point), with the arithmetic of triangle_influence
+// otherwise unchanged. Per point, in three passes: the panels beyond their far field get the
+// point forms; the near triangles' atan2 arguments and the new edges' logarithm arguments are
+// gathered; the atan2s and logarithms are taken together (kernels::atan2_each, log_each: vector
+// versions where the C library has them, a few ulp from the scalar ones); then each triangle's
+// Omega and S, summed per panel in the order of body_influence_reference.
 void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
                     double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
-                    const std::vector<int>* self) {
+                    const std::vector<int>* self, bool scalar_functions) {
   const int np = static_cast<int>(pts.size()), nb = mesh.size();
   D.setZero(np, nb);
   S.setZero(np, nb);
   const Shared g = shared_geometry(mesh, x);
   const std::size_t nx = g.X.size(), ne = g.edges.size();
+  const int images = mesh.symmetric ? 2 : 1;
 #pragma omp parallel
   {
     std::vector<double> R(nx), L(ne);
     std::vector<int> r_at(nx, -1), l_at(ne, -1);
+    // per point: for panel k and image m (slot 2k + m) the first of its two triangle records, or
+    // -1 where the far field serves (far[slot]); the records' atan2 arguments and results; the
+    // logarithms' arguments, results and edges
+    std::vector<int> first(static_cast<std::size_t>(2 * nb));
+    std::vector<Coeff> farc(static_cast<std::size_t>(2 * nb));
+    std::vector<int> tri_of;
+    std::vector<double> num, den, at, larg, lval;
+    std::vector<int> ledge;
 #pragma omp for schedule(dynamic, 8)
     for (int i = 0; i < np; ++i) {
       const Vec3& p = pts[static_cast<std::size_t>(i)];
@@ -121,64 +134,107 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
         }
         return R[u];
       };
-      // the triangle's Omega and S (triangle_influence without smoothing)
-      auto triangle = [&](const Tri& t, double& omega, double& spot) {
-        omega = 0.0;
-        spot = 0.0;
-        if (!t.valid) return;
-        const Vec3& a = g.X[static_cast<std::size_t>(t.node[0])];
-        const Vec3 r1 = a - p, r2 = g.X[static_cast<std::size_t>(t.node[1])] - p,
+      tri_of.clear();
+      num.clear();
+      den.clear();
+      larg.clear();
+      ledge.clear();
+      // pass 1: the far fields, and the near triangles' arguments
+      auto gather = [&](const Tri& t) {
+        tri_of.push_back(static_cast<int>(&t - g.tri.data()));
+        if (!t.valid) {
+          num.push_back(0.0);
+          den.push_back(1.0);
+          return;
+        }
+        const Vec3 r1 = g.X[static_cast<std::size_t>(t.node[0])] - p, r2 = g.X[static_cast<std::size_t>(t.node[1])] - p,
                    r3 = g.X[static_cast<std::size_t>(t.node[2])] - p;
-        const double l1 = dist(t.node[0]), l2 = dist(t.node[1]), l3 = dist(t.node[2]);
-        const double num = r1.dot(r2.cross(r3));
-        const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
-        omega = -2.0 * std::atan2(num, den);
-        const double h = (p - a).dot(t.n);
-        const Vec3 rr[3] = {r1, r2, r3};
-        const double ll[3] = {l1, l2, l3};
-        double edge_sum = 0.0;
+        const double ll[3] = {dist(t.node[0]), dist(t.node[1]), dist(t.node[2])};
+        num.push_back(r1.dot(r2.cross(r3)));
+        den.push_back(ll[0] * ll[1] * ll[2] + r1.dot(r2) * ll[2] + r1.dot(r3) * ll[1] + r2.dot(r3) * ll[0]);
         for (int e = 0; e < 3; ++e) {
           if (!t.edge_ok[e]) continue;
           const std::size_t ed = static_cast<std::size_t>(t.edge[e]);
-          if (l_at[ed] != i) {
-            const double Ra = ll[e], Rb = ll[(e + 1) % 3], l = t.l[e];
-            const double lo = std::max(Ra + Rb - l, 1e-14 * l);
-            L[ed] = std::log((Ra + Rb + l) / lo);
-            l_at[ed] = i;
+          if (l_at[ed] == i) continue;
+          const double Ra = ll[e], Rb = ll[(e + 1) % 3], l = t.l[e];
+          const double lo = std::max(Ra + Rb - l, 1e-14 * l);
+          larg.push_back((Ra + Rb + l) / lo);
+          ledge.push_back(static_cast<int>(ed));
+          l_at[ed] = i;
+        }
+      };
+      for (int k = 0; k < nb; ++k) {
+        const std::size_t ku = static_cast<std::size_t>(k);
+        const double far = far_ratio * geo.diameter[ku];
+        const Tri* t = &g.tri[static_cast<std::size_t>(g.per_panel * k)];
+        const bool own = self && (*self)[static_cast<std::size_t>(i)] == k;
+        for (int m = 0; m < images; ++m) {
+          const std::size_t slot = 2 * ku + static_cast<std::size_t>(m);
+          if (!(own && m == 0)) {
+            const Vec3 centre = m ? mirror(geo.centre[ku]) : geo.centre[ku];
+            const Vec3 normal = m ? mirror(geo.normal[ku]) : geo.normal[ku];
+            const Vec3 r = p - centre;
+            const double rn = r.norm();
+            if (far > 0.0 && rn > far) {
+              const double area = geo.area[ku];
+              farc[slot] = {area * normal.dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
+              first[slot] = -1;
+              continue;
+            }
           }
-          edge_sum += t.m[e].dot(rr[e]) * L[ed];
+          first[slot] = static_cast<int>(tri_of.size());
+          gather(t[2 * m]);
+          gather(t[2 * m + 1]);
+        }
+      }
+      // pass 2: the transcendental functions together
+      at.resize(num.size());
+      lval.resize(larg.size());
+      if (scalar_functions) {
+        for (std::size_t q = 0; q < num.size(); ++q) at[q] = std::atan2(num[q], den[q]);
+        for (std::size_t q = 0; q < larg.size(); ++q) lval[q] = std::log(larg[q]);
+      } else {
+        kernels::atan2_each(num.data(), den.data(), at.data(), num.size());
+        kernels::log_each(larg.data(), lval.data(), larg.size());
+      }
+      for (std::size_t q = 0; q < ledge.size(); ++q) L[static_cast<std::size_t>(ledge[q])] = lval[q];
+      // pass 3: each triangle's Omega and S, per panel
+      auto triangle = [&](int rec, double& omega, double& spot) {
+        omega = 0.0;
+        spot = 0.0;
+        const Tri& t = g.tri[static_cast<std::size_t>(tri_of[static_cast<std::size_t>(rec)])];
+        if (!t.valid) return;
+        const Vec3& a = g.X[static_cast<std::size_t>(t.node[0])];
+        const Vec3 rr[3] = {a - p, g.X[static_cast<std::size_t>(t.node[1])] - p, g.X[static_cast<std::size_t>(t.node[2])] - p};
+        omega = -2.0 * at[static_cast<std::size_t>(rec)];
+        const double h = (p - a).dot(t.n);
+        double edge_sum = 0.0;
+        for (int e = 0; e < 3; ++e) {
+          if (!t.edge_ok[e]) continue;
+          edge_sum += t.m[e].dot(rr[e]) * L[static_cast<std::size_t>(t.edge[e])];
         }
         spot = -inv4pi * (edge_sum - h * omega);
       };
-      // a panel (or its image: centre, normal and triangles tt) as quad_coeff: the point far field
-      // beyond far, else its two triangles
-      auto panel = [&](const Vec3& centre, const Vec3& normal, int k, double far, const Tri* tt) -> Coeff {
-        const Vec3 r = p - centre;
-        const double rn = r.norm();
-        if (far > 0.0 && rn > far) {
-          const double area = geo.area[static_cast<std::size_t>(k)];
-          return {area * normal.dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
-        }
+      auto panel = [&](std::size_t slot) -> Coeff {
+        if (first[slot] < 0) return farc[slot];
         double oa, sa, ob, sb;
-        triangle(tt[0], oa, sa);
-        triangle(tt[1], ob, sb);
+        triangle(first[slot], oa, sa);
+        triangle(first[slot] + 1, ob, sb);
         return {(oa + ob) * inv4pi, sa + sb};
       };
       for (int k = 0; k < nb; ++k) {
-        const double far = far_ratio * geo.diameter[static_cast<std::size_t>(k)];
-        const Tri* t = &g.tri[static_cast<std::size_t>(g.per_panel * k)];
+        const std::size_t ku = static_cast<std::size_t>(k);
         Coeff c;
-        double o1, s1, o2, s2;
         if (self && (*self)[static_cast<std::size_t>(i)] == k) {
-          triangle(t[0], o1, s1);
-          triangle(t[1], o2, s2);
+          double o1, s1, o2, s2;
+          triangle(first[2 * ku], o1, s1);
+          triangle(first[2 * ku] + 1, o2, s2);
           c = {-0.5, s1 + s2};
         } else {
-          c = panel(geo.centre[static_cast<std::size_t>(k)], geo.normal[static_cast<std::size_t>(k)], k, far, t);
+          c = panel(2 * ku);
         }
         if (mesh.symmetric) {
-          const Coeff cm = panel(mirror(geo.centre[static_cast<std::size_t>(k)]),
-                                 mirror(geo.normal[static_cast<std::size_t>(k)]), k, far, t + 2);
+          const Coeff cm = panel(2 * ku + 1);
           c.d += cm.d;
           c.s += cm.s;
         }

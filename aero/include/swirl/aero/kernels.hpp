@@ -55,6 +55,13 @@ void segments_each(const double* ax, const double* ay, const double* az, const d
 void point_sources(const double* x, const double* y, const double* z, const double* q, std::size_t n,
                    bool mirror, const double P[3], double u[3], double* g);
 
+/// out[i] = atan2(y[i], x[i]) and out[i] = log(x[i]) for i < n, several at a time where the C
+/// library has vector versions (glibc's libmvec on x86-64, accurate to a few ulp; elsewhere the
+/// scalar functions). The surface panels' solid angles and edge logarithms go through these; their
+/// twins are the scalar std::atan2 and std::log.
+void atan2_each(const double* y, const double* x, double* out, std::size_t n);
+void log_each(const double* x, double* out, std::size_t n);
+
 /// Floating-point operations per interaction as counted for the benchmark, from the source of
 /// particle_sum in kernels.cpp: every add, subtract and multiply counts 1 (so a fused multiply-add
 /// counts 2), a division or a square root counts 1 (the conservative convention; many N-body
