@@ -528,14 +528,15 @@ TEST_CASE("panels: the exact forms everywhere give the time-marched lift of the 
 
 TEST_CASE("panel influence matrices with shared edges equal their twin panel by panel", "[unit]") {
   // body_influence shares node distances and edge logarithms between the triangles that meet
-  // them; body_influence_reference evaluates every triangle on its own. On a twisted, bent wing
-  // with non-planar panels (nodes moved at random), with and without the mirror image and the far
-  // fields, at the panel centres (self terms) and at points off the body, the two must agree to
-  // round-off, entry by entry (limit 1e-13 relative; the same arithmetic gives 0) with the scalar
-  // atan2 and log; also on the grid as built, whose trailing edge has coincident nodes, and at
-  // points on vertices. With the functions' vector versions (the default, a few ulp from the
-  // scalar ones), entry by entry relative to the largest entry of its row (limit 1e-14: a few ulp;
-  // an entry far smaller than its row's loses those ulp's relative accuracy to cancellation)
+  // them and evaluates eight points at once in the vector kernels, with the C library's vector
+  // atan2 and log (a few ulp from the scalar ones); body_influence_reference evaluates every
+  // triangle on its own with the scalar functions. On a twisted, bent wing with non-planar panels
+  // (nodes moved at random), with and without the mirror image and the far fields, at the panel
+  // centres (self terms), at points off the body (a number of points that is not a multiple of
+  // eight) and at points on vertices, and on the grid as built, whose trailing edge has coincident
+  // nodes: every entry must agree to round-off relative to the largest entry of its row (limit
+  // 1e-14, a few ulp; an entry far smaller than its row's loses those ulp's relative accuracy to
+  // cancellation, so the entries are not compared each to itself)
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (const bool moved : {false, true})
@@ -554,7 +555,7 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
       std::vector<Vec3> pts = geo.centre;
       std::vector<int> self(pts.size());
       for (std::size_t k = 0; k < self.size(); ++k) self[k] = static_cast<int>(k);
-      for (int q = 0; q < 40; ++q) {
+      for (int q = 0; q < 41; ++q) {
         pts.push_back(Vec3(0.5 + 0.8 * U(rng), 2.0 + 2.5 * U(rng), 0.3 * U(rng)));
         self.push_back(-1);
       }
@@ -562,29 +563,19 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
         pts.push_back(g.nodes[static_cast<std::size_t>(q * 37) % g.nodes.size()]);
         self.push_back(-1);
       }
-      Eigen::MatrixXd D0, S0, D1, S1, D2, S2;
+      Eigen::MatrixXd D0, S0, D1, S1;
       panel_detail::body_influence_reference(mesh, g.nodes, geo, far, pts, D0, S0, &self);
-      panel_detail::body_influence(mesh, g.nodes, geo, far, pts, D1, S1, &self, true);
-      panel_detail::body_influence(mesh, g.nodes, geo, far, pts, D2, S2, &self);
-      // entry by entry, relative to the entry (1e-300 where it is zero)
-      const double dd = ((D1 - D0).array().abs() / (D0.array().abs() + 1e-300)).maxCoeff();
-      const double ds = ((S1 - S0).array().abs() / (S0.array().abs() + 1e-300)).maxCoeff();
+      panel_detail::body_influence(mesh, g.nodes, geo, far, pts, D1, S1, &self);
+      const double dd = ((D1 - D0).array().abs().rowwise().maxCoeff() / D0.array().abs().rowwise().maxCoeff()).maxCoeff();
+      const double ds = ((S1 - S0).array().abs().rowwise().maxCoeff() / S0.array().abs().rowwise().maxCoeff()).maxCoeff();
       std::printf("influence matrices (%s, %s, far field %.0f diameters, %zu points x %d panels): largest "
-                  "relative difference of an entry: doublet %.2e, source %.2e (limit 1e-13)\n",
+                  "difference of an entry relative to its row's largest: doublet %.2e, source %.2e (limit 1e-14)\n",
                   moved ? "moved nodes" : "as built", sym ? "mirror image" : "no mirror", far, pts.size(),
                   mesh.size(), dd, ds);
       CHECK(D1.allFinite());
       CHECK(S1.allFinite());
-      CHECK(dd <= 1e-13);
-      CHECK(ds <= 1e-13);
-      const double vd = ((D2 - D0).array().abs().rowwise().maxCoeff() / D0.array().abs().rowwise().maxCoeff()).maxCoeff();
-      const double vs = ((S2 - S0).array().abs().rowwise().maxCoeff() / S0.array().abs().rowwise().maxCoeff()).maxCoeff();
-      std::printf("  with the vector atan2 and log: largest difference relative to its row's largest entry: "
-                  "doublet %.2e, source %.2e (limit 1e-14)\n", vd, vs);
-      CHECK(D2.allFinite());
-      CHECK(S2.allFinite());
-      CHECK(vd <= 1e-14);
-      CHECK(vs <= 1e-14);
+      CHECK(dd <= 1e-14);
+      CHECK(ds <= 1e-14);
     }
 }
 

@@ -1,11 +1,12 @@
 #include "swirl/aero/kernels.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 // glibc (2.35 on) ships SIMD versions of atan2 and log in libmvec under the x86-64 vector function
 // ABI; its headers declare them only under -ffast-math, so they are declared here for the `omp
-// simd` loops of atan2_each and log_each (libm.so links libmvec as needed).
+// simd` loops of edge_logs_lanes and triangles_lanes (libm.so links libmvec as needed).
 #if defined(__x86_64__) && defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
 #define SWIRL_LIBMVEC 1
 extern "C" {
@@ -373,22 +374,99 @@ double fma_peak_loop(long iterations, double seed) {
   return s;
 }
 
-void atan2_each(const double* y, const double* x, double* out, std::size_t n) {
-#if SWIRL_LIBMVEC
+// The panels' closed forms without contracted multiply-adds: a point close to a triangle (a
+// trailing edge's other side) makes its solid angle ill-conditioned, and the arithmetic of the
+// twin (triangle_influence, built without them) keeps it to round-off there.
+#pragma GCC push_options
+#pragma GCC optimize("fp-contract=off")
+void distances_lanes(const double* x, const double* y, const double* z, std::size_t n, const double* px,
+                     const double* py, const double* pz, double* R) {
+  constexpr int W = kPanelLanes;
+  for (std::size_t u = 0; u < n; ++u) {
+    const double xu = x[u], yu = y[u], zu = z[u];
+    double* Ru = R + W * u;
 #pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) out[i] = ::atan2(y[i], x[i]);
-#else
-  for (std::size_t i = 0; i < n; ++i) out[i] = std::atan2(y[i], x[i]);
-#endif
+    for (int j = 0; j < W; ++j) {
+      const double dx = xu - px[j], dy = yu - py[j], dz = zu - pz[j];
+      Ru[j] = std::sqrt(dx * dx + dy * dy + dz * dz);
+    }
+  }
 }
 
-void log_each(const double* x, double* out, std::size_t n) {
-#if SWIRL_LIBMVEC
+void edge_logs_lanes(const int* a, const int* b, const double* l, const unsigned char* need, std::size_t n,
+                     const double* R, double* L) {
+  constexpr int W = kPanelLanes;
+  for (std::size_t e = 0; e < n; ++e) {
+    if (!need[e]) continue;
+    const double* Ra = R + W * static_cast<std::size_t>(a[e]);
+    const double* Rb = R + W * static_cast<std::size_t>(b[e]);
+    const double le = l[e];
+    double* Le = L + W * e;
 #pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) out[i] = ::log(x[i]);
+    for (int j = 0; j < W; ++j) {
+      const double S = Ra[j] + Rb[j];
+      const double lo = std::max(S - le, 1e-14 * le);
+#if SWIRL_LIBMVEC
+      Le[j] = ::log((S + le) / lo);
 #else
-  for (std::size_t i = 0; i < n; ++i) out[i] = std::log(x[i]);
+      Le[j] = std::log((S + le) / lo);
 #endif
+    }
+  }
 }
+
+void triangles_lanes(const TriangleArrays& t, std::size_t n, const double* px, const double* py, const double* pz,
+                     const double* R, const double* L, double* omega, double* spot) {
+  constexpr int W = kPanelLanes;
+  constexpr double inv4pi = 0.25 / std::numbers::pi;
+  for (std::size_t q = 0; q < n; ++q) {
+    if (!t.need[q]) continue;
+    const double ax = t.ax[q], ay = t.ay[q], az = t.az[q], bx = t.bx[q], by = t.by[q], bz = t.bz[q];
+    const double cx = t.cx[q], cy = t.cy[q], cz = t.cz[q], nx = t.nx[q], ny = t.ny[q], nz = t.nz[q];
+    double mx[3], my[3], mz[3];
+    bool ok[3];
+    const double* Le[3];
+    for (int e = 0; e < 3; ++e) {
+      mx[e] = t.mx[e][q];
+      my[e] = t.my[e][q];
+      mz[e] = t.mz[e][q];
+      ok[e] = t.edge_ok[e][q] > 0.5;
+      Le[e] = L + W * static_cast<std::size_t>(t.edge[e][q]);
+    }
+    const bool valid = t.valid[q] > 0.5;
+    const double* R1 = R + W * static_cast<std::size_t>(t.node[0][q]);
+    const double* R2 = R + W * static_cast<std::size_t>(t.node[1][q]);
+    const double* R3 = R + W * static_cast<std::size_t>(t.node[2][q]);
+    double* oq = omega + W * q;
+    double* sq = spot + W * q;
+#pragma omp simd
+    for (int j = 0; j < W; ++j) {
+      const double r1x = ax - px[j], r1y = ay - py[j], r1z = az - pz[j];
+      const double r2x = bx - px[j], r2y = by - py[j], r2z = bz - pz[j];
+      const double r3x = cx - px[j], r3y = cy - py[j], r3z = cz - pz[j];
+      const double l1 = R1[j], l2 = R2[j], l3 = R3[j];
+      const double num = r1x * (r2y * r3z - r2z * r3y) + r1y * (r2z * r3x - r2x * r3z) + r1z * (r2x * r3y - r2y * r3x);
+      const double d12 = r1x * r2x + r1y * r2y + r1z * r2z, d13 = r1x * r3x + r1y * r3y + r1z * r3z,
+                   d23 = r2x * r3x + r2y * r3y + r2z * r3z;
+      const double den = l1 * l2 * l3 + d12 * l3 + d13 * l2 + d23 * l1;
+#if SWIRL_LIBMVEC
+      const double om = -2.0 * ::atan2(num, den);
+#else
+      const double om = -2.0 * std::atan2(num, den);
+#endif
+      const double h = -(r1x * nx + r1y * ny + r1z * nz);
+      const double e0 = (mx[0] * r1x + my[0] * r1y + mz[0] * r1z) * Le[0][j];
+      const double e1 = (mx[1] * r2x + my[1] * r2y + mz[1] * r2z) * Le[1][j];
+      const double e2 = (mx[2] * r3x + my[2] * r3y + mz[2] * r3z) * Le[2][j];
+      double edge_sum = ok[0] ? e0 : 0.0;
+      edge_sum += ok[1] ? e1 : 0.0;
+      edge_sum += ok[2] ? e2 : 0.0;
+      oq[j] = valid ? om : 0.0;
+      sq[j] = valid ? -inv4pi * (edge_sum - h * om) : 0.0;
+    }
+  }
+}
+
+#pragma GCC pop_options
 
 }  // namespace swirl::aero::kernels

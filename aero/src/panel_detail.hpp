@@ -29,17 +29,17 @@ Coeff quad_coeff(const Vec3& p, const Vec3& v1, const Vec3& v2, const Vec3& v3, 
 
 /// Potential coefficients of every body panel (and its image) at points; self[i] = k makes
 /// panel k's own doublet term -1/2 at point i. Within the far field each panel is its two
-/// triangles' closed forms (triangle_influence), the node distances and edge logarithms shared by
-/// the triangles that meet them; body_influence_reference, its twin for the tests, evaluates every
-/// triangle on its own (quad_coeff). With scalar_functions (std::atan2 and std::log) both give
-/// the same numbers; by default body_influence takes the atan2s and logarithms of a point together
-/// in kernels::atan2_each and log_each, a few ulp from the scalar functions.
+/// triangles' closed forms (triangle_influence), with the node distances and edge logarithms of a
+/// point shared by the triangles that meet them, in the vector kernels (kernels::distances,
+/// edge_logs, triangles: the C library's vector atan2 and log where it has them, a few ulp from
+/// the scalar ones); body_influence_reference, its twin for the tests, evaluates every triangle on
+/// its own (quad_coeff, triangle_influence).
 void body_influence_reference(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
                               double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D,
                               Eigen::MatrixXd& S, const std::vector<int>* self);
 void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
                     double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
-                    const std::vector<int>* self, bool scalar_functions = false);
+                    const std::vector<int>* self);
 
 /// The solid angle of triangle (a, b, c) seen from p (the doublet part of triangle_influence).
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);

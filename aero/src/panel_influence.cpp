@@ -95,151 +95,176 @@ Shared shared_geometry(const PanelMesh& mesh, const std::vector<Vec3>& x) {
 
 }  // namespace
 
-// The node distances and edge logarithms are shared by every triangle that meets them at one
-// point (each computed at most once per point), with the arithmetic of triangle_influence
-// otherwise unchanged. Per point, in three passes: the panels beyond their far field get the
-// point forms; the near triangles' atan2 arguments and the new edges' logarithm arguments are
-// gathered; the atan2s and logarithms are taken together (kernels::atan2_each, log_each: vector
-// versions where the C library has them, a few ulp from the scalar ones); then each triangle's
-// Omega and S, summed per panel in the order of body_influence_reference.
+namespace {
+
+// Scratch arrays kept by each thread between calls: body_influence runs every coupling iteration,
+// and fresh arrays of this size cost more in page faults and zeroing than the sums themselves.
+template <class T>
+T* scratch(std::vector<T>& v, std::size_t n) {
+  if (v.size() < n) v.resize(n);
+  return v.data();
+}
+
+struct InfluenceScratch {
+  std::vector<double> X, len, col, R, L, om, sp;
+  std::vector<int> ea, eb, idx;
+  std::vector<unsigned char> need, need_edge, is_far;
+  std::vector<Coeff> farc;
+};
+
+}  // namespace
+
+// kernels::kPanelLanes points at a time, one a SIMD lane, in the kernels' three passes
+// (kernels::distances_lanes, edge_logs_lanes, triangles_lanes: the C library's vector atan2 and log
+// where it has them): every node's distance and every edge's logarithm once a point, shared by the
+// triangles that meet them, then every triangle that some lane needs within its far field; per
+// panel its point far field beyond far_ratio diameters, else its two triangles, summed in the order
+// of body_influence_reference.
 void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const PanelGeometry& geo,
                     double far_ratio, const std::vector<Vec3>& pts, Eigen::MatrixXd& D, Eigen::MatrixXd& S,
-                    const std::vector<int>* self, bool scalar_functions) {
+                    const std::vector<int>* self) {
+  constexpr int W = kernels::kPanelLanes;
   const int np = static_cast<int>(pts.size()), nb = mesh.size();
-  D.setZero(np, nb);
-  S.setZero(np, nb);
+  D.resize(np, nb);  // every entry is written below
+  S.resize(np, nb);
+  if (np == 0 || nb == 0) return;
   const Shared g = shared_geometry(mesh, x);
-  const std::size_t nx = g.X.size(), ne = g.edges.size();
-  const int images = mesh.symmetric ? 2 : 1;
+  const std::size_t nx = g.X.size(), ne = g.edges.size(), nt = g.tri.size();
+  // nodes, edges and triangles as arrays (structure of arrays)
+  static thread_local InfluenceScratch setup;
+  double* X = scratch(setup.X, 3 * nx);
+  double* len = scratch(setup.len, ne);
+  for (std::size_t u = 0; u < nx; ++u)
+    for (int d = 0; d < 3; ++d) X[static_cast<std::size_t>(d) * nx + u] = g.X[u](d);
+  int* ea = scratch(setup.ea, ne);
+  int* eb = scratch(setup.eb, ne);
+  for (std::size_t e = 0; e < ne; ++e) {
+    ea[e] = g.edges[e][0];
+    eb[e] = g.edges[e][1];
+    len[e] = (g.X[static_cast<std::size_t>(eb[e])] - g.X[static_cast<std::size_t>(ea[e])]).norm();
+  }
+  double* col = scratch(setup.col, static_cast<std::size_t>(25) * nt);  // every entry set below
+  int* idx = scratch(setup.idx, static_cast<std::size_t>(6) * nt);
+  auto column = [&](int c) { return col + static_cast<std::size_t>(c) * nt; };
+  auto index = [&](int c) { return idx + static_cast<std::size_t>(c) * nt; };
+  for (std::size_t q = 0; q < nt; ++q) {
+    const Tri& t = g.tri[q];
+    for (int v = 0; v < 3; ++v) {
+      for (int d = 0; d < 3; ++d) column(3 * v + d)[q] = g.X[static_cast<std::size_t>(t.node[v])](d);
+      index(v)[q] = t.node[v];
+      index(3 + v)[q] = t.edge[v];
+    }
+    for (int d = 0; d < 3; ++d) column(9 + d)[q] = t.n(d);
+    for (int e = 0; e < 3; ++e) {
+      for (int d = 0; d < 3; ++d) column(12 + 3 * e + d)[q] = t.m[e](d);
+      column(21 + e)[q] = t.edge_ok[e] ? 1.0 : 0.0;
+    }
+    column(24)[q] = t.valid ? 1.0 : 0.0;
+  }
+  const std::size_t per = static_cast<std::size_t>(g.per_panel);
+  // the panel slots 2k + image: centre, normal and the far field's radius (without an image, the
+  // odd slots are skipped)
+  const std::size_t ns = 2 * static_cast<std::size_t>(nb), slot_step = mesh.symmetric ? 1 : 2;
+  std::vector<Vec3> sc(ns), sn(ns);
+  std::vector<double> sfar(ns);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(nb); ++k) {
+    const double far = far_ratio * geo.diameter[k];
+    sc[2 * k] = geo.centre[k];
+    sn[2 * k] = geo.normal[k];
+    sc[2 * k + 1] = mirror(geo.centre[k]);
+    sn[2 * k + 1] = mirror(geo.normal[k]);
+    sfar[2 * k] = sfar[2 * k + 1] = far;
+  }
+  const int blocks = (np + W - 1) / W;
 #pragma omp parallel
   {
-    std::vector<double> R(nx), L(ne);
-    std::vector<int> r_at(nx, -1), l_at(ne, -1);
-    // per point: for panel k and image m (slot 2k + m) the first of its two triangle records, or
-    // -1 where the far field serves (far[slot]); the records' atan2 arguments and results; the
-    // logarithms' arguments, results and edges
-    std::vector<int> first(static_cast<std::size_t>(2 * nb));
-    std::vector<Coeff> farc(static_cast<std::size_t>(2 * nb));
-    std::vector<int> tri_of;
-    std::vector<double> num, den, at, larg, lval;
-    std::vector<int> ledge;
-#pragma omp for schedule(dynamic, 8)
-    for (int i = 0; i < np; ++i) {
-      const Vec3& p = pts[static_cast<std::size_t>(i)];
-      auto dist = [&](int a) {
-        const std::size_t u = static_cast<std::size_t>(a);
-        if (r_at[u] != i) {
-          R[u] = (g.X[u] - p).norm();
-          r_at[u] = i;
-        }
-        return R[u];
-      };
-      tri_of.clear();
-      num.clear();
-      den.clear();
-      larg.clear();
-      ledge.clear();
-      // pass 1: the far fields, and the near triangles' arguments
-      auto gather = [&](const Tri& t) {
-        tri_of.push_back(static_cast<int>(&t - g.tri.data()));
-        if (!t.valid) {
-          num.push_back(0.0);
-          den.push_back(1.0);
-          return;
-        }
-        const Vec3 r1 = g.X[static_cast<std::size_t>(t.node[0])] - p, r2 = g.X[static_cast<std::size_t>(t.node[1])] - p,
-                   r3 = g.X[static_cast<std::size_t>(t.node[2])] - p;
-        const double ll[3] = {dist(t.node[0]), dist(t.node[1]), dist(t.node[2])};
-        num.push_back(r1.dot(r2.cross(r3)));
-        den.push_back(ll[0] * ll[1] * ll[2] + r1.dot(r2) * ll[2] + r1.dot(r3) * ll[1] + r2.dot(r3) * ll[0]);
-        for (int e = 0; e < 3; ++e) {
-          if (!t.edge_ok[e]) continue;
-          const std::size_t ed = static_cast<std::size_t>(t.edge[e]);
-          if (l_at[ed] == i) continue;
-          const double Ra = ll[e], Rb = ll[(e + 1) % 3], l = t.l[e];
-          const double lo = std::max(Ra + Rb - l, 1e-14 * l);
-          larg.push_back((Ra + Rb + l) / lo);
-          ledge.push_back(static_cast<int>(ed));
-          l_at[ed] = i;
-        }
-      };
-      for (int k = 0; k < nb; ++k) {
-        const std::size_t ku = static_cast<std::size_t>(k);
-        const double far = far_ratio * geo.diameter[ku];
-        const Tri* t = &g.tri[static_cast<std::size_t>(g.per_panel * k)];
-        const bool own = self && (*self)[static_cast<std::size_t>(i)] == k;
-        for (int m = 0; m < images; ++m) {
-          const std::size_t slot = 2 * ku + static_cast<std::size_t>(m);
-          if (!(own && m == 0)) {
-            const Vec3 centre = m ? mirror(geo.centre[ku]) : geo.centre[ku];
-            const Vec3 normal = m ? mirror(geo.normal[ku]) : geo.normal[ku];
-            const Vec3 r = p - centre;
+    static thread_local InfluenceScratch w;
+    double* R = scratch(w.R, W * nx);
+    double* L = scratch(w.L, W * ne);
+    double* om = scratch(w.om, W * nt);
+    double* sp = scratch(w.sp, W * nt);
+    unsigned char* need = scratch(w.need, nt);
+    unsigned char* need_edge = scratch(w.need_edge, ne);
+    // per lane and panel slot (2k + image): the far field's coefficients, or near
+    Coeff* farc = scratch(w.farc, static_cast<std::size_t>(W) * ns);
+    unsigned char* is_far = scratch(w.is_far, static_cast<std::size_t>(W) * ns);
+    kernels::TriangleArrays T;
+    T.ax = column(0); T.ay = column(1); T.az = column(2);
+    T.bx = column(3); T.by = column(4); T.bz = column(5);
+    T.cx = column(6); T.cy = column(7); T.cz = column(8);
+    T.nx = column(9); T.ny = column(10); T.nz = column(11);
+    for (int e = 0; e < 3; ++e) {
+      T.mx[e] = column(12 + 3 * e); T.my[e] = column(13 + 3 * e); T.mz[e] = column(14 + 3 * e);
+      T.edge_ok[e] = column(21 + e);
+      T.node[e] = index(e);
+      T.edge[e] = index(3 + e);
+    }
+    T.valid = column(24);
+    T.need = need;
+#pragma omp for schedule(dynamic, 1)
+    for (int blk = 0; blk < blocks; ++blk) {
+      const int i0 = blk * W, lanes = std::min(W, np - i0);
+      double px[W], py[W], pz[W];
+      for (int j = 0; j < W; ++j) {
+        const Vec3& p = pts[static_cast<std::size_t>(i0 + std::min(j, lanes - 1))];  // padding repeats
+        px[j] = p.x();
+        py[j] = p.y();
+        pz[j] = p.z();
+      }
+      // the far fields (as quad_coeff), and which triangles and edges some lane needs
+      std::fill(need, need + nt, 0);
+      std::fill(need_edge, need_edge + ne, 0);
+      for (int j = 0; j < lanes; ++j) {
+        const int i = i0 + j;
+        const Vec3& p = pts[static_cast<std::size_t>(i)];
+        const int own = self ? (*self)[static_cast<std::size_t>(i)] : -1;
+        for (std::size_t slot = 0; slot < ns; slot += slot_step) {
+          const std::size_t at = static_cast<std::size_t>(j) * ns + slot;
+          is_far[at] = 0;
+          if (!(static_cast<int>(slot / 2) == own && slot % 2 == 0)) {
+            const Vec3 r = p - sc[slot];
             const double rn = r.norm();
-            if (far > 0.0 && rn > far) {
-              const double area = geo.area[ku];
-              farc[slot] = {area * normal.dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
-              first[slot] = -1;
+            if (sfar[slot] > 0.0 && rn > sfar[slot]) {
+              const double area = geo.area[slot / 2];
+              farc[at] = {area * sn[slot].dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
+              is_far[at] = 1;
               continue;
             }
           }
-          first[slot] = static_cast<int>(tri_of.size());
-          gather(t[2 * m]);
-          gather(t[2 * m + 1]);
+          need[per * (slot / 2) + 2 * (slot % 2)] = 1;
+          need[per * (slot / 2) + 2 * (slot % 2) + 1] = 1;
         }
       }
-      // pass 2: the transcendental functions together
-      at.resize(num.size());
-      lval.resize(larg.size());
-      if (scalar_functions) {
-        for (std::size_t q = 0; q < num.size(); ++q) at[q] = std::atan2(num[q], den[q]);
-        for (std::size_t q = 0; q < larg.size(); ++q) lval[q] = std::log(larg[q]);
-      } else {
-        kernels::atan2_each(num.data(), den.data(), at.data(), num.size());
-        kernels::log_each(larg.data(), lval.data(), larg.size());
-      }
-      for (std::size_t q = 0; q < ledge.size(); ++q) L[static_cast<std::size_t>(ledge[q])] = lval[q];
-      // pass 3: each triangle's Omega and S, per panel
-      auto triangle = [&](int rec, double& omega, double& spot) {
-        omega = 0.0;
-        spot = 0.0;
-        const Tri& t = g.tri[static_cast<std::size_t>(tri_of[static_cast<std::size_t>(rec)])];
-        if (!t.valid) return;
-        const Vec3& a = g.X[static_cast<std::size_t>(t.node[0])];
-        const Vec3 rr[3] = {a - p, g.X[static_cast<std::size_t>(t.node[1])] - p, g.X[static_cast<std::size_t>(t.node[2])] - p};
-        omega = -2.0 * at[static_cast<std::size_t>(rec)];
-        const double h = (p - a).dot(t.n);
-        double edge_sum = 0.0;
-        for (int e = 0; e < 3; ++e) {
-          if (!t.edge_ok[e]) continue;
-          edge_sum += t.m[e].dot(rr[e]) * L[static_cast<std::size_t>(t.edge[e])];
+      for (std::size_t q = 0; q < nt; ++q)
+        if (need[q])
+          for (int e = 0; e < 3; ++e) need_edge[static_cast<std::size_t>(g.tri[q].edge[e])] = 1;
+      kernels::distances_lanes(X, X + nx, X + 2 * nx, nx, px, py, pz, R);
+      kernels::edge_logs_lanes(ea, eb, len, need_edge, ne, R, L);
+      kernels::triangles_lanes(T, nt, px, py, pz, R, L, om, sp);
+      for (int j = 0; j < lanes; ++j) {
+        const int i = i0 + j;
+        const std::size_t base = static_cast<std::size_t>(j) * ns;
+        auto O = [&](std::size_t q) { return om[W * q + static_cast<std::size_t>(j)]; };
+        auto Sp = [&](std::size_t q) { return sp[W * q + static_cast<std::size_t>(j)]; };
+        auto panel = [&](std::size_t slot, std::size_t q) -> Coeff {
+          if (is_far[base + slot]) return farc[base + slot];
+          return {(O(q) + O(q + 1)) * inv4pi, Sp(q) + Sp(q + 1)};
+        };
+        for (int k = 0; k < nb; ++k) {
+          const std::size_t ku = static_cast<std::size_t>(k), q = per * ku;
+          Coeff c;
+          if (self && (*self)[static_cast<std::size_t>(i)] == k)
+            c = {-0.5, Sp(q) + Sp(q + 1)};
+          else
+            c = panel(2 * ku, q);
+          if (mesh.symmetric) {
+            const Coeff cm = panel(2 * ku + 1, q + 2);
+            c.d += cm.d;
+            c.s += cm.s;
+          }
+          D(i, k) = c.d;
+          S(i, k) = c.s;
         }
-        spot = -inv4pi * (edge_sum - h * omega);
-      };
-      auto panel = [&](std::size_t slot) -> Coeff {
-        if (first[slot] < 0) return farc[slot];
-        double oa, sa, ob, sb;
-        triangle(first[slot], oa, sa);
-        triangle(first[slot] + 1, ob, sb);
-        return {(oa + ob) * inv4pi, sa + sb};
-      };
-      for (int k = 0; k < nb; ++k) {
-        const std::size_t ku = static_cast<std::size_t>(k);
-        Coeff c;
-        if (self && (*self)[static_cast<std::size_t>(i)] == k) {
-          double o1, s1, o2, s2;
-          triangle(first[2 * ku], o1, s1);
-          triangle(first[2 * ku] + 1, o2, s2);
-          c = {-0.5, s1 + s2};
-        } else {
-          c = panel(2 * ku);
-        }
-        if (mesh.symmetric) {
-          const Coeff cm = panel(2 * ku + 1);
-          c.d += cm.d;
-          c.s += cm.s;
-        }
-        D(i, k) = c.d;
-        S(i, k) = c.s;
       }
     }
   }

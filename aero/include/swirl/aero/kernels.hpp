@@ -55,12 +55,37 @@ void segments_each(const double* ax, const double* ay, const double* az, const d
 void point_sources(const double* x, const double* y, const double* z, const double* q, std::size_t n,
                    bool mirror, const double P[3], double u[3], double* g);
 
-/// out[i] = atan2(y[i], x[i]) and out[i] = log(x[i]) for i < n, several at a time where the C
-/// library has vector versions (glibc's libmvec on x86-64, accurate to a few ulp; elsewhere the
-/// scalar functions). The surface panels' solid angles and edge logarithms go through these; their
-/// twins are the scalar std::atan2 and std::log.
-void atan2_each(const double* y, const double* x, double* out, std::size_t n);
-void log_each(const double* x, double* out, std::size_t n);
+/// The surface panels' closed forms at kPanelLanes points at once, one a SIMD lane (px, py, pz:
+/// kPanelLanes coordinates; padding lanes may repeat a point), in three passes for the vector
+/// units: the arithmetic of triangle_influence (its twin) without smoothing, with the C library's
+/// vector atan2 and log where it has them. Arrays per point are lane-minor: R[u kPanelLanes + lane].
+/// distances_lanes: R = |X_u - P| for n nodes X.
+inline constexpr int kPanelLanes = 8;
+void distances_lanes(const double* x, const double* y, const double* z, std::size_t n, const double* px,
+                     const double* py, const double* pz, double* R);
+/// edge_logs_lanes: per edge e of n (nodes a_e, b_e, length l_e) with need[e] (else L is left),
+///   L = ln((R_a + R_b + l_e) / max(R_a + R_b - l_e, 1e-14 l_e)).
+void edge_logs_lanes(const int* a, const int* b, const double* l, const unsigned char* need, std::size_t n,
+                     const double* R, double* L);
+/// Flat triangles for triangles_lanes(): corners a, b, c (their node numbers node[0..2] in R),
+/// unit normal n, and per edge e (from corner e to corner e + 1 mod 3) its number edge[e] in L,
+/// its outward in-plane unit normal m_e and whether it counts (edge_ok, 1 or 0); valid (1 or 0)
+/// says whether the triangle counts at all; need (1 or 0) whether any lane wants it. n entries each.
+struct TriangleArrays {
+  const double *ax, *ay, *az, *bx, *by, *bz, *cx, *cy, *cz;
+  const double *nx, *ny, *nz;
+  const double *mx[3], *my[3], *mz[3], *edge_ok[3];
+  const int *node[3], *edge[3];
+  const double* valid;
+  const unsigned char* need;
+};
+/// triangles_lanes: the solid angle Omega and source potential integral S of each needed triangle
+/// (unit strengths) from the node distances R and edge logarithms L: with r_e = corner_e - P,
+///   Omega = -2 atan2(r_1 . (r_2 x r_3), R_1 R_2 R_3 + (r_1.r_2) R_3 + (r_1.r_3) R_2 + (r_2.r_3) R_1),
+///   S = -1/(4 pi) (sum_e (m_e . r_e) L_e - h Omega),  h = (P - a) . n;
+/// both 0 for an invalid triangle. Writes omega and spot (lane-minor) of the needed triangles only.
+void triangles_lanes(const TriangleArrays& t, std::size_t n, const double* px, const double* py, const double* pz,
+                     const double* R, const double* L, double* omega, double* spot);
 
 /// Floating-point operations per interaction as counted for the benchmark, from the source of
 /// particle_sum in kernels.cpp: every add, subtract and multiply counts 1 (so a fused multiply-add
