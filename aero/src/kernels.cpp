@@ -415,6 +415,26 @@ void edge_logs_lanes(const int* a, const int* b, const double* l, const unsigned
   }
 }
 
+void panel_far_lanes(const double* cx, const double* cy, const double* cz, const double* nx, const double* ny,
+                     const double* nz, const double* area, const double* far, std::size_t n, const double* px,
+                     const double* py, const double* pz, double* is_far, double* d, double* s) {
+  constexpr int W = kPanelLanes;
+  constexpr double inv4pi = 0.25 / std::numbers::pi;
+  for (std::size_t q = 0; q < n; ++q) {
+    const double x = cx[q], y = cy[q], z = cz[q], a = area[q], f = far[q];
+    const double ux = nx[q], uy = ny[q], uz = nz[q];
+#pragma omp simd
+    for (int j = 0; j < W; ++j) {
+      const double rx = px[j] - x, ry = py[j] - y, rz = pz[j] - z;
+      const double rn = std::sqrt(rx * rx + ry * ry + rz * rz);
+      const bool out = f > 0.0 && rn > f;
+      is_far[W * q + j] = out ? 1.0 : 0.0;
+      d[W * q + j] = out ? a * (ux * rx + uy * ry + uz * rz) * inv4pi / (rn * rn * rn) : 0.0;
+      s[W * q + j] = out ? -a * inv4pi / rn : 0.0;
+    }
+  }
+}
+
 void triangles_lanes(const TriangleArrays& t, std::size_t n, const double* px, const double* py, const double* pz,
                      const double* R, const double* L, double* omega, double* spot) {
   constexpr int W = kPanelLanes;

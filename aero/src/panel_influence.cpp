@@ -106,10 +106,9 @@ T* scratch(std::vector<T>& v, std::size_t n) {
 }
 
 struct InfluenceScratch {
-  std::vector<double> X, len, col, R, L, om, sp;
+  std::vector<double> X, len, col, slots, R, L, om, sp, is_far, fd, fs;
   std::vector<int> ea, eb, idx;
-  std::vector<unsigned char> need, need_edge, is_far;
-  std::vector<Coeff> farc;
+  std::vector<unsigned char> need, need_edge;
 };
 
 }  // namespace
@@ -162,19 +161,22 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
     column(24)[q] = t.valid ? 1.0 : 0.0;
   }
   const std::size_t per = static_cast<std::size_t>(g.per_panel);
-  // the panel slots 2k + image: centre, normal and the far field's radius (without an image, the
-  // odd slots are skipped)
-  const std::size_t ns = 2 * static_cast<std::size_t>(nb), slot_step = mesh.symmetric ? 1 : 2;
-  std::vector<Vec3> sc(ns), sn(ns);
-  std::vector<double> sfar(ns);
-  for (std::size_t k = 0; k < static_cast<std::size_t>(nb); ++k) {
-    const double far = far_ratio * geo.diameter[k];
-    sc[2 * k] = geo.centre[k];
-    sn[2 * k] = geo.normal[k];
-    sc[2 * k + 1] = mirror(geo.centre[k]);
-    sn[2 * k + 1] = mirror(geo.normal[k]);
-    sfar[2 * k] = sfar[2 * k + 1] = far;
-  }
+  // the panel slots 2k + image (without an image the odd slots have no far radius: never far,
+  // never read): centre, normal, area, the far field's radius
+  const std::size_t ns = 2 * static_cast<std::size_t>(nb);
+  double* slots = scratch(setup.slots, 8 * ns);
+  auto slot_col = [&](int c) { return slots + static_cast<std::size_t>(c) * ns; };
+  for (std::size_t k = 0; k < static_cast<std::size_t>(nb); ++k)
+    for (std::size_t m = 0; m < 2; ++m) {
+      const Vec3 c = m ? mirror(geo.centre[k]) : geo.centre[k], n = m ? mirror(geo.normal[k]) : geo.normal[k];
+      const std::size_t q = 2 * k + m;
+      for (int d = 0; d < 3; ++d) {
+        slot_col(d)[q] = c(d);
+        slot_col(3 + d)[q] = n(d);
+      }
+      slot_col(6)[q] = geo.area[k];
+      slot_col(7)[q] = (m == 0 || mesh.symmetric) ? far_ratio * geo.diameter[k] : 0.0;
+    }
   const int blocks = (np + W - 1) / W;
 #pragma omp parallel
   {
@@ -185,9 +187,10 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
     double* sp = scratch(w.sp, W * nt);
     unsigned char* need = scratch(w.need, nt);
     unsigned char* need_edge = scratch(w.need_edge, ne);
-    // per lane and panel slot (2k + image): the far field's coefficients, or near
-    Coeff* farc = scratch(w.farc, static_cast<std::size_t>(W) * ns);
-    unsigned char* is_far = scratch(w.is_far, static_cast<std::size_t>(W) * ns);
+    // per slot and lane: far (1) or not, and the far field's coefficients
+    double* is_far = scratch(w.is_far, W * ns);
+    double* fd = scratch(w.fd, W * ns);
+    double* fs = scratch(w.fs, W * ns);
     kernels::TriangleArrays T;
     T.ax = column(0); T.ay = column(1); T.az = column(2);
     T.bx = column(3); T.by = column(4); T.bz = column(5);
@@ -205,65 +208,63 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
     for (int blk = 0; blk < blocks; ++blk) {
       const int i0 = blk * W, lanes = std::min(W, np - i0);
       double px[W], py[W], pz[W];
+      int own[W];
       for (int j = 0; j < W; ++j) {
-        const Vec3& p = pts[static_cast<std::size_t>(i0 + std::min(j, lanes - 1))];  // padding repeats
+        const int i = i0 + std::min(j, lanes - 1);  // padding repeats the last point
+        const Vec3& p = pts[static_cast<std::size_t>(i)];
         px[j] = p.x();
         py[j] = p.y();
         pz[j] = p.z();
+        own[j] = self ? (*self)[static_cast<std::size_t>(i)] : -1;
       }
-      // the far fields (as quad_coeff), and which triangles and edges some lane needs
+      // the far fields (as quad_coeff; a point's own panel is near), and which triangles and
+      // edges some lane needs
+      kernels::panel_far_lanes(slot_col(0), slot_col(1), slot_col(2), slot_col(3), slot_col(4), slot_col(5),
+                               slot_col(6), slot_col(7), ns, px, py, pz, is_far, fd, fs);
+      for (int j = 0; j < lanes; ++j)
+        if (own[j] >= 0 && own[j] < nb) is_far[W * 2 * static_cast<std::size_t>(own[j]) + static_cast<std::size_t>(j)] = 0.0;
       std::fill(need, need + nt, 0);
       std::fill(need_edge, need_edge + ne, 0);
-      for (int j = 0; j < lanes; ++j) {
-        const int i = i0 + j;
-        const Vec3& p = pts[static_cast<std::size_t>(i)];
-        const int own = self ? (*self)[static_cast<std::size_t>(i)] : -1;
-        for (std::size_t slot = 0; slot < ns; slot += slot_step) {
-          const std::size_t at = static_cast<std::size_t>(j) * ns + slot;
-          is_far[at] = 0;
-          if (!(static_cast<int>(slot / 2) == own && slot % 2 == 0)) {
-            const Vec3 r = p - sc[slot];
-            const double rn = r.norm();
-            if (sfar[slot] > 0.0 && rn > sfar[slot]) {
-              const double area = geo.area[slot / 2];
-              farc[at] = {area * sn[slot].dot(r) * inv4pi / (rn * rn * rn), -area * inv4pi / rn};
-              is_far[at] = 1;
-              continue;
-            }
-          }
-          need[per * (slot / 2) + 2 * (slot % 2)] = 1;
-          need[per * (slot / 2) + 2 * (slot % 2) + 1] = 1;
-        }
+      for (std::size_t slot = 0; slot < ns; ++slot) {
+        if (!mesh.symmetric && slot % 2 == 1) continue;
+        bool any = false;
+        for (int j = 0; j < lanes; ++j) any = any || !(is_far[W * slot + static_cast<std::size_t>(j)] > 0.5);
+        if (!any) continue;
+        const std::size_t q = per * (slot / 2) + 2 * (slot % 2);
+        need[q] = need[q + 1] = 1;
+        for (std::size_t t = q; t < q + 2; ++t)
+          for (int e = 0; e < 3; ++e) need_edge[static_cast<std::size_t>(g.tri[t].edge[e])] = 1;
       }
-      for (std::size_t q = 0; q < nt; ++q)
-        if (need[q])
-          for (int e = 0; e < 3; ++e) need_edge[static_cast<std::size_t>(g.tri[q].edge[e])] = 1;
       kernels::distances_lanes(X, X + nx, X + 2 * nx, nx, px, py, pz, R);
       kernels::edge_logs_lanes(ea, eb, len, need_edge, ne, R, L);
       kernels::triangles_lanes(T, nt, px, py, pz, R, L, om, sp);
-      for (int j = 0; j < lanes; ++j) {
-        const int i = i0 + j;
-        const std::size_t base = static_cast<std::size_t>(j) * ns;
-        auto O = [&](std::size_t q) { return om[W * q + static_cast<std::size_t>(j)]; };
-        auto Sp = [&](std::size_t q) { return sp[W * q + static_cast<std::size_t>(j)]; };
-        auto panel = [&](std::size_t slot, std::size_t q) -> Coeff {
-          if (is_far[base + slot]) return farc[base + slot];
-          return {(O(q) + O(q + 1)) * inv4pi, Sp(q) + Sp(q + 1)};
-        };
-        for (int k = 0; k < nb; ++k) {
-          const std::size_t ku = static_cast<std::size_t>(k), q = per * ku;
-          Coeff c;
-          if (self && (*self)[static_cast<std::size_t>(i)] == k)
-            c = {-0.5, Sp(q) + Sp(q + 1)};
-          else
-            c = panel(2 * ku, q);
-          if (mesh.symmetric) {
-            const Coeff cm = panel(2 * ku + 1, q + 2);
-            c.d += cm.d;
-            c.s += cm.s;
+      // per panel and lane: the main slot (own: -1/2 and its source), then the image
+      for (int k = 0; k < nb; ++k) {
+        const std::size_t ku = static_cast<std::size_t>(k), q = per * ku, m0 = W * 2 * ku, m1 = m0 + W;
+        for (int j = 0; j < lanes; ++j) {
+          const std::size_t jj = static_cast<std::size_t>(j);
+          double d, s;
+          if (own[j] == k) {
+            d = -0.5;
+            s = sp[W * q + jj] + sp[W * (q + 1) + jj];
+          } else if (is_far[m0 + jj] > 0.5) {
+            d = fd[m0 + jj];
+            s = fs[m0 + jj];
+          } else {
+            d = (om[W * q + jj] + om[W * (q + 1) + jj]) * inv4pi;
+            s = sp[W * q + jj] + sp[W * (q + 1) + jj];
           }
-          D(i, k) = c.d;
-          S(i, k) = c.s;
+          if (mesh.symmetric) {
+            if (is_far[m1 + jj] > 0.5) {
+              d += fd[m1 + jj];
+              s += fs[m1 + jj];
+            } else {
+              d += (om[W * (q + 2) + jj] + om[W * (q + 3) + jj]) * inv4pi;
+              s += sp[W * (q + 2) + jj] + sp[W * (q + 3) + jj];
+            }
+          }
+          D(i0 + j, k) = d;
+          S(i0 + j, k) = s;
         }
       }
     }

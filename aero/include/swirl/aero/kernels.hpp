@@ -67,6 +67,13 @@ void distances_lanes(const double* x, const double* y, const double* z, std::siz
 ///   L = ln((R_a + R_b + l_e) / max(R_a + R_b - l_e, 1e-14 l_e)).
 void edge_logs_lanes(const int* a, const int* b, const double* l, const unsigned char* need, std::size_t n,
                      const double* R, double* L);
+/// panel_far_lanes: the panels' point far field (a point source and a point doublet at the
+/// centre, Katz & Plotkin 10.4): per slot s of n (centre c_s, unit normal n_s, area A_s, radius
+/// far_s) and lane, with r = P - c_s and r_n = |r|, far = 1 where far_s > 0 and r_n > far_s (then
+/// d = A_s (n_s . r) / (4 pi) / r_n^3, s = -A_s / (4 pi) / r_n; both 0 where far = 0).
+void panel_far_lanes(const double* cx, const double* cy, const double* cz, const double* nx, const double* ny,
+                     const double* nz, const double* area, const double* far, std::size_t n, const double* px,
+                     const double* py, const double* pz, double* is_far, double* d, double* s);
 /// Flat triangles for triangles_lanes(): corners a, b, c (their node numbers node[0..2] in R),
 /// unit normal n, and per edge e (from corner e to corner e + 1 mod 3) its number edge[e] in L,
 /// its outward in-plane unit normal m_e and whether it counts (edge_ok, 1 or 0); valid (1 or 0)
