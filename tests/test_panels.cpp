@@ -579,6 +579,41 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
     }
 }
 
+TEST_CASE("the implicit wake row's potentials equal wake_panel_potential panel by panel", "[unit]") {
+  // wake_strip_potentials takes a row's atan2s together (the vector atan2, a few ulp from the
+  // scalar one); against wake_panel_potential (no far field) panel by panel, on a sheared, wavy
+  // row of 9 strips, at points around it, in its plane and on its nodes, with and without the
+  // image. Each potential is a solid angle over 4 pi, at most 1/2 in size: limit 1e-14 absolute
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  const int n = 9;
+  std::vector<Vec3> a, f;
+  for (int j = 0; j <= n; ++j) {
+    a.push_back(Vec3(1.0 + 0.01 * j, 0.05 + 0.45 * j, 0.02 * std::sin(0.9 * j)));
+    f.push_back(a.back() + Vec3(0.3, 0.03 * U(rng), 0.01 * U(rng)));
+  }
+  std::vector<Vec3> pts;
+  for (int q = 0; q < 60; ++q) pts.push_back(Vec3(0.5 + 1.2 * U(rng), 2.0 + 2.5 * U(rng), 0.4 * U(rng)));
+  for (int q = 0; q < 10; ++q) pts.push_back(Vec3(1.1 + 0.1 * U(rng), 2.0 + 2.0 * U(rng), 0.0));
+  pts.push_back(a[3]);
+  pts.push_back(f[6]);
+  std::vector<double> out(n), num, den, at;
+  for (const bool sym : {true, false}) {
+    double worst = 0.0;
+    for (const Vec3& p : pts) {
+      panel_detail::wake_strip_potentials(p, a.data(), f.data(), n, sym, out.data(), num, den, at);
+      for (int j = 0; j < n; ++j) {
+        const double ref = panel_detail::wake_panel_potential(p, a[j], a[j + 1], f[j], f[j + 1], sym);
+        CHECK(std::isfinite(out[static_cast<std::size_t>(j)]));
+        worst = std::max(worst, std::fabs(out[static_cast<std::size_t>(j)] - ref));
+      }
+    }
+    std::printf("implicit wake row (%s, %zu points x %d panels): largest difference %.2e (limit 1e-14)\n",
+                sym ? "mirror image" : "no mirror", pts.size(), n, worst);
+    CHECK(worst <= 1e-14);
+  }
+}
+
 TEST_CASE("panels: a bending wing solved with the kept factorisation equals factorising every step", "[regression]") {
   // nodes set from outside: the wing bends (tip heave up to 4 % of the chord, and back) and
   // twists, so the doublet system is new every step; keep_factorisation solves it by iterative
@@ -755,7 +790,8 @@ TEST_CASE("the free wake rows' potential with shared node distances equals its p
   // wake_rows_potential against wake_panel_potential summed panel by panel in the same order, on
   // a wavy, sheared wake sheet behind a wing (some strengths zero), at points on and around the
   // wing and in the sheet's plane, with and without the image and the far field; entry by entry,
-  // limit 1e-13 relative (the same arithmetic gives 0)
+  // limit 1e-13 relative (the same arithmetic but for the vector atan2 of wake_rows_potential,
+  // a few ulp from the scalar one: measured 1.5e-15)
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   const int rows = 9, ns = 7;

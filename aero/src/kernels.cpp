@@ -435,6 +435,17 @@ void panel_far_lanes(const double* cx, const double* cy, const double* cz, const
   }
 }
 
+void atan2_each(const double* y, const double* x, double* out, std::size_t n) {
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+#if SWIRL_LIBMVEC
+    out[i] = ::atan2(y[i], x[i]);
+#else
+    out[i] = std::atan2(y[i], x[i]);
+#endif
+  }
+}
+
 void triangles_lanes(const TriangleArrays& t, std::size_t n, const double* px, const double* py, const double* pz,
                      const double* R, const double* L, double* omega, double* spot) {
   constexpr int W = kPanelLanes;

@@ -52,6 +52,13 @@ inline double solid_angle_from(const Vec3& r1, const Vec3& r2, const Vec3& r3, d
   return -2.0 * std::atan2(num, den);
 }
 
+/// wake_panel_potential (no far field) at p of the n panels of one row of strips: panel j has
+/// front nodes a[j], a[j+1] and back nodes f[j], f[j+1]; out[j] gets its potential. The same
+/// arithmetic, with the row's atan2s taken together (kernels::atan2_each: a few ulp from the
+/// scalar one); num, den and at are scratch.
+void wake_strip_potentials(const Vec3& p, const Vec3* a, const Vec3* f, int n, bool symmetric, double* out,
+                           std::vector<double>& num, std::vector<double>& den, std::vector<double>& at);
+
 /// Doublet potential at p of the wake panel a (front, strip j), b (front, j+1), fa, fb (their
 /// back nodes; normal up: vertices a, fa, fb, b), with its image; a point doublet beyond
 /// far_ratio diameters (0: never).

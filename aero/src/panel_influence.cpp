@@ -340,6 +340,38 @@ double wake_panel_potential(const Vec3& p, const Vec3& a, const Vec3& b, const V
   return d * inv4pi;
 }
 
+void wake_strip_potentials(const Vec3& p, const Vec3* a, const Vec3* f, int n, bool symmetric, double* out,
+                           std::vector<double>& num, std::vector<double>& den, std::vector<double>& at) {
+  num.clear();
+  den.clear();
+  // solid_angle's arguments
+  auto arg = [&](const Vec3& A, const Vec3& B, const Vec3& C) {
+    const Vec3 r1 = A - p, r2 = B - p, r3 = C - p;
+    const double l1 = r1.norm(), l2 = r2.norm(), l3 = r3.norm();
+    num.push_back(r1.dot(r2.cross(r3)));
+    den.push_back(l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1);
+  };
+  for (int j = 0; j < n; ++j) {
+    const Vec3 &A = a[j], &B = a[j + 1], &FA = f[j], &FB = f[j + 1];
+    arg(A, FA, FB);
+    arg(A, FB, B);
+    if (symmetric) {
+      arg(mirror(A), mirror(B), mirror(FB));
+      arg(mirror(A), mirror(FB), mirror(FA));
+    }
+  }
+  at.resize(num.size());
+  kernels::atan2_each(num.data(), den.data(), at.data(), num.size());
+  auto sa = [&](std::size_t t) { return num[t] == 0.0 && !(den[t] < 0.0) ? 0.0 : -2.0 * at[t]; };
+  const std::size_t per = symmetric ? 4 : 2;
+  for (int j = 0; j < n; ++j) {
+    const std::size_t t = per * static_cast<std::size_t>(j);
+    double d = sa(t) + sa(t + 1);
+    if (symmetric) d += sa(t + 2) + sa(t + 3);
+    out[j] = d * inv4pi;
+  }
+}
+
 // wake_panel_potential's arithmetic, with each panel's far-field data made once and each node's
 // distance once per point (so the sums equal the panel-by-panel ones)
 void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& nodes, int rows, int ns,
@@ -363,6 +395,10 @@ void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& 
   {
     std::vector<double> R(nn_nodes), MR(mx.size());
     std::vector<char> have(nn_nodes), mhave(mx.size());
+    // per point: each panel's far-field value, or (first < 0 marks far) the first of its 2 or 4
+    // triangles' atan2 arguments, taken together (kernels::atan2_each) before the sum
+    std::vector<double> value(np), num, den, at;
+    std::vector<int> first(np);
 #pragma omp for schedule(dynamic, 8)
     for (long i = 0; i < n; ++i) {
       const Vec3& p = pts[static_cast<std::size_t>(i)];
@@ -377,19 +413,22 @@ void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& 
         }
         return D[q];
       };
-      // solid_angle with the corners' distances shared
-      auto sa = [&](std::size_t qa, std::size_t qb, std::size_t qc, bool img) {
+      // solid_angle_from's arguments with the corners' distances shared
+      auto arg = [&](std::size_t qa, std::size_t qb, std::size_t qc, bool img) {
         const std::vector<Vec3>& X = img ? mx : nodes;
-        return solid_angle_from(X[qa] - p, X[qb] - p, X[qc] - p, dist(qa, img), dist(qb, img), dist(qc, img));
+        const Vec3 r1 = X[qa] - p, r2 = X[qb] - p, r3 = X[qc] - p;
+        const double l1 = dist(qa, img), l2 = dist(qb, img), l3 = dist(qc, img);
+        num.push_back(r1.dot(r2.cross(r3)));
+        den.push_back(l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1);
       };
-      double acc = rhs[i];
+      num.clear();
+      den.clear();
       for (int r = 0; r < rows; ++r)
         for (int j = 0; j < ns; ++j) {
           const std::size_t k = static_cast<std::size_t>(r * ns + j);
-          const double m = mu[k];
-          if (m == 0.0) continue;
+          first[k] = -1;
+          if (mu[k] == 0.0) continue;
           const std::size_t q = static_cast<std::size_t>(r) * w + static_cast<std::size_t>(j);
-          double value = 0.0;
           bool all_far = far_ratio > 0.0;
           if (all_far) {
             double d = 0.0;
@@ -400,16 +439,37 @@ void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& 
               const Vec3 nv = img ? mirror(pn[k]) : pn[k];
               d += 0.5 * nv.dot(rv) / (rr * rr * rr);
             }
-            if (all_far) value = d * inv4pi;
+            if (all_far) {
+              value[k] = d * inv4pi;
+              continue;
+            }
           }
-          if (!all_far) {
-            // (a, fa, fb) and (a, fb, b); the image's (a', b', fb') and (a', fb', fa')
-            double d = sa(q, q + w, q + w + 1, false) + sa(q, q + w + 1, q + 1, false);
-            if (symmetric) d += sa(q, q + 1, q + w + 1, true) + sa(q, q + w + 1, q + w, true);
-            value = d * inv4pi;
+          // (a, fa, fb) and (a, fb, b); the image's (a', b', fb') and (a', fb', fa')
+          first[k] = static_cast<int>(num.size());
+          arg(q, q + w, q + w + 1, false);
+          arg(q, q + w + 1, q + 1, false);
+          if (symmetric) {
+            arg(q, q + 1, q + w + 1, true);
+            arg(q, q + w + 1, q + w, true);
           }
-          acc -= m * value;
         }
+      at.resize(num.size());
+      kernels::atan2_each(num.data(), den.data(), at.data(), num.size());
+      // solid_angle_from: 0 where p lies in the triangle's plane outside it
+      auto sa = [&](std::size_t t) { return num[t] == 0.0 && !(den[t] < 0.0) ? 0.0 : -2.0 * at[t]; };
+      double acc = rhs[i];
+      for (std::size_t k = 0; k < np; ++k) {
+        const double m = mu[k];
+        if (m == 0.0) continue;
+        double v = value[k];
+        if (first[k] >= 0) {
+          const std::size_t t = static_cast<std::size_t>(first[k]);
+          double d = sa(t) + sa(t + 1);
+          if (symmetric) d += sa(t + 2) + sa(t + 3);
+          v = d * inv4pi;
+        }
+        acc -= m * v;
+      }
       rhs[i] = acc;
     }
   }

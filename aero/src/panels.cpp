@@ -137,14 +137,18 @@ void PanelModel::build_system(const Pose& p, System& sys, std::shared_ptr<const 
   for (int k = 0; k < nb; ++k) self[k] = k;
   Eigen::MatrixXd D;
   body_influence(mesh_, p.nodes, p.g, opt_.far_field_ratio, p.g.centre, D, sys.S, &self);
-#pragma omp parallel for schedule(static)
-  for (int i = 0; i < nb; ++i)
-    for (int j = 0; j < ns; ++j) {
-      const double d = wake_panel_potential(p.g.centre[i], p.te[j], p.te[j + 1], p.te_end[j], p.te_end[j + 1],
-                                            mesh_.symmetric);
-      D(i, mesh_.index(nc2 - 1, j)) += d;
-      D(i, mesh_.index(0, j)) -= d;
+#pragma omp parallel
+  {
+    std::vector<double> d(static_cast<std::size_t>(ns)), num, den, at;
+#pragma omp for schedule(static)
+    for (int i = 0; i < nb; ++i) {
+      wake_strip_potentials(p.g.centre[i], p.te.data(), p.te_end.data(), ns, mesh_.symmetric, d.data(), num, den, at);
+      for (int j = 0; j < ns; ++j) {
+        D(i, mesh_.index(nc2 - 1, j)) += d[static_cast<std::size_t>(j)];
+        D(i, mesh_.index(0, j)) -= d[static_cast<std::size_t>(j)];
+      }
     }
+  }
   if (kept) {
     sys.factor = std::move(kept);
     sys.exact = false;

@@ -74,6 +74,9 @@ void edge_logs_lanes(const int* a, const int* b, const double* l, const unsigned
 void panel_far_lanes(const double* cx, const double* cy, const double* cz, const double* nx, const double* ny,
                      const double* nz, const double* area, const double* far, std::size_t n, const double* px,
                      const double* py, const double* pz, double* is_far, double* d, double* s);
+/// atan2_each: out[i] = atan2(y[i], x[i]) for i < n, several at a time (the C library's vector
+/// version where it has one).
+void atan2_each(const double* y, const double* x, double* out, std::size_t n);
 /// Flat triangles for triangles_lanes(): corners a, b, c (their node numbers node[0..2] in R),
 /// unit normal n, and per edge e (from corner e to corner e + 1 mod 3) its number edge[e] in L,
 /// its outward in-plane unit normal m_e and whether it counts (edge_ok, 1 or 0); valid (1 or 0)
