@@ -33,6 +33,7 @@ target_link_libraries(swirl_coupling
 swirl_warnings(swirl_coupling)
 
 add_executable(swirl app/main.cpp app/bench.cpp)
+target_include_directories(swirl PRIVATE ${CMAKE_SOURCE_DIR}/aero/src)  # bench.cpp: panel_detail.hpp's matrices and twin
 target_compile_definitions(swirl PRIVATE SWIRL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(swirl PRIVATE swirl_coupling CLI11::CLI11 fmt::fmt OpenMP::OpenMP_CXX)
 swirl_warnings(swirl)

@@ -193,6 +193,10 @@ TEST_CASE("every example validates, and swirl bench prints its figures", "[regre
   CHECK(j["direct_kernel"]["peak_gflop_per_s"].get<double>() > 0);
   REQUIRE(j["fast_summation"]["rows"].size() == 2);
   for (const auto& r : j["fast_summation"]["rows"]) CHECK(r["rms_relative_error"].get<double>() <= 1e-4);
+  // the panels' influence matrices against their twin, as their unit test (limit 1e-14 of a row)
+  CHECK(j["panel_influence"]["panels"].get<int>() == 588);
+  CHECK(j["panel_influence"]["largest_difference_doublet"].get<double>() <= 1e-14);
+  CHECK(j["panel_influence"]["largest_difference_source"].get<double>() <= 1e-14);
   CHECK(!j.contains("wing_ar8"));
 }
 

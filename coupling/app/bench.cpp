@@ -3,6 +3,8 @@
 #include "swirl/aero/fmm.hpp"
 #include "swirl/aero/induced.hpp"
 #include "swirl/aero/kernels.hpp"
+#include "swirl/aero/panels.hpp"
+#include "swirl/aero/wing.hpp"
 #include "swirl/aero/rotor_wake.hpp"
 #include "swirl/aero/source_tree.hpp"
 #include "swirl/coupling/aero_run.hpp"
@@ -10,6 +12,8 @@
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
 #include "swirl/multibody/structure.hpp"
+
+#include "panel_detail.hpp"  // aero/src: the surface panels' influence matrices and their twin
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -319,6 +323,46 @@ nlohmann::json bench_sources() {
   return j;
 }
 
+// (2b) The surface panels' influence matrices (doublet and source, with the mirror image) at their
+// own collocation points, as every coupling iteration of a flexible panel wing rebuilds them: the
+// seed case's NACA 0012 wing (semi-span 4.56 m, chord 1 m, 24 x 12 cosine panels a side, far
+// field beyond 5 diameters), the vector kernels against the scalar twin; best of 5 (twin: of 2).
+nlohmann::json bench_panel_influence() {
+  aero::WingSpec w;
+  w.semi_span = 4.56;
+  w.chord = 1.0;
+  w.symmetric = true;
+  w.airfoil = aero::Airfoil::parse("NACA0012");
+  w.chordwise = 12;
+  w.spanwise = 24;
+  w.chord_spacing = aero::Spacing::cosine;
+  w.span_spacing = aero::Spacing::cosine;
+  const aero::SurfaceGrid g = aero::build_thick_surface(w);
+  const aero::PanelMesh mesh = aero::panel_mesh(g);
+  const aero::PanelGeometry geo = aero::panel_geometry(mesh, g.nodes);
+  std::vector<int> self(geo.centre.size());
+  for (std::size_t k = 0; k < self.size(); ++k) self[k] = static_cast<int>(k);
+  const double far = aero::PanelOptions{}.far_field_ratio;
+  Eigen::MatrixXd D, S, D0, S0;
+  auto best_of = [&](int reps, auto&& f) {
+    double best = 1e300;
+    for (int r = 0; r < reps; ++r) {
+      const Timer t;
+      f();
+      best = std::min(best, t.wall());
+    }
+    return best;
+  };
+  const double tk = best_of(5, [&] { aero::panel_detail::body_influence(mesh, g.nodes, geo, far, geo.centre, D, S, &self); });
+  const double tr =
+      best_of(2, [&] { aero::panel_detail::body_influence_reference(mesh, g.nodes, geo, far, geo.centre, D0, S0, &self); });
+  const double dd = ((D - D0).array().abs().rowwise().maxCoeff() / D0.array().abs().rowwise().maxCoeff()).maxCoeff();
+  const double ds = ((S - S0).array().abs().rowwise().maxCoeff() / S0.array().abs().rowwise().maxCoeff()).maxCoeff();
+  return {{"panels", mesh.size()}, {"points", geo.centre.size()}, {"far_field_ratio", far},
+          {"kernels_wall_s", tk}, {"twin_wall_s", tr}, {"speedup", tr / tk},
+          {"largest_difference_doublet", dd}, {"largest_difference_source", ds}};
+}
+
 // (3) examples/wing_ar8.yaml end to end, with the fast multipole method and with direct summation.
 nlohmann::json bench_wing(const std::string& file) {
   nlohmann::json j;
@@ -408,6 +452,7 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
   out["direct_kernel"] = bench_direct();
   out["fast_summation"] = bench_fmm(max_particles);
   out["body_sources"] = bench_sources();
+  out["panel_influence"] = bench_panel_influence();
   if (end_to_end) {
     out["wing_ar8"] = bench_wing(SWIRL_SOURCE_DIR "/examples/wing_ar8.yaml");
     out["hover_rotor"] = bench_hover();
@@ -466,6 +511,13 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
                r["sources"].get<std::size_t>(), r["targets"].get<std::size_t>(), r["direct_wall_s"].get<double>(),
                r["tree_wall_s"].get<double>(), r["speedup"].get<double>(), r["rms_relative_error"].get<double>(),
                r["rms_relative_error_gradient"].get<double>());
+  const auto& pi = out["panel_influence"];
+  fmt::print("surface panels' influence matrices with the image ({} panels at their collocation points, far field "
+             "beyond {} diameters): vector kernels {:.2f} ms, scalar twin {:.2f} ms ({:.2f} x); largest difference "
+             "relative to its row's largest entry: doublet {:.1e}, source {:.1e}\n",
+             pi["panels"].get<int>(), pi["far_field_ratio"].get<double>(), 1e3 * pi["kernels_wall_s"].get<double>(),
+             1e3 * pi["twin_wall_s"].get<double>(), pi["speedup"].get<double>(),
+             pi["largest_difference_doublet"].get<double>(), pi["largest_difference_source"].get<double>());
   if (out.contains("wing_ar8")) {
     const auto& e = out["wing_ar8"];
     for (const char* m : {"fmm", "direct"})
