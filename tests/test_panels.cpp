@@ -536,7 +536,8 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
   // eight) and at points on vertices, and on the grid as built, whose trailing edge has coincident
   // nodes: every entry must agree to round-off relative to the largest entry of its row (limit
   // 1e-14, a few ulp; an entry far smaller than its row's loses those ulp's relative accuracy to
-  // cancellation, so the entries are not compared each to itself)
+  // cancellation, so the near entries are not compared each to itself). The entries whose panel
+  // and image both lie beyond the far field take no atan2 or log: those must be equal exactly
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> U(-1.0, 1.0);
   for (const bool moved : {false, true})
@@ -576,6 +577,23 @@ TEST_CASE("panel influence matrices with shared edges equal their twin panel by 
       CHECK(S1.allFinite());
       CHECK(dd <= 1e-14);
       CHECK(ds <= 1e-14);
+      int far_entries = 0, far_unequal = 0;
+      for (std::size_t i = 0; i < pts.size() && far > 0.0; ++i)
+        for (int k = 0; k < mesh.size(); ++k) {
+          const std::size_t ku = static_cast<std::size_t>(k);
+          const double rad = far * geo.diameter[ku];
+          const bool main_far = self[i] != k && (pts[i] - geo.centre[ku]).norm() > rad;
+          const bool image_far = !sym || (pts[i] - panel_detail::mirror(geo.centre[ku])).norm() > rad;
+          if (!(main_far && image_far)) continue;
+          ++far_entries;
+          const Eigen::Index r = static_cast<Eigen::Index>(i), c = k;
+          if (D1(r, c) != D0(r, c) || S1(r, c) != S0(r, c)) ++far_unequal;
+        }
+      if (far > 0.0) {
+        std::printf("  far-field entries: %d, unequal to the twin: %d (limit 0)\n", far_entries, far_unequal);
+        CHECK(far_entries > 0);
+        CHECK(far_unequal == 0);
+      }
     }
 }
 

@@ -6,8 +6,10 @@
 
 // glibc (2.35 on) ships SIMD versions of atan2 and log in libmvec under the x86-64 vector function
 // ABI; its headers declare them only under -ffast-math, so they are declared here for the `omp
-// simd` loops of edge_logs_lanes and triangles_lanes (libm.so links libmvec as needed).
-#if defined(__x86_64__) && defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
+// simd` loops of edge_logs_lanes, triangles_lanes and atan2_each (libm.so links libmvec as
+// needed). Not under x32 (no libmvec); a glibc built without libmvec would fail to link here.
+#if defined(__x86_64__) && defined(__LP64__) && defined(__GLIBC__) && \
+    (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
 #define SWIRL_LIBMVEC 1
 extern "C" {
 #pragma omp declare simd notinbranch
@@ -377,8 +379,12 @@ double fma_peak_loop(long iterations, double seed) {
 // The panels' closed forms without contracted multiply-adds: a point close to a triangle (a
 // trailing edge's other side) makes its solid angle ill-conditioned, and the arithmetic of the
 // twin (triangle_influence, built without them) keeps it to round-off there.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
 #pragma GCC push_options
 #pragma GCC optimize("fp-contract=off")
+#endif
 void distances_lanes(const double* x, const double* y, const double* z, std::size_t n, const double* px,
                      const double* py, const double* pz, double* R) {
   constexpr int W = kPanelLanes;
@@ -498,6 +504,10 @@ void triangles_lanes(const TriangleArrays& t, std::size_t n, const double* px, c
   }
 }
 
+#if defined(__clang__)
+#pragma clang fp contract(on)
+#elif defined(__GNUC__)
 #pragma GCC pop_options
+#endif
 
 }  // namespace swirl::aero::kernels
