@@ -39,4 +39,32 @@ if(SWIRL_NATIVE AND SWIRL_HAS_MARCH_NATIVE)
 else()
   set_source_files_properties(src/kernels.cpp src/fmm.cpp src/fmm_evaluator.cpp src/fmm_sources.cpp src/fmm_inputs.cpp src/fmm_tree.cpp src/source_tree.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 endif()
+# The panels' kernels call the C library's vector atan2 and log (glibc's libmvec) where a loop
+# that needs them links with the kernels' own flags; otherwise they keep the scalar functions.
+include(CheckCXXSourceCompiles)
+if(SWIRL_NATIVE AND SWIRL_HAS_MARCH_NATIVE)
+  set(CMAKE_REQUIRED_FLAGS "-O3 -fopenmp-simd -fno-math-errno -march=native")
+else()
+  set(CMAKE_REQUIRED_FLAGS "-O3 -fopenmp-simd -fno-math-errno")
+endif()
+check_cxx_source_compiles([=[
+#include <cmath>
+extern "C" {
+#pragma omp declare simd notinbranch
+double atan2(double, double) noexcept;
+#pragma omp declare simd notinbranch
+double log(double) noexcept;
+}
+int main(int argc, char**) {
+  double y[64], x[64], o[64];
+  for (int i = 0; i < 64; ++i) { y[i] = argc * i; x[i] = 1.0 + i; }
+#pragma omp simd
+  for (int i = 0; i < 64; ++i) o[i] = atan2(y[i], x[i]) + log(x[i]);
+  return o[3] > 0.0 ? 0 : 1;
+}
+]=] SWIRL_HAVE_LIBMVEC)
+unset(CMAKE_REQUIRED_FLAGS)
+if(SWIRL_HAVE_LIBMVEC)
+  target_compile_definitions(swirl_aero PRIVATE SWIRL_HAVE_LIBMVEC=1)
+endif()
 # scripts/vectorisation_report.sh prints the compiler's vectorisation report for kernels.cpp and fmm.cpp.

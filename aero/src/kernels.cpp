@@ -7,8 +7,8 @@
 // glibc (2.35 on) ships SIMD versions of atan2 and log in libmvec under the x86-64 vector function
 // ABI; its headers declare them only under -ffast-math, so they are declared here for the `omp
 // simd` loops of edge_logs_lanes, triangles_lanes and atan2_each (libm.so links libmvec as
-// needed). Not under x32 (no libmvec); a glibc built without libmvec would fail to link here.
-#if defined(__x86_64__) && defined(__LP64__) && defined(__GLIBC__) && \
+// needed). SWIRL_HAVE_LIBMVEC: aero/CMakeLists.txt found that such a loop links with these flags.
+#if defined(SWIRL_HAVE_LIBMVEC) && defined(__x86_64__) && defined(__LP64__) && defined(__GLIBC__) && \
     (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 35))
 #define SWIRL_LIBMVEC 1
 extern "C" {
