@@ -45,11 +45,21 @@ void body_influence(const PanelMesh& mesh, const std::vector<Vec3>& x, const Pan
 double solid_angle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 /// The same from the corners relative to p, r_i = corner_i - p, and their lengths l_i (van
 /// Oosterom & Strackee; 0 where p lies in the triangle's plane outside it).
+/// Split for batched atan2s: solid_angle_args gives the two arguments of the atan2, solid_angle_of
+/// the angle from them and their atan2.
+struct SolidAngleArgs {
+  double num, den;
+};
+inline SolidAngleArgs solid_angle_args(const Vec3& r1, const Vec3& r2, const Vec3& r3, double l1, double l2,
+                                       double l3) {
+  return {r1.dot(r2.cross(r3)), l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1};
+}
+inline double solid_angle_of(double num, double den, double atan2_num_den) {
+  return num == 0.0 && !(den < 0.0) ? 0.0 : -2.0 * atan2_num_den;
+}
 inline double solid_angle_from(const Vec3& r1, const Vec3& r2, const Vec3& r3, double l1, double l2, double l3) {
-  const double num = r1.dot(r2.cross(r3));
-  const double den = l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1;
-  if (num == 0.0 && !(den < 0.0)) return 0.0;
-  return -2.0 * std::atan2(num, den);
+  const SolidAngleArgs g = solid_angle_args(r1, r2, r3, l1, l2, l3);
+  return solid_angle_of(g.num, g.den, std::atan2(g.num, g.den));
 }
 
 /// wake_panel_potential (no far field) at p of the n panels of one row of strips: panel j has

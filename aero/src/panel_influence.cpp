@@ -347,9 +347,9 @@ void wake_strip_potentials(const Vec3& p, const Vec3* a, const Vec3* f, int n, b
   // solid_angle's arguments
   auto arg = [&](const Vec3& A, const Vec3& B, const Vec3& C) {
     const Vec3 r1 = A - p, r2 = B - p, r3 = C - p;
-    const double l1 = r1.norm(), l2 = r2.norm(), l3 = r3.norm();
-    num.push_back(r1.dot(r2.cross(r3)));
-    den.push_back(l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1);
+    const SolidAngleArgs g = solid_angle_args(r1, r2, r3, r1.norm(), r2.norm(), r3.norm());
+    num.push_back(g.num);
+    den.push_back(g.den);
   };
   for (int j = 0; j < n; ++j) {
     const Vec3 &A = a[j], &B = a[j + 1], &FA = f[j], &FB = f[j + 1];
@@ -362,7 +362,7 @@ void wake_strip_potentials(const Vec3& p, const Vec3* a, const Vec3* f, int n, b
   }
   at.resize(num.size());
   kernels::atan2_each(num.data(), den.data(), at.data(), num.size());
-  auto sa = [&](std::size_t t) { return num[t] == 0.0 && !(den[t] < 0.0) ? 0.0 : -2.0 * at[t]; };
+  auto sa = [&](std::size_t t) { return solid_angle_of(num[t], den[t], at[t]); };
   const std::size_t per = symmetric ? 4 : 2;
   for (int j = 0; j < n; ++j) {
     const std::size_t t = per * static_cast<std::size_t>(j);
@@ -417,9 +417,9 @@ void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& 
       auto arg = [&](std::size_t qa, std::size_t qb, std::size_t qc, bool img) {
         const std::vector<Vec3>& X = img ? mx : nodes;
         const Vec3 r1 = X[qa] - p, r2 = X[qb] - p, r3 = X[qc] - p;
-        const double l1 = dist(qa, img), l2 = dist(qb, img), l3 = dist(qc, img);
-        num.push_back(r1.dot(r2.cross(r3)));
-        den.push_back(l1 * l2 * l3 + r1.dot(r2) * l3 + r1.dot(r3) * l2 + r2.dot(r3) * l1);
+        const SolidAngleArgs g = solid_angle_args(r1, r2, r3, dist(qa, img), dist(qb, img), dist(qc, img));
+        num.push_back(g.num);
+        den.push_back(g.den);
       };
       num.clear();
       den.clear();
@@ -455,8 +455,7 @@ void wake_rows_potential(const std::vector<Vec3>& pts, const std::vector<Vec3>& 
         }
       at.resize(num.size());
       kernels::atan2_each(num.data(), den.data(), at.data(), num.size());
-      // solid_angle_from: 0 where p lies in the triangle's plane outside it
-      auto sa = [&](std::size_t t) { return num[t] == 0.0 && !(den[t] < 0.0) ? 0.0 : -2.0 * at[t]; };
+      auto sa = [&](std::size_t t) { return solid_angle_of(num[t], den[t], at[t]); };
       double acc = rhs[i];
       for (std::size_t k = 0; k < np; ++k) {
         const double m = mu[k];
