@@ -1,10 +1,11 @@
 // Lifting-line rotor with a free vortex-particle wake: against steady blade-element momentum
 // theory in axial flow (the seed propeller, thrusting and windmilling), the rotation-sense mirror,
-// and its errors.
+// the step with its wake convected beforehand, and its errors.
 #include "swirl/aero/fmm.hpp"
 #include "swirl/aero/rotor_wake.hpp"
 #include "seed_propeller.hpp"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 
 using namespace swirl::aero;
 
@@ -147,4 +149,64 @@ TEST_CASE("lifting-line rotor: bad options are errors, a non-finite inflow stops
   }
   pose.omega = 0.0;
   CHECK_THROWS_AS(model.start(pose), std::invalid_argument);
+}
+
+TEST_CASE("lifting-line rotor: a step with its wake convected beforehand equals the plain step bit for bit",
+          "[unit]") {
+  // What a coupled step does (coupled_run.cpp): the wake's convection depends on the state at t_n
+  // alone, so it is computed once and reused by every sub-iteration, each of which moves the
+  // blades to another pose. Each such step must equal the plain advance to the same pose exactly.
+  // An external line vortex beside the disc (as a wing would be) takes part in the convection.
+  const auto rotor = seed_propeller(RotationSense::counterclockwise, 8);
+  RotorWakeOptions o = axial_options(60.0, 24);
+  o.panel_rows = 2;
+  o.particle_capacity = 20000;
+  const LiftingLineRotor model(rotor, o);
+  auto wing = std::make_shared<VortexField>(nullptr, 0.1, false);
+  wing->add_segment(Vec3(0.5, -2.0, -1.0), Vec3(0.5, 2.0, -1.0), 8.0);
+  RotorPose pose;
+  pose.omega = omega2500;
+  pose.collective = 25 * deg;
+  pose.hub_velocity_G = Vec3(0.0, 0.0, 1.5);
+  pose.pylon_angular_velocity_G = Vec3(0.0, 0.4, 0.0);
+  RotorWakeState s = model.start(pose, 0.2, 0.0, wing);
+  auto pose_at = [&](int n, double nudge) {
+    RotorPose p = pose;
+    p.hub_G = Vec3(0.0, 0.0, 1.5 * o.dt * n + nudge);
+    p.R_GH = Eigen::AngleAxisd(0.4 * o.dt * n + nudge, Vec3::UnitY()).toRotationMatrix();
+    return p;
+  };
+  auto same = [](const RotorWakeState& a, const RotorWakeState& b) {
+    bool eq = a.gamma == b.gamma && a.loads.thrust == b.loads.thrust && a.loads.torque == b.loads.torque &&
+              a.particles.size() == b.particles.size() && a.wakes.size() == b.wakes.size();
+    for (std::size_t i = 0; eq && i < a.particles.size(); ++i)
+      eq = a.particles.x[i] == b.particles.x[i] && a.particles.y[i] == b.particles.y[i] &&
+           a.particles.z[i] == b.particles.z[i] && a.particles.ax[i] == b.particles.ax[i] &&
+           a.particles.ay[i] == b.particles.ay[i] && a.particles.az[i] == b.particles.az[i] &&
+           a.particles.sigma[i] == b.particles.sigma[i] && a.particles.dax[i] == b.particles.dax[i] &&
+           a.particles.day[i] == b.particles.day[i] && a.particles.daz[i] == b.particles.daz[i];
+    for (std::size_t k = 0; eq && k < a.wakes.size(); ++k)
+      eq = a.wakes[k].nodes == b.wakes[k].nodes && a.wakes[k].gamma == b.wakes[k].gamma &&
+           a.wakes[k].u_prev == b.wakes[k].u_prev;
+    return eq;
+  };
+  int compared = 0;
+  for (int n = 1; n <= 12; ++n) {
+    const ConvectedRotorWake cw = model.convect_wake(s);
+    for (double nudge : {1e-4, -2e-4, 0.0}) {  // the sub-iterations' poses, the last one kept
+      RotorWakeState plain = s, reused = s;
+      model.advance(plain, pose_at(n, nudge));
+      model.advance(reused, pose_at(n, nudge), cw);
+      CHECK(same(plain, reused));
+      ++compared;
+      if (nudge == 0.0) s = std::move(reused);
+    }
+  }
+  std::printf("convected beforehand: %d steps compared, %zu particles at the end, T %.6g N\n", compared,
+              s.particles.size(), s.loads.thrust);
+  CHECK(s.particles.size() > 0);  // the particles were convected too
+  // another step's wake is refused
+  const ConvectedRotorWake old = model.convect_wake(s);
+  model.advance(s, pose_at(13, 0.0), old);
+  CHECK_THROWS_AS(model.advance(s, pose_at(14, 0.0), old), std::logic_error);
 }

@@ -116,7 +116,8 @@ private:
   const PanelGeometry* geo_ = nullptr;
   const std::vector<double>& sigma_;
   std::vector<std::array<Vec3, 4>> V_, MV_;
-  std::vector<double> cx_, cy_, cz_, q_, gx_, gy_, gz_, gw_;
+  static constexpr std::size_t kGauss = 7;  // the intermediate zone's points a panel
+  std::vector<double> cx_, cy_, cz_, q_, gx_, gy_, gz_, gq_;
   Vec3 lo_ = Vec3::Zero(), hi_ = Vec3::Zero();
   PointSourceTree tree_;
 };

@@ -538,24 +538,32 @@ SourcePanels::SourcePanels(const PanelMesh& mesh, const std::vector<Vec3>& x, co
     for (std::size_t k = 0; k < nb; ++k) MV_[k] = {mirror(V_[k][0]), mirror(V_[k][3]), mirror(V_[k][2]), mirror(V_[k][1])};
   }
   // the intermediate zone's rule (source_unit's): three Gauss points on each of a panel's two
-  // triangles, weight area/3; the image's are their mirror images (the kernel's mirror flag)
-  gx_.resize(6 * nb);
-  gy_.resize(6 * nb);
-  gz_.resize(6 * nb);
-  gw_.resize(6 * nb);
-  for (std::size_t k = 0; k < nb; ++k)
+  // triangles, strength sigma area/3, then the centroid's point source with -sigma area (the one
+  // the tree adds), seven points a panel in a row; the image's are their mirror images (the
+  // kernel's mirror flag)
+  gx_.resize(kGauss * nb);
+  gy_.resize(kGauss * nb);
+  gz_.resize(kGauss * nb);
+  gq_.resize(kGauss * nb);
+  for (std::size_t k = 0; k < nb; ++k) {
     for (int tri = 0; tri < 2; ++tri) {
       const Vec3 &a = V_[k][0], &b = V_[k][tri + 1], &c2 = V_[k][tri + 2];
       const double At = 0.5 * (b - a).cross(c2 - a).norm();
       const Vec3 g3[3] = {(4.0 * a + b + c2) / 6.0, (a + 4.0 * b + c2) / 6.0, (a + b + 4.0 * c2) / 6.0};
       for (int q = 0; q < 3; ++q) {
-        const std::size_t j = 6 * k + 3 * static_cast<std::size_t>(tri) + static_cast<std::size_t>(q);
+        const std::size_t j = kGauss * k + 3 * static_cast<std::size_t>(tri) + static_cast<std::size_t>(q);
         gx_[j] = g3[q].x();
         gy_[j] = g3[q].y();
         gz_[j] = g3[q].z();
-        gw_[j] = At / 3.0;
+        gq_[j] = sigma[k] * (At / 3.0);
       }
     }
+    const std::size_t j = kGauss * k + 6;
+    gx_[j] = cx_[k];
+    gy_[j] = cy_[k];
+    gz_[j] = cz_[k];
+    gq_[j] = -q_[k];
+  }
   // the point sources' tree, with each panel's near zone (far_ratio = 0: every panel is near, and
   // the far sum is the direct one that the closed forms' corrections then cancel to round-off)
   const bool exact = !(far_ratio > 0.0);
@@ -607,16 +615,11 @@ void SourcePanels::add(const Vec3& P, double u[3], double* g, Scratch& w) const 
       if (!exact && rr > far) continue;
       if (!exact && rr > 0.3 * far) {
         // the Gauss points minus the point source already added (image: mirrored by the kernel)
-        for (std::size_t j = 6 * k; j < 6 * k + 6; ++j) {
-          w.x.push_back(gx_[j]);
-          w.y.push_back(gy_[j]);
-          w.z.push_back(gz_[j]);
-          w.q.push_back(sk * gw_[j]);
-        }
-        w.x.push_back(cx_[k]);
-        w.y.push_back(cy_[k]);
-        w.z.push_back(cz_[k]);
-        w.q.push_back(-q_[k]);
+        const std::size_t o = kGauss * k;
+        w.x.insert(w.x.end(), gx_.data() + o, gx_.data() + o + kGauss);
+        w.y.insert(w.y.end(), gy_.data() + o, gy_.data() + o + kGauss);
+        w.z.insert(w.z.end(), gz_.data() + o, gz_.data() + o + kGauss);
+        w.q.insert(w.q.end(), gq_.data() + o, gq_.data() + o + kGauss);
         continue;
       }
       // the closed form minus the point source already added

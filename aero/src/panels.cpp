@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <omp.h>
 #include <stdexcept>
 
 namespace swirl::aero {
@@ -46,6 +47,52 @@ struct PanelModel::System {
 namespace {
 
 double norm1(const Eigen::MatrixXd& A) { return A.cwiseAbs().colwise().sum().maxCoeff(); }
+
+// The rows of an n-row matrix in blocks for the threads, each a whole number of 64-row chunks
+// (the widest chunk of Eigen's matrix-vector kernel) but the last: every row then goes through
+// the same code path as in one product of the whole matrix, so the blocks' results equal it bit
+// for bit. f(r0, rows) for each block, on the threads; one block when small or already parallel.
+template <class F>
+void row_blocks(Eigen::Index n, F&& f) {
+  constexpr Eigen::Index kChunk = 64;
+  const Eigen::Index chunks = (n + kChunk - 1) / kChunk;
+  const int T = omp_in_parallel() ? 1 : static_cast<int>(std::min<Eigen::Index>(omp_get_max_threads(), chunks / 2));
+  if (T < 2) {
+    f(Eigen::Index{0}, n);
+    return;
+  }
+#pragma omp parallel for schedule(static) num_threads(T)
+  for (int t = 0; t < T; ++t) {
+    const Eigen::Index r0 = std::min(n, kChunk * (chunks * t / T)), r1 = std::min(n, kChunk * (chunks * (t + 1) / T));
+    if (r1 > r0) f(r0, r1 - r0);
+  }
+}
+
+// y = b - A x (A x when b is null), by row blocks on the threads
+Eigen::VectorXd residual(const Eigen::VectorXd* b, const Eigen::MatrixXd& A, const Eigen::VectorXd& x) {
+  Eigen::VectorXd y(A.rows());
+  row_blocks(A.rows(), [&](Eigen::Index r0, Eigen::Index m) {
+    if (b)
+      y.segment(r0, m) = b->segment(r0, m) - A.middleRows(r0, m) * x;
+    else
+      y.segment(r0, m).noalias() = A.middleRows(r0, m) * x;
+  });
+  return y;
+}
+
+// |A - B|_1 and |A|_inf, the columns' and the rows' absolute sums by blocks on the threads
+double norm1_difference(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B) {
+  Eigen::RowVectorXd col(A.cols());
+  row_blocks(A.cols(), [&](Eigen::Index c0, Eigen::Index m) {
+    col.segment(c0, m) = (A.middleCols(c0, m) - B.middleCols(c0, m)).cwiseAbs().colwise().sum();
+  });
+  return col.maxCoeff();
+}
+double norm_inf(const Eigen::MatrixXd& A) {
+  Eigen::VectorXd row(A.rows());
+  row_blocks(A.rows(), [&](Eigen::Index r0, Eigen::Index m) { row.segment(r0, m) = A.middleRows(r0, m).cwiseAbs().rowwise().sum(); });
+  return row.maxCoeff();
+}
 
 std::shared_ptr<const PanelFactor> factorise(const Eigen::MatrixXd& D, double& rcond) {
   auto f = std::make_shared<PanelFactor>();
@@ -177,15 +224,15 @@ Eigen::VectorXd PanelModel::solve_system(UvlmState& s, const System& sys, const 
   constexpr int kMax = 8, kRefactor = 4;
   constexpr double kBackward = 1e-13;
   const PanelFactor& F = *sys.factor;
-  const double delta = norm1(sys.D - F.D) / (F.rcond * F.norm1);
+  const double delta = norm1_difference(sys.D, F.D) / (F.rcond * F.norm1);
   Eigen::VectorXd mu;
   int corrections = 0;
   bool converged = false;
   if (delta <= 0.5) {
-    const double dn = sys.D.cwiseAbs().rowwise().sum().maxCoeff(), bn = rhs.lpNorm<Eigen::Infinity>();
+    const double dn = norm_inf(sys.D), bn = rhs.lpNorm<Eigen::Infinity>();
     mu = F.lu.solve(rhs);
     for (;;) {
-      const Eigen::VectorXd r = rhs - sys.D * mu;
+      const Eigen::VectorXd r = residual(&rhs, sys.D, mu);
       if (!r.allFinite()) break;
       if (r.lpNorm<Eigen::Infinity>() <= kBackward * (dn * mu.lpNorm<Eigen::Infinity>() + bn)) {
         converged = true;
@@ -408,7 +455,7 @@ void PanelModel::solve(UvlmState& s, const Pose& p, const System& sys) const {
   for (std::size_t k = 0; k < ue.size(); ++k) ue[k] += ux[k];
   Eigen::VectorXd sigma(nb);
   for (int k = 0; k < nb; ++k) sigma[k] = (p.centre_vel[k] - opt_.freestream_G - ue[k]).dot(p.g.normal[k]);
-  Eigen::VectorXd rhs = -(sys.S * sigma);
+  Eigen::VectorXd rhs = -residual(nullptr, sys.S, sigma);
   // the free wake rows' doublets
   wake_rows_potential(p.g.centre, s.wake_nodes, s.wake_rows, ns, s.wake_gamma, sym, opt_.far_field_ratio, rhs);
   const Eigen::VectorXd mu = solve_system(s, sys, rhs);

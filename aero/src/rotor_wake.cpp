@@ -256,9 +256,34 @@ void LiftingLineRotor::convect(RotorWakeState& s, const Geo& g) const {
 
 void LiftingLineRotor::advance(RotorWakeState& s, const RotorPose& next) const {
   check_pose(next, s.step + 1, s.t + opt_.dt);
+  convect(s, geometry(s.pose, s.azimuth));
+  shed_and_solve(s, next);
+}
+
+ConvectedRotorWake LiftingLineRotor::convect_wake(const RotorWakeState& s) const {
+  RotorWakeState tmp = s;
+  convect(tmp, geometry(s.pose, s.azimuth));
+  ConvectedRotorWake w;
+  w.step = s.step;
+  w.t = s.t;
+  w.wakes = std::move(tmp.wakes);
+  w.particles = std::move(tmp.particles);
+  return w;
+}
+
+void LiftingLineRotor::advance(RotorWakeState& s, const RotorPose& next, const ConvectedRotorWake& wake) const {
+  if (wake.step != s.step || wake.t != s.t)
+    throw std::logic_error("LiftingLineRotor::advance: the convected wake belongs to another step");
+  check_pose(next, s.step + 1, s.t + opt_.dt);
+  s.wakes = wake.wakes;
+  s.particles = wake.particles;
+  shed_and_solve(s, next);
+}
+
+// The step after the convection: the blades move to `next`, shed a panel row, convert the oldest,
+// delete particles, and solve.
+void LiftingLineRotor::shed_and_solve(RotorWakeState& s, const RotorPose& next) const {
   const int nb = rotor_->blades(), ns = rotor_->spec().radial_elements;
-  const Geo g_old = geometry(s.pose, s.azimuth);
-  convect(s, g_old);
   const double dt = opt_.dt;
   const double az = s.azimuth + rotor_->sense() * 0.5 * (s.pose.omega + next.omega) * dt;
   const Geo g_new = geometry(next, az);

@@ -248,10 +248,11 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   auto rotors_field = [&](const std::vector<aero::RotorWakeState>& s, std::size_t skip) { return ia.rotors_field(s, skip); };
   auto lines_step = [&](const std::vector<aero::RotorWakeState>& chk, const std::vector<NodeFrame>& f,
                         const std::shared_ptr<const aero::ExternalField>& wing_n,
+                        const std::vector<aero::ConvectedRotorWake>& convected,
                         std::vector<aero::RotorWakeState>& out, std::vector<aero::RotorLoads>& loads) {
     std::vector<aero::RotorPose> poses;
     for (std::size_t i = 0; i < ll.size(); ++i) poses.push_back(rotor_pose(i, f[nb + i]));
-    ia.step_rotors(chk, poses, wing_n, out);
+    ia.step_rotors(chk, poses, wing_n, out, &convected);
     loads.resize(ll.size());
     for (std::size_t i = 0; i < ll.size(); ++i) loads[i] = out[i].loads;
   };
@@ -413,6 +414,19 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
                                  e.what(), n + 1, t1, dir.string()));
     }
     t_wake += since(tc);
+    // so does the propellers' (their wakes in the wing's field at t_n and each other's)
+    std::vector<aero::ConvectedRotorWake> ll_wakes;
+    if (lines) {
+      const auto tp = clock::now();
+      try {
+        ll_wakes = ia.convect_rotors(ll_state, wing_n);
+      } catch (const std::runtime_error& e) {
+        write_all(aero_chk, "stopped: propeller lifting lines failed", n);
+        throw RunError(fmt::format("propeller lifting lines: {} (coupled step {}, t = {} s); the output of the last "
+                                   "good step is in {}", e.what(), n + 1, t1, dir.string()));
+      }
+      t_props += since(tp);
+    }
     acc.begin_step();
     int it = 0;
     double res = 0;
@@ -429,7 +443,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       if (lines) {
         // the propellers first (in the wing's field at t_n), then the wing in theirs at t_n+1
         try {
-          lines_step(ll_state, f_guess, wing_n, ll_trial, rotor_new);
+          lines_step(ll_state, f_guess, wing_n, ll_wakes, ll_trial, rotor_new);
         } catch (const std::runtime_error& e) {
           write_all(aero_chk, "stopped: propeller lifting lines failed", n);
           throw RunError(fmt::format("propeller lifting lines: {} (coupled step {}, t = {} s, coupling iteration {}); "

@@ -61,16 +61,38 @@ struct Interaction {
       if (j != skip) f->add(ll[j]->vortex_field(s[j]));
     return f;
   }
-  // one step of every propeller from the checkpoints to the poses, each in the wing's field
-  // wing_n and the other propellers' at t_n
+  // the field propeller i moves in over the step from chk: the wing's wing_n and the other
+  // propellers' at t_n
+  std::shared_ptr<aero::FieldSum> field_of(const std::vector<aero::RotorWakeState>& chk, std::size_t i,
+                                           const std::shared_ptr<const aero::ExternalField>& wing_n) const {
+    auto field = rotors_field(chk, i);
+    field->add(wing_n);
+    return field;
+  }
+  // every propeller's wake convected over the step from chk, in that field: the same for every
+  // sub-iteration of the step (it depends on t_n alone), so computed once
+  std::vector<aero::ConvectedRotorWake> convect_rotors(const std::vector<aero::RotorWakeState>& chk,
+                                                       const std::shared_ptr<const aero::ExternalField>& wing_n) const {
+    std::vector<aero::ConvectedRotorWake> out;
+    for (std::size_t i = 0; i < ll.size(); ++i) {
+      aero::RotorWakeState s = chk[i];
+      s.external = field_of(chk, i, wing_n);
+      out.push_back(ll[i]->convect_wake(s));
+    }
+    return out;
+  }
+  // one step of every propeller from the checkpoints to the poses, each in that field; with the
+  // step's convected wakes (convect_rotors) when given, equal bit for bit
   void step_rotors(const std::vector<aero::RotorWakeState>& chk, const std::vector<aero::RotorPose>& poses,
-                   const std::shared_ptr<const aero::ExternalField>& wing_n, std::vector<aero::RotorWakeState>& out) const {
+                   const std::shared_ptr<const aero::ExternalField>& wing_n, std::vector<aero::RotorWakeState>& out,
+                   const std::vector<aero::ConvectedRotorWake>* convected = nullptr) const {
     out = chk;
     for (std::size_t i = 0; i < ll.size(); ++i) {
-      auto field = rotors_field(chk, i);
-      field->add(wing_n);
-      out[i].external = field;
-      ll[i]->advance(out[i], poses[i]);
+      out[i].external = field_of(chk, i, wing_n);
+      if (convected)
+        ll[i]->advance(out[i], poses[i], (*convected)[i]);
+      else
+        ll[i]->advance(out[i], poses[i]);
     }
   }
   // the propellers' new particles join the wing's wake

@@ -129,6 +129,17 @@ struct RotorWakeState {
   std::shared_ptr<const ExternalField> external;
 };
 
+/// The rotor's wake convected over the step that starts from a state (blade wakes' nodes and
+/// particles from t_n to t_n+1, in the state's external field): it depends on the state at t_n
+/// alone, so the sub-iterations of a coupled step compute it once (LiftingLineRotor::convect_wake)
+/// and reuse it, as the wing's ConvectedWake.
+struct ConvectedRotorWake {
+  long step = -1;
+  double t = 0.0;
+  std::vector<BladeWake> wakes;
+  ParticleSet particles;
+};
+
 class LiftingLineRotor {
 public:
   /// Throws std::invalid_argument for bad options.
@@ -148,6 +159,11 @@ public:
                        std::shared_ptr<const ExternalField> external = nullptr) const;
   /// One step of dt to the pose at t + dt; the azimuth advances by s (Omega_n + Omega_n+1)/2 dt.
   void advance(RotorWakeState& s, const RotorPose& next) const;
+  /// The convected wake of the step that starts from s (see ConvectedRotorWake).
+  ConvectedRotorWake convect_wake(const RotorWakeState& s) const;
+  /// As advance(s, next), with the step's wake convected beforehand (convect_wake(s) of this
+  /// very state); equal to it bit for bit. Throws std::logic_error for another step's wake.
+  void advance(RotorWakeState& s, const RotorPose& next, const ConvectedRotorWake& wake) const;
 
   /// Total velocity (free stream and everything induced) at points in G, as the wake sees it;
   /// without the state's external field.
@@ -162,6 +178,7 @@ private:
   Geo geometry(const RotorPose& pose, double azimuth0) const;
   void solve(RotorWakeState& s, const Geo& g) const;
   void convect(RotorWakeState& s, const Geo& g_old) const;
+  void shed_and_solve(RotorWakeState& s, const RotorPose& next) const;
 
   std::shared_ptr<const Rotor> rotor_;
   RotorWakeOptions opt_;
