@@ -1,7 +1,8 @@
 // External fields (external.hpp): how one aerodynamic model sees another's vorticity in the fully
 // coupled interaction. A uniform external velocity is the same flow as the same change of the
 // free stream (vortex lattice, surface panels, lifting-line rotor), and the vortex field's
-// analytic gradient equals the central differences of its velocity.
+// analytic gradient equals the central differences of its velocity; a field of segments alone is
+// summed in the model's own evaluation as it would be added apart.
 #include "swirl/aero/external.hpp"
 #include "swirl/aero/panels.hpp"
 #include "swirl/aero/rotor_wake.hpp"
@@ -166,4 +167,69 @@ TEST_CASE("vortex field: the analytic velocity gradient equals central differenc
   CHECK(dg <= 1e-6 * gmax);
   CHECK(f.segments() == 2);
   CHECK(f.particles() == 2);
+}
+
+TEST_CASE("external field: a field of segments alone is summed in the wing's own evaluation, as the same "
+          "field added apart", "[regression]") {
+  // A propeller's lines as the wing's wake sees them (VortexField, segments only): the models sum
+  // them with their own sources in one evaluation (ExternalField::segment_spans). Beside a zero
+  // FunctionField the sum has no segment spans, so the same lines are added apart, as before. With
+  // direct summation the two differ by the order of the sums alone.
+  auto lines = std::make_shared<VortexField>(std::make_shared<DirectEvaluator>(), 0.15, true);
+  for (int k = 0; k < 8; ++k) {  // a ring of eight segments ahead of the wing and below it
+    const double t0 = 2 * pi * k / 8, t1 = 2 * pi * (k + 1) / 8;
+    lines->add_segment(Vec3(-1.0, 2.0 + 0.6 * std::cos(t0), -0.3 + 0.6 * std::sin(t0)),
+                       Vec3(-1.0, 2.0 + 0.6 * std::cos(t1), -0.3 + 0.6 * std::sin(t1)), 3.0);
+  }
+  auto apart = std::make_shared<FieldSum>();
+  apart->add(lines);
+  apart->add(uniform(Vec3::Zero()));
+  std::vector<SegmentSpan> spans;
+  CHECK(lines->segment_spans(spans, true));
+  CHECK(spans.size() == 1);
+  CHECK(!lines->segment_spans(spans, false));  // images not as the model's
+  CHECK(!apart->segment_spans(spans, true));
+  CHECK(spans.size() == 1);  // nothing appended on false
+  auto with_particles = std::make_shared<VortexField>(nullptr, 0.15, true);
+  ParticleSet one(1);
+  one.add(0.0, 1.0, 0.0, 0.01, 0.0, 0.0, 0.1);
+  with_particles->add_particles(one);
+  CHECK(!with_particles->segment_spans(spans, true));
+  auto compare = [&](const auto& m, const char* name) {
+    UvlmState s0 = m.start(FrameMotion{}, 0.0, lines), s1 = m.start(FrameMotion{}, 0.0, apart);
+    for (int k = 0; k < 12; ++k) {
+      m.advance(s0, FrameMotion{});
+      m.advance(s1, FrameMotion{});
+    }
+    const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
+    const double dx = max_particle_distance(s0.particles, s1.particles);
+    double dn = 0.0;
+    for (std::size_t i = 0; i < s1.wake_nodes.size(); ++i) dn = std::max(dn, (s0.wake_nodes[i] - s1.wake_nodes[i]).norm());
+    std::printf("%s, propeller lines in the wing's evaluation against added apart (%zu particles): force %.2e "
+                "relative, particles %.2e m, wake nodes %.2e m (limit 1e-12)\n", name, s1.particles.size(), dF, dx, dn);
+    REQUIRE(s1.particles.size() > 0);
+    REQUIRE(s0.particles.size() == s1.particles.size());
+    CHECK(dF <= 1e-12);
+    CHECK(dx <= 1e-12);
+    CHECK(dn <= 1e-12);
+  };
+  SECTION("vortex lattice") {
+    UvlmOptions o;
+    o.dt = 0.02;
+    o.core_radius = 0.2;
+    o.box_length = 1e3;
+    o.particle_capacity = 20000;
+    o.freestream_G = Vec3(10.0, 0.0, 0.5);
+    compare(UvlmModel(build_surface(wing(false)), o), "lattice");
+  }
+  SECTION("surface panels") {
+    PanelOptions o;
+    o.dt = 0.02;
+    o.core_radius = 0.2;
+    o.box_length = 1e3;
+    o.near_wake_length = 0.3;
+    o.particle_capacity = 20000;
+    o.freestream_G = Vec3(10.0, 0.0, 0.5);
+    compare(PanelModel(build_thick_surface(wing(true)), o), "panels");
+  }
 }

@@ -578,3 +578,108 @@ TEST_CASE("swirl run: --check-fast reports the sampled error, and the two summat
   REQUIRE(loud.code == 0);
   CHECK(loud.err.find("fast summation check:") != std::string::npos);
 }
+
+TEST_CASE("fmm: more segment spans of other cores in one evaluation, against direct summation and "
+          "against separate evaluations", "[unit]") {
+  // A particle sheet whose cores come in two groups (every other one 1.6 times) and three lattices
+  // of rings beside it: span A with the first group's core, span B with the second's (each joins
+  // the tree of its own core) and span C with the first group's core again (that tree is taken:
+  // C gets a tree of its own). Targets: the particles (the wake convection of a wing whose wake
+  // holds a propeller's particles, with the propeller's lines in the same evaluation).
+  const std::size_t n = 20000;
+  Cloud c(n, true, 0.0, 99u);
+  for (std::size_t i = 1; i < n; i += 2) c.s[i] *= 1.6;
+  std::mt19937_64 rng(11u);
+  std::uniform_real_distribution<double> A(-1.0, 1.0);
+  struct Lattice {
+    std::vector<double> ax, ay, az, bx, by, bz, g;
+  };
+  // a 12 x 24 lattice of rings over x0 < x < x0 + 1, 0 < y < 1, lifted by z0
+  auto lattice = [&](double x0, double z0) {
+    Lattice L;
+    const int nc = 12, nsp = 24;
+    for (int i = 0; i <= nc; ++i)
+      for (int j = 0; j <= nsp; ++j) {
+        const double x = x0 + double(i) / nc, y = double(j) / nsp;
+        if (j < nsp) {
+          L.ax.push_back(x); L.ay.push_back(y); L.az.push_back(z0);
+          L.bx.push_back(x); L.by.push_back(y + 1.0 / nsp); L.bz.push_back(z0);
+          L.g.push_back(0.02 * A(rng));
+        }
+        if (i < nc) {
+          L.ax.push_back(x); L.ay.push_back(y); L.az.push_back(z0);
+          L.bx.push_back(x + 1.0 / nc); L.by.push_back(y); L.bz.push_back(z0);
+          L.g.push_back(0.02 * A(rng));
+        }
+      }
+    return L;
+  };
+  const Lattice la = lattice(-1.0, 0.0), lb = lattice(0.5, 0.15), lc = lattice(2.0, -0.1);
+  auto span_of = [](const Lattice& L, double eps) { return SegmentSpan{L.ax, L.ay, L.az, L.bx, L.by, L.bz, L.g, eps}; };
+  const SegmentSpan a = span_of(la, c.s[0]), b = span_of(lb, c.s[1]), cc = span_of(lc, c.s[0]);
+  const std::vector<SegmentSpan> more{b, cc};
+  SourceSpan S;
+  S.particles = c.span();
+  S.segments = a;
+  S.more_segments = more;
+  S.mirror_y = true;
+  std::vector<double> u(n), v(n), w(n), g(9 * n);
+  const FmmEvaluator fmm;
+  fmm.evaluate(S, TargetSpan{c.x, c.y, c.z, u, v, w, g});
+  const FmmStats st = fmm.stats();
+  // the same sum as three evaluations: the particles with A, then B alone, then C alone
+  std::vector<double> us(n, 0.0), vs(n, 0.0), ws(n, 0.0), gs(9 * n, 0.0);
+  for (int part = 0; part < 3; ++part) {
+    SourceSpan P;
+    P.mirror_y = true;
+    if (part == 0) {
+      P.particles = c.span();
+      P.segments = a;
+    } else {
+      P.segments = part == 1 ? b : cc;
+    }
+    std::vector<double> u1(n), v1(n), w1(n), g1(9 * n);
+    FmmEvaluator().evaluate(P, TargetSpan{c.x, c.y, c.z, u1, v1, w1, g1});
+    for (std::size_t i = 0; i < n; ++i) {
+      us[i] += u1[i]; vs[i] += v1[i]; ws[i] += w1[i];
+    }
+    for (std::size_t k = 0; k < 9 * n; ++k) gs[k] += g1[k];
+  }
+  // direct summation (and its scalar twin) at 400 of the particles
+  const std::size_t k = 400;
+  std::vector<double> x(k), y(k), z(k), ud(k), vd(k), wd(k), gd(9 * k), ur(k), vr(k), wr(k), gr(9 * k);
+  for (std::size_t q = 0; q < k; ++q) {
+    x[q] = c.x[q * n / k];
+    y[q] = c.y[q * n / k];
+    z[q] = c.z[q * n / k];
+  }
+  DirectEvaluator().evaluate(S, TargetSpan{x, y, z, ud, vd, wd, gd});
+  ScalarReferenceEvaluator().evaluate(S, TargetSpan{x, y, z, ur, vr, wr, gr});
+  double e2 = 0, r2 = 0, ge2 = 0, gr2 = 0, s2 = 0, sg2 = 0, t2 = 0;
+  for (std::size_t q = 0; q < k; ++q) {
+    const std::size_t i = q * n / k;
+    e2 += std::pow(u[i] - ud[q], 2) + std::pow(v[i] - vd[q], 2) + std::pow(w[i] - wd[q], 2);
+    s2 += std::pow(us[i] - ud[q], 2) + std::pow(vs[i] - vd[q], 2) + std::pow(ws[i] - wd[q], 2);
+    t2 += std::pow(ur[q] - ud[q], 2) + std::pow(vr[q] - vd[q], 2) + std::pow(wr[q] - wd[q], 2);
+    r2 += ud[q] * ud[q] + vd[q] * vd[q] + wd[q] * wd[q];
+    for (int r = 0; r < 9; ++r) {
+      ge2 += std::pow(g[9 * i + r] - gd[9 * q + r], 2);
+      sg2 += std::pow(gs[9 * i + r] - gd[9 * q + r], 2);
+      gr2 += gd[9 * q + r] * gd[9 * q + r];
+    }
+  }
+  const double ev = std::sqrt(e2 / r2), eg = std::sqrt(ge2 / gr2), sv = std::sqrt(s2 / r2), svg = std::sqrt(sg2 / gr2);
+  const double tv = std::sqrt(t2 / r2);
+  std::printf("three spans in one evaluation (%zu core groups, %zu Gauss points, a tree of their own %d): velocity "
+              "rms rel %.2e, gradient %.2e against direct (limits 1e-4, 1e-3); three evaluations %.2e, %.2e; "
+              "direct against its scalar twin %.2e (limit 1e-12)\n",
+              st.core_groups, st.segment_points, int(st.segment_tree), ev, eg, sv, svg, tv);
+  CHECK(st.core_groups == 2u);
+  CHECK(!st.direct);
+  CHECK(st.segment_points == 3 * (a.size() + b.size() + cc.size()));
+  CHECK(st.segment_tree);  // span C: its core's tree was A's
+  CHECK(ev <= 1e-4);
+  CHECK(eg <= 1e-3);
+  CHECK(sv <= 1e-4);
+  CHECK(tv <= 1e-12);
+}

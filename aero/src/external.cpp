@@ -35,6 +35,12 @@ SourceSpan VortexField::sources() const {
   return S;
 }
 
+bool VortexField::segment_spans(std::vector<SegmentSpan>& out, bool mirror_y) const {
+  if (!px_.empty() || mirror_ != mirror_y) return false;
+  if (!g_.empty()) out.push_back(SegmentSpan{ax_, ay_, az_, bx_, by_, bz_, g_, eps_});
+  return true;
+}
+
 void VortexField::add_velocity(const std::vector<V3>& pts, std::vector<V3>& u) const {
   const std::size_t n = pts.size();
   if (u.size() != n) throw std::invalid_argument("VortexField::add_velocity: one velocity per point");

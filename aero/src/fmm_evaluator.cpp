@@ -84,29 +84,45 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
     throw std::logic_error("induced velocity: target arrays of different lengths");
   const auto t0 = std::chrono::steady_clock::now();
   const bool want_grad = !Tg.gradient.empty();
-  const SegmentSpan& sg = S.segments;
-  const std::size_t np = S.particles.size(), ns = sg.size();
+  const std::size_t np = S.particles.size();
+  // the segment spans, each with its core radius: S.segments, then S.more_segments
+  std::vector<const SegmentSpan*> spans;
+  if (S.segments.size() > 0) spans.push_back(&S.segments);
+  for (const SegmentSpan& m : S.more_segments)
+    if (m.size() > 0) spans.push_back(&m);
+  const std::size_t nspan = spans.size();
   // the targets and, with mirror_y, their reflections
   const std::size_t nq = S.mirror_y ? 2 * n : n;
   // the segments travel as Gauss points (with a core: a singular point has no compact expansion)
   // when they meet enough targets for the trees to pay (kSegmentPairs closed forms or more), with
   // the particles when their cores agree, in a tree of their own otherwise (a guard core beside
   // the particles' would hold every cluster of a shared tree to the mixed-core criterion)
-  const bool seg_points = ns > 0 && sg.eps * sg.eps >= 1e-300 && n > 0 &&
-                          static_cast<double>(ns) * static_cast<double>(nq) >= kSegmentPairs;
-  const bool use_fmm = n > 0 && (np > 0 || seg_points);
+  std::vector<char> seg_points(nspan, 0);
+  for (std::size_t k = 0; k < nspan; ++k) {
+    const SegmentSpan& sg = *spans[k];
+    seg_points[k] = sg.eps * sg.eps >= 1e-300 && n > 0 &&
+                    static_cast<double>(sg.size()) * static_cast<double>(nq) >= kSegmentPairs;
+  }
+  const bool any_points = std::find(seg_points.begin(), seg_points.end(), char{1}) != seg_points.end();
+  const bool use_fmm = n > 0 && (np > 0 || any_points);
   const std::vector<CoreGroup> groups = use_fmm ? core_groups(S.particles) : std::vector<CoreGroup>{};
-  // the group the Gauss points join: the first whose mean core is theirs within 1 % in sigma^2
-  std::size_t seg_group = groups.size();
-  for (std::size_t g = 0; g < groups.size(); ++g)
-    if (std::fabs(sg.eps * sg.eps - groups[g].s2mean) <= 0.01 * groups[g].s2mean) {
-      seg_group = g;
-      break;
-    }
-  const bool merged = np == 0 || seg_group < groups.size();
+  // the group each span's Gauss points join: the first whose mean core is theirs within 1 % in
+  // sigma^2 and that no earlier span joined
+  std::vector<std::size_t> seg_group(nspan, groups.size());
+  std::vector<char> taken(groups.size(), 0);
+  for (std::size_t k = 0; k < nspan; ++k) {
+    if (!seg_points[k]) continue;
+    const double e2 = spans[k]->eps * spans[k]->eps;
+    for (std::size_t g = 0; g < groups.size(); ++g)
+      if (!taken[g] && std::fabs(e2 - groups[g].s2mean) <= 0.01 * groups[g].s2mean) {
+        seg_group[k] = g;
+        taken[g] = 1;
+        break;
+      }
+  }
   FmmStats st;
   BigVector<double> qu, qv, qw, qg;
-  bool segments_done = false;
+  std::vector<char> segments_done(nspan, 0);
   if (use_fmm) {
     static thread_local std::unique_ptr<Indices> indices;
     if (!indices || indices->p != opt_.order) indices = std::make_unique<Indices>(opt_.order);
@@ -130,7 +146,7 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
     // particles reuse the source tree); the group the Gauss points join is summed with them below
     bool first_stats = true;
     for (std::size_t g = 0; g < groups.size(); ++g) {
-      if (seg_points && g == seg_group) continue;
+      if (taken[g]) continue;
       FmmStats gs;
       if (groups.size() == 1 && groups[0].index.size() == np) {
         fmm(*indices, opt_, S.particles, np, qx, qy, qz, want_grad, qu, qv, qw, qg, gs, cache_.get());
@@ -142,11 +158,15 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       first_stats = false;
     }
     st.core_groups = groups.size();
-    if (seg_points) {
+    for (std::size_t span = 0; span < nspan; ++span) {
+      if (!seg_points[span]) continue;
+      const SegmentSpan& sg = *spans[span];
+      const std::size_t ns = sg.size();
+      const bool merged = np == 0 || seg_group[span] < groups.size();
       // [the particles of the group of their core,] then the segments' Gauss points (kGauss per
       // segment, consecutive)
       static const std::vector<std::uint32_t> none;
-      const std::vector<std::uint32_t>& own = merged && np > 0 ? groups[seg_group].index : none;
+      const std::vector<std::uint32_t>& own = merged && np > 0 ? groups[seg_group[span]].index : none;
       const std::size_t np0 = own.size(), ng = kGauss * ns, nall = np0 + ng;
       GroupParticles gp(S.particles, own, ng);
       std::vector<double>&x = gp.x, &y = gp.y, &z = gp.z, &ax = gp.ax, &ay = gp.ay, &az = gp.az, &sig = gp.s;
@@ -168,12 +188,14 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
       if (merged) {
         fmm(*indices, opt_, all, np0, qx, qy, qz, want_grad, qu, qv, qw, qg, ss, cache_.get());
         add_stats(st, ss, first_stats);
+        first_stats = false;
       } else {
         assign_parallel(su, nq, 0.0); assign_parallel(sv, nq, 0.0); assign_parallel(sw, nq, 0.0);
         if (want_grad) assign_parallel(sgr, 9 * nq, 0.0);
         fmm(*indices, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss, cache_.get());
         if (first_stats) st = ss;  // no particle tree ran (no particles, or none with a strength)
         else st.source_trees_reused += ss.source_trees_reused;
+        first_stats = false;
       }
       st.core_groups = groups.size();
       if (!ss.direct) {
@@ -228,11 +250,11 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
             if (want_grad)
               for (std::size_t r = 0; r < 9; ++r) qg[9 * a + r] += sgr[9 * a + r];
           }
-        segments_done = true;
-        st.segment_points = ng;
-        st.near_pairs = pairs;
-        st.near_s = seconds_since(tc);
-        st.segment_tree = !merged;
+        segments_done[span] = 1;
+        st.segment_points += ng;
+        st.near_pairs += pairs;
+        st.near_s += seconds_since(tc);
+        st.segment_tree = st.segment_tree || !merged;
         st.bytes += 7 * nall * 8 + zones.bytes() + (merged ? 0 : ss.bytes + 3 * nq * 8);
       }
     }
@@ -240,13 +262,18 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
   const long nt = static_cast<long>(n);
   // a small evaluation (a lifting line's own few segments at its control points, at every
   // iteration of its solve) runs on the calling thread: starting the team costs more than the sums
-  const bool team = segments_done || static_cast<double>(n) * static_cast<double>(ns + 1) * (S.mirror_y ? 2.0 : 1.0) > 2e4;
+  std::size_t ns_direct = 0;  // the segments summed in closed form here
+  for (std::size_t k = 0; k < nspan; ++k)
+    if (!segments_done[k]) ns_direct += spans[k]->size();
+  const bool all_done = nspan > 0 && ns_direct == 0;
+  const bool team = all_done || static_cast<double>(n) * static_cast<double>(ns_direct + 1) * (S.mirror_y ? 2.0 : 1.0) > 2e4;
 #pragma omp parallel for schedule(static) if (team)
   for (long i = 0; i < nt; ++i) {
     const double P[3] = {Tg.x[i], Tg.y[i], Tg.z[i]};
     double u[3] = {0, 0, 0}, g[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     double* gp = want_grad ? g : nullptr;
-    if (!segments_done) add_segments(sg, S.mirror_y, P, u, gp);
+    for (std::size_t k = 0; k < nspan; ++k)
+      if (!segments_done[k]) add_segments(*spans[k], S.mirror_y, P, u, gp);
     if (use_fmm) {
       const std::size_t a = static_cast<std::size_t>(i);
       u[0] += qu[a]; u[1] += qv[a]; u[2] += qw[a];

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 namespace swirl::aero {
 
@@ -122,6 +123,7 @@ namespace {
 // All sources at one target, in a fixed order: segments, their images, particles, their images.
 inline void one_target(const SourceSpan& S, const double P[3], double u[3], double* g) {
   add_segments(S.segments, S.mirror_y, P, u, g);
+  for (const SegmentSpan& m : S.more_segments) add_segments(m, S.mirror_y, P, u, g);
   const ParticleSpan& pp = S.particles;
   const std::size_t np = pp.size();
   if (np > 0) {
@@ -219,19 +221,23 @@ void ScalarReferenceEvaluator::evaluate(const SourceSpan& S, const TargetSpan& T
     }
     return F * al.cross(r);
   };
-  const SegmentSpan& sg = S.segments;
+  std::vector<const SegmentSpan*> spans{&S.segments};
+  for (const SegmentSpan& m : S.more_segments) spans.push_back(&m);
   const ParticleSpan& pp = S.particles;
   for (std::size_t i = 0; i < T.size(); ++i) {
     const V p(T.x[i], T.y[i], T.z[i]);
     V u = V::Zero();
     Eigen::Matrix3d G = Eigen::Matrix3d::Zero();
-    for (std::size_t k = 0; k < sg.size(); ++k)
-      u += seg(p, V(sg.ax[k], sg.ay[k], sg.az[k]), V(sg.bx[k], sg.by[k], sg.bz[k]), sg.gamma[k], sg.eps,
-               want_grad ? &G : nullptr);
-    if (S.mirror_y)
+    for (const SegmentSpan* sp : spans) {
+      const SegmentSpan& sg = *sp;
       for (std::size_t k = 0; k < sg.size(); ++k)
-        u += seg(p, V(sg.bx[k], -sg.by[k], sg.bz[k]), V(sg.ax[k], -sg.ay[k], sg.az[k]), sg.gamma[k],
-                 sg.eps, want_grad ? &G : nullptr);
+        u += seg(p, V(sg.ax[k], sg.ay[k], sg.az[k]), V(sg.bx[k], sg.by[k], sg.bz[k]), sg.gamma[k], sg.eps,
+                 want_grad ? &G : nullptr);
+      if (S.mirror_y)
+        for (std::size_t k = 0; k < sg.size(); ++k)
+          u += seg(p, V(sg.bx[k], -sg.by[k], sg.bz[k]), V(sg.ax[k], -sg.ay[k], sg.az[k]), sg.gamma[k],
+                   sg.eps, want_grad ? &G : nullptr);
+    }
     for (std::size_t k = 0; k < pp.size(); ++k)
       u += part(p, V(pp.x[k], pp.y[k], pp.z[k]), V(pp.ax[k], pp.ay[k], pp.az[k]), pp.sigma[k],
                 want_grad ? &G : nullptr);

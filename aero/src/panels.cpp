@@ -381,7 +381,7 @@ std::vector<Vec3> PanelModel::frame_nodes(const FrameMotion& m, std::vector<Vec3
 // panels (implicit and free) as rings with the converted row's line, particles; smoothed by the
 // wake core. gradient: 9 per point, or null.
 std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, const std::vector<Vec3>& pts,
-                                          std::vector<double>* gradient) const {
+                                          std::vector<double>* gradient, std::span<const SegmentSpan> more) const {
   const int ns = grid_.ns, nc2 = grid_.nc, nb = mesh_.size();
   const bool sym = grid_.symmetric;
   Lines L;
@@ -410,6 +410,7 @@ std::vector<Vec3> PanelModel::induced_all(const UvlmState& s, const Pose& p, con
   S.segments = L.span(sigma_);
   S.particles = particle_span(s.particles);
   S.mirror_y = sym;
+  S.more_segments = more;
   eval_->evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, grad});
   std::vector<Vec3> u(n);
   // the body's sources: every panel as a point source (their treecode, source_tree.hpp), then,
@@ -627,8 +628,11 @@ void PanelModel::step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const s
 // The wake and the particles from t_n to t_n+1 by the velocities at t_n.
 void PanelModel::convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& old) const {
   const double dt = opt_.dt;
-  auto uw = induced_all(s, p, s.wake_nodes, nullptr);
-  if (s.external) s.external->add_velocity(s.wake_nodes, uw);
+  // the external field's segments, when it is segments alone, go into the same evaluations
+  std::vector<SegmentSpan> more;
+  const bool merged = s.external && s.external->segment_spans(more, grid_.symmetric);
+  auto uw = induced_all(s, p, s.wake_nodes, nullptr, more);
+  if (s.external && !merged) s.external->add_velocity(s.wake_nodes, uw);
   convect_nodes(s.wake_nodes, s.wake_u_prev, s.wake_has_prev, uw, opt_.freestream_G, dt, grid_.ns + 1, s.step + 1,
                 s.t + dt);
   ParticleSet& P = s.particles;
@@ -638,8 +642,8 @@ void PanelModel::convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& ol
   std::vector<Vec3> X(np);
   for (std::size_t i = 0; i < np; ++i) X[i] = Vec3(P.x[i], P.y[i], P.z[i]);
   std::vector<double> grad;
-  auto ui = induced_all(s, p, X, &grad);
-  if (s.external) s.external->add_rates(P, ui, grad);
+  auto ui = induced_all(s, p, X, &grad, more);
+  if (s.external && !merged) s.external->add_rates(P, ui, grad);
   std::vector<Vec3> up(np), da(np);
   for (std::size_t i = 0; i < np; ++i) {
     up[i] = opt_.freestream_G + ui[i];

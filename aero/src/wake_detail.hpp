@@ -89,7 +89,8 @@ inline ParticleSpan particle_span(const ParticleSet& p) {
 }
 
 // Induced velocity (no free stream) at points from lines (core eps) and particles, and from an
-// external field (external.hpp) when ext is not null.
+// external field (external.hpp) when ext is not null: its segments in the same evaluation when it
+// is segments alone (ExternalField::segment_spans), else its own velocities added.
 inline std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, double eps,
                           const ParticleSet* p, bool mirror, const std::vector<Vec3>& pts,
                           const ExternalField* ext = nullptr) {
@@ -98,10 +99,13 @@ inline std::vector<Vec3> induced(const InducedVelocity& ev, const Lines& L, doub
   S.segments = L.span(eps);
   if (p) S.particles = particle_span(*p);
   S.mirror_y = mirror;
+  std::vector<SegmentSpan> more;
+  const bool merged = ext && ext->segment_spans(more, mirror);
+  S.more_segments = more;
   ev.evaluate(S, TargetSpan{t.x, t.y, t.z, t.u, t.v, t.w, {}});
   std::vector<Vec3> out(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) out[i] = t.vel(i);
-  if (ext) ext->add_velocity(pts, out);
+  if (ext && !merged) ext->add_velocity(pts, out);
   return out;
 }
 
@@ -133,7 +137,8 @@ std::vector<Vec3> ring_influence(std::size_t n, const std::vector<Vec3>& pts, do
 
 // Rates of the particles: velocity (with free stream) and d alpha/dt by the transpose scheme,
 // from the analytic velocity gradient of every source (particles and lattice lines), plus an
-// external field's velocity and gradient when ext is not null.
+// external field's velocity and gradient when ext is not null (its segments in the same
+// evaluation when it is segments alone, as induced()).
 inline void particle_rates(const InducedVelocity& ev, const Lines* L, double eps, const ParticleSet& p,
                     bool mirror, const Vec3& vinf, std::vector<Vec3>& u, std::vector<Vec3>& da,
                     const ExternalField* ext = nullptr) {
@@ -146,10 +151,13 @@ inline void particle_rates(const InducedVelocity& ev, const Lines* L, double eps
   if (L) S.segments = L->span(eps);
   S.particles = particle_span(p);
   S.mirror_y = mirror;
+  std::vector<SegmentSpan> more;
+  const bool merged = ext && ext->segment_spans(more, mirror);
+  S.more_segments = more;
   ev.evaluate(S, TargetSpan{std::span<const double>(p.x.data(), n), std::span<const double>(p.y.data(), n),
                             std::span<const double>(p.z.data(), n), U, V, W, grad});
   for (std::size_t i = 0; i < n; ++i) u[i] = Vec3(U[i], V[i], W[i]);
-  if (ext) ext->add_rates(p, u, grad);
+  if (ext && !merged) ext->add_rates(p, u, grad);
   for (std::size_t i = 0; i < n; ++i) {
     u[i] += vinf;
     const double* G = &grad[9 * i];

@@ -29,6 +29,11 @@ public:
   /// Adds the velocity (u, one per particle) and its gradient (9 per particle, row-major
   /// du_i/dx_j, 1/s) at the first size() particles of p.
   virtual void add_rates(const ParticleSet& p, std::vector<Eigen::Vector3d>& u, std::vector<double>& gradient) const = 0;
+  /// When the field is vortex segments alone (no particles) with images in y = 0 exactly when
+  /// mirror_y: appends them (views into this field, valid while it lives) and returns true, so
+  /// that a model can sum them in its own evaluation (one fast summation over its targets instead
+  /// of two); otherwise returns false and appends nothing.
+  virtual bool segment_spans(std::vector<SegmentSpan>& /*out*/, bool /*mirror_y*/) const { return false; }
 };
 
 /// Straight vortex segments (one core radius) and vortex particles, with their mirror images in
@@ -45,6 +50,7 @@ public:
 
   void add_velocity(const std::vector<Eigen::Vector3d>& points_G, std::vector<Eigen::Vector3d>& u) const override;
   void add_rates(const ParticleSet& p, std::vector<Eigen::Vector3d>& u, std::vector<double>& gradient) const override;
+  bool segment_spans(std::vector<SegmentSpan>& out, bool mirror_y) const override;
 
 private:
   SourceSpan sources() const;
@@ -83,6 +89,14 @@ public:
   }
   void add_rates(const ParticleSet& p, std::vector<Eigen::Vector3d>& u, std::vector<double>& gradient) const override {
     for (const auto& f : parts_) f->add_rates(p, u, gradient);
+  }
+  /// every part's, when every part has them
+  bool segment_spans(std::vector<SegmentSpan>& out, bool mirror_y) const override {
+    std::vector<SegmentSpan> all;
+    for (const auto& f : parts_)
+      if (!f->segment_spans(all, mirror_y)) return false;
+    out.insert(out.end(), all.begin(), all.end());
+    return true;
   }
 
 private:

@@ -63,6 +63,9 @@ struct SourceSpan {
   SegmentSpan segments;
   ParticleSpan particles;
   bool mirror_y = false;
+  /// More segments, each span with its own core radius (another component's lines summed in the
+  /// same evaluation); every evaluator treats each as it treats `segments`.
+  std::span<const SegmentSpan> more_segments;
 };
 
 /// Target points and where to write. gradient: 9 per target, row-major du_i/dx_j (or empty).

@@ -105,6 +105,7 @@
 #include <array>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <vector>
 
 namespace swirl::aero {
@@ -240,8 +241,9 @@ private:
   void protect(UvlmState& s, const std::vector<Vec3>& old, const Pose& p_old, const Pose& p_new) const;
   void step_impl(UvlmState& s, const std::vector<Vec3>& nodes, const std::vector<Vec3>& vel,
                  bool rigid, const ConvectedWake* cw) const;
+  // more: other segments summed in the same evaluation (an external field's, segment_spans)
   std::vector<Vec3> induced_all(const UvlmState& s, const Pose& p, const std::vector<Vec3>& pts,
-                                std::vector<double>* gradient) const;
+                                std::vector<double>* gradient, std::span<const SegmentSpan> more = {}) const;
   std::vector<Vec3> frame_nodes(const FrameMotion& m, std::vector<Vec3>& vel) const;
   bool mirror_compatible(const FrameMotion& m) const;
   void surface_gradient(const PanelGeometry& g, const std::vector<Vec3>& nodes, const Eigen::VectorXd& mu,
