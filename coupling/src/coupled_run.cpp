@@ -333,6 +333,8 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     info.extra["steps"] = done;
     info.extra["particles"] = s.particles.size();
     info.extra["coupling"] = {{"acceleration", c.text("coupling.acceleration")},
+                              {"predictor", c.text("coupling.predictor")},
+                              {"reuse", c.integer("coupling.reuse")},
                               {"mean_iterations", done > 0 ? double(total_iterations) / double(done) : 0.0},
                               {"max_iterations_in_a_step", worst_iterations}};
     info.extra["structure_substeps_per_step"] = structure_model->substeps(dt);
@@ -366,6 +368,8 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   aero::UvlmState aero_state = aero_model.start(aero::FrameMotion{}, 0.0);
   std::vector<NodeFrame> f_now = rest, f_prev = rest;
   std::vector<multibody::MarkerLoad> loads_now = node_loads(aero_state, f_now, 0.0);
+  std::vector<multibody::MarkerLoad> loads_prev;  // the step before (the structure predictor)
+  std::vector<aero::RotorLoads> rotor_prev;
   std::vector<aero::RotorWakeState> ll_state;
   if (lines) {
     // the propellers start in the wing's field, then the wing once more in theirs
@@ -387,7 +391,8 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   record(0.0, f_now, aero_state, 0, 0.0);
   const long vtk_every = c.integer("output.vtk_every");
   if (vtk_every > 0) output::write_vtk(dir, aero_state, grid.nc, grid.ns);
-  Accelerator acc(scheme, c.real("coupling.relaxation"));
+  Accelerator acc(scheme, c.real("coupling.relaxation"), static_cast<int>(c.integer("coupling.reuse")));
+  const bool predict_structure = c.text("coupling.predictor") == "structure";
   auto last_print = clock::now();
   for (long n = 0; n < steps; ++n) {
     const double t1 = static_cast<double>(n + 1) * dt;
@@ -403,6 +408,29 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     std::vector<aero::RotorLoads> rotor_new;
     Eigen::VectorXd x = 2.0 * pack(f_now, rest) - pack(f_prev, rest);
     if (n == 0) x = pack(f_now, rest);
+    if (predict_structure && n >= 1) {
+      // the structure stepped under the loads at t_n+1 extrapolated linearly from t_n and t_n-1
+      // (aerodynamic, excitation and propeller loads alike): its node frames start the iterations
+      std::vector<multibody::MarkerLoad> l_pred(loads_now.size());
+      for (std::size_t k = 0; k < l_pred.size(); ++k) {
+        l_pred[k].F_G = 2.0 * loads_now[k].F_G - loads_prev[k].F_G;
+        l_pred[k].M_G = 2.0 * loads_now[k].M_G - loads_prev[k].M_G;
+      }
+      std::vector<aero::RotorLoads> r_pred = rotor_now;
+      for (std::size_t i = 0; i < r_pred.size(); ++i) {
+        r_pred[i].force_G = 2.0 * rotor_now[i].force_G - rotor_prev[i].force_G;
+        r_pred[i].moment_G = 2.0 * rotor_now[i].moment_G - rotor_prev[i].moment_G;
+      }
+      std::vector<multibody::MarkerLoad> predicted = average(loads_now, l_pred);
+      add_rotor(predicted, rotor_now, r_pred);
+      structure.restore(struct_chk);
+      structure.set_loads(predicted);
+      const auto tp = clock::now();
+      structure.step(dt);
+      t_struct += since(tp);
+      x = pack(frames(), rest);
+      if (!x.allFinite()) x = 2.0 * pack(f_now, rest) - pack(f_prev, rest);
+    }
     // the wake's convection over this step depends on t_n alone: once for all sub-iterations
     auto tc = clock::now();
     std::optional<aero::ConvectedWake> wake;
@@ -521,6 +549,8 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     worst_iterations = std::max(worst_iterations, it);
     f_prev = f_now;
     f_now = f_new;
+    loads_prev = loads_now;
+    rotor_prev = rotor_now;
     loads_now = loads_new;
     rotor_state = rotor_trial;
     rotor_now = rotor_new;

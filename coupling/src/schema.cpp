@@ -246,6 +246,13 @@ std::vector<Option> build() {
              "sub-iteration acceleration").def("iqn-ils"));
   add(real("coupling.relaxation", "-", "relaxation factor (constant; first step of the others)")
           .def("0.5").gt(0.0).le(1.0));
+  add(integer("coupling.reuse", "iqn-ils: earlier time steps whose columns the least squares keep "
+                                "(more can save iterations on a smooth response and stall on a fast-changing one)")
+          .def("2").ge(0).le(100));
+  add(choice("coupling.predictor", {"structure", "linear"},
+             "first iterate of a step: structure (the structure stepped under loads extrapolated "
+             "linearly from the last two steps) or linear (the node frames extrapolated linearly)")
+          .def("structure"));
 
   add(section("excitation", "impulse that starts the response (absent: none)"));
   add(choice("excitation.type", {"blended_impulse"},

@@ -4,7 +4,10 @@
 // their mass and gyroscopics only).
 //
 // Step t_n -> t_n+1 = (n+1) dt, from the checkpoints of both sides:
-//   1. predict the beam node frames at t_n+1 (linear extrapolation of the last two steps);
+//   1. predict the beam node frames at t_n+1: coupling.predictor structure (the default) steps
+//      the structure from its checkpoint under the loads at t_n+1 extrapolated linearly from t_n
+//      and t_n-1, linear extrapolates the frames of the last two steps (the first step: the
+//      frames at t_0);
 //   2. move the lattice's nodes with them (transfer.hpp) and advance the aerodynamics to t_n+1;
 //   3. the structure steps from its checkpoint under the trapezoidal loads (F_n + F_n+1) / 2
 //      (aerodynamic loads moved to the nodes with the transpose of the motion map, plus the
