@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <memory>
 #include <numbers>
+#include <type_traits>
 
 using namespace swirl::aero;
 
@@ -38,6 +39,20 @@ WingSpec wing(bool thick) {
 std::shared_ptr<const ExternalField> uniform(const Vec3& dv) {
   return std::make_shared<FunctionField>(
       [dv](const std::vector<Vec3>& p) { return std::vector<Vec3>(p.size(), dv); }, 1e-3);
+}
+
+// the wing models' options of these tests (UvlmOptions or PanelOptions): 0.02 s steps, 0.2 m
+// cores, the box beyond the particles
+template <class Options>
+Options wing_options(const Vec3& vinf) {
+  Options o;
+  o.dt = 0.02;
+  o.core_radius = 0.2;
+  o.box_length = 1e3;
+  o.particle_capacity = 20000;
+  o.freestream_G = vinf;
+  if constexpr (std::is_same_v<Options, PanelOptions>) o.near_wake_length = 0.3;
+  return o;
 }
 
 double max_particle_distance(const ParticleSet& a, const ParticleSet& b) {
@@ -72,29 +87,12 @@ TEST_CASE("external field: a uniform external velocity equals the same change of
     CHECK(dx <= 1e-10);
   };
   SECTION("vortex lattice") {
-    UvlmOptions o;
-    o.dt = 0.02;
-    o.core_radius = 0.2;
-    o.box_length = 1e3;
-    o.particle_capacity = 20000;
-    o.freestream_G = v0;
     const SurfaceGrid g = build_surface(wing(false));
-    const UvlmModel m0(g, o);
-    o.freestream_G = v1;
-    compare(m0, UvlmModel(g, o), "lattice");
+    compare(UvlmModel(g, wing_options<UvlmOptions>(v0)), UvlmModel(g, wing_options<UvlmOptions>(v1)), "lattice");
   }
   SECTION("surface panels") {
-    PanelOptions o;
-    o.dt = 0.02;
-    o.core_radius = 0.2;
-    o.box_length = 1e3;
-    o.near_wake_length = 0.3;
-    o.particle_capacity = 20000;
-    o.freestream_G = v0;
     const SurfaceGrid g = build_thick_surface(wing(true));
-    const PanelModel m0(g, o);
-    o.freestream_G = v1;
-    compare(m0, PanelModel(g, o), "panels");
+    compare(PanelModel(g, wing_options<PanelOptions>(v0)), PanelModel(g, wing_options<PanelOptions>(v1)), "panels");
   }
   SECTION("lifting-line rotor") {
     auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
@@ -213,23 +211,7 @@ TEST_CASE("external field: a field of segments alone is summed in the wing's own
     CHECK(dx <= 1e-12);
     CHECK(dn <= 1e-12);
   };
-  SECTION("vortex lattice") {
-    UvlmOptions o;
-    o.dt = 0.02;
-    o.core_radius = 0.2;
-    o.box_length = 1e3;
-    o.particle_capacity = 20000;
-    o.freestream_G = Vec3(10.0, 0.0, 0.5);
-    compare(UvlmModel(build_surface(wing(false)), o), "lattice");
-  }
-  SECTION("surface panels") {
-    PanelOptions o;
-    o.dt = 0.02;
-    o.core_radius = 0.2;
-    o.box_length = 1e3;
-    o.near_wake_length = 0.3;
-    o.particle_capacity = 20000;
-    o.freestream_G = Vec3(10.0, 0.0, 0.5);
-    compare(PanelModel(build_thick_surface(wing(true)), o), "panels");
-  }
+  const Vec3 vinf(10.0, 0.0, 0.5);
+  SECTION("vortex lattice") { compare(UvlmModel(build_surface(wing(false)), wing_options<UvlmOptions>(vinf)), "lattice"); }
+  SECTION("surface panels") { compare(PanelModel(build_thick_surface(wing(true)), wing_options<PanelOptions>(vinf)), "panels"); }
 }
