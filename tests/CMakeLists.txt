@@ -36,7 +36,8 @@ swirl_test(test_lifting_line SOURCES test_lifting_line.cpp LIBS swirl_aero TIERS
 swirl_test(test_rotor SOURCES test_rotor.cpp LIBS swirl_aero TIERS unit validation)
 swirl_test(test_rotor_wake SOURCES test_rotor_wake.cpp LIBS swirl_aero TIERS unit validation)
 swirl_test(test_panels SOURCES test_panels.cpp LIBS swirl_aero TIERS unit regression validation)
-target_include_directories(test_panels PRIVATE ${CMAKE_SOURCE_DIR}/aero/src)  # panel_detail.hpp's twin
+swirl_test(test_panel_kernels SOURCES test_panel_kernels.cpp LIBS swirl_aero TIERS unit)
+target_include_directories(test_panel_kernels PRIVATE ${CMAKE_SOURCE_DIR}/aero/src)  # panel_detail.hpp's twin
 swirl_test(test_external SOURCES test_external.cpp LIBS swirl_aero TIERS unit regression)
 swirl_test(test_multibody SOURCES test_multibody.cpp LIBS swirl_multibody TIERS unit regression validation)
 swirl_test(test_structure_case SOURCES test_structure_case.cpp LIBS swirl_coupling TIERS regression validation)

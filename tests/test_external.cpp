@@ -173,7 +173,17 @@ TEST_CASE("external field: a field of segments alone is summed in the wing's own
   // them with their own sources in one evaluation (ExternalField::segment_spans). Beside a zero
   // FunctionField the sum has no segment spans, so the same lines are added apart, as before. With
   // direct summation the two differ by the order of the sums alone.
-  auto lines = std::make_shared<VortexField>(std::make_shared<DirectEvaluator>(), 0.15, true);
+  // the field's own evaluator counts the evaluations with a gradient (add_rates: the lines at the
+  // particles); summed in the wing's evaluation, the field is never asked for them
+  struct Counting final : InducedVelocity {
+    mutable int with_gradient = 0;
+    void evaluate(const SourceSpan& S, const TargetSpan& T) const override {
+      if (!T.gradient.empty()) ++with_gradient;
+      DirectEvaluator().evaluate(S, T);
+    }
+  };
+  auto counter = std::make_shared<Counting>();
+  auto lines = std::make_shared<VortexField>(counter, 0.15, true);
   for (int k = 0; k < 8; ++k) {  // a ring of eight segments ahead of the wing and below it
     const double t0 = 2 * pi * k / 8, t1 = 2 * pi * (k + 1) / 8;
     lines->add_segment(Vec3(-1.0, 2.0 + 0.6 * std::cos(t0), -0.3 + 0.6 * std::sin(t0)),
@@ -195,10 +205,14 @@ TEST_CASE("external field: a field of segments alone is summed in the wing's own
   CHECK(!with_particles->segment_spans(spans, true));
   auto compare = [&](const auto& m, const char* name) {
     UvlmState s0 = m.start(FrameMotion{}, 0.0, lines), s1 = m.start(FrameMotion{}, 0.0, apart);
-    for (int k = 0; k < 12; ++k) {
-      m.advance(s0, FrameMotion{});
-      m.advance(s1, FrameMotion{});
-    }
+    counter->with_gradient = 0;
+    for (int k = 0; k < 12; ++k) m.advance(s0, FrameMotion{});
+    const int merged_calls = counter->with_gradient;
+    for (int k = 0; k < 12; ++k) m.advance(s1, FrameMotion{});
+    const int apart_calls = counter->with_gradient - merged_calls;
+    std::printf("%s: the field's own evaluations at the particles: %d merged, %d apart\n", name, merged_calls, apart_calls);
+    CHECK(merged_calls == 0);
+    CHECK(apart_calls > 0);
     const double dF = (s0.loads.force - s1.loads.force).norm() / s1.loads.force.norm();
     const double dx = max_particle_distance(s0.particles, s1.particles);
     double dn = 0.0;

@@ -681,5 +681,15 @@ TEST_CASE("fmm: more segment spans of other cores in one evaluation, against dir
   CHECK(ev <= 1e-4);
   CHECK(eg <= 1e-3);
   CHECK(sv <= 1e-4);
+  CHECK(svg <= 1e-3);
   CHECK(tv <= 1e-12);
+  // without C, A and B each join the tree of their core: no tree of their own
+  const std::vector<SegmentSpan> only_b{b};
+  S.more_segments = only_b;
+  const FmmEvaluator two;
+  two.evaluate(S, TargetSpan{c.x, c.y, c.z, u, v, w, g});
+  std::printf("  spans A and B alone: %zu Gauss points, a tree of their own %d\n", two.stats().segment_points,
+              int(two.stats().segment_tree));
+  CHECK(two.stats().segment_points == 3 * (a.size() + b.size()));
+  CHECK(!two.stats().segment_tree);
 }

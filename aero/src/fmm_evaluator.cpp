@@ -193,8 +193,7 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
         assign_parallel(su, nq, 0.0); assign_parallel(sv, nq, 0.0); assign_parallel(sw, nq, 0.0);
         if (want_grad) assign_parallel(sgr, 9 * nq, 0.0);
         fmm(*indices, opt_, all, 0, qx, qy, qz, want_grad, su, sv, sw, sgr, ss, cache_.get());
-        if (first_stats) st = ss;  // no particle tree ran (no particles, or none with a strength)
-        else st.source_trees_reused += ss.source_trees_reused;
+        add_stats(st, ss, first_stats);  // first: no particle tree ran (no particles, or none with a strength)
         first_stats = false;
       }
       st.core_groups = groups.size();
@@ -255,7 +254,7 @@ void FmmEvaluator::evaluate(const SourceSpan& S, const TargetSpan& Tg) const {
         st.near_pairs += pairs;
         st.near_s += seconds_since(tc);
         st.segment_tree = st.segment_tree || !merged;
-        st.bytes += 7 * nall * 8 + zones.bytes() + (merged ? 0 : ss.bytes + 3 * nq * 8);
+        st.bytes += 7 * nall * 8 + zones.bytes() + (merged ? 0 : 3 * nq * 8);  // the tree's own: add_stats
       }
     }
   }
