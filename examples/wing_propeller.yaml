@@ -44,7 +44,13 @@
 #                 be 6.58 kg m^2 > 5.0, so the model places the motor's centre of gravity
 #                 0.311 m from the pivot (on the shaft) to honour pylon_inertia = 5.0.
 #     pylon       pitch and yaw stiffness 40 000 N m/rad (the paper's failure case), no hinge damping.
-#   interaction, trim, wake, coupling, excitation, sweep: the seed's fully coupled windmilling
+#   coupling      tolerance 1e-6, IQN-ILS keeping the columns of the last 8 steps (the default keeps
+#                 2), the structure predicting each step's first iterate (the default). Measured
+#                 (session 23, README "The panel point in session 23"): iterations a step 2.44
+#                 against 2.93 at 130 m/s on the panels, 2.18 against 2.41 at 170 m/s on the
+#                 lattice (diverging; the same growth rate, 2.153 /s), 1.32 hybrid at 178 m/s,
+#                 2.35 thrusting at 133 m/s; 20 steps stalled a fast-diverging regression case.
+#   interaction, trim, wake, excitation, sweep: the seed's fully coupled windmilling
 #                 runs at 125 / 130 / 133 m/s; the excitation is a 1000 N blended impulse of 2 ms
 #                 at the tip, a quarter chord ahead of the elastic axis (bending and torsion both
 #                 excited); the matrix pencil skips the first 0.1 s.
@@ -88,7 +94,7 @@ propellers:
 interaction: fully_coupled
 trim: {condition: windmilling}
 wake: {particles: true, panel_rows: 1, box_length: 10.0}
-coupling: {tolerance: 1.0e-6, max_iterations: 20, acceleration: iqn-ils}
+coupling: {tolerance: 1.0e-6, max_iterations: 20, acceleration: iqn-ils, reuse: 8}
 excitation: {type: blended_impulse, station: tip, force: 1000.0, duration: 0.002, chord_offset: -0.25}
 sweep: {speeds: [125, 130, 133], monitor: [tip_heave, tip_pitch], t_start: 0.1}
 output: {dir: out/wing_propeller, vtk_every: 0}
