@@ -11,6 +11,7 @@
 #include <complex>
 #include <cstdio>
 #include <numbers>
+#include <tuple>
 #include <vector>
 
 using namespace swirl::flutter;
@@ -329,4 +330,149 @@ TEST_CASE("quasi-steady BEM derivatives: Houbolt & Reed's as the chord vanishes,
   CHECK(b.K(3, 2) == Approx(-b.K(2, 3)).epsilon(1e-8));
   CHECK(b.C(2, 2) == Approx(b.C(3, 3)).epsilon(1e-8));
   CHECK(b.C(2, 2) < 0);
+}
+
+namespace {
+// A typical section in heave h (down) and pitch alpha (nose up) about an axis at b a behind
+// mid-chord, with quasi-steady aerodynamics: lift L = 2 pi rho U b (U alpha + h' + b (1/2 - a)
+// alpha'), moment b (1/2 + a) L - pi rho b^3 (1/2 - a) U alpha'. Frequency-independent, so the p-k
+// roots are exactly the roots of the characteristic quartic. Heave and pitch frequencies 40 and
+// 50 rad/s, mass ratio 10, x_alpha 0.2, r_alpha^2 0.25, a = -0.2, b = 1 m, rho = 1.225.
+struct Section {
+  double b = 1.0, a = -0.2, xa = 0.2, ra2 = 0.25, rho = 1.225, wa = 50.0, wh = 40.0;
+  double m = 10.0 * kPi * 1.225 * 1.0;
+  Eigen::MatrixXd M{2, 2}, K{2, 2};
+  Section() {
+    M << m, m * xa * b, m * xa * b, m * ra2 * b * b;
+    K << m * wh * wh, 0, 0, m * ra2 * b * b * wa * wa;
+  }
+  void aero(double U, Eigen::MatrixXd& Ka, Eigen::MatrixXd& Ca) const {
+    const double q = 2 * kPi * rho * U * b;
+    Ka.resize(2, 2);
+    Ca.resize(2, 2);
+    Ka << 0, -q * U, 0, q * U * b * (0.5 + a);
+    Ca << -q, -q * b * (0.5 - a), q * b * (0.5 + a),
+        q * b * b * (0.5 + a) * (0.5 - a) - kPi * rho * b * b * b * (0.5 - a) * U;
+  }
+  Eigen::MatrixXcd Q(double U, double w) const {
+    Eigen::MatrixXd Ka, Ca;
+    aero(U, Ka, Ca);
+    return Ka.cast<std::complex<double>>() + std::complex<double>(0.0, w) * Ca.cast<std::complex<double>>();
+  }
+  // the quartic det(p^2 M - p Ca + K - Ka), monic
+  std::vector<std::complex<double>> roots(double U) const {
+    Eigen::MatrixXd Ka, Ca;
+    aero(U, Ka, Ca);
+    const Eigen::MatrixXd C = -Ca, Kq = K - Ka;
+    std::vector<double> c(5);
+    c[4] = M(0, 0) * M(1, 1) - M(0, 1) * M(1, 0);
+    c[3] = M(0, 0) * C(1, 1) + C(0, 0) * M(1, 1) - M(0, 1) * C(1, 0) - C(0, 1) * M(1, 0);
+    c[2] = M(0, 0) * Kq(1, 1) + C(0, 0) * C(1, 1) + Kq(0, 0) * M(1, 1) - M(0, 1) * Kq(1, 0) - C(0, 1) * C(1, 0) -
+           Kq(0, 1) * M(1, 0);
+    c[1] = C(0, 0) * Kq(1, 1) + Kq(0, 0) * C(1, 1) - C(0, 1) * Kq(1, 0) - Kq(0, 1) * C(1, 0);
+    c[0] = Kq(0, 0) * Kq(1, 1) - Kq(0, 1) * Kq(1, 0);
+    const double lead = c[4];
+    for (auto& x : c) x /= lead;
+    return poly_roots(c);
+  }
+};
+}  // namespace
+
+TEST_CASE("p-k: a long first speed step loses no root (continuation from U = 0)", "[unit]") {
+  // Every mode is carried from its structural root at U = 0 to the first speed and from speed to
+  // speed in steps of at most 5 m/s. Jumping from the wind-off shapes straight to 60 m/s, past
+  // this section's flutter (40.8 m/s), both modes land on the unstable root (the shapes there are
+  // alike), so a sweep that starts at 60 m/s saw one mode twice and lost the other.
+  const Section s;
+  const PkSolver pk(s.M, Eigen::MatrixXd::Zero(2, 2), s.K, [&](double U, double w) { return s.Q(U, w); });
+  const PkResult r = pk.sweep({60.0});
+  // the quartic's upper-half-plane roots at 60 m/s, each matched by one tracked mode
+  const auto z = s.roots(60.0);
+  const auto& modes = r.speeds.back().modes;
+  REQUIRE(modes.size() == 2);
+  std::vector<std::complex<double>> upper;
+  for (const auto& x : z)
+    if (x.imag() > 0) upper.push_back(x);
+  REQUIRE(upper.size() == 2);
+  double worst = 0.0;
+  for (const auto& u : upper) {
+    double best = 1e300;
+    for (const auto& m : modes) best = std::min(best, std::abs(m.p - u) / std::abs(u));
+    worst = std::max(worst, best);
+  }
+  std::printf("typical section at 60 m/s: p-k roots %.6f%+.6fi and %.6f%+.6fi; the quartic's %.6f%+.6fi and "
+              "%.6f%+.6fi; largest relative difference %.2e (limit 1e-8)\n",
+              modes[0].p.real(), modes[0].p.imag(), modes[1].p.real(), modes[1].p.imag(), upper[0].real(),
+              upper[0].imag(), upper[1].real(), upper[1].imag(), worst);
+  CHECK(worst < 1e-8);
+  CHECK(std::abs(modes[0].p - modes[1].p) > 1.0);
+  CHECK(r.speeds.back().shared_roots == 0);
+  // flutter: the speed where the quartic's largest real part crosses zero, by bisection
+  auto growth = [&](double U) {
+    double g = -1e300;
+    for (const auto& x : s.roots(U)) g = std::max(g, x.real());
+    return g;
+  };
+  double lo = 30.0, hi = 60.0;
+  REQUIRE(growth(lo) < 0);
+  REQUIRE(growth(hi) > 0);
+  for (int it = 0; it < 60; ++it) (growth(0.5 * (lo + hi)) > 0 ? hi : lo) = 0.5 * (lo + hi);
+  const PkResult rf = pk.sweep({30.0, 60.0});
+  REQUIRE(rf.flutter.has_value());
+  // (p-k counts a damping ratio above -1e-7 as neutral, which moves its crossing by about 1e-6
+  // relative here)
+  std::printf("typical section flutter: p-k over {30, 60} m/s %.8f m/s, the quartic's %.8f m/s (limit 1e-5 "
+              "relative)\n", rf.flutter->speed_mps, 0.5 * (lo + hi));
+  CHECK(rf.flutter->speed_mps == Approx(0.5 * (lo + hi)).epsilon(1e-5));
+}
+
+TEST_CASE("p-k: the tracked roots at a speed do not depend on where the sweep starts", "[unit]") {
+  // Goland wing, strip theory, rho = 1.225. Every mode is carried from its structural root at
+  // U = 0; a sweep that starts at 130 m/s must find at 130 and 140 m/s the same set of roots as one
+  // that starts at 10 m/s (each root distinct: two modes on one root would hide a mode), and the
+  // same flutter crossing (F1: 137.2-138.1 m/s).
+  const Goland g;
+  const double rho = 1.225;
+  const StripModes& sm = g.strips;
+  auto Q = [&](double U, double w) { return strip_forces(sm, rho, U, w); };
+  auto check = [&](const PkOptions& o, const char* what) {
+    const PkSolver pk(g.M, Eigen::MatrixXd::Zero(8, 8), g.K, Q, o);
+    std::vector<double> fine;
+    for (double U = 10; U <= 140; U += 10) fine.push_back(U);
+    const PkResult a = pk.sweep(fine), b = pk.sweep({130.0, 140.0});
+    double worst = 0.0;
+    int unmatched = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto& ra = a.speeds[a.speeds.size() - 2 + k].modes;
+      const auto& rb = b.speeds[k].modes;
+      REQUIRE(ra.size() == rb.size());
+      // each root of the fine sweep has a root of the short one, each used once
+      std::vector<char> used(rb.size(), 0);
+      for (const auto& x : ra) {
+        double best = 1e300;
+        std::size_t at = 0;
+        for (std::size_t j = 0; j < rb.size(); ++j)
+          if (!used[j] && std::abs(rb[j].p - x.p) / std::abs(x.p) < best) {
+            best = std::abs(rb[j].p - x.p) / std::abs(x.p);
+            at = j;
+          }
+        used[at] = 1;
+        worst = std::max(worst, best);
+        unmatched += best > 1e-6;
+      }
+    }
+    std::printf("p-k %s: the sweep from 130 m/s against the one from 10 m/s: %d of 16 roots unmatched, "
+                "largest relative difference %.2e (limit 1e-6); flutter %.3f against %.3f m/s\n",
+                what, unmatched, worst, b.flutter ? b.flutter->speed_mps : 0.0,
+                a.flutter ? a.flutter->speed_mps : 0.0);
+    return std::tuple{unmatched, worst, a.flutter, b.flutter};
+  };
+  const auto [unmatched, worst, fa, fb] = check(PkOptions{}, "continuation");
+  CHECK(unmatched == 0);
+  CHECK(worst < 1e-6);
+  REQUIRE(fa.has_value());
+  REQUIRE(fb.has_value());
+  CHECK(fb->speed_mps == Approx(fa->speed_mps).epsilon(1e-8));
+  CHECK(fb->speed_mps > 137.2 * 0.98);
+  CHECK(fb->speed_mps < 138.1 * 1.02);
 }

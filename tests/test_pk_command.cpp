@@ -73,6 +73,30 @@ TEST_CASE("VALIDATION.md's reconstructed seed wing alone: strip p-k near 97 m/s 
   CHECK(jd["flutter_speed_mps"].get<double>() > U);  // damping delays flutter
 }
 
+TEST_CASE("swirl pk on the seed system: the flutter speed does not depend on the first speed of the sweep, and "
+          "the flutter root is the seed's bending-torsion mode with backward whirl", "[regression]") {
+  // Until session 25 the p-k sweep jumped from the wind-off roots straight to its first speed;
+  // from 120 m/s two modes landed on one root and the flutter (153.0 m/s with the finite-span
+  // slope) went unseen. Each mode is now carried from U = 0 in steps of at most 5 m/s.
+  const std::string seed = quote(kExamples + "wing_propeller.yaml") + " --finite-span";
+  const auto lo = pk_json(seed + " --speeds 60:200:10", "start60");
+  const auto hi = pk_json(seed + " --speeds 120:200:10", "start120");
+  REQUIRE(!lo["flutter_speed_mps"].is_null());
+  REQUIRE(!hi["flutter_speed_mps"].is_null());
+  const double a = lo["flutter_speed_mps"], b = hi["flutter_speed_mps"];
+  const auto& mk = hi["flutter_mode_at_flutter"];
+  const double flap = mk["strain_energy_share"]["flap_bending"], tors = mk["strain_energy_share"]["torsion"];
+  std::printf("seed system p-k (finite-span slope): flutter %.4f m/s from 60 m/s, %.4f m/s from 120 m/s (equal "
+              "within 1e-9); at flutter: %s, flap %.3f and torsion %.3f of the strain energy (the seed: wing "
+              "bending-torsion, backward whirl; each share >= 0.2)\n",
+              a, b, mk["description"].get<std::string>().c_str(), flap, tors);
+  CHECK(b == Approx(a).epsilon(1e-9));
+  CHECK(hi["shared_roots"].get<int>() == 0);
+  CHECK(mk["whirl"] == "backward");
+  CHECK(flap >= 0.2);
+  CHECK(tors >= 0.2);
+}
+
 namespace {
 // The seed propeller on a pylon by hand, with the same blade-element derivatives: hub 0.4 m ahead
 // of the pivot, q = [theta_y, theta_z], hub motion x = T q, I th'' + s J W th_z' + K th + ... at

@@ -71,12 +71,14 @@ std::vector<PkRoot> PkSolver::structural_roots() const {
   return out;
 }
 
-PkRoot PkSolver::solve(double U, const PkRoot& start) const {
+PkRoot PkSolver::solve(double U, const PkRoot& start) const { return solve_scaled(U, 1.0, start); }
+
+PkRoot PkSolver::solve_scaled(double U, double scale, const PkRoot& start) const {
   double w = std::max(start.p.imag(), opt_.omega_floor);
   Eigen::VectorXcd ref = start.shape;
   PkRoot best;
   for (int it = 1; it <= opt_.max_iterations; ++it) {
-    const Eigen::MatrixXcd Q = Q_(U, w);
+    const Eigen::MatrixXcd Q = scale == 1.0 ? Q_(U, w) : Eigen::MatrixXcd(scale * Q_(U, w));
     const Eigen::MatrixXd Keff = K_ - Q.real();
     const Eigen::MatrixXd Ceff = C_ - Q.imag() / w;
     const Roots r = state_roots(M_, Ceff, Keff);
@@ -106,13 +108,69 @@ PkRoot PkSolver::solve(double U, const PkRoot& start) const {
   return best;  // not converged: the caller reports it
 }
 
+namespace {
+// Pairs of modes on one oscillatory root (above 10 omega_floor). Past static divergence two
+// modes may both end on one real root, where the p-k iteration takes the aerodynamics at
+// omega_floor: no halving parts them, and they are not counted.
+int shared_pairs(const std::vector<PkRoot>& m, double omega_floor) {
+  int n = 0;
+  for (std::size_t i = 0; i < m.size(); ++i)
+    for (std::size_t j = i + 1; j < m.size(); ++j)
+      if (m[i].p.imag() > 10 * omega_floor &&
+          std::abs(m[i].p - m[j].p) <= 1e-6 * std::max({std::abs(m[i].p), std::abs(m[j].p), 1.0}))
+        ++n;
+  return n;
+}
+}  // namespace
+
+std::vector<PkRoot> PkSolver::carry(double from, double to, std::vector<PkRoot> modes, int* shared) const {
+  if (to == 0.0) {
+    if (shared) *shared = 0;
+    return structural_roots();
+  }
+  // the path: from rest, the density (the aerodynamic operator's scale) grows as s^2 at the
+  // speed `to` (dynamic pressure as at speed s to), so that no aerodynamics is asked for at a
+  // speed the user did not give (a windmilling propeller cannot be trimmed at 5 m/s); between
+  // two speeds, the speed itself
+  const bool from_rest = from == 0.0;
+  const double span = from_rest ? std::fabs(to) : std::fabs(to - from);
+  auto at = [&](double s, const PkRoot& m) {
+    return from_rest ? solve_scaled(to, s * s, m) : solve(from + s * (to - from), m);
+  };
+  const double h_max = std::min(1.0, std::max(opt_.max_speed_step, 1e-9) / span);
+  const double h_min = h_max * std::ldexp(1.0, -opt_.max_step_halvings);
+  double u = 0.0, h = h_max;
+  int left = 0;
+  while (u < 1.0) {
+    const double next = 1.0 - u <= h ? 1.0 : u + h;
+    std::vector<PkRoot> trial;
+    trial.reserve(modes.size());
+    for (const auto& m : modes) trial.push_back(at(next, m));
+    // only a pair that the step makes counts: one carried in from the start of the step (two
+    // modes that met at a shorter step, or before) does not part by halving
+    const int n = shared_pairs(trial, opt_.omega_floor);
+    if (n > shared_pairs(modes, opt_.omega_floor) && h > h_min) {
+      h *= 0.5;  // a root was lost: a shorter step
+      continue;
+    }
+    if (next == 1.0) left = n;
+    modes = std::move(trial);
+    u = next;
+    h = std::min(h_max, 2.0 * h);
+  }
+  if (shared) *shared = left;
+  return modes;
+}
+
 PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
   PkResult out;
   std::vector<PkRoot> current = structural_roots();
+  double at = 0.0;
   for (double U : speeds) {
     PkSpeed s;
     s.speed = U;
-    for (const auto& start : current) s.modes.push_back(U == 0.0 ? start : solve(U, start));
+    s.modes = carry(at, U, current, &s.shared_roots);
+    at = U;
     current = s.modes;
     out.speeds.push_back(std::move(s));
   }
@@ -143,6 +201,7 @@ PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
       c.speed_mps = 0.5 * (a + b);
       c.frequency_hz = 0.5 * (ra.frequency_hz + rb.frequency_hz);
       c.mode = static_cast<int>(m);
+      c.shape = rb.shape;
       c.bracket[0] = out.speeds[i - 1].speed;
       c.bracket[1] = out.speeds[i].speed;
       if (!first || c.speed_mps < first->speed_mps) first = c;

@@ -50,12 +50,14 @@ struct Linear {
   flutter::StripModes wing;  // shapes per free coordinate
   std::vector<Propeller> props;
   std::vector<multibody::Mode> structural_modes;  // for the descriptions
+  std::shared_ptr<const multibody::StructureModel> model;  // for describe_shape
+  multibody::Linearization lin;
 };
 
 Linear linearise(const caseio::Case& c, const PkArgs& a) {
   StructureOptions so;
   so.propellers = !a.wing_alone;
-  const auto model = build_structure(c, so);
+  const std::shared_ptr<const multibody::StructureModel> model = build_structure(c, so);
   if (model->free_dofs() == 0)
     throw InputError(fmt::format("{}: nothing to analyse: no wing structure and no pylon hinges", c.file()));
   const auto state = model->initial_state();
@@ -65,6 +67,8 @@ Linear linearise(const caseio::Case& c, const PkArgs& a) {
   L.C = lin.C;
   L.K = lin.K;
   L.structural_modes = multibody::modes(*model, state).modes;
+  L.model = model;
+  L.lin = lin;
   const int n = model->free_dofs();
   if (c.has("wing.structure")) {
     const int ne = static_cast<int>(c.integer("wing.structure.elements"));
@@ -353,6 +357,32 @@ std::string describe(const Linear& L, double f_hz) {
   return best ? best->description : "";
 }
 
+// The flutter root's make-up in the structure's terms (multibody::describe_shape): its shape in
+// the free coordinates, Phi q, by strain-energy shares and whirl sense.
+nlohmann::json makeup(const Linear& L, const Reduced& r, const Eigen::VectorXcd& q) {
+  const multibody::ShapeMakeup mk = multibody::describe_shape(*L.model, L.lin, r.Phi.cast<std::complex<double>>() * q);
+  const char* names[5] = {"flap_bending", "torsion", "in_plane_bending", "pylon_pitch", "pylon_yaw"};
+  nlohmann::json share;
+  for (int g = 0; g < 5; ++g) share[names[g]] = mk.energy_share[g];
+  return {{"description", mk.description},
+          {"strain_energy_share", share},
+          {"whirl", mk.whirl > 0 ? "forward" : mk.whirl < 0 ? "backward" : "none"}};
+}
+
+std::string makeup_text(const nlohmann::json& m) {
+  const char* names[5] = {"flap_bending", "torsion", "in_plane_bending", "pylon_pitch", "pylon_yaw"};
+  const char* words[5] = {"flap", "torsion", "in-plane", "pylon pitch", "pylon yaw"};
+  std::string s = m["description"].get<std::string>() + " (strain energy:";
+  bool first = true;
+  for (int g = 0; g < 5; ++g) {
+    const double w = m["strain_energy_share"][names[g]].get<double>();
+    if (w < 0.005) continue;
+    s += fmt::format("{} {} {:.0f} %", first ? "" : ",", words[g], 100 * w);
+    first = false;
+  }
+  return s + ")";
+}
+
 std::string quoted(const std::string& s) {
   std::string o = "\"";
   for (char ch : s) o += ch == '"' ? std::string("\"\"") : std::string(1, ch);
@@ -461,7 +491,8 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
     const flutter::PkResult res = solver.sweep(speeds);
     const auto roots0 = solver.structural_roots();
     std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,reduced_frequency,converged,description\n";
-    int unconverged = 0;
+    int unconverged = 0, shared = 0;
+    for (const auto& s : res.speeds) shared += s.shared_roots;
     const double bref = L.wing.strips.empty() ? 0.0 : L.wing.strips.front().b;
     for (const auto& s : res.speeds)
       for (std::size_t m = 0; m < s.modes.size(); ++m) {
@@ -480,6 +511,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
       j["flutter_frequency_hz"] = res.flutter->frequency_hz;
       j["flutter_mode"] = res.flutter->mode + 1;
       j["flutter_mode_description"] = describe(L, roots0[res.flutter->mode].frequency_hz);
+      j["flutter_mode_at_flutter"] = makeup(L, r, res.flutter->shape);
       j["bracket"] = {res.flutter->bracket[0], res.flutter->bracket[1]};
     } else {
       j["flutter_speed_mps"] = nullptr;
@@ -498,6 +530,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
     if (summary.contains("propeller_derivatives")) j["propeller_derivatives"] = summary["propeller_derivatives"];
     j["structural_modes_kept"] = r.M.rows();
     j["unconverged_roots"] = unconverged;
+    j["shared_roots"] = shared;
     if (!L.props.empty()) {
       nlohmann::json trims = nlohmann::json::array();
       for (double U : speeds) {
@@ -531,15 +564,19 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
                  s.modes[crit].damping_ratio, describe(L, roots0[crit].frequency_hz));
     }
     if (res.flutter)
-      fmt::print("flutter: {:.2f} m/s at {:.3f} Hz ({:.2f} rad/s), mode {} ({})\n", res.flutter->speed_mps,
-                 res.flutter->frequency_hz, 2 * kPi * res.flutter->frequency_hz, res.flutter->mode + 1,
-                 describe(L, roots0[res.flutter->mode].frequency_hz));
+      fmt::print("flutter: {:.2f} m/s at {:.3f} Hz ({:.2f} rad/s), mode {} ({}); at flutter: {}\n",
+                 res.flutter->speed_mps, res.flutter->frequency_hz, 2 * kPi * res.flutter->frequency_hz,
+                 res.flutter->mode + 1, describe(L, roots0[res.flutter->mode].frequency_hz),
+                 makeup_text(j["flutter_mode_at_flutter"]));
     else
       fmt::print("flutter: none between {} and {} m/s\n", speeds.front(), speeds.back());
     if (div) fmt::print("divergence: {:.2f} m/s\n", *div);
     else fmt::print("divergence: none between {} and {} m/s\n", speeds.front(), speeds.back());
     if (unconverged > 0)
       fmt::print(stderr, "swirl: warning: {} p-k roots did not converge (converged = 0 in pk.csv)\n", unconverged);
+    if (shared > 0)
+      fmt::print(stderr, "swirl: warning: {} times two tracked modes ended on one p-k root, even after {} halvings "
+                         "of the speed step (shared_roots in pk.json)\n", shared, flutter::PkOptions{}.max_step_halvings);
   }
 
   if (a.whirl_map) {

@@ -85,6 +85,67 @@ Linearization linearize(const StructureModel& model, const StructureState& st,
   return lin;
 }
 
+namespace {
+// The largest group and a second one >= 25 % of the strain energy.
+std::pair<int, int> leading_groups(const std::array<double, 5>& share) {
+  int g1 = 0;
+  for (int g = 1; g < 5; ++g)
+    if (share[g] > share[g1]) g1 = g;
+  int g2 = -1;
+  for (int g = 0; g < 5; ++g)
+    if (g != g1 && share[g] >= 0.25 && (g2 < 0 || share[g] > share[g2])) g2 = g;
+  return {g1, g2};
+}
+
+std::string describe_groups(int g1, int g2, const std::string& ordinal, int whirl) {
+  std::string desc = group_name(g1);
+  if (g1 <= InPlane) desc += ordinal;
+  if ((g1 == PylonPitch && g2 == PylonYaw) || (g1 == PylonYaw && g2 == PylonPitch))
+    desc = "pylon pitch/yaw";
+  else if (g2 >= 0)
+    desc += std::string(" + ") + group_name(g2);
+  if (whirl != 0) desc += whirl > 0 ? ", forward whirl" : ", backward whirl";
+  return desc;
+}
+}  // namespace
+
+ShapeMakeup describe_shape(const StructureModel& model, const Linearization& lin, const Eigen::VectorXcd& phi) {
+  const auto& I = model.impl();
+  const int n = I.n_free();
+  if (phi.size() != n) throw std::invalid_argument("describe_shape: the shape is not over the free coordinates");
+  ShapeMakeup mk;
+  double total = 0.0;
+  std::vector<double> pylon_energy(I.pylons.size(), 0.0);
+  for (int j = 0; j < n; ++j) {
+    const double e = 0.5 * I.dofs[j].k * std::norm(phi(j));
+    mk.energy_share[I.dofs[j].group] += e;
+    if (I.dofs[j].group == PylonPitch || I.dofs[j].group == PylonYaw) pylon_energy[I.dofs[j].owner] += e;
+    total += e;
+  }
+  if (total > 0)
+    for (double& e : mk.energy_share) e /= total;
+  // whirl of the spinning hinged pylon with the most strain energy
+  int pw = -1;
+  double best = 0.0;
+  for (std::size_t p = 0; p < I.pylons.size(); ++p)
+    if (I.pylons[p].hinged && I.pylons[p].omega_x != 0.0 && total > 0 && pylon_energy[p] / total >= 0.05 &&
+        pylon_energy[p] > best) {
+      best = pylon_energy[p];
+      pw = static_cast<int>(p);
+    }
+  if (pw >= 0) {
+    const Eigen::MatrixXd J = lin.marker_jacobians[model.marker("hub" + std::to_string(pw))].bottomRows(3);
+    const Eigen::Vector3cd rot = J.cast<std::complex<double>>() * phi;
+    const std::complex<double> Y = -rot(2), Z = rot(1);
+    const double sense = (Y * std::conj(Z)).imag();
+    if (std::abs(sense) > 1e-6 * (std::norm(Y) + std::norm(Z)))
+      mk.whirl = (sense > 0) == (I.pylons[pw].omega_x > 0) ? +1 : -1;
+  }
+  const auto [g1, g2] = leading_groups(mk.energy_share);
+  mk.description = describe_groups(g1, g2, "", mk.whirl);
+  return mk;
+}
+
 // Linearisation of M(q) udot = f(t, q, u) - C u about (q*, u*), free coordinates only:
 //   x = [q_f, u_f],  xdot = A x,  A = [[0, I], [da/dq, da/du - M_ff(q*)^-1 C]]
 // with a the accelerations without damping, by central differences (step `perturbation`);
@@ -109,12 +170,6 @@ ModesResult modes(const StructureModel& model, const StructureState& st,
   A.bottomLeftCorner(n, n) = -lu.solve(lin.K);
   A.bottomRightCorner(n, n) = -lu.solve(lin.C);
 
-  // Hub rotation Jacobians of the spinning hinged pylons.
-  std::vector<Eigen::MatrixXd> Jhub(I.pylons.size());
-  for (std::size_t p = 0; p < I.pylons.size(); ++p)
-    if (I.pylons[p].hinged && I.pylons[p].omega_x != 0.0)
-      Jhub[p] = lin.marker_jacobians[model.marker("hub" + std::to_string(p))].bottomRows(3);
-
   Eigen::EigenSolver<Eigen::MatrixXd> es(A, true);
   if (es.info() != Eigen::Success) throw std::runtime_error("modes: eigenvalue solver failed");
   const Eigen::VectorXcd lam = es.eigenvalues();
@@ -135,30 +190,9 @@ ModesResult modes(const StructureModel& model, const StructureState& st,
     phi.cwiseAbs().maxCoeff(&imax);
     phi /= phi(imax);
     md.shape.assign(phi.data(), phi.data() + n);
-    double total = 0.0;
-    std::vector<double> pylon_energy(I.pylons.size(), 0.0);
-    for (int j = 0; j < n; ++j) {
-      const double e = 0.5 * I.dofs[j].k * std::norm(phi(j));
-      md.energy_share[I.dofs[j].group] += e;
-      if (I.dofs[j].group == PylonPitch || I.dofs[j].group == PylonYaw) pylon_energy[I.dofs[j].owner] += e;
-      total += e;
-    }
-    for (double& e : md.energy_share) e /= total;
-    // Whirl of the pylon with the most strain energy.
-    int pw = -1;
-    double best = 0.0;
-    for (std::size_t p = 0; p < I.pylons.size(); ++p)
-      if (Jhub[p].size() > 0 && pylon_energy[p] / total >= 0.05 && pylon_energy[p] > best) {
-        best = pylon_energy[p];
-        pw = static_cast<int>(p);
-      }
-    if (pw >= 0) {
-      const Eigen::Vector3cd rot = Jhub[pw].cast<std::complex<double>>() * phi;
-      const std::complex<double> Y = -rot(2), Z = rot(1);
-      const double sense = (Y * std::conj(Z)).imag();
-      if (std::abs(sense) > 1e-6 * (std::norm(Y) + std::norm(Z)))
-        md.whirl = (sense > 0) == (I.pylons[pw].omega_x > 0) ? +1 : -1;
-    }
+    const ShapeMakeup mk = describe_shape(model, lin, phi);
+    md.energy_share = mk.energy_share;
+    md.whirl = mk.whirl;
     res.modes.push_back(md);
   }
   res.overdamped = real_eigenvalues / 2;  // an overdamped mode is a pair of real eigenvalues
@@ -166,21 +200,9 @@ ModesResult modes(const StructureModel& model, const StructureState& st,
             [](const Mode& a, const Mode& b) { return a.frequency_hz < b.frequency_hz; });
   int count[5] = {0, 0, 0, 0, 0};
   for (Mode& md : res.modes) {
-    int g1 = 0;
-    for (int g = 1; g < 5; ++g)
-      if (md.energy_share[g] > md.energy_share[g1]) g1 = g;
-    int g2 = -1;
-    for (int g = 0; g < 5; ++g)
-      if (g != g1 && md.energy_share[g] >= 0.25 && (g2 < 0 || md.energy_share[g] > md.energy_share[g2])) g2 = g;
+    const auto [g1, g2] = leading_groups(md.energy_share);
     ++count[g1];
-    std::string desc = group_name(g1);
-    if (g1 <= InPlane) desc += " " + std::to_string(count[g1]);
-    if ((g1 == PylonPitch && g2 == PylonYaw) || (g1 == PylonYaw && g2 == PylonPitch))
-      desc = "pylon pitch/yaw";
-    else if (g2 >= 0)
-      desc += std::string(" + ") + group_name(g2);
-    if (md.whirl != 0) desc += md.whirl > 0 ? ", forward whirl" : ", backward whirl";
-    md.description = desc;
+    md.description = describe_groups(g1, g2, " " + std::to_string(count[g1]), md.whirl);
   }
   return res;
 }

@@ -230,6 +230,18 @@ struct Linearization {
 Linearization linearize(const StructureModel& model, const StructureState& s,
                         const std::vector<MarkerLoad>& loads = {}, const ModeOptions& opt = {});
 
+/// The make-up of any shape in the free coordinates (an aeroelastic root's, say), in the terms of
+/// `modes`: strain-energy shares by group, the whirl sense of the spinning pylon with the most
+/// strain energy (when it has >= 5 %), and a description without ordinals ("flap bending +
+/// torsion, backward whirl": the largest group, a second one >= 25 %). `lin` is the model's
+/// linearisation (its marker Jacobians give the hub's rotation).
+struct ShapeMakeup {
+  std::array<double, 5> energy_share{};  ///< flap, torsion, in-plane, pylon pitch, pylon yaw
+  int whirl = 0;                          ///< +1 forward, -1 backward, 0 none
+  std::string description;
+};
+ShapeMakeup describe_shape(const StructureModel& model, const Linearization& lin, const Eigen::VectorXcd& phi);
+
 /// Linearised modes about `s` (rotors spinning), with `loads` held. x = [q_f, u_f];
 /// A = [[0, I], [da/dq, da/du]] by central differences of the free accelerations, including
 /// gyroscopic terms and the damping C; eigenvalues by Eigen. Frequencies |lambda|/2pi.
