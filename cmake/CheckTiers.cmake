@@ -12,7 +12,11 @@ foreach(e ${entries})
   set(specs "~[unit]~[regression]~[validation]~[slow]")  # tests without a tier
   foreach(t unit regression validation slow)
     if(NOT t IN_LIST tiers)
-      list(APPEND specs "[${t}]")
+      if(t STREQUAL "validation" AND "slow" IN_LIST tiers)
+        list(APPEND specs "[validation]~[slow]")  # the slow tier registers [validation][slow]
+      else()
+        list(APPEND specs "[${t}]")
+      endif()
     endif()
   endforeach()
   # a name with a ';' is split by catch_discover_tests into names that match nothing: ctest then
