@@ -200,6 +200,79 @@ wake: {panel_rows: 1}
   CHECK(!fs::exists(work / "bad"));
 }
 
+TEST_CASE("interaction_paths: without the wing's flow the propeller flies as alone, without the propellers' "
+          "the wing flies as in the hybrid run", "[regression]") {
+  // The rigid wing and propeller of the test above, aero-only. interaction_paths: none hides
+  // each from the other (each in its own particle wake), so the wing's lift equals the hybrid
+  // run's (the same wing, no propeller flow) and propellers_to_wing's propeller equals none's
+  // (neither sees the wing); both and propellers_to_wing must differ from those (the paths act).
+  const std::string base = R"(flow: {speed: 130.0, alpha: 3.0}
+time: {dt: 0.0005, steps: 24}
+wing:
+  semi_span: 4.56
+  root: symmetry
+  chord: 1.0
+  airfoil: NACA0012
+  aero_mesh: {model: vortex_lattice, spanwise: 10, chordwise: 3, spacing: cosine}
+)";
+  const std::string prop = R"(propellers:
+  - span_fraction: 0.5
+    pivot_ahead: 0.8
+    hub_ahead: 0.4
+    blades: 4
+    radius: 0.9
+    hub_radius: 0.18
+    rpm: 2500
+    chord: 0.12
+    twist: [[0.2, 33.52], [0.3, 25.04], [0.4, 17.71], [0.5, 11.50], [0.6, 6.28], [0.75, 0.0], [0.9, -4.87], [1.0, -7.53]]
+    collective: 38.576
+    airfoil: NACA0012
+    aero_mesh: {radial: 8}
+    mass: {blades: 8.8e12, motor: 2.5e13}
+    pylon: {pitch_stiffness: 4.0e16, yaw_stiffness: 4.0e16}
+trim: {condition: none}
+wake: {panel_rows: 1}
+)";
+  std::map<std::string, std::vector<std::vector<double>>> rows;
+  std::map<std::string, std::vector<std::string>> names;
+  for (const std::string run : {"hybrid", "none", "propellers_to_wing", "both"}) {
+    const fs::path work = scratch("paths_" + run);
+    const std::string ia = run == "hybrid" ? std::string("interaction: hybrid\n")
+                                           : "interaction: fully_coupled\ninteraction_paths: " + run + "\n";
+    const Output a = run_case(work, "aero", base + prop + ia);
+    INFO(a.err);
+    REQUIRE(a.code == 0);
+    rows[run] = read_rows(work / "aero" / "history.csv", names[run]);
+    REQUIRE(rows[run].size() == 25);
+  }
+  auto diff = [&](const std::string& a, const std::string& b, const std::string& q) {
+    const int ia = col(names[a], q), ib = col(names[b], q);
+    REQUIRE(ia >= 0);
+    REQUIRE(ib >= 0);
+    double worst = 0, scale = 0;
+    for (std::size_t i = 1; i < rows[a].size(); ++i) {
+      worst = std::max(worst, std::fabs(rows[a][i][ia] - rows[b][i][ib]));
+      scale = std::max(scale, std::fabs(rows[a][i][ia]));
+    }
+    return worst / scale;
+  };
+  const double lift_none = diff("none", "hybrid", "lift_N"), thrust_p = diff("propellers_to_wing", "none", "thrust_N");
+  const double lift_p = diff("propellers_to_wing", "hybrid", "lift_N"), thrust_b = diff("both", "none", "thrust_N");
+  const double lift_b = diff("both", "propellers_to_wing", "lift_N");
+  std::printf("interaction_paths, relative differences: lift none vs hybrid %.1e (limit 1e-10); thrust "
+              "propellers_to_wing vs none %.1e (limit 1e-10); the paths acting (each above 1e-4): lift "
+              "propellers_to_wing vs hybrid %.2e, thrust both vs none %.2e, lift both vs propellers_to_wing %.2e\n",
+              lift_none, thrust_p, lift_p, thrust_b, lift_b);
+  CHECK(lift_none < 1e-10);
+  CHECK(thrust_p < 1e-10);
+  CHECK(lift_p > 1e-4);
+  CHECK(thrust_b > 1e-4);
+  CHECK(lift_b > 1e-4);
+  // with paths other than both each propeller keeps its own particles, and history.csv counts them
+  const int pc = col(names["none"], "particles");
+  CHECK(rows["none"].back()[pc] == rows["both"].back()[col(names["both"], "particles")]);
+}
+
 TEST_CASE("strong coupling: every acceleration converges, IQN-ILS needs the fewest iterations", "[regression]") {
   const fs::path work = scratch("coupled_acc");
   const std::string flexible = std::string(kWing) + kLightBeam +

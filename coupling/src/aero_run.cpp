@@ -257,9 +257,10 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     ps.collective = in.collective;
     poses.push_back(ps);
   }
-  const coupling::Interaction<Model> ia{m, fc ? coupling::lifting_line_rotors(c, o, grid.symmetric)
+  const coupling::Interaction<Model> ia{m, fc ? coupling::lifting_line_rotors(c, o, grid.symmetric,
+                                                                              coupling::fully_coupled_steps(c))
                                                  : std::vector<std::shared_ptr<const aero::LiftingLineRotor>>{},
-                                        o.freestream_G};
+                                        o.freestream_G, c.text("interaction_paths")};
   std::optional<coupling::LinesTrim> lines_trim;
   if (fc && c.text("trim.condition") != "none") {
     lines_trim = coupling::trim_lines(c, ia, poses, st.quiet);
@@ -281,6 +282,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
   for (std::size_t i = 0; i < rotors.size(); ++i)
     hist << (i == 0 ? std::string(",thrust_N,torque_Nm") : fmt::format(",thrust{}_N,torque{}_Nm", i, i));
   hist << "\n";
+  std::size_t propeller_wake_particles = 0;  // interaction_paths other than both: the propellers' own wakes
   auto record = [&](const aero::UvlmState& s) {
     const auto& F = s.loads.force;
     const aero::FrameMotion fm = motion.at(s.t);
@@ -293,7 +295,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
          << csv_num(F.dot(eS)) << ',' << csv_num(F.x()) << ',' << csv_num(F.y()) << ','
          << csv_num(F.z()) << ',' << csv_num(M.x()) << ',' << csv_num(M.y()) << ',' << csv_num(M.z())
          << ',' << csv_num(F.dot(eL) / (q * S)) << ',' << csv_num(F.dot(eD) / (q * S)) << ','
-         << csv_num(F.dot(eS) / (q * S)) << ',' << s.particles.size() << ',' << s.wake_rows << ','
+         << csv_num(F.dot(eS) / (q * S)) << ',' << s.particles.size() + propeller_wake_particles << ',' << s.wake_rows << ','
          << csv_num(h) << ',' << csv_num(th);
     for (const auto& rl : rotor_now) hist << ',' << csv_num(rl.thrust) << ',' << csv_num(rl.torque);
     hist << '\n';
@@ -418,8 +420,10 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
         const aero::ConvectedWake cw = m.convect_wake(s);
         s.external = ia.rotors_field(rn, nprop);
         m.advance(s, motion.at(static_cast<double>(k) * dt), cw);
-        coupling::Interaction<Model>::absorb(s, rn);
+        ia.absorb(s, rn);
         rw = std::move(rn);
+        propeller_wake_particles = 0;
+        for (const auto& rs : rw) propeller_wake_particles += rs.particles.size();
         for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = rw[i].loads;
       } else {
         m.advance(s, motion.at(static_cast<double>(k) * dt));

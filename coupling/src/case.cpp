@@ -522,6 +522,8 @@ void cross_checks(const Case& c) {
   if (trim != "none" && nprop == 0) c.fail("trim.condition", "there is no propeller to trim");
   if (c.text("interaction") != "none" && nprop == 0)
     c.fail("interaction", "propeller interaction needs at least one propeller");
+  if (c.given("interaction_paths") && c.text("interaction") != "fully_coupled")
+    c.fail("interaction_paths", "only used with interaction: fully_coupled");
 
   if (c.has("excitation")) {
     if (!wing || !c.has("wing.structure"))

@@ -124,9 +124,9 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       rotor_omega.push_back(c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0);
       node_marker.push_back(structure_model->marker("hub" + std::to_string(i)));
     }
-  const Interaction<Model> ia{aero_model, lines ? lifting_line_rotors(c, o, grid.symmetric)
+  const Interaction<Model> ia{aero_model, lines ? lifting_line_rotors(c, o, grid.symmetric, fully_coupled_steps(c))
                                                 : std::vector<std::shared_ptr<const aero::LiftingLineRotor>>{},
-                              o.freestream_G};
+                              o.freestream_G, c.text("interaction_paths")};
   const auto& ll = ia.ll;
   const std::size_t nb = static_cast<std::size_t>(ne + 1);  // beam nodes; hubs follow in the frames
   auto frames = [&]() {
@@ -300,12 +300,13 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   for (std::size_t i = 0; i < pylons.size(); ++i)
     hist << (i == 0 ? std::string(",hub_pitch_rad,hub_yaw_rad") : fmt::format(",hub{}_pitch_rad,hub{}_yaw_rad", i, i));
   hist << "\n";
+  std::size_t propeller_wake_particles = 0;  // interaction_paths other than both: the propellers' own wakes
   auto record = [&](double t, const std::vector<NodeFrame>& f, const aero::UvlmState& s, int it, double res) {
     const NodeFrame& tip = f[nb - 1];
     const Vec3 rot = rotation_vector(tip.R * rest[nb - 1].R.transpose());
     hist << num(t) << ',' << num(tip.p.z() - rest[nb - 1].p.z()) << ',' << num(rot.y()) << ','
          << num(s.loads.force.dot(eL)) << ',' << num(s.loads.force.dot(eD)) << ',' << num(impulse(t)) << ','
-         << s.particles.size() << ',' << it << ',' << num(res);
+         << s.particles.size() + propeller_wake_particles << ',' << it << ',' << num(res);
     // pylon angles: the hub's rotation relative to its wing node (pitch about +y, yaw nose
     // toward +y = about -z)
     for (const auto& pr : pylons) {
@@ -566,12 +567,14 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     if (lines) {
       // the propellers' new particles join the wing's wake: one particle wake
       try {
-        Interaction<Model>::absorb(aero_state, ll_trial);
+        ia.absorb(aero_state, ll_trial);
       } catch (const aero::CapacityError& e) {
         write_all(aero_chk, "stopped: particle capacity", n);
         throw RunError(fmt::format("{} at step {} (t = {} s)", e.what(), n + 1, t1));
       }
       ll_state = std::move(ll_trial);
+      propeller_wake_particles = 0;
+      for (const auto& rs : ll_state) propeller_wake_particles += rs.particles.size();
     }
     record(t1, f_now, aero_state, it, res);
     if (vtk_every > 0 && (n + 1) % vtk_every == 0) output::write_vtk(dir, aero_state, grid.nc, grid.ns);

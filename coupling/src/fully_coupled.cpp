@@ -15,7 +15,8 @@ template <class Model>
 int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet,
               std::chrono::steady_clock::time_point wall0, const aero::SurfaceGrid& grid, const aero::UvlmOptions& o,
               const Model& wing) {
-  const Interaction<Model> ia{wing, lifting_line_rotors(c, o, grid.symmetric), o.freestream_G};
+  const Interaction<Model> ia{wing, lifting_line_rotors(c, o, grid.symmetric, fully_coupled_steps(c)), o.freestream_G,
+                              c.text("interaction_paths")};
   const std::vector<NodeFrame> hubs = rest_hubs(c);
   std::vector<aero::RotorPose> poses;
   std::vector<double> bem_col, bem_steady, bem_thrust, bem_torque;
@@ -48,8 +49,10 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
   out["condition"] = c.text("trim.condition");
   out["speed_mps"] = c.real("flow.speed");
   out["density_kg_m3"] = c.real("flow.density");
-  out["method"] = fmt::format("lifting lines in the particle wake of the rigid wing ({}), means over whole revolutions",
-                              model_name(wing));
+  out["method"] = fmt::format("lifting lines in the particle wake of the rigid wing ({}), means over whole revolutions{}",
+                              model_name(wing),
+                              ia.paths == "both" ? std::string()
+                                                 : fmt::format(" (interaction_paths: {})", ia.paths));
   out["revolutions"] = tr.revolutions;
   out["propellers"] = nlohmann::json::array();
   for (std::size_t i = 0; i < ia.ll.size(); ++i) {
@@ -85,15 +88,20 @@ int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_lin
 }
 
 
-aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec) {
-  if (c.text("interaction") != "fully_coupled") return uvlm_options(c, step_count(c), spec.spanwise);
-  // the propellers' particles join the wing's wake, in the run and in the trim before it
+long fully_coupled_steps(const caseio::Case& c) {
   long steps = step_count(c);
   double omega_min = 1e300;
   for (std::size_t i = 0; i < c.count("propellers"); ++i)
     omega_min = std::min(omega_min, c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0);
   if (omega_min > 0 && omega_min < 1e300 && c.text("trim.condition") != "none")
     steps = std::max(steps, trim_revolutions * trim_steps_per_revolution(omega_min, c.real("time.dt")));
+  return steps;
+}
+
+aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec) {
+  if (c.text("interaction") != "fully_coupled") return uvlm_options(c, step_count(c), spec.spanwise);
+  // the propellers' particles join the wing's wake, in the run and in the trim before it
+  const long steps = fully_coupled_steps(c);
   aero::UvlmOptions o = uvlm_options(c, steps, spec.spanwise);
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     const aero::Rotor r = rotor_from_case(c, i);

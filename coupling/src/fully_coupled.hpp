@@ -40,9 +40,17 @@ struct Interaction {
   const Model& wing;
   std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
   Vec3 vinf;
+  // interaction_paths: both (one flow); propellers_to_wing (the wing sees the propellers and their
+  // wakes, the propellers do not see the wing); none (each propeller in its own wake alone). With
+  // other than both, each propeller keeps its own particles (they do not join the wing's wake).
+  std::string paths = "both";
+
+  bool wing_reaches_propellers() const { return paths == "both"; }
+  bool propellers_reach_wing() const { return paths != "none"; }
 
   // the wing's vorticity as the propellers see it, from a frozen copy of a wing state
   std::shared_ptr<const aero::ExternalField> wing_field(const aero::UvlmState& s) const {
+    if (!wing_reaches_propellers()) return nullptr;
     auto frozen = std::make_shared<const aero::UvlmState>(s);
     const Model* w = &wing;
     const Vec3 v = vinf;
@@ -57,6 +65,7 @@ struct Interaction {
   // the propellers' vorticity (all but `skip`) as the wing or another propeller sees it
   std::shared_ptr<aero::FieldSum> rotors_field(const std::vector<aero::RotorWakeState>& s, std::size_t skip) const {
     auto f = std::make_shared<aero::FieldSum>();
+    if (!propellers_reach_wing()) return f;
     for (std::size_t j = 0; j < s.size(); ++j)
       if (j != skip) f->add(ll[j]->vortex_field(s[j]));
     return f;
@@ -95,8 +104,14 @@ struct Interaction {
         ll[i]->advance(out[i], poses[i]);
     }
   }
-  // the propellers' new particles join the wing's wake
-  static void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) {
+  // the propellers' new particles join the wing's wake (with paths other than both they stay
+  // with their propeller)
+  void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) const {
+    if (paths != "both") {
+      for (auto& rs : r) rs.external.reset();
+      w.external.reset();
+      return;
+    }
     for (auto& rs : r) {
       w.particles.append(rs.particles);
       w.particles_created += static_cast<long>(rs.particles.size());
@@ -108,8 +123,10 @@ struct Interaction {
 };
 
 // The case's propellers as lifting-line rotors with the wing's wake settings.
+// With interaction_paths other than both each keeps its own particles, for `steps` steps.
 inline std::vector<std::shared_ptr<const aero::LiftingLineRotor>> lifting_line_rotors(const caseio::Case& c,
-                                                                             const aero::UvlmOptions& o, bool mirror) {
+                                                                             const aero::UvlmOptions& o, bool mirror,
+                                                                             long steps) {
   std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, i));
@@ -117,6 +134,8 @@ inline std::vector<std::shared_ptr<const aero::LiftingLineRotor>> lifting_line_r
     ro.mirror_y = mirror;
     // the rotor keeps only the particles of one step: they join the wing's wake
     ro.particle_capacity = static_cast<std::size_t>(rotor->blades() * (rotor->spec().radial_elements + 2) + 16);
+    if (c.text("interaction_paths") != "both")
+      ro.particle_capacity *= static_cast<std::size_t>(std::max(steps, 0L) + 2);
     ll.push_back(std::make_shared<const aero::LiftingLineRotor>(rotor, ro, induced_evaluator(c)));
   }
   return ll;
@@ -204,7 +223,7 @@ LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, s
       const aero::ConvectedWake cw = ia.wing.convect_wake(w);
       w.external = ia.rotors_field(rn, np);
       ia.wing.advance(w, aero::FrameMotion{}, cw);
-      Interaction<Model>::absorb(w, rn);
+      ia.absorb(w, rn);
       for (std::size_t i = 0; i < np; ++i) {
         // trapezoidal mean over the revolution
         const double wt = (k == per_rev - 1) ? 0.5 : 1.0;
@@ -283,5 +302,8 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
 /// The wing's aerodynamic options, with the particle capacity for the propellers' particles of the
 /// run and of the trim before it (interaction: fully_coupled).
 aero::UvlmOptions fully_coupled_options(const caseio::Case& c, const aero::WingSpec& spec);
+
+// The steps a fully coupled run marches, its trim's included.
+long fully_coupled_steps(const caseio::Case& c);
 
 }  // namespace swirl::coupling

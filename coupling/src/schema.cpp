@@ -206,6 +206,13 @@ std::vector<Option> build() {
              "aerodynamic interaction; fully_coupled: lifting lines and wing in one particle wake "
              "(an isolated propeller: its lifting lines and their particle wake)")
           .def("none"));
+  add(choice("interaction_paths", {"both", "propellers_to_wing", "none"},
+             "fully_coupled only: which way the flow reaches across. both: one flow (the propellers' "
+             "particles join the wing's wake); propellers_to_wing: the wing sees the propellers and "
+             "their wakes, the propellers see neither the wing nor its wake (a one-way diagnostic: "
+             "their particles pass through the wing); none: each propeller in its own particle wake "
+             "alone, the wing in its own (the lifting-line propeller without interaction)")
+          .def("both"));
 
   add(section("trim", "propeller trim at each run's speed").implicit());
   add(choice("trim.condition", {"none", "windmilling", "thrusting"},
