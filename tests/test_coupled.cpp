@@ -101,13 +101,9 @@ TEST_CASE("a coupled run on a nearly rigid beam equals the aero-only run", "[reg
   }
 }
 
-TEST_CASE("a rigid wing with a propeller: the aero-only run equals the coupled run on a nearly rigid structure, "
-          "hybrid and fully coupled", "[regression]") {
-  // The seed system's wing and propeller on a coarse lattice at alpha 3 deg, without a structure
-  // (aero-only: the propeller on its hub at rest, the pivot 0.8 m ahead of the quarter chord)
-  // against the same with a beam and pylon hinges 1e12 times stiffer and heavier than light ones
-  // (elastic axis at the quarter chord, so the hubs coincide): wing lift, thrust and torque agree.
-  const std::string base = R"(flow: {speed: 130.0, alpha: 3.0}
+namespace {
+// The seed system's wing (coarse lattice, alpha 3 deg) and propeller of the rigid-wing tests.
+const std::string kRigidBase = R"(flow: {speed: 130.0, alpha: 3.0}
 time: {dt: 0.0005, steps: 24}
 wing:
   semi_span: 4.56
@@ -116,10 +112,7 @@ wing:
   airfoil: NACA0012
   aero_mesh: {model: vortex_lattice, spanwise: 10, chordwise: 3, spacing: cosine}
 )";
-  const std::string beam =
-      "  structure: {elements: 8, elastic_axis: 0.25, cg: 0.3, mass_per_length: 2.0e13, inertia_per_length: 2.0e12,\n"
-      "              EI_flap: 1.0e18, EI_lag: 1.0e19, GJ: 1.0e17}\n";
-  const std::string prop = R"(propellers:
+const std::string kRigidProp = R"(propellers:
   - span_fraction: 0.5
     pivot_ahead: 0.8
     hub_ahead: 0.4
@@ -137,6 +130,19 @@ wing:
 trim: {condition: none}
 wake: {panel_rows: 1}
 )";
+}  // namespace
+
+TEST_CASE("a rigid wing with a propeller: the aero-only run equals the coupled run on a nearly rigid structure, "
+          "hybrid and fully coupled", "[regression]") {
+  // The seed system's wing and propeller on a coarse lattice at alpha 3 deg, without a structure
+  // (aero-only: the propeller on its hub at rest, the pivot 0.8 m ahead of the quarter chord)
+  // against the same with a beam and pylon hinges 1e12 times stiffer and heavier than light ones
+  // (elastic axis at the quarter chord, so the hubs coincide): wing lift, thrust and torque agree.
+  const std::string& base = kRigidBase;
+  const std::string beam =
+      "  structure: {elements: 8, elastic_axis: 0.25, cg: 0.3, mass_per_length: 2.0e13, inertia_per_length: 2.0e12,\n"
+      "              EI_flap: 1.0e18, EI_lag: 1.0e19, GJ: 1.0e17}\n";
+  const std::string& prop = kRigidProp;
   double particles[2] = {0, 0};
   for (const std::string mode : {"hybrid", "fully_coupled"}) {
     const fs::path work = scratch("rigid_propeller_" + mode);
@@ -206,33 +212,8 @@ TEST_CASE("interaction_paths: without the wing's flow the propeller flies as alo
   // each from the other (each in its own particle wake), so the wing's lift equals the hybrid
   // run's (the same wing, no propeller flow) and propellers_to_wing's propeller equals none's
   // (neither sees the wing); both and propellers_to_wing must differ from those (the paths act).
-  const std::string base = R"(flow: {speed: 130.0, alpha: 3.0}
-time: {dt: 0.0005, steps: 24}
-wing:
-  semi_span: 4.56
-  root: symmetry
-  chord: 1.0
-  airfoil: NACA0012
-  aero_mesh: {model: vortex_lattice, spanwise: 10, chordwise: 3, spacing: cosine}
-)";
-  const std::string prop = R"(propellers:
-  - span_fraction: 0.5
-    pivot_ahead: 0.8
-    hub_ahead: 0.4
-    blades: 4
-    radius: 0.9
-    hub_radius: 0.18
-    rpm: 2500
-    chord: 0.12
-    twist: [[0.2, 33.52], [0.3, 25.04], [0.4, 17.71], [0.5, 11.50], [0.6, 6.28], [0.75, 0.0], [0.9, -4.87], [1.0, -7.53]]
-    collective: 38.576
-    airfoil: NACA0012
-    aero_mesh: {radial: 8}
-    mass: {blades: 8.8e12, motor: 2.5e13}
-    pylon: {pitch_stiffness: 4.0e16, yaw_stiffness: 4.0e16}
-trim: {condition: none}
-wake: {panel_rows: 1}
-)";
+  const std::string& base = kRigidBase;
+  const std::string& prop = kRigidProp;
   std::map<std::string, std::vector<std::vector<double>>> rows;
   std::map<std::string, std::vector<std::string>> names;
   for (const std::string run : {"hybrid", "none", "propellers_to_wing", "both"}) {
