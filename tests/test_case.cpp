@@ -89,6 +89,9 @@ TEST_CASE("rules across keys are enforced with the key named", "[unit]") {
   CHECK(error_of(std::string(kWing) + "trim: {condition: windmilling}\n").find("no propeller to trim") != std::string::npos);
   CHECK(error_of(std::string(kWing) + "interaction_paths: none\n")
             .find("key 'interaction_paths': only used with interaction: fully_coupled") != std::string::npos);
+  CHECK(error_of("flow: {speed: 30.0}\ntime: {dt: 0.01, steps: 10}\npropellers:\n  - {hub: [0, 0, 0], blades: 2, radius: 1, "
+                 "hub_radius: 0.2, rpm: 100, chord: 0.1, collective: 10}\ninteraction: fully_coupled\ninteraction_paths: none\n")
+            .find("key 'interaction_paths': needs a wing") != std::string::npos);
   CHECK(error_of(std::string(kWing) + "excitation: {station: tip, force: 1, duration: 0.01}\n")
             .find("needs a flexible wing") != std::string::npos);
   CHECK(error_of(std::string(kWing) + "propellers:\n  - {hub: [0, 0, 0], blades: 2, radius: 1, hub_radius: 0.2, rpm: 100, chord: 0.1, collective: 10}\n")

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <fstream>
 #include <sstream>
@@ -250,8 +251,10 @@ TEST_CASE("interaction_paths: without the wing's flow the propeller flies as alo
   CHECK(thrust_b > 1e-4);
   CHECK(lift_b > 1e-4);
   // with paths other than both each propeller keeps its own particles, and history.csv counts them
-  const int pc = col(names["none"], "particles");
-  CHECK(rows["none"].back()[pc] == rows["both"].back()[col(names["both"], "particles")]);
+  const int pc = col(names["none"], "particles"), pb = col(names["both"], "particles");
+  REQUIRE(pc >= 0);
+  REQUIRE(pb >= 0);
+  CHECK(rows["none"].back()[pc] == rows["both"].back()[pb]);
 }
 
 TEST_CASE("strong coupling: every acceleration converges, IQN-ILS needs the fewest iterations", "[regression]") {

@@ -87,10 +87,10 @@ TEST_CASE("swirl pk on the seed system: the flutter speed does not depend on the
   const auto& mk = hi["flutter_mode_at_flutter"];
   const double flap = mk["strain_energy_share"]["flap_bending"], tors = mk["strain_energy_share"]["torsion"];
   std::printf("seed system p-k (finite-span slope): flutter %.4f m/s from 60 m/s, %.4f m/s from 120 m/s (equal "
-              "within 1e-9); at flutter: %s, flap %.3f and torsion %.3f of the strain energy (the seed: wing "
+              "within 1e-7); at flutter: %s, flap %.3f and torsion %.3f of the strain energy (the seed: wing "
               "bending-torsion, backward whirl; each share >= 0.2)\n",
               a, b, mk["description"].get<std::string>().c_str(), flap, tors);
-  CHECK(b == Approx(a).epsilon(1e-9));
+  CHECK(b == Approx(a).epsilon(1e-7));  // the bisection stops at 1e-9 of the speed
   CHECK(hi["shared_roots"].get<int>() == 0);
   CHECK(mk["whirl"] == "backward");
   CHECK(flap >= 0.2);

@@ -335,7 +335,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     info.extra["status"] = status;
     info.extra["steps"] = s.step;
     info.extra["simulated_time_s"] = s.t;
-    info.extra["particles"] = s.particles.size();
+    info.extra["particles"] = s.particles.size() + propeller_wake_particles;
     info.extra["particles_created"] = s.particles_created;
     info.extra["particles_deleted"] = s.particles_deleted;
     info.extra["particles_reflected"] = s.particles_reflected;
@@ -365,7 +365,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
       nlohmann::json pj = nlohmann::json::array();
       for (std::size_t i = 0; i < rotors.size(); ++i)
         pj.push_back({{"propeller", i},
-                      {"model", fc ? "lifting lines in the wing's particle wake (fully_coupled)"
+                      {"model", fc ? coupling::lines_model(c.text("interaction_paths"))
                                       : "blade elements with Pitt-Peters 3-state inflow, no influence on the wing (hybrid)"},
                       {"collective_deg", collective[i] * deg},
                       {"blade_element_collective_deg", bem_collective[i] * deg},

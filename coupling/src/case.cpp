@@ -524,6 +524,8 @@ void cross_checks(const Case& c) {
     c.fail("interaction", "propeller interaction needs at least one propeller");
   if (c.given("interaction_paths") && c.text("interaction") != "fully_coupled")
     c.fail("interaction_paths", "only used with interaction: fully_coupled");
+  if (c.given("interaction_paths") && !wing)
+    c.fail("interaction_paths", "needs a wing (an isolated propeller has nothing to interact with)");
 
   if (c.has("excitation")) {
     if (!wing || !c.has("wing.structure"))

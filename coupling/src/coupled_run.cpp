@@ -341,7 +341,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     info.wall_time_s = since(wall0);
     info.extra["status"] = status;
     info.extra["steps"] = done;
-    info.extra["particles"] = s.particles.size();
+    info.extra["particles"] = s.particles.size() + propeller_wake_particles;
     info.extra["coupling"] = {{"acceleration", c.text("coupling.acceleration")},
                               {"predictor", c.text("coupling.predictor")},
                               {"reuse", c.integer("coupling.reuse")},
@@ -355,7 +355,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     if (!rotors.empty()) {
       info.extra["propellers"] = nlohmann::json::array();
       for (std::size_t i = 0; i < rotors.size(); ++i)
-        info.extra["propellers"].push_back({{"model", lines ? "lifting lines in the wing's particle wake (fully coupled)"
+        info.extra["propellers"].push_back({{"model", lines ? lines_model(c.text("interaction_paths"))
                                                             : "blade elements with Pitt-Peters 3-state inflow (hybrid)"},
                                             {"trim_method", c.text("trim.condition") == "none" ? "none: the case's collective"
                                                             : lines ? "lifting lines with the rigid wing present"

@@ -122,6 +122,17 @@ struct Interaction {
   }
 };
 
+// run.json's name of the fully coupled propeller model, by interaction_paths.
+inline std::string lines_model(const std::string& paths) {
+  if (paths == "propellers_to_wing")
+    return "lifting lines in their own particle wakes, seen by the wing, not seeing it (fully_coupled, "
+           "interaction_paths: propellers_to_wing)";
+  if (paths == "none")
+    return "lifting lines in their own particle wakes, no interaction with the wing (fully_coupled, "
+           "interaction_paths: none)";
+  return "lifting lines in the wing's particle wake (fully_coupled)";
+}
+
 // The case's propellers as lifting-line rotors with the wing's wake settings.
 // With interaction_paths other than both each keeps its own particles, for `steps` steps.
 inline std::vector<std::shared_ptr<const aero::LiftingLineRotor>> lifting_line_rotors(const caseio::Case& c,

@@ -109,15 +109,17 @@ PkRoot PkSolver::solve_scaled(double U, double scale, const PkRoot& start) const
 }
 
 namespace {
-// Pairs of modes on one oscillatory root (above 10 omega_floor). Past static divergence two
-// modes may both end on one real root, where the p-k iteration takes the aerodynamics at
-// omega_floor: no halving parts them, and they are not counted.
+// Pairs of modes on one oscillatory root (above 10 omega_floor): the same eigenvalue and the same
+// shape (MAC above 0.99; a true double root, as of an isotropic pylon at rest, has two shapes).
+// Past static divergence two modes may both end on one real root, where the p-k iteration takes
+// the aerodynamics at omega_floor: no halving parts them, and they are not counted.
 int shared_pairs(const std::vector<PkRoot>& m, double omega_floor) {
   int n = 0;
   for (std::size_t i = 0; i < m.size(); ++i)
     for (std::size_t j = i + 1; j < m.size(); ++j)
       if (m[i].p.imag() > 10 * omega_floor &&
-          std::abs(m[i].p - m[j].p) <= 1e-6 * std::max({std::abs(m[i].p), std::abs(m[j].p), 1.0}))
+          std::abs(m[i].p - m[j].p) <= 1e-6 * std::max({std::abs(m[i].p), std::abs(m[j].p), 1.0}) &&
+          mac(m[i].shape, m[j].shape) > 0.99)
         ++n;
   return n;
 }
@@ -184,14 +186,19 @@ PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
       // reaches it, e.g. in-plane bending) only jitters about zero and is not flutter
       if (!(lo.damping_ratio >= -opt_.neutral_damping && hi.damping_ratio < -opt_.neutral_damping)) continue;
       if (hi.p.imag() <= opt_.omega_floor * 10) continue;  // aperiodic: divergence, not flutter
+      // bisection, every mode carried to each midpoint from the bracket's stable end (by the
+      // same continuation, so the mode stays the tracked one)
       double a = out.speeds[i - 1].speed, b = out.speeds[i].speed;
+      std::vector<PkRoot> set_a = out.speeds[i - 1].modes;
       PkRoot ra = lo, rb = hi;
       for (int it = 0; it < opt_.refine_iterations && b - a > 1e-9 * b; ++it) {
         const double mid = 0.5 * (a + b);
-        const PkRoot rm = solve(mid, ra);
+        std::vector<PkRoot> set_m = carry(a, mid, set_a);
+        const PkRoot& rm = set_m[m];
         if (rm.damping_ratio >= -opt_.neutral_damping) {
           a = mid;
           ra = rm;
+          set_a = std::move(set_m);
         } else {
           b = mid;
           rb = rm;

@@ -519,6 +519,17 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
       j["flutter_mode"] = nullptr;
       j["flutter_reason"] = fmt::format("no mode's damping turns negative between {} and {} m/s",
                                         speeds.front(), speeds.back());
+      // a mode already unstable at the first speed: flutter lies below the range
+      const auto& first = res.speeds.front();
+      for (std::size_t m = 0; m < first.modes.size(); ++m)
+        if (first.speed > 0 && first.modes[m].damping_ratio < -flutter::PkOptions{}.neutral_damping &&
+            first.modes[m].p.imag() > 10 * flutter::PkOptions{}.omega_floor) {
+          j["flutter_reason"] = fmt::format("already unstable at the lowest speed, {} m/s: mode {} ({:.3f} Hz, damping "
+                                            "ratio {:.5f}); flutter lies below it",
+                                            first.speed, m + 1, first.modes[m].frequency_hz,
+                                            first.modes[m].damping_ratio);
+          break;
+        }
     }
     if (div) {
       j["divergence_speed_mps"] = *div;
@@ -569,7 +580,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
                  res.flutter->mode + 1, describe(L, roots0[res.flutter->mode].frequency_hz),
                  makeup_text(j["flutter_mode_at_flutter"]));
     else
-      fmt::print("flutter: none between {} and {} m/s\n", speeds.front(), speeds.back());
+      fmt::print("flutter: none: {}\n", j["flutter_reason"].get<std::string>());
     if (div) fmt::print("divergence: {:.2f} m/s\n", *div);
     else fmt::print("divergence: none between {} and {} m/s\n", speeds.front(), speeds.back());
     if (unconverged > 0)
