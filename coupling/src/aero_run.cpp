@@ -422,8 +422,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
         m.advance(s, motion.at(static_cast<double>(k) * dt), cw);
         ia.absorb(s, rn);
         rw = std::move(rn);
-        propeller_wake_particles = 0;
-        for (const auto& rs : rw) propeller_wake_particles += rs.particles.size();
+        propeller_wake_particles = ia.own_wake_particles(rw);
         for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = rw[i].loads;
       } else {
         m.advance(s, motion.at(static_cast<double>(k) * dt));

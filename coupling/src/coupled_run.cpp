@@ -573,8 +573,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
         throw RunError(fmt::format("{} at step {} (t = {} s)", e.what(), n + 1, t1));
       }
       ll_state = std::move(ll_trial);
-      propeller_wake_particles = 0;
-      for (const auto& rs : ll_state) propeller_wake_particles += rs.particles.size();
+      propeller_wake_particles = ia.own_wake_particles(ll_state);
     }
     record(t1, f_now, aero_state, it, res);
     if (vtk_every > 0 && (n + 1) % vtk_every == 0) output::write_vtk(dir, aero_state, grid.nc, grid.ns);

@@ -104,6 +104,12 @@ struct Interaction {
         ll[i]->advance(out[i], poses[i]);
     }
   }
+  // the particles the propellers keep in their own wakes (0 with paths both: absorbed)
+  static std::size_t own_wake_particles(const std::vector<aero::RotorWakeState>& r) {
+    std::size_t n = 0;
+    for (const auto& rs : r) n += rs.particles.size();
+    return n;
+  }
   // the propellers' new particles join the wing's wake (with paths other than both they stay
   // with their propeller)
   void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) const {

@@ -218,6 +218,12 @@ PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
       break;
     }
   }
+  if (!out.flutter && !out.speeds.empty() && out.speeds.front().speed > 0) {
+    const auto& m0 = out.speeds.front().modes;
+    for (std::size_t m = 0; m < m0.size() && !out.unstable_at_first_speed; ++m)
+      if (m0[m].damping_ratio < -opt_.neutral_damping && m0[m].p.imag() > opt_.omega_floor * 10)
+        out.unstable_at_first_speed = static_cast<int>(m);
+  }
   return out;
 }
 

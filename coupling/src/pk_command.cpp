@@ -359,23 +359,24 @@ std::string describe(const Linear& L, double f_hz) {
 
 // The flutter root's make-up in the structure's terms (multibody::describe_shape): its shape in
 // the free coordinates, Phi q, by strain-energy shares and whirl sense.
+// pk.json's names of the strain-energy groups (multibody::Mode::energy_share's order).
+constexpr const char* kGroupKeys[5] = {"flap_bending", "torsion", "in_plane_bending", "pylon_pitch", "pylon_yaw"};
+
 nlohmann::json makeup(const Linear& L, const Reduced& r, const Eigen::VectorXcd& q) {
   const multibody::ShapeMakeup mk = multibody::describe_shape(*L.model, L.lin, r.Phi.cast<std::complex<double>>() * q);
-  const char* names[5] = {"flap_bending", "torsion", "in_plane_bending", "pylon_pitch", "pylon_yaw"};
   nlohmann::json share;
-  for (int g = 0; g < 5; ++g) share[names[g]] = mk.energy_share[g];
+  for (int g = 0; g < 5; ++g) share[kGroupKeys[g]] = mk.energy_share[g];
   return {{"description", mk.description},
           {"strain_energy_share", share},
           {"whirl", mk.whirl > 0 ? "forward" : mk.whirl < 0 ? "backward" : "none"}};
 }
 
 std::string makeup_text(const nlohmann::json& m) {
-  const char* names[5] = {"flap_bending", "torsion", "in_plane_bending", "pylon_pitch", "pylon_yaw"};
   const char* words[5] = {"flap", "torsion", "in-plane", "pylon pitch", "pylon yaw"};
   std::string s = m["description"].get<std::string>() + " (strain energy:";
   bool first = true;
   for (int g = 0; g < 5; ++g) {
-    const double w = m["strain_energy_share"][names[g]].get<double>();
+    const double w = m["strain_energy_share"][kGroupKeys[g]].get<double>();
     if (w < 0.005) continue;
     s += fmt::format("{} {} {:.0f} %", first ? "" : ",", words[g], 100 * w);
     first = false;
@@ -519,17 +520,14 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
       j["flutter_mode"] = nullptr;
       j["flutter_reason"] = fmt::format("no mode's damping turns negative between {} and {} m/s",
                                         speeds.front(), speeds.back());
-      // a mode already unstable at the first speed: flutter lies below the range
-      const auto& first = res.speeds.front();
-      for (std::size_t m = 0; m < first.modes.size(); ++m)
-        if (first.speed > 0 && first.modes[m].damping_ratio < -flutter::PkOptions{}.neutral_damping &&
-            first.modes[m].p.imag() > 10 * flutter::PkOptions{}.omega_floor) {
-          j["flutter_reason"] = fmt::format("already unstable at the lowest speed, {} m/s: mode {} ({:.3f} Hz, damping "
-                                            "ratio {:.5f}); flutter lies below it",
-                                            first.speed, m + 1, first.modes[m].frequency_hz,
-                                            first.modes[m].damping_ratio);
-          break;
-        }
+      if (res.unstable_at_first_speed) {
+        const auto& first = res.speeds.front();
+        const auto& root = first.modes[static_cast<std::size_t>(*res.unstable_at_first_speed)];
+        j["flutter_reason"] = fmt::format("already unstable at the lowest speed, {} m/s: mode {} ({:.3f} Hz, damping "
+                                          "ratio {:.5f}); flutter lies below it",
+                                          first.speed, *res.unstable_at_first_speed + 1, root.frequency_hz,
+                                          root.damping_ratio);
+      }
     }
     if (div) {
       j["divergence_speed_mps"] = *div;

@@ -63,6 +63,9 @@ struct Crossing {
 struct PkResult {
   std::vector<PkSpeed> speeds;
   std::optional<Crossing> flutter;  ///< lowest speed where an oscillatory mode's damping turns negative
+  /// without a crossing: a mode (0-based) already unstable and oscillatory at the first speed
+  /// (above 0), so that flutter lies below the range
+  std::optional<int> unstable_at_first_speed;
 };
 
 class PkSolver {
