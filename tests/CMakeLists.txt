@@ -34,7 +34,7 @@ endfunction()
 swirl_test(test_aero SOURCES test_airfoil.cpp test_polar.cpp LIBS swirl_aero TIERS unit validation)
 swirl_test(test_lifting_line SOURCES test_lifting_line.cpp LIBS swirl_aero TIERS unit validation)
 swirl_test(test_rotor SOURCES test_rotor.cpp LIBS swirl_aero TIERS unit validation)
-swirl_test(test_rotor_wake SOURCES test_rotor_wake.cpp LIBS swirl_aero TIERS unit validation)
+swirl_test(test_rotor_wake SOURCES test_rotor_wake.cpp LIBS swirl_aero TIERS unit regression validation)
 swirl_test(test_panels SOURCES test_panels.cpp LIBS swirl_aero TIERS unit regression validation)
 swirl_test(test_panel_kernels SOURCES test_panel_kernels.cpp LIBS swirl_aero TIERS unit)
 target_include_directories(test_panel_kernels PRIVATE ${CMAKE_SOURCE_DIR}/aero/src)  # panel_detail.hpp's twin

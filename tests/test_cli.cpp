@@ -299,6 +299,23 @@ output: {dir: out/lines}
   CHECK(bad.code == 2);
   CHECK(bad.err.find("wing.airfoil") != std::string::npos);
   CHECK(!fs::exists(work / "bad"));
+  // the blow-up check's path from the case key to the exit code: with a limit just above 1 the
+  // first particle that stretches at all stops the run as blown up; run.json says so and keeps
+  // the last good step; a completed run reports its largest stretch
+  const double stretch = j["particle_stretch_max"].get<double>();
+  std::printf("completed run: largest particle stretch %.6f (limit %g)\n", stretch, j["case"]["wake"]["max_stretch"].get<double>());
+  CHECK(stretch > 1.0);
+  CHECK(stretch < 100.0);
+  const Output blown = run_swirl("run " + quote(file.string()) + " --set wake.max_stretch=1.000001 -q --out " +
+                                     quote((work / "blown").string()), work);
+  std::printf("wake.max_stretch=1.000001: exit %d: %s", blown.code, blown.err.c_str());
+  CHECK(blown.code == 1);
+  CHECK(blown.err.find("particle blow-up at step") != std::string::npos);
+  CHECK(blown.err.find("wake.max_stretch") != std::string::npos);
+  const nlohmann::json jb = nlohmann::json::parse(slurp(work / "blown" / "run.json"));
+  CHECK(jb["status"].get<std::string>() == "stopped: particle blow-up");
+  CHECK(jb["steps"].get<long>() < 30);
+  CHECK(fs::exists(work / "blown" / "history.csv"));
 }
 
 TEST_CASE("swirl run with surface panels equals the panel library, and a flat airfoil is bad input",

@@ -151,6 +151,68 @@ TEST_CASE("lifting-line rotor: bad options are errors, a non-finite inflow stops
   CHECK_THROWS_AS(model.start(pose), std::invalid_argument);
 }
 
+// A hover rotor with a core half the default's at 10 deg (the A8 rotor at 5 deg steps, whose default
+// core halves too) is a particle method beyond its stability: the starting vortex's particles
+// grow by stretching without bound. The run stops on the first particle stretched past the limit,
+// before the circulation's Newton iteration fails on the blown-up flow (which is where it stopped
+// before there was a limit).
+TEST_CASE("lifting-line rotor: a particle blow-up stops the run at once naming the particle and the step",
+          "[regression]") {
+  static auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
+  RotorSpec sp;
+  sp.blades = 2;
+  sp.radius = 1.143;
+  sp.hub_radius = 0.2 * sp.radius;
+  sp.chord_r_over_R = {0.0, 1.0};
+  sp.chord_m = {0.1905, 0.1905};
+  sp.twist_r_over_R = {0.0, 1.0};
+  sp.twist_rad = {0.0, 0.0};
+  sp.radial_elements = 16;
+  const auto rotor = std::make_shared<const Rotor>(sp, polar);
+  const double omega = 1250.0 * 2 * pi / 60;
+  RotorWakeOptions o;
+  o.density = rho;
+  o.dt = 5.0 * deg / omega;
+  o.nominal_omega = omega;
+  RotorPose pose;  // shaft along -z: thrust along +z
+  pose.R_GH << 0, 1, 0, 0, 0, -1, -1, 0, 0;
+  pose.omega = omega;
+  pose.collective = 8.0 * deg;
+  auto march = [&](double limit, long& step, double& stretch) -> std::string {
+    RotorWakeOptions ol = o;
+    ol.max_stretch = limit;
+    const LiftingLineRotor model(rotor, ol, std::make_shared<FmmEvaluator>());
+    RotorWakeState s = model.start(pose);
+    stretch = 1.0;
+    try {
+      for (int n = 0; n < 8 * 72; ++n) {
+        step = s.step + 1;
+        model.advance(s, pose);
+        stretch = max_stretch(s.particles);
+      }
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  long blown = 0, failed = 0;
+  double before = 0.0, unlimited = 0.0;
+  const std::string e = march(kDefaultMaxStretch, blown, before);
+  std::printf("limit %g: stopped at step %ld (largest stretch of the step before %.3g): %s\n", kDefaultMaxStretch,
+              blown, before, e.c_str());
+  const std::string f = march(0.0, failed, unlimited);
+  std::printf("no limit: stopped at step %ld (largest stretch of the step before %.3g): %s\n", failed, unlimited,
+              f.c_str());
+  CHECK(e.find("particle blow-up at step " + std::to_string(blown)) != std::string::npos);
+  CHECK(e.find("times the") != std::string::npos);
+  CHECK(before <= kDefaultMaxStretch);
+  // without the limit the same run ends later and less clearly: the lifting line's Newton fails
+  REQUIRE(!f.empty());
+  CHECK(f.find("blow-up") == std::string::npos);
+  CHECK(failed > blown);
+  CHECK(unlimited > kDefaultMaxStretch);
+}
+
 TEST_CASE("lifting-line rotor: a step with its wake convected beforehand equals the plain step bit for bit",
           "[unit]") {
   // What a coupled step does (coupled_run.cpp): the wake's convection depends on the state at t_n

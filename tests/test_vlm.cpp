@@ -230,6 +230,33 @@ TEST_CASE("particle container: explicit capacity, overflow is an error, compacti
   CHECK(p.capacity() == 3);
 }
 
+TEST_CASE("particle container: each particle keeps the strength it was shed with and its stretch is the growth since",
+          "[unit]") {
+  ParticleSet p(4);
+  p.add(0, 0, 0, 3, 4, 0, 0.1);  // |alpha| 5
+  p.add(1, 0, 0, 0, 0, 2, 0.1);  // 2
+  p.add(2, 0, 0, 0, 0, 0, 0.1);  // created with none
+  p.ax[0] = 30.0;                // as vortex stretching would: |alpha| = sqrt(30^2 + 4^2)
+  p.az[1] = -0.5;
+  const double s0 = std::sqrt(30.0 * 30.0 + 16.0) / 5.0;
+  std::printf("stretches %.12g %.12g %.12g (expected %.12g 0.25 1)\n", p.stretch(0), p.stretch(1), p.stretch(2), s0);
+  CHECK(p.stretch(0) == Approx(s0).epsilon(1e-15));
+  CHECK(p.stretch(1) == 0.25);
+  CHECK(p.stretch(2) == 1.0);
+  CHECK(max_stretch(p) == Approx(s0).epsilon(1e-15));
+  p.compact({0, 1, 0});  // the strengths at creation follow their particles
+  REQUIRE(p.size() == 2);
+  CHECK(p.alpha0[0] == 5.0);
+  CHECK(p.alpha0[1] == 0.0);
+  ParticleSet q(3);
+  q.add(5, 0, 0, 1, 0, 0, 0.1);
+  q.append(p);  // as the propellers' particles join the wing's wake
+  REQUIRE(q.size() == 3);
+  CHECK(q.alpha0[1] == 5.0);
+  CHECK(q.stretch(1) == Approx(s0).epsilon(1e-15));
+  CHECK(max_stretch(ParticleSet(1)) == 1.0);
+}
+
 TEST_CASE("bad geometry throws a GeometryError naming the key", "[unit]") {
   WingSpec w = flat_wing(4.0, 1.0, 4, 2);
   w.chord = -1.0;

@@ -29,6 +29,7 @@ std::size_t ParticleSet::add(double px, double py, double pz, double pax, double
   x.push_back(px); y.push_back(py); z.push_back(pz);
   ax.push_back(pax); ay.push_back(pay); az.push_back(paz);
   sigma.push_back(s);
+  alpha0.push_back(std::sqrt(pax * pax + pay * pay + paz * paz));
   ux.push_back(0.0); uy.push_back(0.0); uz.push_back(0.0);
   dax.push_back(0.0); day.push_back(0.0); daz.push_back(0.0);
   has_prev.push_back(0);
@@ -41,7 +42,19 @@ void ParticleSet::append(const ParticleSet& o) {
     ux[k] = o.ux[i]; uy[k] = o.uy[i]; uz[k] = o.uz[i];
     dax[k] = o.dax[i]; day[k] = o.day[i]; daz[k] = o.daz[i];
     has_prev[k] = o.has_prev[i];
+    alpha0[k] = o.alpha0[i];
   }
+}
+
+double max_stretch(const ParticleSet& p) {
+  double m = 1.0;
+  for (std::size_t i = 0; i < p.size(); ++i) m = std::max(m, p.stretch(i));
+  return m;
+}
+
+double ParticleSet::stretch(std::size_t p) const {
+  const double a = std::sqrt(ax[p] * ax[p] + ay[p] * ay[p] + az[p] * az[p]);
+  return alpha0[p] > 0.0 ? a / alpha0[p] : 1.0;
 }
 
 void ParticleSet::compact(const std::vector<char>& remove) {
@@ -52,6 +65,7 @@ void ParticleSet::compact(const std::vector<char>& remove) {
       x[k] = x[i]; y[k] = y[i]; z[k] = z[i];
       ax[k] = ax[i]; ay[k] = ay[i]; az[k] = az[i];
       sigma[k] = sigma[i];
+      alpha0[k] = alpha0[i];
       ux[k] = ux[i]; uy[k] = uy[i]; uz[k] = uz[i];
       dax[k] = dax[i]; day[k] = day[i]; daz[k] = daz[i];
       has_prev[k] = has_prev[i];
@@ -59,7 +73,7 @@ void ParticleSet::compact(const std::vector<char>& remove) {
     ++k;
   }
   n_ = k;
-  for (auto* v : {&x, &y, &z, &ax, &ay, &az, &sigma, &ux, &uy, &uz, &dax, &day, &daz}) v->resize(k);
+  for (auto* v : {&x, &y, &z, &ax, &ay, &az, &sigma, &alpha0, &ux, &uy, &uz, &dax, &day, &daz}) v->resize(k);
   has_prev.resize(k);
 }
 

@@ -653,7 +653,7 @@ void PanelModel::convect_free(UvlmState& s, const Pose& p, std::vector<Vec3>& ol
   }
   old = X;
   update_particles(P, up, da, dt, opt_.kinematic_viscosity);
-  check_particles(P, s.step + 1, s.t + dt);
+  check_particles(P, s.step + 1, s.t + dt, opt_.max_stretch);
 }
 
 void PanelModel::protect(UvlmState& s, const std::vector<Vec3>& old, const Pose& p_old, const Pose& p_new) const {

@@ -251,7 +251,7 @@ void LiftingLineRotor::convect(RotorWakeState& s, const Geo& g) const {
   std::vector<Vec3> up, da;
   particle_rates(*eval_, &all, sigma_, s.particles, opt_.mirror_y, opt_.freestream_G, up, da, s.external.get());
   update_particles(s.particles, up, da, dt, opt_.kinematic_viscosity);
-  check_particles(s.particles, s.step + 1, s.t + dt);
+  check_particles(s.particles, s.step + 1, s.t + dt, opt_.max_stretch);
 }
 
 void LiftingLineRotor::advance(RotorWakeState& s, const RotorPose& next) const {

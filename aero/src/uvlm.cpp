@@ -505,7 +505,7 @@ void UvlmModel::convect_free(UvlmState& s, const Kin& k_old, std::vector<Vec3>& 
   old.resize(np);
   for (std::size_t i = 0; i < np; ++i) old[i] = Vec3(P.x[i], P.y[i], P.z[i]);
   update_particles(P, up, da, dt, opt_.kinematic_viscosity);
-  check_particles(P, s.step + 1, s.t + dt);
+  check_particles(P, s.step + 1, s.t + dt, opt_.max_stretch);
 
 }
 
@@ -656,7 +656,7 @@ void advance_particles(ParticleSet& p, const InducedVelocity& ev, const Particle
   std::vector<Vec3> u, da;
   particle_rates(ev, nullptr, 0.0, p, o.mirror_y, o.freestream, u, da);
   update_particles(p, u, da, o.dt, o.kinematic_viscosity);
-  check_particles(p, -1, 0.0);
+  check_particles(p, -1, 0.0, o.max_stretch);
 }
 
 }  // namespace swirl::aero

@@ -189,7 +189,11 @@ inline void update_particles(ParticleSet& p, const std::vector<Vec3>& u, const s
   }
 }
 
-inline void check_particles(const ParticleSet& p, long step, double t) {
+// Every particle finite (else NonFiniteError) and stretched at most max_stretch times (else
+// BlowUpError naming the most stretched one; max_stretch <= 0: no limit).
+inline void check_particles(const ParticleSet& p, long step, double t, double max_stretch) {
+  std::size_t worst = 0;
+  double worst_stretch = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const bool ok = std::isfinite(p.x[i]) && std::isfinite(p.y[i]) && std::isfinite(p.z[i]) &&
                     std::isfinite(p.ax[i]) && std::isfinite(p.ay[i]) && std::isfinite(p.az[i]) &&
@@ -199,6 +203,21 @@ inline void check_particles(const ParticleSet& p, long step, double t) {
                            ": position (" + std::to_string(p.x[i]) + ", " + std::to_string(p.y[i]) +
                            ", " + std::to_string(p.z[i]) + "), strength (" + std::to_string(p.ax[i]) +
                            ", " + std::to_string(p.ay[i]) + ", " + std::to_string(p.az[i]) + ")");
+    const double st = p.stretch(i);
+    if (st > worst_stretch) {
+      worst_stretch = st;
+      worst = i;
+    }
+  }
+  if (max_stretch > 0.0 && worst_stretch > max_stretch) {
+    const std::size_t i = worst;
+    std::ostringstream m;
+    m << std::setprecision(4) << "particle blow-up " << where(step, t) << ": particle " << i << " at "
+      << vec_str(Vec3(p.x[i], p.y[i], p.z[i])) << " has strength " << p.alpha0[i] * worst_stretch
+      << " m^3/s, " << worst_stretch << " times the " << p.alpha0[i] << " m^3/s it was shed with (the limit, "
+      << "wake.max_stretch, is " << std::setprecision(10) << max_stretch
+      << "): the stretching instability of the particle wake (a larger wake.core_radius delays it)";
+    throw BlowUpError(m.str());
   }
 }
 

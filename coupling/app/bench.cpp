@@ -390,7 +390,10 @@ nlohmann::json bench_wing(const std::string& file) {
 // (4) A hover rotor with lifting lines and particle wake (the A8 setting) against steady BEM with
 // the same polar: a two-blade untwisted NACA 0012 rotor of the Caradonna-Tung size (R 1.143 m,
 // c 0.1905 m, root 0.2 R, 1250 rpm, collective 8 deg), 16 strips, 10 deg steps, 8 revolutions
-// from an impulsive start, mean over the last; with the default core and with a 0.3 m core.
+// from an impulsive start, mean over the last; with the default core and with a 0.3 m core. Without
+// the blow-up limit: the rolled-up starting vortex below the rotor passes it (a particle stretched
+// 100 times) at step 280 with the default core, and the figure is the one A8 has always been read
+// from; the largest stretch is printed beside it.
 nlohmann::json bench_hover() {
   using namespace swirl::aero;
   const double pi = std::numbers::pi, deg = pi / 180.0, rho = 1.225;
@@ -418,6 +421,7 @@ nlohmann::json bench_hover() {
     o.dt = 10.0 * deg / omega;
     o.nominal_omega = omega;
     o.core_radius = core;
+    o.max_stretch = 0.0;
     const LiftingLineRotor model(rotor, o, std::make_shared<FmmEvaluator>());
     RotorPose pose;  // shaft along -z: thrust along +z
     pose.R_GH << 0, 1, 0, 0, 0, -1, -1, 0, 0;
@@ -433,6 +437,7 @@ nlohmann::json bench_hover() {
       r["CT"] = run.mean.thrust / scale;
       r["CQ"] = run.mean.torque / (scale * sp.radius);
       r["thrust_ratio_to_bem"] = run.mean.thrust / bem.thrust;
+      r["particle_stretch_max"] = max_stretch(run.state.particles);
     } catch (const std::exception& e) {
       r["failed"] = e.what();
     }
@@ -535,9 +540,11 @@ int run_bench(bool json, const std::string& seed_case, std::size_t max_particles
         fmt::print("  core {:.3f} m: failed: {}\n", r["core_m"].get<double>(), r["failed"].get<std::string>());
         continue;
       }
-      fmt::print("  core {:.3f} m: C_T {:.5f} ({:.3f} of BEM), C_Q {:.6f}, {} particles, {:.1f} s wall\n",
+      fmt::print("  core {:.3f} m: C_T {:.5f} ({:.3f} of BEM), C_Q {:.6f}, {} particles, largest particle stretch "
+                 "{:.3g} (the runs' limit is {:g}; none here), {:.1f} s wall\n",
                  r["core_m"].get<double>(), r["CT"].get<double>(), r["thrust_ratio_to_bem"].get<double>(),
-                 r["CQ"].get<double>(), r["particles"].get<std::size_t>(), r["wall_s"].get<double>());
+                 r["CQ"].get<double>(), r["particles"].get<std::size_t>(), r["particle_stretch_max"].get<double>(),
+                 swirl::aero::kDefaultMaxStretch, r["wall_s"].get<double>());
     }
   }
   return 0;

@@ -110,6 +110,7 @@ aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise) 
   o.box_length = c.real("wake.box_length");
   if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
   o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+  o.max_stretch = c.real("wake.max_stretch");
   o.particle_capacity = static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(spanwise + 2) + 16;
   return o;
 }
@@ -123,6 +124,7 @@ aero::RotorWakeOptions rotor_wake_options(const caseio::Case& c, std::size_t i, 
   if (c.has("wake.core_radius")) o.core_radius = c.real("wake.core_radius");
   o.nominal_omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2.0 * std::numbers::pi / 60.0;
   o.kinematic_viscosity = c.real("flow.kinematic_viscosity");
+  o.max_stretch = c.real("wake.max_stretch");
   return o;
 }
 
@@ -339,6 +341,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     info.extra["particles_created"] = s.particles_created;
     info.extra["particles_deleted"] = s.particles_deleted;
     info.extra["particles_reflected"] = s.particles_reflected;
+    info.extra["particle_stretch_max"] = aero::max_stretch(s.particles);
     info.extra["CL"] = s.loads.force.dot(eL) / (q * S);
     info.extra["reference_area_m2"] = S;
     info.extra["moment_reference_point_m"] = {p_ref.x(), p_ref.y(), p_ref.z()};
@@ -458,7 +461,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     }
   } catch (const aero::NonFiniteError& e) {
     rotor_now = rotor_good;
-    write_all(good, "stopped: non-finite value");
+    write_all(good, fmt::format("stopped: {}", aero::failure_kind(e)));
     throw RunError(fmt::format("{}; the output of the last good step (step {}, t = {} s) is in {}",
                                e.what(), good.step, good.t, dir.string()));
   } catch (const aero::ConvergenceError& e) {

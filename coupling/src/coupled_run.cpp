@@ -342,6 +342,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     info.extra["status"] = status;
     info.extra["steps"] = done;
     info.extra["particles"] = s.particles.size() + propeller_wake_particles;
+    info.extra["particle_stretch_max"] = aero::max_stretch(s.particles);
     info.extra["coupling"] = {{"acceleration", c.text("coupling.acceleration")},
                               {"predictor", c.text("coupling.predictor")},
                               {"reuse", c.integer("coupling.reuse")},
@@ -447,7 +448,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     try {
       wake.emplace(aero_model.convect_wake(aero_chk));
     } catch (const aero::NonFiniteError& e) {
-      write_all(aero_chk, "stopped: non-finite aerodynamics", n);
+      write_all(aero_chk, fmt::format("stopped: {}", aero::failure_kind(e, "non-finite aerodynamics")), n);
       throw RunError(fmt::format("{} (coupled step {}, t = {} s); the output of the last good step is in {}",
                                  e.what(), n + 1, t1, dir.string()));
     }

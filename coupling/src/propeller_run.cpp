@@ -108,6 +108,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
   };
   const int threads = omp_get_max_threads();
   nlohmann::json model_facts;
+  double stretch_max = 1.0;  // lifting lines: the largest particle stretch of the last good step
   auto write_all = [&](const aero::RotorLoads& L, const std::string& status, long done, double t) {
     output::write_file_atomic(dir / "history.csv", hist.str());
     output::write_file_atomic(dir / "loads.csv", loads_csv(L));
@@ -122,6 +123,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     info.extra["trim"] = c.text("trim.condition");
     info.extra["mean_last_revolution"] = mean_last_rev();
     info.extra["propeller_model"] = model_facts;
+    if (lines) info.extra["particle_stretch_max"] = stretch_max;
     output::write_run_json(dir, c, info);
   };
   auto last = std::chrono::steady_clock::now();
@@ -207,10 +209,11 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
         good_loads = s.loads;
         good_step = s.step;
         good_t = s.t;
+        stretch_max = aero::max_stretch(s.particles);
         progress(k, s.t, s.particles.size());
       }
     } catch (const aero::NonFiniteError& e) {
-      throw stop("stopped: non-finite value", e.what());
+      throw stop(fmt::format("stopped: {}", aero::failure_kind(e)), e.what());
     } catch (const aero::CapacityError& e) {
       throw stop("stopped: particle capacity", e.what());
     } catch (const std::runtime_error& e) {  // the lifting-line circulation did not converge

@@ -1,6 +1,7 @@
 // The one declaration of every case-file option. Validation, `swirl schema` and the README's
 // key reference are generated from this table; nothing else lists the keys.
 #include "swirl/coupling/schema.hpp"
+#include "swirl/aero/particles.hpp"  // kDefaultMaxStretch
 
 #include <fmt/format.h>
 
@@ -233,6 +234,10 @@ std::vector<Option> build() {
            "vortex-particle core radius (high-order algebraic kernel); also smooths the lattice "
            "lines seen from the wake")
           .computed("max(flow.speed * time.dt, semi_span / spanwise)").gt(0.0));
+  add(real("wake.max_stretch", "-",
+           "a particle whose strength grows by vortex stretching to more than this many times its "
+           "strength when shed stops the run as blown up (exit 1)")
+          .def(fmt::format("{:g}", aero::kDefaultMaxStretch)).gt(1.0));
   add(choice("wake.summation", {"fmm", "direct"},
              "induced velocity of the particles: fmm (fast multipole method; direct when that is "
              "cheaper) or direct summation")

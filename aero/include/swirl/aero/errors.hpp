@@ -10,6 +10,21 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A vortex particle's strength grew by stretching to more than the run's limit times the strength
+/// it was created with (ParticleSet::stretch): the stretching instability of a particle method, a
+/// blow-up that ends in non-finite values a few dozen steps later. Which particle, where, at which
+/// step. A NonFiniteError, so that every run stops on it as on one (exit 1, the last good output
+/// kept); failure_kind() names it.
+class BlowUpError : public NonFiniteError {
+public:
+  using NonFiniteError::NonFiniteError;
+};
+
+/// "particle blow-up" for a BlowUpError, else `otherwise` (the status line of a stopped run).
+inline const char* failure_kind(const NonFiniteError& e, const char* otherwise = "non-finite value") {
+  return dynamic_cast<const BlowUpError*>(&e) ? "particle blow-up" : otherwise;
+}
+
 /// An iterative solve (a lifting line's Newton iteration, a blade element's loss and swirl
 /// iteration) did not converge: what, and where.
 class ConvergenceError : public std::runtime_error {

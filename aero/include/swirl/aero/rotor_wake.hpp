@@ -51,16 +51,18 @@
 // enter it are removed. Without it the root vortex of a hovering rotor (its sense opposite to the
 // tip vortex's) climbs the axis by self-induction, gathers into a tight column above the hub and
 // blows up by stretching within a few revolutions. With it a hover run from an impulsive start
-// lasts longer but still blows up by stretching: at revolution 13.6 with the default core at 10°
-// steps (in the rolled-up starting vortex), at revolution 3.9 with a 0.1 m core at 5° (README,
-// the lifting-line rotor, for runs with a smooth start). In axial
+// lasts longer but still blows up by stretching, in the rolled-up starting vortex: with the default
+// core at 10° steps a particle there passes the blow-up limit (100) at revolution 7.8 and the
+// values would turn non-finite at 13.6; with the default core at 5° steps (0.0997 m) the limit
+// stops it at revolution 3.8 (README, the lifting-line rotor). In axial
 // flow the root vortex leaves downstream and the spinner removes nothing. The blades' lines
 // seen from the wake are smoothed by the particle core radius; seen from the lifting line by a
 // guard of 1e-6 c_ref. A lifting line has no surface, so there is no surface protection: the
 // particles' regularised cores keep blade-vortex encounters finite.
 //
 // Errors: a non-finite circulation, load, wake node or particle throws NonFiniteError (uvlm.hpp)
-// naming what, the step and where; Newton failure throws std::runtime_error.
+// naming what, the step and where, a particle stretched more than max_stretch times BlowUpError
+// (as the wing's wake, uvlm.hpp); Newton failure throws std::runtime_error.
 //
 // The model is immutable; a RotorWakeState copy is a checkpoint.
 #include "swirl/aero/external.hpp"
@@ -83,6 +85,7 @@ struct RotorWakeOptions {
   double core_radius = 0.0;             ///< m; 0: max(strip width, the tip's travel per step)
   double nominal_omega = 0.0;           ///< rad/s: the rotor speed of that default (needed with it)
   double kinematic_viscosity = 1.5e-5;  ///< m^2/s
+  double max_stretch = kDefaultMaxStretch;  ///< as UvlmOptions::max_stretch (uvlm.hpp)
   double box_length = 0.0;              ///< m from the hub centre; 0: 20 R
   double spinner_length = 0.0;          ///< m, the hub body ahead of the rotor plane; 0: R
   std::size_t particle_capacity = 200000;

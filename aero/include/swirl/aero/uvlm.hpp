@@ -56,7 +56,10 @@
 //    downstream point are removed;
 //  * surface protection: a particle whose step takes it through a surface panel (its signed
 //    distance to the panel plane changes sign between t_n and t_n+1 while its foot lies inside the
-//    panel) is reflected back across the panel's plane.
+//    panel) is reflected back across the panel's plane;
+//  * blow-up: after each convection every particle must be finite (else NonFiniteError) and
+//    stretched at most max_stretch times its strength at creation (ParticleSet::stretch; else
+//    BlowUpError, errors.hpp, naming the most stretched particle).
 //
 // Loads (Kutta-Joukowski with the unsteady term). On every bound lattice line l (except the
 // trailing-edge line, which is free vorticity) with net circulation Gamma_l:
@@ -123,6 +126,9 @@ struct UvlmOptions {
   double box_length = 10.0;                ///< m downstream of the surface
   double core_radius = 0.0;                ///< m; 0: max(|V_inf| dt, leading-edge length / ns)
   double kinematic_viscosity = 1.5e-5;     ///< m^2/s
+  /// a particle stretched to more than this many times its strength at creation stops the run
+  /// with BlowUpError (errors.hpp); 0: no limit
+  double max_stretch = kDefaultMaxStretch;
   std::size_t particle_capacity = 100000;
   /// lifting lines: the sectional polar (one chordwise panel); null: the vortex lattice
   std::shared_ptr<const Polar> polar;
@@ -276,6 +282,7 @@ struct ParticleStep {
   double kinematic_viscosity = 0.0;
   Vec3 freestream = Vec3::Zero();
   bool mirror_y = false;
+  double max_stretch = kDefaultMaxStretch;  ///< as UvlmOptions::max_stretch
 };
 void advance_particles(ParticleSet& p, const InducedVelocity& ev, const ParticleStep& o);
 
