@@ -159,16 +159,7 @@ TEST_CASE("lifting-line rotor: bad options are errors, a non-finite inflow stops
 TEST_CASE("lifting-line rotor: a particle blow-up stops the run at once naming the particle and the step",
           "[regression]") {
   static auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
-  RotorSpec sp;
-  sp.blades = 2;
-  sp.radius = 1.143;
-  sp.hub_radius = 0.2 * sp.radius;
-  sp.chord_r_over_R = {0.0, 1.0};
-  sp.chord_m = {0.1905, 0.1905};
-  sp.twist_r_over_R = {0.0, 1.0};
-  sp.twist_rad = {0.0, 0.0};
-  sp.radial_elements = 16;
-  const auto rotor = std::make_shared<const Rotor>(sp, polar);
+  const auto rotor = std::make_shared<const Rotor>(a8_hover_rotor_spec(16), polar);
   const double omega = 1250.0 * 2 * pi / 60;
   RotorWakeOptions o;
   o.density = rho;

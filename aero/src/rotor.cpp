@@ -52,6 +52,19 @@ double prandtl_loss(int N, double r, double R, double r_hub, double phi, bool ti
   return std::max(F, 1e-3);
 }
 
+RotorSpec a8_hover_rotor_spec(int radial) {
+  RotorSpec sp;
+  sp.blades = 2;
+  sp.radius = 1.143;
+  sp.hub_radius = 0.2 * sp.radius;
+  sp.chord_r_over_R = {0.0, 1.0};
+  sp.chord_m = {0.1905, 0.1905};
+  sp.twist_r_over_R = {0.0, 1.0};
+  sp.twist_rad = {0.0, 0.0};
+  sp.radial_elements = radial;
+  return sp;
+}
+
 Rotor::Rotor(RotorSpec spec, std::shared_ptr<const Polar> polar)
     : spec_(std::move(spec)), polar_(std::move(polar)) {
   if (!polar_) throw std::invalid_argument("rotor: no polar");

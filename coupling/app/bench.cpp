@@ -397,15 +397,7 @@ nlohmann::json bench_wing(const std::string& file) {
 nlohmann::json bench_hover() {
   using namespace swirl::aero;
   const double pi = std::numbers::pi, deg = pi / 180.0, rho = 1.225;
-  RotorSpec sp;
-  sp.blades = 2;
-  sp.radius = 1.143;
-  sp.hub_radius = 0.2 * sp.radius;
-  sp.chord_r_over_R = {0.0, 1.0};
-  sp.chord_m = {0.1905, 0.1905};
-  sp.twist_r_over_R = {0.0, 1.0};
-  sp.twist_rad = {0.0, 0.0};
-  sp.radial_elements = 16;
+  const RotorSpec sp = a8_hover_rotor_spec(16);
   const auto polar = std::make_shared<const Polar>(Polar::read_csv(shipped_naca0012_polar_path()));
   const auto rotor = std::make_shared<const Rotor>(sp, polar);
   const double omega = 1250.0 * 2 * pi / 60, collective = 8.0 * deg;

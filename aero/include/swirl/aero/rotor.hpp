@@ -86,6 +86,10 @@ struct RotorSpec {
   bool swirl = true;
 };
 
+/// VALIDATION.md A8's hover rotor: two untwisted blades of the Caradonna-Tung size (R 1.143 m,
+/// constant chord 0.1905 m, root cut-out at 0.2 R), counterclockwise, `radial` strips.
+RotorSpec a8_hover_rotor_spec(int radial = 16);
+
 /// Immutable rotor model: geometry on the radial elements and the polar.
 class Rotor {
 public:
