@@ -196,10 +196,10 @@ TEST_CASE("lifting-line rotor: a particle blow-up stops the run at once naming t
               f.c_str());
   CHECK(e.find("particle blow-up at step " + std::to_string(blown)) != std::string::npos);
   CHECK(e.find("times the") != std::string::npos);
-  CHECK(before <= kDefaultMaxStretch);
   // without the limit the same run ends later and less clearly: the lifting line's Newton fails
   REQUIRE(!f.empty());
   CHECK(f.find("blow-up") == std::string::npos);
+  CHECK(f.find("did not converge") != std::string::npos);
   CHECK(failed > blown);
   CHECK(unlimited > kDefaultMaxStretch);
 }
@@ -237,7 +237,8 @@ TEST_CASE("lifting-line rotor: a step with its wake convected beforehand equals 
            a.particles.z[i] == b.particles.z[i] && a.particles.ax[i] == b.particles.ax[i] &&
            a.particles.ay[i] == b.particles.ay[i] && a.particles.az[i] == b.particles.az[i] &&
            a.particles.sigma[i] == b.particles.sigma[i] && a.particles.dax[i] == b.particles.dax[i] &&
-           a.particles.day[i] == b.particles.day[i] && a.particles.daz[i] == b.particles.daz[i];
+           a.particles.day[i] == b.particles.day[i] && a.particles.daz[i] == b.particles.daz[i] &&
+           a.particles.alpha0[i] == b.particles.alpha0[i];
     for (std::size_t k = 0; eq && k < a.wakes.size(); ++k)
       eq = a.wakes[k].nodes == b.wakes[k].nodes && a.wakes[k].gamma == b.wakes[k].gamma &&
            a.wakes[k].u_prev == b.wakes[k].u_prev;

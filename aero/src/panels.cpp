@@ -117,6 +117,8 @@ PanelModel::PanelModel(SurfaceGrid thick, PanelOptions options, std::shared_ptr<
   if (!(opt_.freestream_G.norm() > 0.0)) throw std::invalid_argument("panels: the free stream must not be zero");
   if (!(opt_.dt > 0.0)) throw std::invalid_argument("panels: dt must be positive");
   if (opt_.panel_rows < 1) throw std::invalid_argument("panels: at least one wake panel row");
+  if (!(opt_.max_stretch == 0.0 || opt_.max_stretch > 1.0))
+    throw std::invalid_argument("panels: max_stretch must be 0 (no limit) or above 1");
   if (!(opt_.near_wake_length >= 0.0)) throw std::invalid_argument("panels: near_wake_length must be >= 0");
   mesh_ = panel_mesh(grid_);
   geo_ = panel_geometry(mesh_, grid_.nodes);

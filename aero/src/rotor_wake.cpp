@@ -36,6 +36,8 @@ LiftingLineRotor::LiftingLineRotor(std::shared_ptr<const Rotor> rotor, RotorWake
   if (!eval_) eval_ = std::make_shared<DirectEvaluator>();
   if (!(opt_.dt > 0.0)) throw std::invalid_argument("lifting-line rotor: dt must be positive");
   if (opt_.panel_rows < 1) throw std::invalid_argument("lifting-line rotor: at least one wake panel row");
+  if (!(opt_.max_stretch == 0.0 || opt_.max_stretch > 1.0))
+    throw std::invalid_argument("lifting-line rotor: max_stretch must be 0 (no limit) or above 1");
   if (!(opt_.tolerance > 0.0) || opt_.max_iterations < 1)
     throw std::invalid_argument("lifting-line rotor: tolerance and max_iterations must be positive");
   if (!(opt_.density > 0.0)) throw std::invalid_argument("lifting-line rotor: density must be positive");

@@ -48,6 +48,8 @@ UvlmModel::UvlmModel(SurfaceGrid g, UvlmOptions o, std::shared_ptr<const Induced
   if (opt_.polar && grid_.nc != 1)
     throw std::invalid_argument("UVLM: lifting lines need a grid with one chordwise panel");
   if (opt_.panel_rows < 1) throw std::invalid_argument("UVLM: at least one wake panel row");
+  if (!(opt_.max_stretch == 0.0 || opt_.max_stretch > 1.0))
+    throw std::invalid_argument("UVLM: max_stretch must be 0 (no limit) or above 1");
   if (!(opt_.near_wake_length >= 0.0)) throw std::invalid_argument("UVLM: near_wake_length must be >= 0");
   const int nc = grid_.nc, ns = grid_.ns;
   double chord_sum = 0.0;

@@ -285,6 +285,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     hist << (i == 0 ? std::string(",thrust_N,torque_Nm") : fmt::format(",thrust{}_N,torque{}_Nm", i, i));
   hist << "\n";
   std::size_t propeller_wake_particles = 0;  // interaction_paths other than both: the propellers' own wakes
+  double propeller_wake_stretch = 1.0;       // and their largest particle stretch
   auto record = [&](const aero::UvlmState& s) {
     const auto& F = s.loads.force;
     const aero::FrameMotion fm = motion.at(s.t);
@@ -341,7 +342,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     info.extra["particles_created"] = s.particles_created;
     info.extra["particles_deleted"] = s.particles_deleted;
     info.extra["particles_reflected"] = s.particles_reflected;
-    info.extra["particle_stretch_max"] = aero::max_stretch(s.particles);
+    info.extra["particle_stretch_max"] = std::max(aero::max_stretch(s.particles), propeller_wake_stretch);
     info.extra["CL"] = s.loads.force.dot(eL) / (q * S);
     info.extra["reference_area_m2"] = S;
     info.extra["moment_reference_point_m"] = {p_ref.x(), p_ref.y(), p_ref.z()};
@@ -426,6 +427,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
         ia.absorb(s, rn);
         rw = std::move(rn);
         propeller_wake_particles = ia.own_wake_particles(rw);
+        propeller_wake_stretch = ia.own_wake_stretch(rw);
         for (std::size_t i = 0; i < nprop; ++i) rotor_now[i] = rw[i].loads;
       } else {
         m.advance(s, motion.at(static_cast<double>(k) * dt));

@@ -301,6 +301,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     hist << (i == 0 ? std::string(",hub_pitch_rad,hub_yaw_rad") : fmt::format(",hub{}_pitch_rad,hub{}_yaw_rad", i, i));
   hist << "\n";
   std::size_t propeller_wake_particles = 0;  // interaction_paths other than both: the propellers' own wakes
+  double propeller_wake_stretch = 1.0;       // and their largest particle stretch
   auto record = [&](double t, const std::vector<NodeFrame>& f, const aero::UvlmState& s, int it, double res) {
     const NodeFrame& tip = f[nb - 1];
     const Vec3 rot = rotation_vector(tip.R * rest[nb - 1].R.transpose());
@@ -342,7 +343,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     info.extra["status"] = status;
     info.extra["steps"] = done;
     info.extra["particles"] = s.particles.size() + propeller_wake_particles;
-    info.extra["particle_stretch_max"] = aero::max_stretch(s.particles);
+    info.extra["particle_stretch_max"] = std::max(aero::max_stretch(s.particles), propeller_wake_stretch);
     info.extra["coupling"] = {{"acceleration", c.text("coupling.acceleration")},
                               {"predictor", c.text("coupling.predictor")},
                               {"reuse", c.integer("coupling.reuse")},
@@ -459,6 +460,10 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       const auto tp = clock::now();
       try {
         ll_wakes = ia.convect_rotors(ll_state, wing_n);
+      } catch (const aero::NonFiniteError& e) {  // their own wakes (interaction_paths other than both)
+        write_all(aero_chk, fmt::format("stopped: {}", aero::failure_kind(e, "non-finite propeller wake")), n);
+        throw RunError(fmt::format("propeller lifting lines: {} (coupled step {}, t = {} s); the output of the last "
+                                   "good step is in {}", e.what(), n + 1, t1, dir.string()));
       } catch (const std::runtime_error& e) {
         write_all(aero_chk, "stopped: propeller lifting lines failed", n);
         throw RunError(fmt::format("propeller lifting lines: {} (coupled step {}, t = {} s); the output of the last "
@@ -575,6 +580,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       }
       ll_state = std::move(ll_trial);
       propeller_wake_particles = ia.own_wake_particles(ll_state);
+      propeller_wake_stretch = ia.own_wake_stretch(ll_state);
     }
     record(t1, f_now, aero_state, it, res);
     if (vtk_every > 0 && (n + 1) % vtk_every == 0) output::write_vtk(dir, aero_state, grid.nc, grid.ns);

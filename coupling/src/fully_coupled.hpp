@@ -110,6 +110,12 @@ struct Interaction {
     for (const auto& rs : r) n += rs.particles.size();
     return n;
   }
+  // the largest particle stretch of those own wakes (1 when they have none)
+  static double own_wake_stretch(const std::vector<aero::RotorWakeState>& r) {
+    double m = 1.0;
+    for (const auto& rs : r) m = std::max(m, aero::max_stretch(rs.particles));
+    return m;
+  }
   // the propellers' new particles join the wing's wake (with paths other than both they stay
   // with their propeller)
   void absorb(aero::UvlmState& w, std::vector<aero::RotorWakeState>& r) const {

@@ -236,7 +236,8 @@ std::vector<Option> build() {
           .computed("max(flow.speed * time.dt, semi_span / spanwise)").gt(0.0));
   add(real("wake.max_stretch", "-",
            "a particle whose strength grows by vortex stretching to more than this many times its "
-           "strength when shed stops the run as blown up (exit 1)")
+           "strength when shed stops the run as blown up (exit 1; a huge value, 1e300, switches "
+           "the check off)")
           .def(fmt::format("{:g}", aero::kDefaultMaxStretch)).gt(1.0));
   add(choice("wake.summation", {"fmm", "direct"},
              "induced velocity of the particles: fmm (fast multipole method; direct when that is "

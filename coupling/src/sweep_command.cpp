@@ -241,7 +241,15 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   nlohmann::json failed = nlohmann::json::array();
   for (double v : speeds) {
     if (exit_code[v] != 0) {
-      failed.push_back({{"speed_mps", v}, {"exit_code", exit_code[v]}});
+      // the run's own status when it wrote one (a stopped run keeps its last good step), so that
+      // a particle blow-up or a solver failure is not read as the structure's divergence
+      nlohmann::json status = nullptr;
+      try {
+        std::ifstream in(folder(v) / "run.json");
+        if (in) status = nlohmann::json::parse(in).value("status", std::string());
+      } catch (const std::exception&) {
+      }
+      failed.push_back({{"speed_mps", v}, {"exit_code", exit_code[v]}, {"status", status}});
       continue;
     }
     const std::string hist = (folder(v) / "history.csv").string();

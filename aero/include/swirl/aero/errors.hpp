@@ -12,8 +12,8 @@ public:
 
 /// A vortex particle's strength grew by stretching to more than the run's limit times the strength
 /// it was created with (ParticleSet::stretch): the stretching instability of a particle method, a
-/// blow-up that ends in non-finite values a few dozen steps later. Which particle, where, at which
-/// step. A NonFiniteError, so that every run stops on it as on one (exit 1, the last good output
+/// blow-up that ends later in non-finite values or a failed solve (the hover rotor of README's A8:
+/// 46 steps later at 5 deg steps, 209 at 10 deg). Which particle, where, at which step. A NonFiniteError, so that every run stops on it as on one (exit 1, the last good output
 /// kept); failure_kind() names it.
 class BlowUpError : public NonFiniteError {
 public:
