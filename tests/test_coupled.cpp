@@ -425,6 +425,67 @@ TEST_CASE("fully_coupled: the propeller's particles join the wing's wake and its
   CHECK(-out < bound);
 }
 
+TEST_CASE("the seed system with its propeller turning the other way answers the reversed impulse as its mirror image",
+          "[regression]") {
+  // A symmetric wing at alpha = 0 without gravity is its own mirror image in z = 0, except that the
+  // mirror turns the propeller the other way. So the system with a clockwise propeller, excited
+  // downward, must move as the mirror image of the counterclockwise one excited upward: heave,
+  // pitch, lift and the pylon's and hub's pitch opposite; drag, yaw, thrust and torque equal.
+  // Reference: exact symmetry, 1e-8 of each channel's largest value (history.csv keeps 10 digits),
+  // with the surface panels, blade elements and Pitt-Peters inflow (hybrid, trimmed) and lifting lines with the
+  // particle wake (fully coupled, direct summation, at the file's collective). This caught the
+  // panels' collocation points (session 27, test_panels): before, the hybrid runs were 4e-3 apart.
+  const fs::path work = scratch("mirror");
+  const std::string seed = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_propeller.yaml");
+  const std::map<std::string, double> parity = {
+      {"tip_heave_m", -1}, {"tip_pitch_rad", -1}, {"lift_N", -1}, {"drag_N", 1}, {"pylon_pitch_rad", -1},
+      {"pylon_yaw_rad", 1}, {"thrust_N", 1}, {"torque_Nm", 1}, {"hub_pitch_rad", -1}, {"hub_yaw_rad", 1}};
+  const std::vector<std::pair<std::string, std::string>> modes = {
+      {"hybrid", " --set interaction=hybrid --set time.duration=0.05"},
+      {"fully_coupled", " --set time.duration=0.04 --set trim.condition=none --set wake.summation=direct"
+                        " --set wing.aero_mesh.spanwise=12 --set wing.aero_mesh.chordwise=8"
+                        " --set propellers.0.aero_mesh.radial=8"}};
+  for (const auto& [mode, sets] : modes) {
+    std::vector<std::vector<double>> rows[2];
+    std::vector<std::string> names[2];
+    const char* sense[2] = {"counterclockwise", "clockwise"};
+    for (int k = 0; k < 2; ++k) {
+      const fs::path dir = work / (mode + "_" + sense[k]);
+      const Output r = run_swirl("run " + seed + sets + " --set propellers.0.rotation=" + sense[k] +
+                                     " --set excitation.force=" + (k == 0 ? "1000" : "-1000") + " -q --out " +
+                                     quote(dir.string()),
+                                 work);
+      INFO(r.err);
+      REQUIRE(r.code == 0);
+      rows[k] = read_rows(dir / "history.csv", names[k]);
+    }
+    REQUIRE(rows[0].size() == rows[1].size());
+    REQUIRE(rows[0].size() > 10);
+    double worst = 0.0, heave = 0.0;
+    std::string worst_name;
+    for (const auto& [name, sign] : parity) {
+      const int c0 = col(names[0], name), c1 = col(names[1], name);
+      REQUIRE(c0 >= 0);
+      REQUIRE(c1 >= 0);
+      double big = 0.0, diff = 0.0;
+      for (std::size_t i = 0; i < rows[0].size(); ++i) {
+        big = std::max(big, std::fabs(rows[0][i][c0]));
+        diff = std::max(diff, std::fabs(rows[0][i][c0] - sign * rows[1][i][c1]));
+      }
+      if (name == "tip_heave_m") heave = big;
+      if (big > 0.0 && diff / big > worst) {
+        worst = diff / big;
+        worst_name = name;
+      }
+    }
+    std::printf("%s, clockwise and excited downward against counterclockwise and upward: largest difference "
+                "from the mirror image %.2e of the channel's largest value (%s; limit 1e-8), tip heave up to %.3e m\n",
+                mode.c_str(), worst, worst_name.c_str(), heave);
+    CHECK(heave > 1e-4);
+    CHECK(worst <= 1e-8);
+  }
+}
+
 TEST_CASE("swirl trim with interaction fully_coupled trims the lifting lines with the wing present", "[regression]") {
   // The rigid lattice wing at alpha 0 has no lift and no thickness: it hardly changes the
   // propeller's inflow. The isolated lifting lines agree with steady BEM (swirl, Prandtl losses)

@@ -478,6 +478,58 @@ TEST_CASE("panels: the exact forms everywhere give the time-marched lift of the 
   CHECK(std::fabs(cl[1] / cl[0] - 1.0) <= 0.005);
 }
 
+TEST_CASE("panels: a symmetric wing bent and twisted as its own mirror image carries the mirror-image loads", "[regression]") {
+  // NACA 0012 at alpha = 0, its nodes set from outside: heave and twist of +A in one run and -A in
+  // the other, so that each deformed surface is the other's mirror image in z = 0. The twist
+  // warps every panel. Reference: exact symmetry, lift and pitching moment opposite, drag equal,
+  // at every step (1e-10 of the largest value). Before session 27 each panel's collocation point
+  // and its velocity came from one fixed split into triangles, the same on the upper and lower
+  // surfaces, which is not the mirror image of itself: the coupled seed wing then answered a
+  // reversed impulse 2e-3 unlike its mirror image after 0.1 s.
+  const SurfaceGrid g = build_thick_surface(naca_wing(10, 8));
+  PanelOptions o;
+  o.freestream_G = Vec3(1.0, 0.0, 0.0);
+  o.dt = 0.1;
+  o.particle_capacity = 20000;
+  const PanelModel m(g, o);
+  const int steps = 20;
+  auto shape = [&](int k, double sign, std::vector<Vec3>& x, std::vector<Vec3>& v) {
+    const double t = k * o.dt, w = 2.0 * pi / (steps * o.dt);
+    const double A = sign * 0.04 * std::sin(w * t), dA = sign * 0.04 * w * std::cos(w * t);  // tip heave, m
+    const double B = sign * 0.02 * std::sin(w * t), dB = sign * 0.02 * w * std::cos(w * t);  // tip twist, rad
+    x = g.nodes;
+    v.assign(x.size(), Vec3::Zero());
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double eta = g.nodes[i].y() / 4.0, f = eta * eta, xa = g.nodes[i].x() - 0.3;
+      x[i].z() += A * f - B * eta * eta * xa;
+      v[i].z() = dA * f - dB * eta * eta * xa;
+    }
+  };
+  std::vector<Vec3> x, v;
+  UvlmState sp = m.start(FrameMotion{}), sm = m.start(FrameMotion{});
+  double dl = 0.0, dd = 0.0, dmy = 0.0, lmax = 0.0, dmax = 0.0, mmax = 0.0;
+  for (int k = 1; k <= steps; ++k) {
+    shape(k, 1.0, x, v);
+    m.advance(sp, x, v);
+    shape(k, -1.0, x, v);
+    m.advance(sm, x, v);
+    const Vec3 fp = sp.loads.force, fm = sm.loads.force, mp = sp.loads.moment0, mm = sm.loads.moment0;
+    dl = std::max(dl, std::fabs(fp.z() + fm.z()));
+    dd = std::max(dd, std::fabs(fp.x() - fm.x()));
+    dmy = std::max(dmy, std::fabs(mp.y() + mm.y()));
+    lmax = std::max(lmax, std::fabs(fp.z()));
+    dmax = std::max(dmax, std::fabs(fp.x()));
+    mmax = std::max(mmax, std::fabs(mp.y()));
+  }
+  std::printf("mirror-image deformations, %d steps: lift %.2e of %.4f N, drag %.2e of %.4f N, pitching moment "
+              "%.2e of %.4f N m apart (limit 1e-10 of each)\n",
+              steps, dl, lmax, dd, dmax, dmy, mmax);
+  CHECK(lmax > 0.01);
+  CHECK(dl <= 1e-10 * lmax);
+  CHECK(dd <= 1e-10 * dmax);
+  CHECK(dmy <= 1e-10 * mmax);
+}
+
 TEST_CASE("panels: a bending wing solved with the kept factorisation equals factorising every step", "[regression]") {
   // nodes set from outside: the wing bends (tip heave up to 4 % of the chord, and back) and
   // twists, so the doublet system is new every step; keep_factorisation solves it by iterative

@@ -728,7 +728,11 @@ PanelMesh panel_mesh(const SurfaceGrid& g) {
   const int nc = g.nc / 2;
   auto id = [&](int k, int j) { return k * (g.ns + 1) + j; };
   for (int k = 0; k < g.nc; ++k)
-    for (int j = 0; j < g.ns; ++j) m.vertices.push_back({id(k, j), id(k + 1, j), id(k + 1, j + 1), id(k, j + 1)});
+    for (int j = 0; j < g.ns; ++j)
+      if (k < nc)
+        m.vertices.push_back({id(k + 1, j), id(k + 1, j + 1), id(k, j + 1), id(k, j)});
+      else
+        m.vertices.push_back({id(k, j), id(k + 1, j), id(k + 1, j + 1), id(k, j + 1)});
   for (int i = 0; i < nc; ++i) {  // tip cap, outward +y
     const int L0 = id(nc - i, g.ns), U0 = id(nc + i, g.ns), L1 = id(nc - i - 1, g.ns), U1 = id(nc + i + 1, g.ns);
     m.vertices.push_back({L0, U0, U1, L1});
@@ -739,6 +743,29 @@ PanelMesh panel_mesh(const SurfaceGrid& g) {
       m.vertices.push_back({L0, L1, U1, U0});
     }
   return m;
+}
+
+std::array<double, 4> quad_centre_weights(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // split along a-c: triangles (a, b, c), (a, c, d); along b-d: (a, b, d), (b, c, d)
+  const double A1 = (b - a).cross(c - a).norm(), A2 = (c - a).cross(d - a).norm();
+  const double B1 = (b - a).cross(d - a).norm(), B2 = (c - b).cross(d - b).norm();
+  const double A = A1 + A2, B = B1 + B2;
+  std::array<double, 4> w = {0.0, 0.0, 0.0, 0.0};
+  if (A > 0.0) {
+    w[0] += 1.0 / 6.0;
+    w[1] += A1 / (6.0 * A);
+    w[2] += 1.0 / 6.0;
+    w[3] += A2 / (6.0 * A);
+  }
+  if (B > 0.0) {
+    w[0] += B1 / (6.0 * B);
+    w[1] += 1.0 / 6.0;
+    w[2] += B2 / (6.0 * B);
+    w[3] += 1.0 / 6.0;
+  }
+  if (!(A > 0.0) || !(B > 0.0))
+    for (double& x : w) x *= 2.0;  // one split degenerate: the other alone
+  return w;
 }
 
 PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& x) {
@@ -754,8 +781,8 @@ PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& x) {
     const Vec3 nn = (c - a).cross(d - b);
     g.area[k] = 0.5 * nn.norm();
     g.normal[k] = nn.normalized();
-    const double A1 = 0.5 * (b - a).cross(c - a).norm(), A2 = 0.5 * (c - a).cross(d - a).norm();
-    g.centre[k] = (A1 * (a + b + c) + A2 * (a + c + d)) / (3.0 * (A1 + A2));
+    const auto w = quad_centre_weights(a, b, c, d);
+    g.centre[k] = w[0] * a + w[1] * b + w[2] * c + w[3] * d;
     double dia = 0.0;
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j) dia = std::max(dia, (x[v[i]] - x[v[j]]).norm());

@@ -163,10 +163,8 @@ PanelModel::Pose PanelModel::pose(const std::vector<Vec3>& x, const std::vector<
   p.centre_vel.resize(static_cast<std::size_t>(nb));
   for (int k = 0; k < nb; ++k) {
     const auto& q = mesh_.vertices[k];
-    const Vec3 &a = x[q[0]], &b = x[q[1]], &c = x[q[2]], &d = x[q[3]];
-    const double A1 = 0.5 * (b - a).cross(c - a).norm(), A2 = 0.5 * (c - a).cross(d - a).norm();
-    const double A = A1 + A2;
-    p.centre_vel[k] = (v[q[0]] + v[q[2]]) / 3.0 + (A1 * v[q[1]] + A2 * v[q[3]]) / (3.0 * A);
+    const auto w = quad_centre_weights(x[q[0]], x[q[1]], x[q[2]], x[q[3]]);  // as the centre's
+    p.centre_vel[k] = w[0] * v[q[0]] + w[1] * v[q[1]] + w[2] * v[q[2]] + w[3] * v[q[3]];
   }
   auto id = [ns](int k, int j) { return static_cast<std::size_t>(k * (ns + 1) + j); };
   p.te.resize(static_cast<std::size_t>(ns + 1));

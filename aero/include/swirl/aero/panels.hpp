@@ -5,13 +5,17 @@
 //
 // Body. The closed surface of a thick grid (wing.hpp, build_thick_surface): panel (k, j) of the
 // grid, k = 0..2nc-1 around the section from the lower trailing edge, j = 0..ns-1 root to tip,
-// with vertices (k, j), (k+1, j), (k+1, j+1), (k, j+1); a tip cap of nc panels between the tip
+// with vertices (k, j), (k+1, j), (k+1, j+1), (k, j+1) on the upper surface (k >= nc) and the same
+// cycle from (k+1, j) on the lower one, so that a lower panel's split into triangles along v1-v3
+// is the mirror image in z = 0 of its upper partner's (a symmetric section stays symmetric when
+// the structure warps the panels); a tip cap of nc panels between the tip
 // section's lower and upper points (a triangle at the leading and trailing edges), and with
 // root: free a root cap likewise. Every panel's vertices run right-handed about its outward
 // normal n (into the fluid); n = unit((v3 - v1) x (v4 - v2)), area |(v3 - v1) x (v4 - v2)| / 2,
-// collocation point the area-weighted centroid of the triangles (v1, v2, v3) and (v1, v3, v4),
-// diameter the largest distance between two vertices. With root: symmetry every panel has a mirror image in
-// y = 0 (vertices reflected and reversed, the same strengths).
+// collocation point the mean of the area-weighted centroids of the two splits into triangles,
+// (v1, v2, v3) + (v1, v3, v4) and (v1, v2, v4) + (v2, v3, v4) (quad_centre_weights), diameter
+// the largest distance between two vertices. With root: symmetry every panel has a mirror image
+// in y = 0 (vertices reflected and reversed, the same strengths).
 //
 // Formulation. Total velocity V = V_inf + u_ext + grad phi, where u_ext is the velocity that the
 // vortex particles induce (a rotational field, given from outside) and phi the perturbation
@@ -142,6 +146,18 @@ struct PanelMesh {
   int index(int k, int j) const { return k * ns + j; }
 };
 PanelMesh panel_mesh(const SurfaceGrid& thick);
+
+/// The weights w of a quadrilateral's collocation point sum w_i v_i (and of its velocity, the
+/// same weights of the node velocities): the mean of the area-weighted centroids of its two
+/// splits into triangles, along the diagonal v1-v3 and along v2-v4. For a planar panel both are
+/// its centroid. A panel that the structure warps has no single centroid, and the one of a fixed
+/// split would bias the collocation point's velocity by a sixth of the nodes' bilinear mode
+/// (v1 - v2 + v3 - v4). Measured on the seed wing (session 27): with one split, the same on both
+/// surfaces, a reversed impulse was answered 2e-3 unlike the mirror image within 0.1 s; with the
+/// lower surface's split swapped the hybrid flutter speed moved from 157.36 to 156.38 m/s. With
+/// both splits together (and the mirror-image triangles, panel_mesh) the answer is the mirror image
+/// to round-off, and the flutter speed 157.26 m/s.
+std::array<double, 4> quad_centre_weights(const Vec3& v1, const Vec3& v2, const Vec3& v3, const Vec3& v4);
 
 /// Panel geometry at given node positions.
 struct PanelGeometry {
