@@ -554,6 +554,57 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   CHECK(bad.err.find("key 'excitation'") != std::string::npos);
 }
 
+TEST_CASE("swirl sweep: beyond the crossing the critical mode is the least damped near the flutter frequency",
+          "[regression]") {
+  // Finished runs written by hand (the sweep skips them and only reads them): at 10 / 20 / 30 m/s
+  // a mode of 10 / 9.9 / 9.6 Hz with damping ratio +2 / -1 / -3 % on heave and pitch, and at 30 m/s
+  // also a fragment of 3 % of its amplitude at 9.85 Hz and +0.6 %, nearer the flutter frequency
+  // (as the seed system's 165 m/s run had). Exact references: flutter where the damping is zero,
+  // 10 + 10 * 2/3 = 16.67 m/s, and the critical modes of the three speeds that mode, not the
+  // fragment.
+  const fs::path work = scratch("sweep_critical");
+  const std::string text = std::string(kWing) + kLightBeam +
+      "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
+      "sweep: {speeds: [10, 20, 30], monitor: [tip_heave, tip_pitch], t_start: 0.0}\n" + kWake;
+  const fs::path file = work / "light.yaml";
+  std::ofstream(file) << text;
+  const double pi = std::numbers::pi, dt = 0.002;
+  const std::map<int, double> zeta = {{10, 0.02}, {20, -0.01}, {30, -0.03}};
+  const std::map<int, double> freq = {{10, 10.0}, {20, 9.9}, {30, 9.6}};
+  for (const auto& [v, z] : zeta) {
+    const fs::path dir = work / "out" / ("speed_" + std::to_string(v));
+    fs::create_directories(dir);
+    std::ofstream(dir / "run.json") << R"({"status": "completed"})";
+    std::ofstream h(dir / "history.csv");
+    h.precision(17);
+    h << "time_s,tip_heave_m,tip_pitch_rad\n";
+    const double w = 2 * pi * freq.at(v), wf = 2 * pi * 9.85;
+    for (int i = 0; i <= 400; ++i) {
+      const double t = i * dt, wd = w * std::sqrt(1 - z * z);
+      const double a = std::exp(-z * w * t), af = v == 30 ? 0.03 * std::exp(-0.006 * wf * t) : 0.0;
+      h << t << "," << 1e-3 * a * std::sin(wd * t) + 1e-3 * af * std::sin(wf * t + 1.0) << ","
+        << 2e-3 * a * std::cos(wd * t) + 2e-3 * af * std::cos(wf * t + 0.3) << "\n";
+    }
+  }
+  const Output r = run_swirl("sweep " + quote(file.string()) + " -q --out " + quote((work / "out").string()), work);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  std::ifstream in(work / "out" / "flutter.json");
+  const auto j = nlohmann::json::parse(in);
+  REQUIRE(j["flutter_speed_mps"].is_number());
+  const double vf = j["flutter_speed_mps"];
+  std::printf("synthetic sweep: flutter %.4f m/s (reference 16.6667); critical modes", vf);
+  REQUIRE(j["critical"].size() == 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const double f = j["critical"][k]["frequency_hz"], z = j["critical"][k]["damping_ratio"];
+    std::printf(" %.4f Hz %.4f %%", f, 100 * z);
+    CHECK(f == Approx(std::next(freq.begin(), static_cast<long>(k))->second).margin(5e-3));
+    CHECK(z == Approx(std::next(zeta.begin(), static_cast<long>(k))->second).margin(1e-4));
+  }
+  std::printf(" (references 10 / 9.9 / 9.6 Hz at +2 / -1 / -3 %%)\n");
+  CHECK(vf == Approx(10.0 + 10.0 * 2.0 / 3.0).margin(1e-2));
+}
+
 TEST_CASE("swirl sweep finds static divergence: a growing real pole, bracket and speed, no flutter from diverging runs",
           "[regression]") {
   // The light wing with its centre of gravity ahead of the elastic axis (no flutter) and the axis

@@ -323,8 +323,11 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
         fb = b;
       }
     }
-  // the critical mode of each speed: a diverging speed's growing real pole, else the mode nearest
-  // the flutter mode's frequency, or else the least damped
+  // the critical mode of each speed: a diverging speed's growing real pole; with a flutter
+  // crossing, at its two speeds the crossing's modes, at the others the least damped mode within
+  // the crossing's 20 % of the flutter mode's frequency (nearest in frequency when none is); else
+  // the least damped. (Nearest in frequency alone picked a fragment of 2 % of the flutter mode's
+  // amplitude at 165 m/s on the seed system, beside the flutter mode growing at -2.7 %.)
   std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,amplitude,fit_residual,critical,rate_per_s,rotor_harmonic,"
                     "whirl_circularity\n";
   struct Crit { double v, f, z, rate; bool diverging; std::optional<double> whirl; };
@@ -340,8 +343,16 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
           if (cur < 0) return true;
           const auto& A = r.modes[cand];
           const auto& B = r.modes[static_cast<std::size_t>(cur)];
-          if (cross) return std::fabs(A.frequency_hz - fb.f) < std::fabs(B.frequency_hz - fb.f);
-          return A.damping_ratio < B.damping_ratio;
+          if (!cross) return A.damping_ratio < B.damping_ratio;
+          if (s_i + 1 == *cross || s_i == *cross) {  // the crossing's own modes
+            const double f = s_i == *cross ? fb.f : fa.f;
+            return std::fabs(A.frequency_hz - f) < std::fabs(B.frequency_hz - f);
+          }
+          const bool inA = std::fabs(A.frequency_hz - fb.f) <= 0.2 * fb.f;
+          const bool inB = std::fabs(B.frequency_hz - fb.f) <= 0.2 * fb.f;
+          if (inA != inB) return inA;
+          if (inA) return A.damping_ratio < B.damping_ratio;
+          return std::fabs(A.frequency_hz - fb.f) < std::fabs(B.frequency_hz - fb.f);
         };
         if (better(i, pick)) pick = static_cast<int>(i);
       }
