@@ -16,6 +16,9 @@
 #                 particles (8 rows at 1 ms); with one row the damping drifted with the step.
 #   wing          rectangular, semi-span 4.56 m, chord 1.0 m (full-span aspect ratio 9.12),
 #                 NACA 0012, 0 deg incidence, leading edge at x = 0 (VALIDATION.md).
+#     aero_mesh   surface panels, 24 spanwise x 12 chordwise a side, cosine (the seed: 30 x 20,
+#                 half-cosine). Not converged chordwise: 24 a side raise the flutter speed by about
+#                 2.6 m/s and double the cost (README, "The panels' chordwise resolution").
 #   wing.structure
 #     elements    20 rigid segments (S1: bending within -0.12 / -0.40 / -0.65 % at 20 elements).
 #     elastic_axis 0.30 c (VALIDATION.md).
@@ -80,7 +83,7 @@
 #                 2.35 thrusting at 133 m/s; 20 steps stalled a fast-diverging regression case.
 #   interaction, trim, wake, excitation, sweep: fully coupled, windmilling (the seed's first
 #                 case); the sweep at 150 / 155 / 160 m/s brackets this reconstruction's flutter
-#                 (157.9 m/s fully coupled on these panels, README "The seed system's
+#                 (157.8 m/s fully coupled on these panels, README "The seed system's
 #                 reconstruction"; the seed's 125 / 130 / 133 m/s bracket its own); the excitation is
 #                 a 1000 N blended impulse of 2 ms at the tip, a quarter chord ahead of the elastic
 #                 axis (bending and torsion both excited); the matrix pencil skips the first 0.1 s.

@@ -9,6 +9,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -469,7 +470,7 @@ TEST_CASE("the seed system with its propeller turning the other way answers the 
       REQUIRE(c1 >= 0);
       double big = 0.0, diff = 0.0;
       for (std::size_t i = 0; i < rows[0].size(); ++i) {
-        big = std::max(big, std::fabs(rows[0][i][c0]));
+        big = std::max({big, std::fabs(rows[0][i][c0]), std::fabs(rows[1][i][c1])});
         diff = std::max(diff, std::fabs(rows[0][i][c0] - sign * rows[1][i][c1]));
       }
       if (name == "tip_heave_m") heave = big;
@@ -479,7 +480,8 @@ TEST_CASE("the seed system with its propeller turning the other way answers the 
       }
     }
     std::printf("%s, clockwise and excited downward against counterclockwise and upward: largest difference "
-                "from the mirror image %.2e of the channel's largest value (%s; limit 1e-8), tip heave up to %.3e m\n",
+                "from the mirror image %.2e of the channel's largest value (%s; limit 1e-8), tip heave up to %.3e m "
+                "(must exceed 1e-4 m)\n",
                 mode.c_str(), worst, worst_name.c_str(), heave);
     CHECK(heave > 1e-4);
     CHECK(worst <= 1e-8);
@@ -560,8 +562,9 @@ TEST_CASE("swirl sweep: beyond the crossing the critical mode is the least dampe
   // a mode of 10 / 9.9 / 9.6 Hz with damping ratio +2 / -1 / -3 % on heave and pitch, and at 30 m/s
   // also a fragment of 3 % of its amplitude at 9.85 Hz and +0.6 %, nearer the flutter frequency
   // (as the seed system's 165 m/s run had). Exact references: flutter where the damping is zero,
-  // 10 + 10 * 2/3 = 16.67 m/s, and the critical modes of the three speeds that mode, not the
-  // fragment.
+  // 10 + 10 * 2/3 = 16.67 m/s (within 0.01 m/s), and the critical modes of the three speeds that
+  // mode, not the fragment (frequency within 0.005 Hz, the damped one being 0.05 % lower at 3 %;
+  // damping ratio within 1e-4).
   const fs::path work = scratch("sweep_critical");
   const std::string text = std::string(kWing) + kLightBeam +
       "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
@@ -601,7 +604,8 @@ TEST_CASE("swirl sweep: beyond the crossing the critical mode is the least dampe
     CHECK(f == Approx(std::next(freq.begin(), static_cast<long>(k))->second).margin(5e-3));
     CHECK(z == Approx(std::next(zeta.begin(), static_cast<long>(k))->second).margin(1e-4));
   }
-  std::printf(" (references 10 / 9.9 / 9.6 Hz at +2 / -1 / -3 %%)\n");
+  std::printf(" (references 10 / 9.9 / 9.6 Hz at +2 / -1 / -3 %%, within 0.005 Hz and 0.01 points; flutter "
+              "within 0.01 m/s)\n");
   CHECK(vf == Approx(10.0 + 10.0 * 2.0 / 3.0).margin(1e-2));
 }
 

@@ -482,7 +482,8 @@ TEST_CASE("panels: a symmetric wing bent and twisted as its own mirror image car
   // NACA 0012 at alpha = 0, its nodes set from outside: heave and twist of +A in one run and -A in
   // the other, so that each deformed surface is the other's mirror image in z = 0. The twist
   // warps every panel. Reference: exact symmetry, lift and pitching moment opposite, drag equal,
-  // at every step (1e-10 of the largest value). Before session 27 each panel's collocation point
+  // at every step: 1e-10 of the largest lift (drag and lift share the round-off of the same
+  // pressures; drag is 150 times smaller here) and of the largest moment. Before session 27 each panel's collocation point
   // and its velocity came from one fixed split into triangles, the same on the upper and lower
   // surfaces, which is not the mirror image of itself: the coupled seed wing then answered a
   // reversed impulse 2e-3 unlike its mirror image after 0.1 s.
@@ -522,11 +523,13 @@ TEST_CASE("panels: a symmetric wing bent and twisted as its own mirror image car
     mmax = std::max(mmax, std::fabs(mp.y()));
   }
   std::printf("mirror-image deformations, %d steps: lift %.2e of %.4f N, drag %.2e of %.4f N, pitching moment "
-              "%.2e of %.4f N m apart (limit 1e-10 of each)\n",
+              "%.2e of %.4f N m apart (limits 1e-10 of the largest lift for the forces, of the largest "
+              "moment for the moment; lift above 0.01 N)\n",
               steps, dl, lmax, dd, dmax, dmy, mmax);
   CHECK(lmax > 0.01);
+  CHECK(dmax > 0.0);
   CHECK(dl <= 1e-10 * lmax);
-  CHECK(dd <= 1e-10 * dmax);
+  CHECK(dd <= 1e-10 * lmax);
   CHECK(dmy <= 1e-10 * mmax);
 }
 

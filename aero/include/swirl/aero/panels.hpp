@@ -151,7 +151,7 @@ PanelMesh panel_mesh(const SurfaceGrid& thick);
 /// same weights of the node velocities): the mean of the area-weighted centroids of its two
 /// splits into triangles, along the diagonal v1-v3 and along v2-v4. For a planar panel both are
 /// its centroid. A panel that the structure warps has no single centroid, and the one of a fixed
-/// split would bias the collocation point's velocity by a sixth of the nodes' bilinear mode
+/// split would bias the collocation point's velocity by a twelfth of the nodes' bilinear mode
 /// (v1 - v2 + v3 - v4). Measured on the seed wing (session 27): with one split, the same on both
 /// surfaces, a reversed impulse was answered 2e-3 unlike the mirror image within 0.1 s; with the
 /// lower surface's split swapped the hybrid flutter speed moved from 157.36 to 156.38 m/s. With
