@@ -53,6 +53,17 @@ std::vector<std::vector<double>> read_rows(const fs::path& f, std::vector<std::s
   return rows;
 }
 
+// The light wing of the sweep tests, excited at the tip, with a sweep over `speeds` (a YAML list's
+// items) from t_start; written to work/light.yaml.
+fs::path write_light_sweep(const fs::path& work, const std::string& speeds, const std::string& t_start) {
+  const std::string text = std::string(kWing) + kLightBeam +
+      "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
+      "sweep: {speeds: [" + speeds + "], monitor: [tip_heave, tip_pitch], t_start: " + t_start + "}\n" + kWake;
+  const fs::path file = work / "light.yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
 int col(const std::vector<std::string>& names, const std::string& n) {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == n) return static_cast<int>(i);
@@ -524,11 +535,7 @@ TEST_CASE("swirl trim with interaction fully_coupled trims the lifting lines wit
 
 TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, flutter.json", "[regression]") {
   const fs::path work = scratch("sweep");
-  const std::string text = std::string(kWing) + kLightBeam +
-      "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
-      "sweep: {speeds: [10, 15, 20], monitor: [tip_heave, tip_pitch], t_start: 0.05}\n" + kWake;
-  const fs::path file = work / "light.yaml";
-  std::ofstream(file) << text;
+  const fs::path file = write_light_sweep(work, "10, 15, 20", "0.05");
   const std::string cmd = "sweep " + quote(file.string()) + " -j 2 --set time.steps=48 --out " + quote((work / "out").string());
   const Output r = run_swirl(cmd, work);
   INFO(r.err);
@@ -566,11 +573,7 @@ TEST_CASE("swirl sweep: beyond the crossing the critical mode is the least dampe
   // mode, not the fragment (frequency within 0.005 Hz, the damped one being 0.05 % lower at 3 %;
   // damping ratio within 1e-4).
   const fs::path work = scratch("sweep_critical");
-  const std::string text = std::string(kWing) + kLightBeam +
-      "excitation: {station: tip, force: 200, duration: 0.05, chord_offset: -0.25}\n"
-      "sweep: {speeds: [10, 20, 30], monitor: [tip_heave, tip_pitch], t_start: 0.0}\n" + kWake;
-  const fs::path file = work / "light.yaml";
-  std::ofstream(file) << text;
+  const fs::path file = write_light_sweep(work, "10, 20, 30", "0.0");
   const double pi = std::numbers::pi, dt = 0.002;
   const std::map<int, double> zeta = {{10, 0.02}, {20, -0.01}, {30, -0.03}};
   const std::map<int, double> freq = {{10, 10.0}, {20, 9.9}, {30, 9.6}};
