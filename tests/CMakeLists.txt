@@ -60,8 +60,10 @@ add_test(NAME readme_schema COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:swirl> 
 set_tests_properties(readme_schema PROPERTIES LABELS regression)
 swirl_test(test_flutter SOURCES test_pk.cpp LIBS swirl_coupling TIERS unit validation)
 swirl_test(test_coupling SOURCES test_coupling.cpp LIBS swirl_coupling TIERS unit)
-swirl_test(test_coupled SOURCES test_coupled.cpp LIBS swirl_coupling TIERS regression slow)
+swirl_test(test_coupled SOURCES test_coupled.cpp LIBS swirl_coupling TIERS regression)
 add_dependencies(test_coupled swirl)
+swirl_test(test_sweep SOURCES test_sweep.cpp LIBS swirl_coupling TIERS regression slow)
+add_dependencies(test_sweep swirl)
 swirl_test(test_pk_command SOURCES test_pk_command.cpp LIBS swirl_coupling TIERS regression validation slow)
 add_dependencies(test_pk_command swirl)
 
