@@ -775,6 +775,7 @@ PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& x) {
   g.normal.resize(n);
   g.area.resize(n);
   g.diameter.resize(n);
+  g.centre_weights.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const auto& v = m.vertices[k];
     const Vec3 &a = x[v[0]], &b = x[v[1]], &c = x[v[2]], &d = x[v[3]];
@@ -782,6 +783,7 @@ PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& x) {
     g.area[k] = 0.5 * nn.norm();
     g.normal[k] = nn.normalized();
     const auto w = quad_centre_weights(a, b, c, d);
+    g.centre_weights[k] = w;
     g.centre[k] = w[0] * a + w[1] * b + w[2] * c + w[3] * d;
     double dia = 0.0;
     for (int i = 0; i < 4; ++i)

@@ -163,7 +163,7 @@ PanelModel::Pose PanelModel::pose(const std::vector<Vec3>& x, const std::vector<
   p.centre_vel.resize(static_cast<std::size_t>(nb));
   for (int k = 0; k < nb; ++k) {
     const auto& q = mesh_.vertices[k];
-    const auto w = quad_centre_weights(x[q[0]], x[q[1]], x[q[2]], x[q[3]]);  // as the centre's
+    const auto& w = p.g.centre_weights[static_cast<std::size_t>(k)];  // the centre's own weights
     p.centre_vel[k] = w[0] * v[q[0]] + w[1] * v[q[1]] + w[2] * v[q[2]] + w[3] * v[q[3]];
   }
   auto id = [ns](int k, int j) { return static_cast<std::size_t>(k * (ns + 1) + j); };

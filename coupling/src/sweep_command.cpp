@@ -316,7 +316,7 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
       if (!(b.z < 0)) continue;
       const Found* a = nullptr;
       for (const Found& m : modes_at[i - 1])
-        if (std::fabs(m.f - b.f) <= 0.2 * b.f && (!a || std::fabs(m.f - b.f) < std::fabs(a->f - b.f))) a = &m;
+        if (std::fabs(m.f - b.f) <= kFollow * b.f && (!a || std::fabs(m.f - b.f) < std::fabs(a->f - b.f))) a = &m;
       if (a && a->z >= 0 && (!cross || b.z < fb.z)) {
         cross = i;
         fa = *a;
@@ -348,8 +348,8 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
             const double f = s_i == *cross ? fb.f : fa.f;
             return std::fabs(A.frequency_hz - f) < std::fabs(B.frequency_hz - f);
           }
-          const bool inA = std::fabs(A.frequency_hz - fb.f) <= 0.2 * fb.f;
-          const bool inB = std::fabs(B.frequency_hz - fb.f) <= 0.2 * fb.f;
+          const bool inA = std::fabs(A.frequency_hz - fb.f) <= kFollow * fb.f;
+          const bool inB = std::fabs(B.frequency_hz - fb.f) <= kFollow * fb.f;
           if (inA != inB) return inA;
           if (inA) return A.damping_ratio < B.damping_ratio;
           return std::fabs(A.frequency_hz - fb.f) < std::fabs(B.frequency_hz - fb.f);

@@ -163,6 +163,7 @@ std::array<double, 4> quad_centre_weights(const Vec3& v1, const Vec3& v2, const 
 struct PanelGeometry {
   std::vector<Vec3> centre, normal;
   std::vector<double> area, diameter;
+  std::vector<std::array<double, 4>> centre_weights;  ///< quad_centre_weights of each panel
 };
 PanelGeometry panel_geometry(const PanelMesh& m, const std::vector<Vec3>& nodes);
 

@@ -77,6 +77,9 @@ inline constexpr double kWhirlNamed = 0.1;  ///< |circularity| below this: a pla
 const char* whirl_name(double circularity);
 inline constexpr double kHarmonicTolerance = 0.01;  ///< relative frequency distance
 inline constexpr double kHarmonicDamping = 0.01;    ///< largest |damping ratio| of a forced response
+/// A mode is followed from speed to speed, and the critical mode sought off the flutter crossing,
+/// within this relative distance of the flutter mode's frequency.
+inline constexpr double kFollow = 0.2;
 SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, double> band,
                          const std::vector<double>& harmonics = {});
 
