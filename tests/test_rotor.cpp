@@ -106,7 +106,8 @@ TEST_CASE("Pitt-Peters inflow converges to the steady momentum/BEM solution (see
     const PittPeters pp = calc_pitt_peters(plain, st, in);
     const double CT = l.forcing(0), mom = 2 * pp.V_T * st.lambda(0);
     const RotorLoads lf = calc_rotor_loads(rotor, sf, in);
-    const double CTf = lf.forcing(0), momf = 2 * calc_pitt_peters(rotor, sf, in).V_T * sf.lambda(0);
+    const double CTf = lf.forcing(0),
+                 momf = 2 * calc_pitt_peters(rotor, sf, in, lf.mean_inverse_loss).V_T * sf.lambda(0);
     // the same blade elements with annulus momentum: no losses and no swirl (as plain Pitt-Peters)
     const BemResult b0 = solve_bem(rotor, V133, omega2500, rho, coll, BemOptions{false, false, false});
     const BemResult b1 = solve_bem(rotor, V133, omega2500, rho, coll, BemOptions{});
@@ -140,6 +141,50 @@ TEST_CASE("Pitt-Peters inflow converges to the steady momentum/BEM solution (see
   }
 }
 
+TEST_CASE("Pitt-Peters with Prandtl losses settles at the BEM thrust in hover and slow climb (A8's rotor)",
+          "[validation]") {
+  // A8's hover rotor (2 blades, R 1.143 m, c 0.1905 m, root 0.2 R, NACA 0012, 1250 rpm, 8 deg),
+  // untwisted and with the twist 2 deg + 4.5 deg R / r, in hover and climbing at 2 and 8 m/s:
+  // the blade elements with the uniform Pitt-Peters inflow, Prandtl's losses (v = v_i / F) and
+  // swirl against the BEM with the same elements, losses and swirl. The two momentum balances
+  // agree when the Pitt-Peters mass flow is the disc's mean through-flow V + <1/F> v_0 (the
+  // annuli's 4 pi r rho F U_P v summed with v = v_0 / F); without the <1/F> the model took
+  // v_0 from V + v_0 and settled at 0.896 of BEM in hover (session 27). Bound: the thrust band of
+  // the seed propeller's check above and of A8/A9 (5 %); the lossless pair agrees within 0.2 % in
+  // hover (710.9 against 709.7 N, untwisted), so the band is the distribution of the inflow
+  // (uniform against annular), not the loss. The torque is printed, not asserted: the uniform
+  // inflow carries about the ideal induced power, where BEM's annuli with Prandtl's F carry about
+  // 16 % more in hover, so the torque is 13-16 % below BEM in hover and 2-6 % at 8 m/s.
+  const double omega = 1250.0 * 2 * pi / 60;
+  for (const bool twisted : {false, true}) {
+    RotorSpec sp = a8_hover_rotor_spec(16);
+    if (twisted) {
+      sp.twist_r_over_R.clear();
+      sp.twist_rad.clear();
+      for (int k = 0; k <= 40; ++k) {
+        const double x = 0.2 + 0.8 * k / 40.0;
+        sp.twist_r_over_R.push_back(x);
+        sp.twist_rad.push_back((2.0 + 4.5 / x) * deg);
+      }
+    }
+    const Rotor rotor(sp, naca0012());
+    for (const double V : {0.0, 2.0, 8.0}) {
+      RotorState st;
+      const RotorInputs in = axial_inputs(V, omega, rho, 8.0 * deg);
+      const MeanLoads m = march_revolutions(rotor, st, in, 40, 72);
+      const BemResult b = solve_bem(rotor, V, omega, rho, 8.0 * deg, BemOptions{});
+      const double kappa = calc_rotor_loads(rotor, st, in).mean_inverse_loss;
+      std::printf("A8 rotor, %s, climb %.0f m/s: Pitt-Peters with losses T = %.2f N, Q = %.3f N m (<1/F> = %.4f); "
+                  "BEM T = %.2f N (ratio %.4f), Q = %.3f N m (ratio %.4f)\n",
+                  twisted ? "twist 2 + 4.5 R/r deg" : "untwisted", V, m.thrust, m.torque, kappa, b.thrust,
+                  m.thrust / b.thrust, b.torque, m.torque / b.torque);
+      CHECK(kappa > 1.0);
+      CHECK(m.thrust == Approx(b.thrust).epsilon(0.05));
+      CHECK(m.torque > 0.0);
+    }
+  }
+}
+
 TEST_CASE("Pitt-Peters uniform inflow follows a collective step with the model's time constant",
           "[unit]") {
   const Rotor rotor = seed_rotor();
@@ -155,7 +200,7 @@ TEST_CASE("Pitt-Peters uniform inflow follows a collective step with the model's
   lo.lambda(0) -= h;
   hi.lambda(0) += h;
   const double dCT = (calc_rotor_loads(rotor, hi, in).forcing(0) - calc_rotor_loads(rotor, lo, in).forcing(0)) / (2 * h);
-  const PittPeters pp = calc_pitt_peters(rotor, st, in);
+  const PittPeters pp = calc_pitt_peters(rotor, st, in, calc_rotor_loads(rotor, st, in).mean_inverse_loss);
   const double tau = (8 / (3 * pi)) / (omega2500 * (2 * pp.V - dCT));
   // final value and the response
   RotorState fin = st;

@@ -118,6 +118,7 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
     st.loss_guess.assign(slot * ne * static_cast<std::size_t>(nb * naz), 0.0);
     for (std::size_t q = 0; q < st.loss_guess.size(); q += slot) st.loss_guess[q] = 1.0;
   }
+  double inv_loss_sum = 0.0, area_sum = 0.0;
   for (int b = 0; b < nb; ++b) {
     BladeLoads& bl = out.blades[static_cast<std::size_t>(b)];
     bl.azimuth = avg ? 0.0 : st.azimuth + s * 2.0 * pi * b / N;
@@ -135,6 +136,9 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
         const double up0 = rel.x(), ut0 = Om * r - s * rel.dot(eth);
         const double c = rotor.chord()[i], beta = rotor.pitch(i, in.collective);
         ElementLoads e{};
+        // the element's loss F at its converged flow angle (1 without tip loss): the mean of 1/F
+        // over the bladed disc sets the mass flow of the Pitt-Peters state (see the header)
+        double F_el = 1.0;
         if (!losses) {
           e = element_loads(rotor.polar(), in.density, c, beta, up0 + vi, ut0);
         } else {
@@ -221,8 +225,11 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
           guess[1] = x1;
           for (int q = 0; q < 4; ++q) guess[2 + q] = J[q];
           guess[6] = 1.0;
+          if (tip_loss) F_el = prandtl_loss(N, r, R, rotor.hub_radius(), std::atan2(up0 + x0, ut0 - x1));
         }
         const double dr = rotor.dr()[i] * weight;
+        inv_loss_sum += r * dr / F_el;
+        area_sum += r * dr;
         out.thrust += e.dT * dr;
         out.torque += r * e.dF * dr;
         const Eigen::Vector3d f = (-e.dT * Eigen::Vector3d::UnitX() - s * e.dF * eth) * dr;
@@ -235,6 +242,7 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
     }
   }
   out.power = out.torque * Om;
+  out.mean_inverse_loss = area_sum > 0 ? inv_loss_sum / area_sum : 1.0;
   out.force_G = in.R_GH * out.force_H;
   out.moment_G = in.R_GH * out.moment_H;
   const double norm = in.density * rotor.disc_area() * OmR * OmR;
@@ -243,11 +251,15 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
   return out;
 }
 
-PittPeters calc_pitt_peters(const Rotor& rotor, const RotorState& st, const RotorInputs& in) {
+PittPeters calc_pitt_peters(const Rotor& rotor, const RotorState& st, const RotorInputs& in,
+                            double mean_inverse_loss) {
+  if (!(mean_inverse_loss >= 1.0 - 1e-12) || !std::isfinite(mean_inverse_loss))
+    throw std::invalid_argument("Pitt-Peters: the mean of 1/F must be finite and >= 1");
   const double OmR = in.omega * rotor.radius();
   const Eigen::Vector3d Va = in.R_GH.transpose() * in.freestream_G - in.hub_velocity_H;
   const double mu_z = Va.x() / OmR, mu = std::hypot(Va.y(), Va.z()) / OmR;
-  const double l0 = st.lambda(0), lam = mu_z + l0;
+  // the disc's mean through-flow: the elements see l0 / F, so the mean is mu_z + <1/F> l0
+  const double l0 = mean_inverse_loss * st.lambda(0), lam = mu_z + l0;
   PittPeters pp;
   pp.V_T = std::sqrt(mu * mu + lam * lam);
   pp.V = pp.V_T > 0 ? (mu * mu + lam * (lam + l0)) / pp.V_T : 0.0;
@@ -270,7 +282,7 @@ PittPeters calc_pitt_peters(const Rotor& rotor, const RotorState& st, const Roto
 Eigen::Vector3d calc_inflow_rate(const Rotor& rotor, const RotorState& st, const RotorInputs& in,
                                  const RotorOptions& opt) {
   const RotorLoads l = calc_rotor_loads(rotor, st, in, opt);
-  const PittPeters pp = calc_pitt_peters(rotor, st, in);
+  const PittPeters pp = calc_pitt_peters(rotor, st, in, l.mean_inverse_loss);
   return in.omega * pp.M.diagonal().cwiseInverse().cwiseProduct(l.forcing - pp.L_inv * st.lambda);
 }
 

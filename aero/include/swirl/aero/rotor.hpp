@@ -30,8 +30,9 @@
 //   C_T = T / (rho A (Omega R)^2),  C_s = -M_y / (rho A (Omega R)^2 R),  C_c = M_z / (rho A (Omega R)^2 R),
 //   A = pi R^2 (aerodynamic loads only; the forcing of each shape is the load's projection on it)
 //   M = diag(8/(3 pi), 16/(45 pi), 16/(45 pi))
-//   mu_z = V_a.x_H / (Omega R), mu = |V_a in the disc plane| / (Omega R), lam = mu_z + l0,
-//   V_T = sqrt(mu^2 + lam^2), V = (mu^2 + lam (lam + l0)) / V_T,
+//   mu_z = V_a.x_H / (Omega R), mu = |V_a in the disc plane| / (Omega R), lam = mu_z + k l0,
+//   V_T = sqrt(mu^2 + lam^2), V = (mu^2 + lam (lam + k l0)) / V_T, k = <1/F> (1 without tip
+//   loss; see losses below),
 //   wake skew chi = atan2(mu, |lam|), X = tan(chi / 2);
 //   in wind axes (l0, l_perp, l_par), l_par along the in-plane air velocity (its downstream side):
 //     L = Lt diag(V_T, V, V)^-1,  Lt = [ 1/2          0                 15 pi X / 64       ]
@@ -44,9 +45,16 @@
 // Losses and swirl (RotorSpec::tip_loss and swirl, both on by default). The Pitt-Peters inflow is the disc's mean
 // momentum; each element then sees v = v_i / F, Prandtl's tip and hub loss F at its own flow angle
 // (the BEM's F below), and the swirl u_t = N dF / (4 pi r rho F |U_P|) of the angular momentum its
-// torque puts into the annulus, U_T = Omega r - u_t - s (V_a - w x p).e_th. With v = v_i / F the
-// annulus momentum of the BEM, 4 pi r rho F U_P v dr summed over the disc, is the mean momentum
-// 2 rho A U_P v_0 again where U_P and F vary little, so the Pitt-Peters state keeps its meaning.
+// torque puts into the annulus, U_T = Omega r - u_t - s (V_a - w x p).e_th. With v = v_0 / F the
+// annulus momentum of the BEM, 4 pi r rho F U_P v dr with U_P = V + v_0 / F, sums over the disc
+// to 2 rho A v_0 (V + <1/F> v_0): the mass flow is the disc's mean through-flow, so the state's
+// V_T takes lam = mu_z + <1/F> l0, with <1/F> (RotorLoads::mean_inverse_loss) the mean of 1/F
+// over the elements weighted by r dr, from the same loads evaluation (so the steady state is
+// C_T = 2 l0 V_T with that V_T). In cruise v_0 << V and <1/F> changes the seed propeller's
+// thrust by 0.1 %; in hover, where U_P = v, taking V_T from l0 alone had overstated v_0 by
+// sqrt(<1/F>) (<1/F> = 1.21 for A8's rotor) and settled at 0.896 of the BEM thrust (now 0.992).
+// The uniform inflow still carries about the ideal induced power, where BEM's annuli carry about
+// 16 % more with F in hover: the torque is 13 % below BEM's there (test_rotor).
 // The swirl's 1/U_P is that of the annulus' mass flow, 1/|U_P|, smoothed as
 // 1 / sqrt(U_P^2 + (0.02 Omega R)^2) (the first steps of a hover, the windmill brake): no pole
 // where the flow through the disc stops, the same swirl for either direction of that flow.
@@ -167,6 +175,9 @@ struct RotorLoads {
   Eigen::Vector3d moment_H = Eigen::Vector3d::Zero();  ///< about the hub centre: (-s Q, M_y, M_z)
   Eigen::Vector3d force_G = Eigen::Vector3d::Zero(), moment_G = Eigen::Vector3d::Zero();
   Eigen::Vector3d forcing = Eigen::Vector3d::Zero();   ///< Pitt-Peters (C_T, C_s, C_c)
+  /// <1/F>: the mean over the sampled elements, weighted by r dr, of 1/F (Prandtl's loss at each
+  /// element's flow angle); 1 without tip loss. It sets the Pitt-Peters mass flow (see the header).
+  double mean_inverse_loss = 1.0;
   std::vector<BladeLoads> blades;  ///< actual_azimuth: one per blade; average: one mean blade
 };
 
@@ -188,8 +199,10 @@ struct PittPeters {
   Eigen::Matrix3d M, L_inv;  ///< hub components (l0, ls, lc)
   double V_T = 0, V = 0, chi = 0;
 };
-/// The matrices at the state's inflow (mu_z, in-plane mu and its direction from the inputs).
-PittPeters calc_pitt_peters(const Rotor& rotor, const RotorState& state, const RotorInputs& in);
+/// The matrices at the state's inflow (mu_z, in-plane mu and its direction from the inputs);
+/// mean_inverse_loss is the loads' <1/F> (RotorLoads::mean_inverse_loss; 1 without tip loss).
+PittPeters calc_pitt_peters(const Rotor& rotor, const RotorState& state, const RotorInputs& in,
+                            double mean_inverse_loss = 1.0);
 
 /// dlambda/dt (1/s) = Omega M^-1 (C - L^-1 lambda).
 Eigen::Vector3d calc_inflow_rate(const Rotor& rotor, const RotorState& state, const RotorInputs& in,
