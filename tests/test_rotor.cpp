@@ -103,7 +103,7 @@ TEST_CASE("Pitt-Peters inflow converges to the steady momentum/BEM solution (see
     const MeanLoads m = settle(plain, st, in);
     const MeanLoads mf = settle(rotor, sf, in);
     const RotorLoads l = calc_rotor_loads(plain, st, in);
-    const PittPeters pp = calc_pitt_peters(plain, st, in);
+    const PittPeters pp = calc_pitt_peters(plain, st, in, l.mean_inverse_loss);
     const double CT = l.forcing(0), mom = 2 * pp.V_T * st.lambda(0);
     const RotorLoads lf = calc_rotor_loads(rotor, sf, in);
     const double CTf = lf.forcing(0),
@@ -151,10 +151,9 @@ TEST_CASE("Pitt-Peters with Prandtl losses settles at the BEM thrust in hover an
   // annuli's 4 pi r rho F U_P v summed with v = v_0 / F); without the <1/F> the model took
   // v_0 from V + v_0 and settled at 0.896 of BEM in hover (session 27). Bound: the thrust band of
   // the seed propeller's check above and of A8/A9 (5 %); the lossless pair agrees within 0.2 % in
-  // hover (710.9 against 709.7 N, untwisted), so the band is the distribution of the inflow
-  // (uniform against annular), not the loss. The torque is printed, not asserted: the uniform
-  // inflow carries about the ideal induced power, where BEM's annuli with Prandtl's F carry about
-  // 16 % more in hover, so the torque is 13-16 % below BEM in hover and 2-6 % at 8 m/s.
+  // hover (710.9 against 709.7 N, untwisted; not asserted here). The torque is printed, not
+  // asserted: it is 13-16 % below BEM in hover and 2-6 % at 8 m/s (README: three inflow states
+  // do not carry the extra induced power of BEM's annuli with Prandtl's F).
   const double omega = 1250.0 * 2 * pi / 60;
   for (const bool twisted : {false, true}) {
     RotorSpec sp = a8_hover_rotor_spec(16);

@@ -118,7 +118,7 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
     st.loss_guess.assign(slot * ne * static_cast<std::size_t>(nb * naz), 0.0);
     for (std::size_t q = 0; q < st.loss_guess.size(); q += slot) st.loss_guess[q] = 1.0;
   }
-  double inv_loss_sum = 0.0, area_sum = 0.0;
+  double excess_sum = 0.0, area_sum = 0.0;  // sums of r dr (1/F - 1) and r dr over the elements
   for (int b = 0; b < nb; ++b) {
     BladeLoads& bl = out.blades[static_cast<std::size_t>(b)];
     bl.azimuth = avg ? 0.0 : st.azimuth + s * 2.0 * pi * b / N;
@@ -228,7 +228,7 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
           if (tip_loss) F_el = prandtl_loss(N, r, R, rotor.hub_radius(), std::atan2(up0 + x0, ut0 - x1));
         }
         const double dr = rotor.dr()[i] * weight;
-        inv_loss_sum += r * dr / F_el;
+        excess_sum += r * dr * (1.0 / F_el - 1.0);
         area_sum += r * dr;
         out.thrust += e.dT * dr;
         out.torque += r * e.dF * dr;
@@ -242,7 +242,10 @@ RotorLoads calc_rotor_loads(const Rotor& rotor, const RotorState& st, const Roto
     }
   }
   out.power = out.torque * Om;
-  out.mean_inverse_loss = area_sum > 0 ? inv_loss_sum / area_sum : 1.0;
+  // over the whole disc A = pi R^2 of the Pitt-Peters forcing, the hub's disc (no blades) at F = 1:
+  // the elements' r dr sum to (R^2 - r_hub^2) / 2 per blade, the disc's to R^2 / 2
+  const double Rh = rotor.hub_radius();
+  out.mean_inverse_loss = area_sum > 0 ? 1.0 + excess_sum / (area_sum * R * R / (R * R - Rh * Rh)) : 1.0;
   out.force_G = in.R_GH * out.force_H;
   out.moment_G = in.R_GH * out.moment_H;
   const double norm = in.density * rotor.disc_area() * OmR * OmR;

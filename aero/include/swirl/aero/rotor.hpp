@@ -46,15 +46,17 @@
 // momentum; each element then sees v = v_i / F, Prandtl's tip and hub loss F at its own flow angle
 // (the BEM's F below), and the swirl u_t = N dF / (4 pi r rho F |U_P|) of the angular momentum its
 // torque puts into the annulus, U_T = Omega r - u_t - s (V_a - w x p).e_th. With v = v_0 / F the
-// annulus momentum of the BEM, 4 pi r rho F U_P v dr with U_P = V + v_0 / F, sums over the disc
-// to 2 rho A v_0 (V + <1/F> v_0): the mass flow is the disc's mean through-flow, so the state's
-// V_T takes lam = mu_z + <1/F> l0, with <1/F> (RotorLoads::mean_inverse_loss) the mean of 1/F
-// over the elements weighted by r dr, from the same loads evaluation (so the steady state is
-// C_T = 2 l0 V_T with that V_T). In cruise v_0 << V and <1/F> changes the seed propeller's
-// thrust by 0.1 %; in hover, where U_P = v, taking V_T from l0 alone had overstated v_0 by
-// sqrt(<1/F>) (<1/F> = 1.21 for A8's rotor) and settled at 0.896 of the BEM thrust (now 0.992).
-// The uniform inflow still carries about the ideal induced power, where BEM's annuli carry about
-// 16 % more with F in hover: the torque is 13 % below BEM's there (test_rotor).
+// annulus momentum of the BEM, 4 pi r rho F U_P v dr with U_P = V + v_0 / F, is
+// 4 pi r rho v_0 (V + v_0 / F) dr: summed over the disc A = pi R^2 of the Pitt-Peters forcing (the
+// hub's disc, without blades, taken at F = 1, as the lossless model takes the whole disc) it is
+// 2 rho A v_0 (V + <1/F> v_0). So the mass flow is the disc's mean through-flow, and the state's
+// V_T takes lam = mu_z + <1/F> l0, with <1/F> (RotorLoads::mean_inverse_loss) from the same
+// loads evaluation (the steady state is C_T = 2 l0 V_T with that V_T; d<1/F>/dl0 is left out of
+// V). In cruise v_0 << V and <1/F> changes the seed propeller's thrust by 0.1 %; in hover, where
+// U_P = v, taking V_T from l0 alone had overstated v_0 by about sqrt(<1/F>) (<1/F> = 1.2 for A8's
+// rotor) and settled at 0.896 of the BEM thrust (now 0.99). The cyclic states are divided by
+// the same F at the elements; their mass flow V takes the same <1/F>. The torque stays 13-16 %
+// below BEM's in hover (test_rotor, README).
 // The swirl's 1/U_P is that of the annulus' mass flow, 1/|U_P|, smoothed as
 // 1 / sqrt(U_P^2 + (0.02 Omega R)^2) (the first steps of a hover, the windmill brake): no pole
 // where the flow through the disc stops, the same swirl for either direction of that flow.
@@ -175,8 +177,9 @@ struct RotorLoads {
   Eigen::Vector3d moment_H = Eigen::Vector3d::Zero();  ///< about the hub centre: (-s Q, M_y, M_z)
   Eigen::Vector3d force_G = Eigen::Vector3d::Zero(), moment_G = Eigen::Vector3d::Zero();
   Eigen::Vector3d forcing = Eigen::Vector3d::Zero();   ///< Pitt-Peters (C_T, C_s, C_c)
-  /// <1/F>: the mean over the sampled elements, weighted by r dr, of 1/F (Prandtl's loss at each
-  /// element's flow angle); 1 without tip loss. It sets the Pitt-Peters mass flow (see the header).
+  /// <1/F>: the mean of 1/F over the disc pi R^2 (area-weighted: r dr over the sampled elements,
+  /// Prandtl's F at each element's flow angle; the hub's disc, without blades, at F = 1); 1 without
+  /// tip loss. It sets the Pitt-Peters mass flow (see the header).
   double mean_inverse_loss = 1.0;
   std::vector<BladeLoads> blades;  ///< actual_azimuth: one per blade; average: one mean blade
 };
@@ -202,7 +205,7 @@ struct PittPeters {
 /// The matrices at the state's inflow (mu_z, in-plane mu and its direction from the inputs);
 /// mean_inverse_loss is the loads' <1/F> (RotorLoads::mean_inverse_loss; 1 without tip loss).
 PittPeters calc_pitt_peters(const Rotor& rotor, const RotorState& state, const RotorInputs& in,
-                            double mean_inverse_loss = 1.0);
+                            double mean_inverse_loss);
 
 /// dlambda/dt (1/s) = Omega M^-1 (C - L^-1 lambda).
 Eigen::Vector3d calc_inflow_rate(const Rotor& rotor, const RotorState& state, const RotorInputs& in,
