@@ -221,6 +221,52 @@ TEST_CASE("interaction_paths: without the wing's flow the propeller flies as alo
   CHECK(rows["none"].back()[pc] == rows["both"].back()[pb]);
 }
 
+TEST_CASE("interaction_paths propellers_to_wing: with two propellers each still flies as with none", "[regression]") {
+  // The rigid wing above with a second, identical propeller near the tip (hubs 1.92 m apart, discs
+  // 1.8 m wide). With propellers_to_wing the wing sees both propellers, and each propeller sees
+  // neither the wing nor the other propeller, as with none: so both thrusts equal none's bit for
+  // bit, and the two runs differ by the wing's view of the propellers alone. (Until session 28
+  // the propellers saw each other with propellers_to_wing: thrusts 6.6e-3 and 9.9e-3 apart here.)
+  std::string two = kRigidProp;
+  const std::string first = "  - span_fraction: 0.5\n";
+  const std::size_t a = two.find(first), b = two.find("trim:");
+  REQUIRE(a != std::string::npos);
+  REQUIRE(b != std::string::npos);
+  std::string second = two.substr(a, b - a);
+  second.replace(0, first.size(), "  - span_fraction: 0.92\n");
+  two.insert(b, second);
+  std::map<std::string, std::vector<std::vector<double>>> rows;
+  std::map<std::string, std::vector<std::string>> names;
+  for (const std::string run : {"none", "propellers_to_wing", "both"}) {
+    const fs::path work = scratch("paths_two_" + run);
+    const Output r = run_case(work, "aero", kRigidBase + two + "interaction: fully_coupled\ninteraction_paths: " + run + "\n");
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    rows[run] = read_rows(work / "aero" / "history.csv", names[run]);
+    REQUIRE(rows[run].size() == 25);
+  }
+  auto diff = [&](const std::string& x, const std::string& y, const std::string& q) {
+    const int ix = col(names[x], q), iy = col(names[y], q);
+    REQUIRE(ix >= 0);
+    REQUIRE(iy >= 0);
+    double worst = 0, scale = 0;
+    for (std::size_t i = 1; i < rows[x].size(); ++i) {
+      worst = std::max(worst, std::fabs(rows[x][i][ix] - rows[y][i][iy]));
+      scale = std::max(scale, std::fabs(rows[x][i][ix]));
+    }
+    return worst / scale;
+  };
+  const double t0 = diff("propellers_to_wing", "none", "thrust_N"), t1 = diff("propellers_to_wing", "none", "thrust1_N");
+  const double b1 = diff("both", "none", "thrust1_N"), lift = diff("propellers_to_wing", "none", "lift_N");
+  std::printf("two propellers, relative differences: thrust propellers_to_wing vs none %.1e and %.1e (limit 1e-10); "
+              "the paths acting (above 1e-4): thrust of the second, both vs none %.2e; lift propellers_to_wing vs "
+              "none %.2e\n", t0, t1, b1, lift);
+  CHECK(t0 < 1e-10);
+  CHECK(t1 < 1e-10);
+  CHECK(b1 > 1e-4);
+  CHECK(lift > 1e-4);
+}
+
 TEST_CASE("strong coupling: every acceleration converges, IQN-ILS needs the fewest iterations", "[regression]") {
   const fs::path work = scratch("coupled_acc");
   const std::string flexible = std::string(kWing) + kLightBeam +

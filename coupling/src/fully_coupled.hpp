@@ -41,11 +41,15 @@ struct Interaction {
   std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
   Vec3 vinf;
   // interaction_paths: both (one flow); propellers_to_wing (the wing sees the propellers and their
-  // wakes, the propellers do not see the wing); none (each propeller in its own wake alone). With
-  // other than both, each propeller keeps its own particles (they do not join the wing's wake).
+  // wakes, each propeller sees only its own blades and wake); none (each propeller in its own wake
+  // alone). With other than both, each propeller keeps its own particles (they do not join the
+  // wing's wake).
   std::string paths = "both";
 
   bool wing_reaches_propellers() const { return paths == "both"; }
+  // the propellers see each other only in the one flow: with propellers_to_wing each flies as
+  // with none, so that the two differ by the wing's view of the propellers alone
+  bool propellers_reach_propellers() const { return paths == "both"; }
   bool propellers_reach_wing() const { return paths != "none"; }
 
   // the wing's vorticity as the propellers see it, from a frozen copy of a wing state
@@ -62,7 +66,8 @@ struct Interaction {
         },
         1e-3 * wing.core_radius());
   }
-  // the propellers' vorticity (all but `skip`) as the wing or another propeller sees it
+  // the propellers' vorticity (all but `skip`) as the wing sees it (skip = their count) or
+  // another propeller does
   std::shared_ptr<aero::FieldSum> rotors_field(const std::vector<aero::RotorWakeState>& s, std::size_t skip) const {
     auto f = std::make_shared<aero::FieldSum>();
     if (!propellers_reach_wing()) return f;
@@ -70,11 +75,11 @@ struct Interaction {
       if (j != skip) f->add(ll[j]->vortex_field(s[j]));
     return f;
   }
-  // the field propeller i moves in over the step from chk: the wing's wing_n and the other
-  // propellers' at t_n
+  // the field propeller i moves in over the step from chk: the wing's wing_n and, in the one flow,
+  // the other propellers' at t_n
   std::shared_ptr<aero::FieldSum> field_of(const std::vector<aero::RotorWakeState>& chk, std::size_t i,
                                            const std::shared_ptr<const aero::ExternalField>& wing_n) const {
-    auto field = rotors_field(chk, i);
+    auto field = propellers_reach_propellers() ? rotors_field(chk, i) : std::make_shared<aero::FieldSum>();
     field->add(wing_n);
     return field;
   }

@@ -210,7 +210,7 @@ std::vector<Option> build() {
   add(choice("interaction_paths", {"both", "propellers_to_wing", "none"},
              "fully_coupled only: which way the flow reaches across. both: one flow (the propellers' "
              "particles join the wing's wake); propellers_to_wing: the wing sees the propellers and "
-             "their wakes, the propellers see neither the wing nor its wake (a one-way diagnostic: "
+             "their wakes, the propellers see neither the wing nor its wake nor each other (a one-way diagnostic: "
              "their particles pass through the wing); none: each propeller in its own particle wake "
              "alone, the wing in its own (the lifting-line propeller without interaction)")
           .def("both"));
