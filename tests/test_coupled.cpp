@@ -95,6 +95,24 @@ const std::string kRigidProp = R"(propellers:
 trim: {condition: none}
 wake: {panel_rows: 1}
 )";
+// The largest difference of column q between the histories of runs a and b over steps 1.., relative
+// to the largest |q| of run a.
+double relative_difference(const std::map<std::string, std::vector<std::vector<double>>>& rows,
+                           const std::map<std::string, std::vector<std::string>>& names, const std::string& a,
+                           const std::string& b, const std::string& q) {
+  const int ia = col(names.at(a), q), ib = col(names.at(b), q);
+  REQUIRE(ia >= 0);
+  REQUIRE(ib >= 0);
+  const auto& ra = rows.at(a);
+  const auto& rb = rows.at(b);
+  REQUIRE(ra.size() == rb.size());
+  double worst = 0, scale = 0;
+  for (std::size_t i = 1; i < ra.size(); ++i) {
+    worst = std::max(worst, std::fabs(ra[i][ia] - rb[i][ib]));
+    scale = std::max(scale, std::fabs(ra[i][ia]));
+  }
+  return worst / scale;
+}
 }  // namespace
 
 TEST_CASE("a rigid wing with a propeller: the aero-only run equals the coupled run on a nearly rigid structure, "
@@ -192,15 +210,7 @@ TEST_CASE("interaction_paths: without the wing's flow the propeller flies as alo
     REQUIRE(rows[run].size() == 25);
   }
   auto diff = [&](const std::string& a, const std::string& b, const std::string& q) {
-    const int ia = col(names[a], q), ib = col(names[b], q);
-    REQUIRE(ia >= 0);
-    REQUIRE(ib >= 0);
-    double worst = 0, scale = 0;
-    for (std::size_t i = 1; i < rows[a].size(); ++i) {
-      worst = std::max(worst, std::fabs(rows[a][i][ia] - rows[b][i][ib]));
-      scale = std::max(scale, std::fabs(rows[a][i][ia]));
-    }
-    return worst / scale;
+    return relative_difference(rows, names, a, b, q);
   };
   const double lift_none = diff("none", "hybrid", "lift_N"), thrust_p = diff("propellers_to_wing", "none", "thrust_N");
   const double lift_p = diff("propellers_to_wing", "hybrid", "lift_N"), thrust_b = diff("both", "none", "thrust_N");
@@ -246,15 +256,7 @@ TEST_CASE("interaction_paths propellers_to_wing: with two propellers each still 
     REQUIRE(rows[run].size() == 25);
   }
   auto diff = [&](const std::string& x, const std::string& y, const std::string& q) {
-    const int ix = col(names[x], q), iy = col(names[y], q);
-    REQUIRE(ix >= 0);
-    REQUIRE(iy >= 0);
-    double worst = 0, scale = 0;
-    for (std::size_t i = 1; i < rows[x].size(); ++i) {
-      worst = std::max(worst, std::fabs(rows[x][i][ix] - rows[y][i][iy]));
-      scale = std::max(scale, std::fabs(rows[x][i][ix]));
-    }
-    return worst / scale;
+    return relative_difference(rows, names, x, y, q);
   };
   const double t0 = diff("propellers_to_wing", "none", "thrust_N"), t1 = diff("propellers_to_wing", "none", "thrust1_N");
   const double b1 = diff("both", "none", "thrust1_N"), lift = diff("propellers_to_wing", "none", "lift_N");
