@@ -95,6 +95,23 @@ const std::string kRigidProp = R"(propellers:
 trim: {condition: none}
 wake: {panel_rows: 1}
 )";
+// The aero-only case `body` (24 steps) run hybrid or fully coupled with each interaction_paths of
+// `runs` ("hybrid" for the hybrid mode), each in scratch(tag + run): the histories by run.
+void run_paths(const std::string& tag, const std::string& body, const std::vector<std::string>& runs,
+               std::map<std::string, std::vector<std::vector<double>>>& rows,
+               std::map<std::string, std::vector<std::string>>& names) {
+  for (const std::string& run : runs) {
+    const fs::path work = scratch(tag + run);
+    const std::string ia = run == "hybrid" ? std::string("interaction: hybrid\n")
+                                           : "interaction: fully_coupled\ninteraction_paths: " + run + "\n";
+    const Output r = run_case(work, "aero", body + ia);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    rows[run] = read_rows(work / "aero" / "history.csv", names[run]);
+    REQUIRE(rows[run].size() == 25);
+  }
+}
+
 // The largest difference of column q between the histories of runs a and b over steps 1.., relative
 // to the largest |q| of run a.
 double relative_difference(const std::map<std::string, std::vector<std::vector<double>>>& rows,
@@ -199,16 +216,7 @@ TEST_CASE("interaction_paths: without the wing's flow the propeller flies as alo
   const std::string& prop = kRigidProp;
   std::map<std::string, std::vector<std::vector<double>>> rows;
   std::map<std::string, std::vector<std::string>> names;
-  for (const std::string run : {"hybrid", "none", "propellers_to_wing", "both"}) {
-    const fs::path work = scratch("paths_" + run);
-    const std::string ia = run == "hybrid" ? std::string("interaction: hybrid\n")
-                                           : "interaction: fully_coupled\ninteraction_paths: " + run + "\n";
-    const Output a = run_case(work, "aero", base + prop + ia);
-    INFO(a.err);
-    REQUIRE(a.code == 0);
-    rows[run] = read_rows(work / "aero" / "history.csv", names[run]);
-    REQUIRE(rows[run].size() == 25);
-  }
+  run_paths("paths_", base + prop, {"hybrid", "none", "propellers_to_wing", "both"}, rows, names);
   auto diff = [&](const std::string& a, const std::string& b, const std::string& q) {
     return relative_difference(rows, names, a, b, q);
   };
@@ -247,14 +255,7 @@ TEST_CASE("interaction_paths propellers_to_wing: with two propellers each still 
   two.insert(b, second);
   std::map<std::string, std::vector<std::vector<double>>> rows;
   std::map<std::string, std::vector<std::string>> names;
-  for (const std::string run : {"none", "propellers_to_wing", "both"}) {
-    const fs::path work = scratch("paths_two_" + run);
-    const Output r = run_case(work, "aero", kRigidBase + two + "interaction: fully_coupled\ninteraction_paths: " + run + "\n");
-    INFO(r.err);
-    REQUIRE(r.code == 0);
-    rows[run] = read_rows(work / "aero" / "history.csv", names[run]);
-    REQUIRE(rows[run].size() == 25);
-  }
+  run_paths("paths_two_", kRigidBase + two, {"none", "propellers_to_wing", "both"}, rows, names);
   auto diff = [&](const std::string& x, const std::string& y, const std::string& q) {
     return relative_difference(rows, names, x, y, q);
   };
