@@ -240,8 +240,8 @@ TEST_CASE("interaction_paths: without the wing's flow the propeller flies as alo
 }
 
 TEST_CASE("interaction_paths propellers_to_wing: with two propellers each still flies as with none", "[regression]") {
-  // The rigid wing above with a second, identical propeller near the tip (hubs 1.92 m apart, discs
-  // 1.8 m wide). With propellers_to_wing the wing sees both propellers, and each propeller sees
+  // The rigid wing above with a second, identical propeller at 0.92 of the semi-span (hubs 1.92 m
+  // apart, discs 1.8 m wide; its disc reaches 0.54 m past the tip). With propellers_to_wing the wing sees both propellers, and each propeller sees
   // neither the wing nor the other propeller, as with none: so both thrusts equal none's bit for
   // bit, and the two runs differ by the wing's view of the propellers alone. (Until session 28
   // the propellers saw each other with propellers_to_wing: thrusts 6.6e-3 and 9.9e-3 apart here.)

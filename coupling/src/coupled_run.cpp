@@ -454,7 +454,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
                                  e.what(), n + 1, t1, dir.string()));
     }
     t_wake += since(tc);
-    // so does the propellers' (their wakes in the wing's field at t_n and each other's)
+    // so does the propellers' (their wakes in the wing's field at t_n and, with paths both, each other's)
     std::vector<aero::ConvectedRotorWake> ll_wakes;
     if (lines) {
       const auto tp = clock::now();

@@ -41,9 +41,9 @@ struct Interaction {
   std::vector<std::shared_ptr<const aero::LiftingLineRotor>> ll;
   Vec3 vinf;
   // interaction_paths: both (one flow); propellers_to_wing (the wing sees the propellers and their
-  // wakes, each propeller sees only its own blades and wake); none (each propeller in its own wake
-  // alone). With other than both, each propeller keeps its own particles (they do not join the
-  // wing's wake).
+  // wakes, each propeller sees only its own blades and wake and their mirror image); none (each
+  // propeller in its own wake alone). With other than both, each propeller keeps its own particles
+  // (they do not join the wing's wake).
   std::string paths = "both";
 
   bool wing_reaches_propellers() const { return paths == "both"; }
