@@ -328,9 +328,7 @@ TEST_CASE("swirl trim: windmilling and thrusting collectives of the seed propell
     else CHECK(std::fabs(j["thrust_N"].get<double>() - 750.0) <= 0.05);
     CHECK(std::fabs(j["collective_deg"].get<double>() - j["bem_collective_deg"].get<double>()) < 1.0);
   }
-  const Output r = run_swirl("trim " + file + " --set interaction=fully_coupled --out " + quote((work / "fc").string()), work);
-  CHECK(r.code == 2);
-  CHECK(r.err.find("fully_coupled") != std::string::npos);
+  // (with interaction: fully_coupled this case trims its lifting lines: the isolated-lines trim test)
   const Output far = run_swirl("trim " + file + " --set trim.condition=thrusting --set trim.thrust=1e6 --out " +
                                    quote((work / "far").string()), work);
   std::printf("unreachable thrust -> exit %d: %s", far.code, far.err.c_str());
@@ -532,6 +530,49 @@ TEST_CASE("swirl trim with interaction fully_coupled trims the lifting lines wit
   CHECK(bad.code == 2);
   CHECK(bad.err.find("trim.thrust") != std::string::npos);
   CHECK(!fs::exists(work / "bad" / "trim.json"));
+}
+
+TEST_CASE("swirl trim with interaction fully_coupled trims an isolated propeller's lifting lines in their own wake",
+          "[regression]") {
+  // The seed propeller alone at 133 m/s (examples/propeller_whirl.yaml, 0.5 ms steps). Reference:
+  // steady BEM (swirl, Prandtl losses), which the isolated lifting lines match within about 2 %
+  // in thrust in axial flow (A9, test_rotor_wake): the trimmed collective lies within 0.1 deg of
+  // BEM's, as with the wing present (the test above); and the trim's own residual is within its
+  // tolerance (windmilling |Q| <= 2e-5 rho n^2 D^5 = 0.80 N m, thrusting |T - 750 N| <= 1e-4 rho
+  // n^2 D^4 = 2.23 N). Two isolated propellers have no lifting-line trim: exit 2, nothing written.
+  const fs::path work = scratch("isolated_lines_trim");
+  const std::string file = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml");
+  const double rho = 1.225, n = 2500.0 / 60.0, D = 1.8;
+  for (const std::string cond : {"windmilling", "thrusting"}) {
+    const std::string sets = " --set interaction=fully_coupled --set trim.condition=" + cond +
+                             (cond == "thrusting" ? " --set trim.thrust=750" : "");
+    const Output t = run_swirl("trim " + file + sets + " --out " + quote((work / cond).string()), work);
+    INFO(t.err);
+    REQUIRE(t.code == 0);
+    std::ifstream in(work / cond / "trim.json");
+    const auto j = nlohmann::json::parse(in);
+    const auto& p = j["propellers"][0];
+    const double col = p["collective_deg"], bem = p["steady_bem_collective_deg"], be = p["blade_element_collective_deg"];
+    const double T = p["thrust_N"], Q = p["torque_Nm"];
+    const double res = cond == "thrusting" ? T - 750.0 : Q;
+    const double tol = cond == "thrusting" ? 1e-4 * rho * n * n * std::pow(D, 4) : 2e-5 * rho * n * n * std::pow(D, 5);
+    std::printf("isolated lifting-line trim, %s at 133 m/s: collective %.4f deg (steady BEM %.4f deg, limit 0.1 deg; "
+                "blade elements %.4f deg), thrust %.2f N, torque %.3f N m, residual %.3f (limit %.3f), %d revolutions\n",
+                cond.c_str(), col, bem, be, T, Q, res, tol, j["revolutions"].get<int>());
+    CHECK(std::fabs(col - bem) <= 0.1);
+    CHECK(std::fabs(res) <= tol);
+    CHECK(j["method"].get<std::string>().find("isolated propeller") != std::string::npos);
+  }
+  const std::string two = "flow: {speed: 133.0}\ntime: {dt: 0.0005, duration: 0.1}\npropellers:\n"
+                          "  - {hub: [0, 0, 0], blades: 2, radius: 0.9, hub_radius: 0.18, rpm: 2500, chord: 0.12, collective: 40}\n"
+                          "  - {hub: [0, 3, 0], blades: 2, radius: 0.9, hub_radius: 0.18, rpm: 2500, chord: 0.12, collective: 40}\n"
+                          "interaction: fully_coupled\ntrim: {condition: windmilling}\n";
+  fs::create_directories(work);
+  { std::ofstream(work / "two.yaml") << two; }
+  const Output bad = run_swirl("trim " + quote((work / "two.yaml").string()) + " --out " + quote((work / "two").string()), work);
+  CHECK(bad.code == 2);
+  CHECK(bad.err.find("one propeller") != std::string::npos);
+  CHECK(!fs::exists(work / "two" / "trim.json"));
 }
 
 TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting lines, as the library does",

@@ -3,6 +3,7 @@
 #include "fully_coupled.hpp"
 
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/trim_command.hpp"
 
 #include <chrono>
 #include <filesystem>
@@ -10,6 +11,52 @@
 namespace swirl::coupling {
 
 namespace {
+
+// The steady BEM trim (swirl, Prandtl losses) of propeller i alone: the lifting lines' reference
+// in axial flow.
+aero::TrimResult steady_bem_trim(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor) {
+  aero::TrimTarget target;
+  if (c.text("trim.condition") == "thrusting") {
+    target.kind = aero::TrimTarget::Kind::thrust;
+    target.thrust = c.real("trim.thrust");
+  }
+  return aero::trim_collective_bem(rotor, c.real("flow.speed"),
+                                   c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0,
+                                   c.real("flow.density"), target);
+}
+
+// trim.json of a lifting-line trim: the trimmed collectives beside the blade elements' (bem_col)
+// and the steady BEM's, printed as well (`where` says with what present).
+void write_lines_trim(const caseio::Case& c, const std::string& command_line,
+                      std::chrono::steady_clock::time_point wall0, const std::string& method, const std::string& where,
+                      const LinesTrim& tr, const std::vector<aero::RotorPose>& poses, const std::vector<double>& bem_col,
+                      const std::vector<aero::TrimResult>& steady) {
+  const double deg = 180.0 / std::numbers::pi;
+  nlohmann::json out;
+  out["condition"] = c.text("trim.condition");
+  out["speed_mps"] = c.real("flow.speed");
+  out["density_kg_m3"] = c.real("flow.density");
+  out["method"] = method;
+  out["revolutions"] = tr.revolutions;
+  out["propellers"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    out["propellers"].push_back({{"propeller", i},
+                                 {"collective_deg", tr.collective[i] * deg},
+                                 {"thrust_N", tr.thrust[i]},
+                                 {"torque_Nm", tr.torque[i]},
+                                 {"power_W", tr.torque[i] * poses[i].omega},
+                                 {"blade_element_collective_deg", bem_col[i] * deg},
+                                 {"steady_bem_collective_deg", steady[i].collective * deg},
+                                 {"steady_bem_thrust_N", steady[i].thrust},
+                                 {"steady_bem_torque_Nm", steady[i].torque}});
+    fmt::print("propeller {}: {} at {} m/s {}: collective {:.3f} deg at 0.75 R (thrust {:.1f} N, "
+               "torque {:.3f} N m, {} revolutions); blade elements with Pitt-Peters inflow, isolated: {:.3f} deg\n",
+               i, c.text("trim.condition"), c.real("flow.speed"), where, tr.collective[i] * deg, tr.thrust[i],
+               tr.torque[i], tr.revolutions, bem_col[i] * deg);
+  }
+  out["history"] = tr.log;
+  write_trim_outputs(c, out, command_line, wall0);
+}
 
 template <class Model>
 int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet,
@@ -19,23 +66,12 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
                               c.text("interaction_paths")};
   const std::vector<NodeFrame> hubs = rest_hubs(c);
   std::vector<aero::RotorPose> poses;
-  std::vector<double> bem_col, bem_steady, bem_thrust, bem_torque;
+  std::vector<double> bem_col;
+  std::vector<aero::TrimResult> steady;
   for (std::size_t i = 0; i < ia.ll.size(); ++i) {
     aero::RotorState bem;
     bem_col.push_back(trimmed_collective(c, i, ia.ll[i]->rotor(), bem));
-    // the steady BEM trim (swirl, Prandtl losses) of the isolated propeller: the lifting lines'
-    // reference in axial flow
-    aero::TrimTarget target;
-    if (c.text("trim.condition") == "thrusting") {
-      target.kind = aero::TrimTarget::Kind::thrust;
-      target.thrust = c.real("trim.thrust");
-    }
-    const auto sb = aero::trim_collective_bem(ia.ll[i]->rotor(), c.real("flow.speed"),
-                                              c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0,
-                                              c.real("flow.density"), target);
-    bem_steady.push_back(sb.collective);
-    bem_thrust.push_back(sb.thrust);
-    bem_torque.push_back(sb.torque);
+    steady.push_back(steady_bem_trim(c, i, ia.ll[i]->rotor()));
     aero::RotorPose p;
     p.hub_G = hubs[i].p;
     p.R_GH = hubs[i].R;
@@ -44,34 +80,10 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
     poses.push_back(p);
   }
   const LinesTrim tr = trim_lines(c, ia, poses, quiet);
-  const double deg = 180.0 / std::numbers::pi;
-  nlohmann::json out;
-  out["condition"] = c.text("trim.condition");
-  out["speed_mps"] = c.real("flow.speed");
-  out["density_kg_m3"] = c.real("flow.density");
-  out["method"] = fmt::format("lifting lines in the particle wake of the rigid wing ({}), means over whole revolutions{}",
-                              model_name(wing),
-                              ia.paths == "both" ? std::string()
-                                                 : fmt::format(" (interaction_paths: {})", ia.paths));
-  out["revolutions"] = tr.revolutions;
-  out["propellers"] = nlohmann::json::array();
-  for (std::size_t i = 0; i < ia.ll.size(); ++i) {
-    out["propellers"].push_back({{"propeller", i},
-                                 {"collective_deg", tr.collective[i] * deg},
-                                 {"thrust_N", tr.thrust[i]},
-                                 {"torque_Nm", tr.torque[i]},
-                                 {"power_W", tr.torque[i] * poses[i].omega},
-                                 {"blade_element_collective_deg", bem_col[i] * deg},
-                                 {"steady_bem_collective_deg", bem_steady[i] * deg},
-                                 {"steady_bem_thrust_N", bem_thrust[i]},
-                                 {"steady_bem_torque_Nm", bem_torque[i]}});
-    fmt::print("propeller {}: {} at {} m/s with the wing present: collective {:.3f} deg at 0.75 R (thrust {:.1f} N, "
-               "torque {:.3f} N m, {} revolutions); blade elements with Pitt-Peters inflow, isolated: {:.3f} deg\n",
-               i, c.text("trim.condition"), c.real("flow.speed"), tr.collective[i] * deg, tr.thrust[i], tr.torque[i],
-               tr.revolutions, bem_col[i] * deg);
-  }
-  out["history"] = tr.log;
-  write_trim_outputs(c, out, command_line, wall0);
+  const std::string method =
+      fmt::format("lifting lines in the particle wake of the rigid wing ({}), means over whole revolutions{}",
+                  model_name(wing), ia.paths == "both" ? std::string() : fmt::format(" (interaction_paths: {})", ia.paths));
+  write_lines_trim(c, command_line, wall0, method, "with the wing present", tr, poses, bem_col, steady);
   return 0;
 }
 
@@ -79,6 +91,29 @@ int trim_with(const caseio::Case& c, const std::string& command_line, bool quiet
 
 int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_line, bool quiet) {
   const auto wall0 = std::chrono::steady_clock::now();
+  if (!c.has("wing")) {
+    // an isolated propeller: its lifting lines in their own particle wake, on the case's hub
+    const auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, 0));
+    const double U = c.real("flow.speed"), alpha = c.radians("flow.alpha");
+    const aero::Vec3 vinf = U * aero::Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+    aero::RotorPose pose;
+    const std::vector<double>& h = c.reals("propellers.0.hub");  // required without a wing
+    pose.hub_G = aero::Vec3(h[0], h[1], h[2]);
+    pose.omega = c.real("propellers.0.rpm") * 2 * std::numbers::pi / 60.0;
+    aero::RotorState bem;
+    pose.collective = trimmed_collective(c, 0, *rotor, bem);
+    aero::RotorWakeOptions o = rotor_wake_options(c, 0, vinf);
+    o.box_length = c.real("wake.box_length");
+    const long per_rev = trim_steps_per_revolution(pose.omega, c.real("time.dt"));
+    o.particle_capacity = static_cast<std::size_t>(trim_revolutions * per_rev + 1) *
+                              static_cast<std::size_t>(rotor->blades() * (rotor->spec().radial_elements + 2)) + 16;
+    const aero::LiftingLineRotor m(rotor, o, induced_evaluator(c));
+    const LinesTrim tr = trim_isolated_lines(c, m, pose, quiet);
+    write_lines_trim(c, command_line, wall0,
+                     "lifting lines with their free vortex-particle wake, isolated propeller, means over whole revolutions",
+                     "alone", tr, {pose}, {pose.collective}, {steady_bem_trim(c, 0, *rotor)});
+    return 0;
+  }
   const aero::WingSpec spec = wing_spec(c);
   const aero::SurfaceGrid grid = wing_grid(c, spec);
   const aero::UvlmOptions o = fully_coupled_options(c, spec);

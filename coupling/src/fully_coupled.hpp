@@ -209,19 +209,19 @@ inline long trim_steps_per_revolution(double omega_min, double dt) {
   return std::max(4L, std::lround(2.0 * std::numbers::pi / (omega_min * dt)));
 }
 
-template <class Model>
-LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
-                          bool quiet) {
+// The secant iteration of the trim above for lifting-line rotors `rotors` at `poses`:
+// march(poses, T, Q) flies one revolution (per_rev steps) at the poses' collectives from where
+// the last one ended and sets each propeller's mean thrust T and torque Q over it.
+template <class March>
+LinesTrim secant_trim_lines(const caseio::Case& c, const std::vector<const aero::Rotor*>& rotors,
+                            std::vector<aero::RotorPose> poses, March&& march, bool quiet) {
   const std::string cond = c.text("trim.condition");
   const bool thrust = cond == "thrusting";
-  const double rho = c.real("flow.density"), U = c.real("flow.speed"), dt = c.real("time.dt");
-  const std::size_t np = ia.ll.size();
-  double omega_min = 1e300;
-  for (const auto& p : poses) omega_min = std::min(omega_min, p.omega);
-  const long per_rev = trim_steps_per_revolution(omega_min, dt);
+  const double rho = c.real("flow.density"), U = c.real("flow.speed");
+  const std::size_t np = rotors.size();
   std::vector<double> tol(np), slope(np);
   for (std::size_t i = 0; i < np; ++i) {
-    const aero::Rotor& r = ia.ll[i]->rotor();
+    const aero::Rotor& r = *rotors[i];
     const double n = poses[i].omega / (2.0 * std::numbers::pi), D = 2.0 * r.radius();
     tol[i] = thrust ? 1e-4 * rho * n * n * std::pow(D, 4) : 2e-5 * rho * n * n * std::pow(D, 5);
     const double h = 0.25 * std::numbers::pi / 180.0;
@@ -229,42 +229,13 @@ LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, s
     const auto b = aero::solve_bem(r, U, poses[i].omega, rho, poses[i].collective + h);
     slope[i] = thrust ? (b.thrust - a.thrust) / (2 * h) : (b.torque - a.torque) / (2 * h);
   }
-  aero::UvlmState w = ia.wing.start(aero::FrameMotion{}, 0.0);
-  std::vector<aero::RotorWakeState> r;
-  {
-    const auto wf = ia.wing_field(w);
-    for (std::size_t i = 0; i < np; ++i) r.push_back(ia.ll[i]->start(poses[i], 0.0, 0.0, wf));
-    w = ia.wing.start(aero::FrameMotion{}, 0.0, ia.rotors_field(r, np));
-  }
   LinesTrim out;
   std::vector<double> prev_col(np, 0.0), prev_res(np, 0.0);
   std::vector<char> have_prev(np, 0);
   bool prev_within = false;
   for (int rev = 1; rev <= trim_revolutions; ++rev) {
     std::vector<double> T(np, 0.0), Q(np, 0.0);
-    for (long k = 0; k < per_rev; ++k) {
-      // the run's time levels: the propellers in the wing's flow at t_n, the wing's wake in
-      // theirs at t_n, the wing's solve in theirs at t_n+1
-      std::vector<aero::RotorWakeState> rn;
-      ia.step_rotors(r, poses, ia.wing_field(w), rn);
-      w.external = ia.rotors_field(r, np);
-      const aero::ConvectedWake cw = ia.wing.convect_wake(w);
-      w.external = ia.rotors_field(rn, np);
-      ia.wing.advance(w, aero::FrameMotion{}, cw);
-      ia.absorb(w, rn);
-      for (std::size_t i = 0; i < np; ++i) {
-        // trapezoidal mean over the revolution
-        const double wt = (k == per_rev - 1) ? 0.5 : 1.0;
-        const double w0 = (k == 0) ? 0.5 : 0.0;
-        T[i] += wt * rn[i].loads.thrust + w0 * r[i].loads.thrust;
-        Q[i] += wt * rn[i].loads.torque + w0 * r[i].loads.torque;
-      }
-      r = std::move(rn);
-    }
-    for (std::size_t i = 0; i < np; ++i) {
-      T[i] /= double(per_rev);
-      Q[i] /= double(per_rev);
-    }
+    march(poses, T, Q);
     out.revolutions = rev;
     bool within = rev > 2;
     std::vector<double> res(np);
@@ -311,12 +282,78 @@ LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, s
                              "revolution: {}", cond, trim_revolutions, U, worst));
 }
 
-// The same, an aerodynamic failure during the trim (non-finite, Newton, capacity) a RunError.
 template <class Model>
-LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
-                     bool quiet) {
+LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
+                          bool quiet) {
+  const double dt = c.real("time.dt");
+  const std::size_t np = ia.ll.size();
+  double omega_min = 1e300;
+  for (const auto& p : poses) omega_min = std::min(omega_min, p.omega);
+  const long per_rev = trim_steps_per_revolution(omega_min, dt);
+  aero::UvlmState w = ia.wing.start(aero::FrameMotion{}, 0.0);
+  std::vector<aero::RotorWakeState> r;
+  {
+    const auto wf = ia.wing_field(w);
+    for (std::size_t i = 0; i < np; ++i) r.push_back(ia.ll[i]->start(poses[i], 0.0, 0.0, wf));
+    w = ia.wing.start(aero::FrameMotion{}, 0.0, ia.rotors_field(r, np));
+  }
+  auto march = [&](const std::vector<aero::RotorPose>& at, std::vector<double>& T, std::vector<double>& Q) {
+    for (long k = 0; k < per_rev; ++k) {
+      // the run's time levels: the propellers in the wing's flow at t_n, the wing's wake in
+      // theirs at t_n, the wing's solve in theirs at t_n+1
+      std::vector<aero::RotorWakeState> rn;
+      ia.step_rotors(r, at, ia.wing_field(w), rn);
+      w.external = ia.rotors_field(r, np);
+      const aero::ConvectedWake cw = ia.wing.convect_wake(w);
+      w.external = ia.rotors_field(rn, np);
+      ia.wing.advance(w, aero::FrameMotion{}, cw);
+      ia.absorb(w, rn);
+      for (std::size_t i = 0; i < np; ++i) {
+        // trapezoidal mean over the revolution
+        const double wt = (k == per_rev - 1) ? 0.5 : 1.0;
+        const double w0 = (k == 0) ? 0.5 : 0.0;
+        T[i] += wt * rn[i].loads.thrust + w0 * r[i].loads.thrust;
+        Q[i] += wt * rn[i].loads.torque + w0 * r[i].loads.torque;
+      }
+      r = std::move(rn);
+    }
+    for (std::size_t i = 0; i < np; ++i) {
+      T[i] /= double(per_rev);
+      Q[i] /= double(per_rev);
+    }
+  };
+  std::vector<const aero::Rotor*> rotors;
+  for (const auto& l : ia.ll) rotors.push_back(&l->rotor());
+  return secant_trim_lines(c, rotors, std::move(poses), march, quiet);
+}
+
+// An isolated propeller's lifting lines in their own particle wake, trimmed by the same rules
+// from an impulsive start at pose (the state kept in place: it is large).
+inline LinesTrim trim_isolated_lines_impl(const caseio::Case& c, const aero::LiftingLineRotor& m, aero::RotorPose pose,
+                                          bool quiet) {
+  const long per_rev = trim_steps_per_revolution(pose.omega, c.real("time.dt"));
+  aero::RotorWakeState s = m.start(pose);
+  auto march = [&](const std::vector<aero::RotorPose>& at, std::vector<double>& T, std::vector<double>& Q) {
+    for (long k = 0; k < per_rev; ++k) {
+      const double T0 = s.loads.thrust, Q0 = s.loads.torque;
+      m.advance(s, at[0]);
+      // trapezoidal mean over the revolution
+      const double wt = (k == per_rev - 1) ? 0.5 : 1.0;
+      const double w0 = (k == 0) ? 0.5 : 0.0;
+      T[0] += wt * s.loads.thrust + w0 * T0;
+      Q[0] += wt * s.loads.torque + w0 * Q0;
+    }
+    T[0] /= double(per_rev);
+    Q[0] /= double(per_rev);
+  };
+  return secant_trim_lines(c, {&m.rotor()}, {pose}, march, quiet);
+}
+
+// An aerodynamic failure during a trim (non-finite, Newton, capacity) as a RunError.
+template <class F>
+LinesTrim trim_or_fail(F&& trim) {
   try {
-    return trim_lines_impl(c, ia, std::move(poses), quiet);
+    return trim();
   } catch (const aero::NonFiniteError& e) {
     throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
   } catch (const aero::ConvergenceError& e) {
@@ -324,6 +361,19 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
   } catch (const aero::CapacityError& e) {
     throw RunError(fmt::format("the fully coupled trim failed: {}", e.what()));
   }
+}
+
+// The trim with the wing present, an aerodynamic failure a RunError.
+template <class Model>
+LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::vector<aero::RotorPose> poses,
+                     bool quiet) {
+  return trim_or_fail([&] { return trim_lines_impl(c, ia, std::move(poses), quiet); });
+}
+
+// The isolated propeller's trim, an aerodynamic failure a RunError.
+inline LinesTrim trim_isolated_lines(const caseio::Case& c, const aero::LiftingLineRotor& m, const aero::RotorPose& pose,
+                                     bool quiet) {
+  return trim_or_fail([&] { return trim_isolated_lines_impl(c, m, pose, quiet); });
 }
 
 

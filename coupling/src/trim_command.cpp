@@ -28,9 +28,9 @@ std::string propeller_aero_missing(const caseio::Case& c) {
 }
 
 std::string trim_missing(const caseio::Case& c) {
-  if (c.text("interaction") == "fully_coupled" && !c.has("wing"))
-    return "interaction: fully_coupled on a wing (the fully coupled trim has the wing present; an isolated "
-           "propeller's swirl run trims by blade elements, --set interaction=hybrid)";
+  if (c.text("interaction") == "fully_coupled" && !c.has("wing") && c.count("propellers") != 1)
+    return fmt::format("one propeller without a wing for a lifting-line trim (this case has {}; isolated "
+                       "propellers do not see each other's wakes)", c.count("propellers"));
   return "";
 }
 

@@ -41,7 +41,8 @@ std::string coupled_run_missing(const caseio::Case& c);
 int run_coupled(const caseio::Case& c, const CoupledRunSettings& settings);
 
 /// `swirl trim` with interaction: fully_coupled: the lifting-line propellers trimmed in the
-/// particle wake of the rigid wing (coupled_run.cpp, trim_lines) -> trim.json.
+/// particle wake of the rigid wing (fully_coupled.hpp, trim_lines), or without a wing the one
+/// propeller's lifting lines in their own particle wake (trim_isolated_lines) -> trim.json.
 int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_line, bool quiet);
 
 }  // namespace swirl::coupling

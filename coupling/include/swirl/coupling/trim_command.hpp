@@ -5,7 +5,8 @@
 // revolutions of the marched rotor, polar: the shipped NACA 0012 table), with the steady
 // blade-element-momentum result (Prandtl tip and hub losses, swirl) beside it; the wing is not
 // seen (no aerodynamic interaction in hybrid). interaction: fully_coupled trims the lifting lines
-// with the wing present (coupled_run.hpp, run_trim_fully_coupled). Writes trim.json and run.json.
+// with the wing present, or one propeller's without a wing in their own particle wake
+// (coupled_run.hpp, run_trim_fully_coupled). Writes trim.json and run.json.
 #include "swirl/aero/rotor.hpp"
 
 #include <nlohmann/json.hpp>
