@@ -539,7 +539,8 @@ TEST_CASE("swirl trim with interaction fully_coupled trims an isolated propeller
   // in thrust in axial flow (A9, test_rotor_wake): the trimmed collective lies within 0.1 deg of
   // BEM's, as with the wing present (the test above); and the trim's own residual is within its
   // tolerance (windmilling |Q| <= 2e-5 rho n^2 D^5 = 0.80 N m, thrusting |T - 750 N| <= 1e-4 rho
-  // n^2 D^4 = 2.23 N). Two isolated propellers have no lifting-line trim: exit 2, nothing written.
+  // n^2 D^4 = 2.23 N; a check that trim.json reports the trim's own result). An unreachable thrust
+  // and two isolated propellers (no lifting-line trim for them) exit 2, nothing written.
   const fs::path work = scratch("isolated_lines_trim");
   const std::string file = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml");
   const double rho = 1.225, n = 2500.0 / 60.0, D = 1.8;
@@ -567,6 +568,12 @@ TEST_CASE("swirl trim with interaction fully_coupled trims an isolated propeller
                           "  - {hub: [0, 0, 0], blades: 2, radius: 0.9, hub_radius: 0.18, rpm: 2500, chord: 0.12, collective: 40}\n"
                           "  - {hub: [0, 3, 0], blades: 2, radius: 0.9, hub_radius: 0.18, rpm: 2500, chord: 0.12, collective: 40}\n"
                           "interaction: fully_coupled\ntrim: {condition: windmilling}\n";
+  // an unreachable thrust is bad input (exit 2), as for the blade elements
+  const Output far = run_swirl("trim " + file + " --set interaction=fully_coupled --set trim.condition=thrusting"
+                               " --set trim.thrust=1e7 --out " + quote((work / "far").string()), work);
+  CHECK(far.code == 2);
+  CHECK(far.err.find("trim.thrust") != std::string::npos);
+  CHECK(!fs::exists(work / "far" / "trim.json"));
   fs::create_directories(work);
   { std::ofstream(work / "two.yaml") << two; }
   const Output bad = run_swirl("trim " + quote((work / "two.yaml").string()) + " --out " + quote((work / "two").string()), work);
