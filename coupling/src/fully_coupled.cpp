@@ -3,6 +3,7 @@
 #include "fully_coupled.hpp"
 
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/propeller_run.hpp"
 #include "swirl/coupling/trim_command.hpp"
 
 #include <chrono>
@@ -94,20 +95,13 @@ int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_lin
   if (!c.has("wing")) {
     // an isolated propeller: its lifting lines in their own particle wake, on the case's hub
     const auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, 0));
-    const double U = c.real("flow.speed"), alpha = c.radians("flow.alpha");
-    const aero::Vec3 vinf = U * aero::Vec3(std::cos(alpha), 0.0, std::sin(alpha));
-    aero::RotorPose pose;
-    const std::vector<double>& h = c.reals("propellers.0.hub");  // required without a wing
-    pose.hub_G = aero::Vec3(h[0], h[1], h[2]);
-    pose.omega = c.real("propellers.0.rpm") * 2 * std::numbers::pi / 60.0;
     aero::RotorState bem;
-    pose.collective = trimmed_collective(c, 0, *rotor, bem);
-    aero::RotorWakeOptions o = rotor_wake_options(c, 0, vinf);
-    o.box_length = c.real("wake.box_length");
-    const long per_rev = trim_steps_per_revolution(pose.omega, c.real("time.dt"));
-    o.particle_capacity = static_cast<std::size_t>(trim_revolutions * per_rev + 1) *
-                              static_cast<std::size_t>(rotor->blades() * (rotor->spec().radial_elements + 2)) + 16;
-    const aero::LiftingLineRotor m(rotor, o, induced_evaluator(c));
+    const double collective = trimmed_collective(c, 0, *rotor, bem);
+    const double omega = c.real("propellers.0.rpm") * 2 * std::numbers::pi / 60.0;
+    const long steps = trim_revolutions * trim_steps_per_revolution(omega, c.real("time.dt"));
+    const IsolatedLines setting = isolated_lines(c, *rotor, collective, steps);
+    const aero::RotorPose& pose = setting.pose;
+    const aero::LiftingLineRotor m(rotor, setting.options, induced_evaluator(c));
     const LinesTrim tr = trim_isolated_lines(c, m, pose, quiet);
     write_lines_trim(c, command_line, wall0,
                      "lifting lines with their free vortex-particle wake, isolated propeller, means over whole revolutions",

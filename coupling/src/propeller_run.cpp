@@ -36,6 +36,22 @@ std::string propeller_run_missing(const caseio::Case& c) {
   return "";
 }
 
+IsolatedLines isolated_lines(const caseio::Case& c, const aero::Rotor& rotor, double collective, long steps) {
+  IsolatedLines l;
+  const double U = c.real("flow.speed"), alpha = c.radians("flow.alpha");
+  l.freestream_G = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  const std::vector<double>& h = c.reals("propellers.0.hub");  // required without a wing
+  l.pose.hub_G = Vec3(h[0], h[1], h[2]);
+  l.pose.omega = c.real("propellers.0.rpm") * 2.0 * std::numbers::pi / 60.0;
+  l.pose.collective = collective;
+  l.options = rotor_wake_options(c, 0, l.freestream_G);
+  l.options.box_length = c.real("wake.box_length");
+  const std::size_t per_step = static_cast<std::size_t>(rotor.spec().blades) *
+                               static_cast<std::size_t>(rotor.spec().radial_elements + 2);
+  l.options.particle_capacity = static_cast<std::size_t>(steps + 1) * per_step + 16;
+  return l;
+}
+
 namespace {
 
 std::string num(double x) { return fmt::format("{:.10g}", x); }
@@ -47,17 +63,15 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
   const std::string why = propeller_run_missing(c);
   if (!why.empty()) throw InputError("'swirl run' cannot run this case yet: it needs " + why);
   const bool lines = c.text("interaction") == "fully_coupled";
-  const double U = c.real("flow.speed"), rho = c.real("flow.density"), dt = c.real("time.dt");
-  const double alpha = c.radians("flow.alpha");
+  const double rho = c.real("flow.density"), dt = c.real("time.dt");
   const long steps = step_count(c);
   const auto rotor = std::make_shared<const aero::Rotor>(rotor_from_case(c, 0));
   const double omega = c.real("propellers.0.rpm") * 2.0 * std::numbers::pi / 60.0;
   if (!(omega > 0.0)) c.fail("propellers.0.rpm", "an isolated propeller run needs a spinning rotor (rpm > 0)");
   aero::RotorState bem_state;
   const double collective = trimmed_collective(c, 0, *rotor, bem_state);
-  const std::vector<double>& h = c.reals("propellers.0.hub");  // required without a wing
-  const Vec3 hub(h[0], h[1], h[2]);
-  const Vec3 vinf = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  const IsolatedLines setting = isolated_lines(c, *rotor, collective, steps);
+  const Vec3 vinf = setting.freestream_G;
   const std::filesystem::path dir = c.text("output.dir");
 
   std::ostringstream hist;
@@ -171,21 +185,13 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     }
     write_all(L, "completed", steps, static_cast<double>(steps) * dt);
   } else {
-    aero::RotorWakeOptions o = rotor_wake_options(c, 0, vinf);
-    o.box_length = c.real("wake.box_length");
-    const std::size_t per_step = static_cast<std::size_t>(rotor->spec().blades) *
-                                 static_cast<std::size_t>(rotor->spec().radial_elements + 2);
-    o.particle_capacity = static_cast<std::size_t>(steps + 1) * per_step + 16;
-    const aero::LiftingLineRotor m(rotor, o, induced_evaluator(c));
+    const aero::LiftingLineRotor m(rotor, setting.options, induced_evaluator(c));
     model_facts = {{"model", "lifting lines (a vortex ring per strip, quarter chord to trailing edge, Newton on the "
                              "polar) with a free vortex-particle wake (rotor_wake.hpp)"},
                    {"wake_core_radius_m", m.core_radius()},
                    {"box_length_m", m.box_length()},
                    {"fast_summation", fast_summation_facts(m.evaluator())}};
-    aero::RotorPose pose;
-    pose.hub_G = hub;
-    pose.omega = omega;
-    pose.collective = collective;
+    const aero::RotorPose pose = setting.pose;
     // the last good step's loads, step and time (the state itself is large: particle arrays at
     // capacity)
     aero::RotorLoads good_loads;

@@ -14,6 +14,8 @@
 //   run.json     resolved case, version, wall time, threads, the collective, the mean loads over
 //                the last whole revolution, the model's schemes
 // A non-finite value stops the run with RunError (exit 1) after writing the last good step.
+#include "swirl/aero/rotor_wake.hpp"
+
 #include <string>
 
 namespace swirl::caseio {
@@ -21,6 +23,17 @@ class Case;
 }
 
 namespace swirl::coupling {
+
+/// The isolated propeller's lifting-line setting (`swirl run` and `swirl trim` with
+/// interaction: fully_coupled): the freestream U (cos alpha, 0, sin alpha), the pose at its hub
+/// (at the given collective) and the wake options, particles for `steps` steps, deleted beyond
+/// wake.box_length.
+struct IsolatedLines {
+  aero::Vec3 freestream_G;
+  aero::RotorPose pose;
+  aero::RotorWakeOptions options;
+};
+IsolatedLines isolated_lines(const caseio::Case& c, const aero::Rotor& rotor, double collective, long steps);
 
 struct PropellerRunSettings {
   bool quiet = false;
