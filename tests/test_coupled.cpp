@@ -582,21 +582,25 @@ TEST_CASE("swirl trim with interaction fully_coupled trims an isolated propeller
   CHECK(!fs::exists(work / "two" / "trim.json"));
 }
 
-TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting lines, as the library does",
+TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting lines as the library does",
           "[regression]") {
   const fs::path work = scratch("propeller_run");
   const std::string file = std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml";
-  const std::string sets = " --set time.steps=20 --set wake.summation=direct";
+  const std::string sets = " --set time.steps=20 --set wake.summation=direct --set trim.condition=none"
+                           " --set propellers.0.collective=36.77";
   const Output h = run_swirl("run " + quote(file) + sets + " -q --out " + quote((work / "bem").string()), work);
   INFO(h.err);
   REQUIRE(h.code == 0);
-  const Output l = run_swirl("run " + quote(file) + sets + " --set interaction=fully_coupled -q --out " +
-                                 quote((work / "ll").string()), work);
+  // the lifting lines at a given collective (trim: none); with a trim condition they are trimmed
+  // first (below)
+  const Output l =
+      run_swirl("run " + quote(file) + sets + " --set interaction=fully_coupled -q --out " + quote((work / "ll").string()), work);
   INFO(l.err);
   REQUIRE(l.code == 0);
   // the library with the case's settings
   using namespace swirl;
-  const auto c = caseio::Case::load(file, {"time.steps=20", "wake.summation=direct", "interaction=fully_coupled"});
+  const auto c = caseio::Case::load(file, {"time.steps=20", "wake.summation=direct", "interaction=fully_coupled",
+                                           "trim.condition=none", "propellers.0.collective=36.77"});
   const auto rotor = std::make_shared<const aero::Rotor>(coupling::rotor_from_case(c, 0));
   aero::RotorState bem;
   const double collective = coupling::trimmed_collective(c, 0, *rotor, bem);
@@ -636,6 +640,27 @@ TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting
   CHECK(std::fabs(tl - s.loads.thrust) <= 1e-8 * std::fabs(s.loads.thrust));
   CHECK(std::fabs(ql - s.loads.torque) <= 1e-8 * std::max(1.0, std::fabs(s.loads.torque)));
   CHECK(rl.back()[col(nl, "particles")] == static_cast<double>(s.particles.size()));
+  // The lifting lines with the case's windmilling trim fly at their own trim, the collective of
+  // `swirl trim` with the same settings (the same secant iteration from the same start: equal but
+  // for the rounding of the two files' conversions to degrees), not at the blade elements' (0.0065
+  // deg apart at 133 m/s).
+  const Output lt = run_swirl("run " + quote(file) + " --set time.steps=20 --set interaction=fully_coupled -q --out " +
+                                  quote((work / "ll_trim").string()), work);
+  INFO(lt.err);
+  REQUIRE(lt.code == 0);
+  const Output tt = run_swirl("trim " + quote(file) + " --set time.steps=20 --set interaction=fully_coupled -q --out " +
+                                  quote((work / "trim").string()), work);
+  REQUIRE(tt.code == 0);
+  std::ifstream rj(work / "ll_trim" / "run.json"), tj(work / "trim" / "trim.json");
+  const auto run_json = nlohmann::json::parse(rj), trim_json = nlohmann::json::parse(tj);
+  const double run_col = run_json["collective_deg"], trim_col = trim_json["propellers"][0]["collective_deg"];
+  const double be_col = trim_json["propellers"][0]["blade_element_collective_deg"];
+  std::printf("isolated lifting lines, windmilling: swirl run flies %.6f deg, swirl trim gives %.6f deg, the blade "
+              "elements %.6f deg (limit: run and trim within 1e-12, the blade elements at least 1e-3 deg away); %d trim revolutions\n",
+              run_col, trim_col, be_col, run_json["lifting_line_trim"]["revolutions"].get<int>());
+  CHECK(std::fabs(run_col - trim_col) <= 1e-12 * trim_col);
+  CHECK(std::fabs(run_col - be_col) > 1e-3);
+  CHECK(run_json["lifting_line_trim"]["revolutions"] == trim_json["revolutions"]);
   // without propeller aerodynamics an isolated propeller cannot fly: exit 2, nothing written
   const Output two = run_swirl("run " + quote(file) + " --set interaction=none -q --out " + quote((work / "none").string()),
                                work);

@@ -1,4 +1,5 @@
 #include "swirl/coupling/propeller_run.hpp"
+#include "fully_coupled.hpp"  // the isolated lifting lines' trim
 
 #include "swirl/aero/fmm.hpp"
 #include "swirl/aero/rotor.hpp"
@@ -19,6 +20,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 namespace swirl::coupling {
@@ -69,8 +71,24 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
   const double omega = c.real("propellers.0.rpm") * 2.0 * std::numbers::pi / 60.0;
   if (!(omega > 0.0)) c.fail("propellers.0.rpm", "an isolated propeller run needs a spinning rotor (rpm > 0)");
   aero::RotorState bem_state;
-  const double collective = trimmed_collective(c, 0, *rotor, bem_state);
-  const IsolatedLines setting = isolated_lines(c, *rotor, collective, steps);
+  const double be_collective = trimmed_collective(c, 0, *rotor, bem_state);
+  // lifting lines with a trim condition: trimmed first in their own wake, from the blade
+  // elements' collective and by the rules of `swirl trim` (the particles' capacity for the longer
+  // of the trim and the run); the run then starts afresh at the trimmed collective, as a fully
+  // coupled run with a wing does
+  const bool trim_lines_first = lines && c.text("trim.condition") != "none";
+  const long trim_steps = trim_lines_first ? trim_revolutions * trim_steps_per_revolution(omega, dt) : 0;
+  IsolatedLines setting = isolated_lines(c, *rotor, be_collective, std::max(steps, trim_steps));
+  std::optional<LinesTrim> lines_trim;
+  double t_trim = 0.0;
+  if (trim_lines_first) {
+    const auto tt = std::chrono::steady_clock::now();
+    const aero::LiftingLineRotor trimmer(rotor, setting.options, induced_evaluator(c));
+    lines_trim = trim_isolated_lines(c, trimmer, setting.pose, st.quiet);
+    setting.pose.collective = lines_trim->collective.front();
+    t_trim = std::chrono::duration<double>(std::chrono::steady_clock::now() - tt).count();
+  }
+  const double collective = setting.pose.collective;
   const Vec3 vinf = setting.freestream_G;
   const std::filesystem::path dir = c.text("output.dir");
 
@@ -135,6 +153,11 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     info.extra["simulated_time_s"] = t;
     info.extra["collective_deg"] = collective * 180.0 / std::numbers::pi;
     info.extra["trim"] = c.text("trim.condition");
+    if (lines_trim)
+      info.extra["lifting_line_trim"] = {{"revolutions", lines_trim->revolutions},
+                                         {"blade_element_collective_deg", be_collective * 180.0 / std::numbers::pi},
+                                         {"wall_s", t_trim},
+                                         {"history", lines_trim->log}};
     info.extra["mean_last_revolution"] = mean_last_rev();
     info.extra["propeller_model"] = model_facts;
     if (lines) info.extra["particle_stretch_max"] = stretch_max;
