@@ -358,6 +358,16 @@ TEST_CASE("derivatives identified from the lifting-line rotor and its particle w
   }
   const auto j = nlohmann::json::parse(slurp(work / "out" / "run.json"));
   CHECK(j["derivatives"]["rotor_model"].get<std::string>().find("lifting lines") != std::string::npos);
+  // identified at the lifting lines' own windmilling trim (since session 29; they had flown at the
+  // blade elements' collective): the trim's last revolution within its torque tolerance, 2e-5 rho
+  // n^2 D^5 = 0.80 N m, and that collective reported
+  const auto& last = j["lifting_line_trim"]["history"].back();
+  const double n = 2500.0 / 60.0, tol = 2e-5 * 1.225 * n * n * std::pow(1.8, 5);
+  std::printf("  lifting-line trim: %d revolutions, collective %.4f deg (blade elements %.4f deg), last torque %.3f N m "
+              "(limit %.3f)\n", j["lifting_line_trim"]["revolutions"].get<int>(), j["derivatives"]["collective_deg"].get<double>(),
+              j["derivatives"]["blade_element_collective_deg"].get<double>(), last["torque_Nm"].get<double>(), tol);
+  CHECK(std::fabs(last["torque_Nm"].get<double>()) <= tol);
+  CHECK(j["derivatives"]["collective_deg"].get<double>() == Approx(last["collective_deg"].get<double>()).epsilon(1e-12));
 }
 
 TEST_CASE("swirl pk --derivatives identified: the standalone propeller's whirl flutter with the "

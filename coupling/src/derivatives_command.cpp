@@ -1,4 +1,5 @@
 #include "swirl/coupling/derivatives_command.hpp"
+#include "fully_coupled.hpp"  // the isolated lifting lines' trim
 
 #include "swirl/aero/rotor.hpp"
 #include "swirl/aero/rotor_wake.hpp"
@@ -197,21 +198,31 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   std::string csv = "reduced_frequency,frequency_hz,motion,load,stiffness,damping,stiffness_unit,"
                     "quasi_steady_stiffness,quasi_steady_damping,bem_stiffness,bem_damping\n";
   nlohmann::json j = nlohmann::json::array();
-  // interaction: fully_coupled: the lifting-line rotor with its particle wake, settled over four
-  // revolutions at the trim pose (an isolated propeller: hub at the origin, shaft along +x)
+  // interaction: fully_coupled: the lifting-line rotor with its particle wake (an isolated
+  // propeller: hub at the origin, shaft along +x). With a trim condition it is trimmed in its own
+  // wake (`swirl trim`'s rules, from the blade elements' collective) and identified from the
+  // trim's last state, the wake developed over at least four revolutions; with trim: none it
+  // settles over four revolutions at the case's collective. The quasi-steady and BEM comparison
+  // sets stay at the blade elements' collective.
   const bool lines = c.text("interaction") == "fully_coupled";
   std::optional<aero::LiftingLineRotor> ll;
   aero::RotorWakeState ll_settled;
   aero::RotorPose pose0;
+  std::optional<LinesTrim> ll_trim;
   if (lines) {
     const aero::RotorWakeOptions o = rotor_wake_options(c, 0, Eigen::Vector3d(U, 0, 0));
     ll.emplace(std::make_shared<const aero::Rotor>(rotor), o, induced_evaluator(c));
     pose0.omega = omega;
     pose0.collective = collective;
-    try {
-      ll_settled = aero::march_rotor_wake(*ll, pose0, 4).state;
-    } catch (const std::runtime_error& e) {
-      throw RunError(fmt::format("derivatives: the lifting-line rotor failed while its wake developed: {}", e.what()));
+    if (c.text("trim.condition") != "none") {
+      ll_trim = trim_isolated_lines(c, *ll, pose0, false, &ll_settled);
+      pose0.collective = ll_trim->collective.front();
+    } else {
+      try {
+        ll_settled = aero::march_rotor_wake(*ll, pose0, 4).state;
+      } catch (const std::runtime_error& e) {
+        throw RunError(fmt::format("derivatives: the lifting-line rotor failed while its wake developed: {}", e.what()));
+      }
     }
   }
   for (double k : ks) {
@@ -246,7 +257,10 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   output::RunInfo info;
   info.command_line = command_line;
   info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  info.extra["derivatives"] = {{"collective_deg", collective * 180 / kPi},
+  if (ll_trim)
+    info.extra["lifting_line_trim"] = {{"revolutions", ll_trim->revolutions}, {"history", ll_trim->log}};
+  info.extra["derivatives"] = {{"collective_deg", (lines ? pose0.collective : collective) * 180 / kPi},
+                               {"blade_element_collective_deg", collective * 180 / kPi},
                                {"rotor_model", lines ? "lifting lines with a free particle wake (4 revolutions settled; "
                                                        "2 periods settling, 2 fitted; amplitudes 0.01 m, 1 deg)"
                                                      : "blade elements with Pitt-Peters inflow (4 periods settling, 4 fitted)"},

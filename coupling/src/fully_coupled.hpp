@@ -328,9 +328,11 @@ LinesTrim trim_lines_impl(const caseio::Case& c, const Interaction<Model>& ia, s
 }
 
 // An isolated propeller's lifting lines in their own particle wake, trimmed by the same rules
-// from an impulsive start at pose (the state kept in place: it is large).
+// from an impulsive start at pose (the state kept in place: it is large; moved to *settled at the
+// end when given: the wake developed over the trim's revolutions, the last two at the trimmed
+// collective).
 inline LinesTrim trim_isolated_lines_impl(const caseio::Case& c, const aero::LiftingLineRotor& m, aero::RotorPose pose,
-                                          bool quiet) {
+                                          bool quiet, aero::RotorWakeState* settled = nullptr) {
   const long per_rev = trim_steps_per_revolution(pose.omega, c.real("time.dt"));
   aero::RotorWakeState s = m.start(pose);
   auto march = [&](const std::vector<aero::RotorPose>& at, std::vector<double>& T, std::vector<double>& Q) {
@@ -346,7 +348,9 @@ inline LinesTrim trim_isolated_lines_impl(const caseio::Case& c, const aero::Lif
     T[0] /= double(per_rev);
     Q[0] /= double(per_rev);
   };
-  return secant_trim_lines(c, {&m.rotor()}, {pose}, march, quiet);
+  LinesTrim out = secant_trim_lines(c, {&m.rotor()}, {pose}, march, quiet);
+  if (settled) *settled = std::move(s);
+  return out;
 }
 
 // An aerodynamic failure during a trim (non-finite, Newton, capacity) as a RunError.
@@ -372,8 +376,8 @@ LinesTrim trim_lines(const caseio::Case& c, const Interaction<Model>& ia, std::v
 
 // The isolated propeller's trim, an aerodynamic failure a RunError.
 inline LinesTrim trim_isolated_lines(const caseio::Case& c, const aero::LiftingLineRotor& m, const aero::RotorPose& pose,
-                                     bool quiet) {
-  return trim_or_fail([&] { return trim_isolated_lines_impl(c, m, pose, quiet); });
+                                     bool quiet, aero::RotorWakeState* settled = nullptr) {
+  return trim_or_fail([&] { return trim_isolated_lines_impl(c, m, pose, quiet, settled); });
 }
 
 
