@@ -661,6 +661,24 @@ TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting
   CHECK(std::fabs(run_col - trim_col) <= 1e-12 * trim_col);
   CHECK(std::fabs(run_col - be_col) > 1e-3);
   CHECK(run_json["lifting_line_trim"]["revolutions"] == trim_json["revolutions"]);
+  CHECK(run_json["lifting_line_trim"]["history"].back()["collective_deg"].get<double>() ==
+        Approx(run_col).epsilon(1e-12));
+  // the blade elements with the same trim condition fly their own trim, with no lifting-line trim
+  const Output ht = run_swirl("run " + quote(file) + " --set time.steps=20 -q --out " + quote((work / "bem_trim").string()),
+                              work);
+  REQUIRE(ht.code == 0);
+  std::ifstream hj(work / "bem_trim" / "run.json");
+  const auto bem_json = nlohmann::json::parse(hj);
+  std::printf("blade elements, windmilling: swirl run flies %.6f deg (swirl trim's blade elements %.6f deg)\n",
+              bem_json["collective_deg"].get<double>(), be_col);
+  CHECK(bem_json["collective_deg"].get<double>() == Approx(be_col).epsilon(1e-12));
+  CHECK(!bem_json.contains("lifting_line_trim"));
+  // an unreachable thrust is bad input before the lifting lines' trim: exit 2, nothing written
+  const Output far = run_swirl("run " + quote(file) + " --set interaction=fully_coupled --set trim.condition=thrusting"
+                               " --set trim.thrust=1e7 -q --out " + quote((work / "far").string()), work);
+  CHECK(far.code == 2);
+  CHECK(far.err.find("trim.thrust") != std::string::npos);
+  CHECK(!fs::exists(work / "far"));
   // without propeller aerodynamics an isolated propeller cannot fly: exit 2, nothing written
   const Output two = run_swirl("run " + quote(file) + " --set interaction=none -q --out " + quote((work / "none").string()),
                                work);

@@ -368,6 +368,17 @@ TEST_CASE("derivatives identified from the lifting-line rotor and its particle w
               j["derivatives"]["blade_element_collective_deg"].get<double>(), last["torque_Nm"].get<double>(), tol);
   CHECK(std::fabs(last["torque_Nm"].get<double>()) <= tol);
   CHECK(j["derivatives"]["collective_deg"].get<double>() == Approx(last["collective_deg"].get<double>()).epsilon(1e-12));
+  // and it is swirl trim's trim of the same lifting lines (the same rules, wake box and step; the
+  // hub elsewhere, so the fast multipole tree differs: limit 1e-4 deg)
+  const Output t = run_swirl("trim " + quote(kExamples + "propeller_whirl.yaml") +
+                                 " --set interaction=fully_coupled --set time.dt=0.001 --set propellers.0.aero_mesh.radial=8 -q"
+                                 " --out " + quote((work / "trim").string()), work);
+  REQUIRE(t.code == 0);
+  const auto tj = nlohmann::json::parse(slurp(work / "trim" / "trim.json"));
+  const double trim_col = tj["propellers"][0]["collective_deg"];
+  std::printf("  swirl trim: %.6f deg, swirl derivatives: %.6f deg (limit 1e-4 deg)\n", trim_col,
+              j["derivatives"]["collective_deg"].get<double>());
+  CHECK(std::fabs(j["derivatives"]["collective_deg"].get<double>() - trim_col) <= 1e-4);
 }
 
 TEST_CASE("swirl pk --derivatives identified: the standalone propeller's whirl flutter with the "

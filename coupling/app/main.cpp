@@ -319,7 +319,7 @@ int run(int argc, char** argv) {
   if (*bench_cmd) return swirl::app::run_bench(bench_json, bench_case, bench_max, !bench_no_e2e);
   if (*der_cmd) {
     const auto c = der_a.load();
-    return swirl::coupling::run_derivatives(c, der_k, command_line);
+    return swirl::coupling::run_derivatives(c, der_k, command_line, der_a.quiet);
   }
   if (*run_cmd) {
     if (check_fast) run_a.sets.push_back("wake.fmm_check=64");

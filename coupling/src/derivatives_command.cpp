@@ -167,7 +167,7 @@ flutter::PropellerDerivatives identify_derivatives_lines(const aero::LiftingLine
   return d;
 }
 
-int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line) {
+int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line, bool quiet) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (c.count("propellers") == 0) c.fail("propellers", "swirl derivatives needs a propeller");
   const double U = c.real("flow.speed"), rho = c.real("flow.density");
@@ -210,12 +210,19 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   aero::RotorPose pose0;
   std::optional<LinesTrim> ll_trim;
   if (lines) {
-    const aero::RotorWakeOptions o = rotor_wake_options(c, 0, Eigen::Vector3d(U, 0, 0));
+    aero::RotorWakeOptions o = rotor_wake_options(c, 0, Eigen::Vector3d(U, 0, 0));
+    o.box_length = c.real("wake.box_length");  // as swirl run and swirl trim
+    // every reduced frequency's period spans 8 steps or more (bad input, before the trim's cost)
+    for (double k : ks) {
+      const double T = 2 * kPi / (k * U / rotor.radius());
+      if (std::lround(T / o.dt) < 8)
+        throw InputError(fmt::format("--k {}: a period of {:.4g} s is under 8 of the case's time steps ({} s)", k, T, o.dt));
+    }
     ll.emplace(std::make_shared<const aero::Rotor>(rotor), o, induced_evaluator(c));
     pose0.omega = omega;
     pose0.collective = collective;
     if (c.text("trim.condition") != "none") {
-      ll_trim = trim_isolated_lines(c, *ll, pose0, false, &ll_settled);
+      ll_trim = trim_isolated_lines(c, *ll, pose0, quiet, &ll_settled);
       pose0.collective = ll_trim->collective.front();
     } else {
       try {
@@ -234,6 +241,8 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
     } catch (const aero::NonFiniteError& e) {
       throw RunError(fmt::format("derivatives at k = {}: {}", k, e.what()));
     } catch (const aero::ConvergenceError& e) {
+      throw RunError(fmt::format("derivatives at k = {}: {}", k, e.what()));
+    } catch (const aero::CapacityError& e) {
       throw RunError(fmt::format("derivatives at k = {}: {}", k, e.what()));
     }
     const Eigen::Matrix4d& K = id.K;
@@ -261,9 +270,12 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
     info.extra["lifting_line_trim"] = {{"revolutions", ll_trim->revolutions}, {"history", ll_trim->log}};
   info.extra["derivatives"] = {{"collective_deg", (lines ? pose0.collective : collective) * 180 / kPi},
                                {"blade_element_collective_deg", collective * 180 / kPi},
-                               {"rotor_model", lines ? "lifting lines with a free particle wake (4 revolutions settled; "
-                                                       "2 periods settling, 2 fitted; amplitudes 0.01 m, 1 deg)"
-                                                     : "blade elements with Pitt-Peters inflow (4 periods settling, 4 fitted)"},
+                               {"rotor_model", !lines ? std::string("blade elements with Pitt-Peters inflow (4 periods settling, 4 fitted)")
+                                               : fmt::format("lifting lines with a free particle wake ({}; 2 periods settling, "
+                                                             "2 fitted; amplitudes 0.01 m, 1 deg)",
+                                                             ll_trim ? fmt::format("trimmed in their own wake over {} revolutions",
+                                                                                   ll_trim->revolutions)
+                                                                     : std::string("4 revolutions settled"))},
                                {"rows_columns", "[F_y, F_z, M_y, M_z] x [y_h, z_h, theta_y, theta_z]"},
                                {"by_k", j}};
   output::write_run_json(dir, c, info);

@@ -38,6 +38,7 @@ flutter::PropellerDerivatives identify_derivatives_lines(const aero::LiftingLine
                                                          const aero::RotorPose& pose0, double U, double k,
                                                          int settle = 2, int measure = 2);
 
-int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line);
+int run_derivatives(const caseio::Case& c, const std::string& k_range, const std::string& command_line,
+                    bool quiet = false);
 
 }  // namespace swirl::coupling
