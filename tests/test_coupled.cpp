@@ -544,22 +544,28 @@ TEST_CASE("swirl trim with interaction fully_coupled trims an isolated propeller
   const fs::path work = scratch("isolated_lines_trim");
   const std::string file = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml");
   const double rho = 1.225, n = 2500.0 / 60.0, D = 1.8;
-  for (const std::string cond : {"windmilling", "thrusting"}) {
-    const std::string sets = " --set interaction=fully_coupled --set trim.condition=" + cond +
+  // and windmilling at 60 m/s, where the blade elements' uniform Pitt-Peters inflow trims 0.37
+  // deg above BEM (18.518 against 18.136 deg): the lifting lines' free wake, radially varying as
+  // BEM's annuli, must still come within 0.1 deg of BEM (session 29: 18.144 deg)
+  for (const std::string cond : {"windmilling", "thrusting", "windmilling at 60 m/s"}) {
+    const bool slow = cond == "windmilling at 60 m/s";
+    const std::string sets = " --set interaction=fully_coupled --set trim.condition=" +
+                             (slow ? std::string("windmilling --set flow.speed=60") : cond) +
                              (cond == "thrusting" ? " --set trim.thrust=750" : "");
-    const Output t = run_swirl("trim " + file + sets + " --out " + quote((work / cond).string()), work);
+    const std::string dir = slow ? "windmilling60" : cond;
+    const Output t = run_swirl("trim " + file + sets + " --out " + quote((work / dir).string()), work);
     INFO(t.err);
     REQUIRE(t.code == 0);
-    std::ifstream in(work / cond / "trim.json");
+    std::ifstream in(work / dir / "trim.json");
     const auto j = nlohmann::json::parse(in);
     const auto& p = j["propellers"][0];
     const double col = p["collective_deg"], bem = p["steady_bem_collective_deg"], be = p["blade_element_collective_deg"];
     const double T = p["thrust_N"], Q = p["torque_Nm"];
     const double res = cond == "thrusting" ? T - 750.0 : Q;
     const double tol = cond == "thrusting" ? 1e-4 * rho * n * n * std::pow(D, 4) : 2e-5 * rho * n * n * std::pow(D, 5);
-    std::printf("isolated lifting-line trim, %s at 133 m/s: collective %.4f deg (steady BEM %.4f deg, limit 0.1 deg; "
+    std::printf("isolated lifting-line trim, %s%s: collective %.4f deg (steady BEM %.4f deg, limit 0.1 deg; "
                 "blade elements %.4f deg), thrust %.2f N, torque %.3f N m, residual %.3f (limit %.3f), %d revolutions\n",
-                cond.c_str(), col, bem, be, T, Q, res, tol, j["revolutions"].get<int>());
+                cond.c_str(), slow ? "" : " at 133 m/s", col, bem, be, T, Q, res, tol, j["revolutions"].get<int>());
     CHECK(std::fabs(col - bem) <= 0.1);
     CHECK(std::fabs(res) <= tol);
     CHECK(j["method"].get<std::string>().find("isolated propeller") != std::string::npos);
