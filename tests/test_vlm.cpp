@@ -305,7 +305,9 @@ TEST_CASE("A2: rectangular flat plates AR 4 and AR 8, converged vortex lattice",
 
 TEST_CASE("A4: impulsive start of an AR 80 flat wing against Wagner's function", "[validation][slow]") {
   // chord 1, U = 1, b = 0.5, s = U t / b; dt = c / (nc U); panel wake (no particles: the midspan
-  // starting vortex needs a core much smaller than the root strips are wide)
+  // starting vortex needs a core much smaller than the root strips are wide), summed by the fast
+  // multipole method as a case's default wake.summation is (direct summation gave the same
+  // printed figures)
   const int nc = 16;
   WingSpec w = flat_wing(40.0, 1.0, 30, nc, Spacing::half_cosine);
   UvlmOptions o;
@@ -314,7 +316,7 @@ TEST_CASE("A4: impulsive start of an AR 80 flat wing against Wagner's function",
   o.dt = 1.0 / nc;
   o.particles = false;
   o.core_radius = 0.5 / nc;
-  const UvlmModel m(build_surface(w), o);
+  const UvlmModel m(build_surface(w), o, std::make_shared<FmmEvaluator>());
   const Vec3 eL(-std::sin(a), 0.0, std::cos(a));
   const double l_inf = m.strip_loads(m.solve_steady().loads)[0].force_per_span.dot(eL);
   UvlmState s = m.start(FrameMotion{});
@@ -336,7 +338,9 @@ TEST_CASE("A4: impulsive start of an AR 80 flat wing against Wagner's function",
 
 namespace {
 // A5's set-up: flat rectangular wing, chord 1, semi-span 10 with its mirror image (AR 20), 16
-// half-cosine strips, 8 chordwise panels, U = 1; the panel wake as in A4. Motion: plunge
+// half-cosine strips, 8 chordwise panels, U = 1; the panel wake as in A4, summed by the fast
+// multipole method as there (the panel wake grows to 6300 panels at k = 0.1: direct summation,
+// which gave the same printed figures, took 5.7 times as long). Motion: plunge
 // z = 0.01 sin(w t) (positive up), or pitch 0.5 deg sin(w t) about the quarter chord, k = w b/U.
 // The midspan strip's lift (positive up) is fitted over the last period, after 10 chords plus a
 // quarter period of transient, by a sin + b cos + c; Theodorsen (h positive down):
@@ -363,8 +367,7 @@ std::complex<double> a5_lift_ratio(Spacing chord_spacing, double dt, bool pitch,
   o.particles = wing.particles;
   o.core_radius = wing.core > 0.0 || wing.particles ? wing.core : 0.5 / nc;
   if (wing.particles) o.box_length = 30.0;  // the particles kept over the fitted period's 23 chords
-  const UvlmModel m(build_surface(w), o,
-                    wing.particles ? std::shared_ptr<const InducedVelocity>(std::make_shared<FmmEvaluator>()) : nullptr);
+  const UvlmModel m(build_surface(w), o, std::make_shared<FmmEvaluator>());
   const cd I(0.0, 1.0);
   auto H2 = [](int n, double x) { return cd(std::cyl_bessel_j(n, x), -std::cyl_neumann(n, x)); };
   const double om = k * U / b, T = 2.0 * pi / om;
