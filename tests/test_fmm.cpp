@@ -693,3 +693,37 @@ TEST_CASE("fmm: more segment spans of other cores in one evaluation, against dir
   CHECK(two.stats().segment_points == 3 * (a.size() + b.size()));
   CHECK(!two.stats().segment_tree);
 }
+
+TEST_CASE("fmm: a segment span rides in the tree as Gauss points from 1e6 segment-target pairs, its closed form "
+          "below", "[unit]") {
+  // 20000 particles in a sheet, their velocity at themselves, and a span of segments with the
+  // particles' core beside them: 49 segments x 20000 targets (9.8e5 pairs) keep the closed form
+  // (no Gauss points), 50 (1.0e6) ride as 3 Gauss points each; with the mirror image the targets
+  // count twice, so 25 segments (1.0e6) ride too. Both ways within 1e-4 rms of direct summation.
+  const Cloud c(20000, true, 0.0, 99u);
+  std::mt19937_64 rng(3u);
+  std::uniform_real_distribution<double> U(0.0, 1.0), A(-1.0, 1.0);
+  std::vector<double> ax, ay, az, bx, by, bz, g;
+  for (int k = 0; k < 50; ++k) {
+    const double x0 = 4.0 * U(rng), y0 = U(rng);
+    ax.push_back(x0); ay.push_back(y0); az.push_back(0.05);
+    bx.push_back(x0 + 0.05); by.push_back(y0 + 0.02 * A(rng)); bz.push_back(0.05);
+    g.push_back(1e-3 * A(rng));
+  }
+  struct Row { std::size_t segments; bool mirror; std::size_t points; };
+  for (const Row r : {Row{49, false, 0}, Row{50, false, 150}, Row{24, true, 0}, Row{25, true, 75}}) {
+    const std::span<const double> s_ax(ax.data(), r.segments), s_ay(ay.data(), r.segments), s_az(az.data(), r.segments),
+        s_bx(bx.data(), r.segments), s_by(by.data(), r.segments), s_bz(bz.data(), r.segments), s_g(g.data(), r.segments);
+    const SegmentSpan seg{s_ax, s_ay, s_az, s_bx, s_by, s_bz, s_g, c.s[0]};
+    FmmStats st;
+    const Errors e = fast_vs_direct(c, r.mirror, 2000, FmmOptions{}, &st, &seg);
+    const double pairs = double(r.segments) * double(c.x.size()) * (r.mirror ? 2.0 : 1.0);
+    std::printf("  %zu segments%s: %.3g pairs, %zu Gauss points (expected %zu), velocity rms rel %.2e, gradient %.2e "
+                "(limits 1e-4, 1e-3)\n", r.segments, r.mirror ? " and their images" : "", pairs, st.segment_points,
+                r.points, e.vel, e.grad);
+    CHECK(!st.direct);
+    CHECK(st.segment_points == r.points);
+    CHECK(e.vel <= 1e-4);
+    CHECK(e.grad <= 1e-3);
+  }
+}

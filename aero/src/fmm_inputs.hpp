@@ -17,16 +17,17 @@ namespace swirl::aero::fmm_detail {
 // kNear L) gets the closed form instead of the Gauss points.
 inline constexpr int kGauss = 3;
 inline constexpr double kNear = 2.0;
-// segments x targets below which the closed form is summed directly: 1e6 since 2026-12-16 (4e6
-// before). Wall time of short runs on that day's machine (an Intel Xeon at 2.0 GHz, whose direct
-// kernels ran at a tenth of session 12's speed and the FMM at a third) at 4e6 / 1e6 / 3e5 / 1e5:
-// the seed example's lattice, hybrid, 0.2 s: 27.7 / 15.5 / 16.2 / 14.6 s; examples/wing_ar8.yaml,
-// 150 steps: 6.8 / 4.3 / 4.4 / 4.5 s; the A8 hover rotor, 288 steps: 16.2 / 13.8 / 13.4 / 12.7 s;
-// the seed example fully coupled on panels, 0.1 s: 26.2 / 26.2 / 28.4 / 25.1 s; the Goland wing,
-// 0.2 s: within the runs' noise (12-14.5 s). The loads agree to 1e-6 relative or closer (the
-// hover rotor: 2e-5, its thrust after 8 revolutions of a free wake). 1e6 rather than the fastest
-// 1e5: where the direct kernels are relatively faster (session 12's machine) the break-even is
-// higher.
+// Per segment span, its segments x the targets (their mirror images counted) below which the
+// span's closed form is summed directly: 1e6 since 2026-12-16 (4e6 before). Wall time of short
+// runs on that day's machine (an Intel Xeon at 2.0 GHz; direct kernel 4.1e8 interactions/s
+// against 3.3e9-3.9e9 in earlier sessions, the FMM a third as fast as then) at 4e6 / 1e6 / 3e5 /
+// 1e5: the seed example's lattice, hybrid, 0.2 s: 27.7 / 15.5 / 16.2 / 14.6 s;
+// examples/wing_ar8.yaml, 150 steps: 6.8 / 4.3 / 4.4 / 4.5 s; the A8 hover rotor, 288 steps:
+// 16.2 / 13.8 / 13.4 / 12.7 s; the seed example fully coupled on panels, 0.1 s: 26.2 / 26.2 /
+// 28.4 / 25.1 s; the Goland wing, 0.2 s: within the runs' noise (12-14.5 s). The loads agree to
+// 1e-6 relative or closer (the hover rotor: 2e-5, its thrust after 8 revolutions of a free wake).
+// 1e6 rather than 1e5 (faster in three of the four runs): where the direct kernels are relatively
+// faster (the earlier sessions' machine) the break-even lies higher.
 inline constexpr double kSegmentPairs = 1e6;
 inline constexpr double kGaussX[kGauss] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};  // sqrt(3/5)/2
 inline constexpr double kGaussW[kGauss] = {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0};

@@ -46,10 +46,11 @@
 // near zones are found through a bounding-volume tree over the segments. The Gauss points share
 // the particles' tree when their core is the particles' (within 1 % in sigma^2: the wake lines of
 // panels and rotors), and have a tree of their own otherwise (a lattice's guard core). Segments
-// without a core (eps = 0), evaluations with fewer than 1e6 segment-target pairs (a lifting
-// line's own control points, one ring's influence column; 4e6 until 2026-12-16, when short runs
-// were up to 1.8 times faster at 1e6, fmm_inputs.hpp), and evaluations the cost model sums
-// directly take the closed form at every target. The statistics (sources, M2L, P2P) are those of the particles' tree.
+// without a core (eps = 0), spans with fewer than 1e6 segment-target pairs in an evaluation
+// (targets counted with their mirror images; a lifting line's own control points, one ring's
+// influence column; 4e6 until 2026-12-16, when short runs were up to 1.8 times faster at 1e6,
+// fmm_inputs.hpp), and evaluations the cost model sums directly take the closed form at every
+// target. The statistics (sources, M2L, P2P) are those of the particles' tree.
 //
 // Source trees kept: one time step asks for the velocity of the same particles at several target
 // sets (collocation points at every coupling iteration, control points, the particles themselves),
