@@ -340,7 +340,7 @@ namespace {
 // A5's set-up: flat rectangular wing, chord 1, semi-span 10 with its mirror image (AR 20), 16
 // half-cosine strips, 8 chordwise panels, U = 1; the panel wake as in A4, summed by the fast
 // multipole method as there (the panel wake grows to 6300 panels at k = 0.1: direct summation,
-// which gave the same printed figures, took 5.7 times as long). Motion: plunge
+// which gave the same printed figures, took 7.3 times as long: 711 s against 97 s). Motion: plunge
 // z = 0.01 sin(w t) (positive up), or pitch 0.5 deg sin(w t) about the quarter chord, k = w b/U.
 // The midspan strip's lift (positive up) is fitted over the last period, after 10 chords plus a
 // quarter period of transient, by a sin + b cos + c; Theodorsen (h positive down):

@@ -24,8 +24,9 @@ inline constexpr double kNear = 2.0;
 // 1e5: the seed example's lattice, hybrid, 0.2 s: 27.7 / 15.5 / 16.2 / 14.6 s;
 // examples/wing_ar8.yaml, 150 steps: 6.8 / 4.3 / 4.4 / 4.5 s; the A8 hover rotor, 288 steps:
 // 16.2 / 13.8 / 13.4 / 12.7 s; the seed example fully coupled on panels, 0.1 s: 26.2 / 26.2 /
-// 28.4 / 25.1 s; the Goland wing, 0.2 s: within the runs' noise (12-14.5 s). The loads agree to
-// 1e-6 relative or closer (the hover rotor: 2e-5, its thrust after 8 revolutions of a free wake).
+// 28.4 / 25.1 s; the Goland wing, 0.2 s: within the runs' noise (12-14.5 s). At 1e6 the loads
+// agree with 4e6's to 1.3e-6 relative or closer (the hover rotor's thrust after 8 revolutions of
+// a free wake; 2e-5 at 1e5).
 // 1e6 rather than 1e5 (faster in three of the four runs): where the direct kernels are relatively
 // faster (the earlier sessions' machine) the break-even lies higher.
 inline constexpr double kSegmentPairs = 1e6;
