@@ -7,7 +7,7 @@
 #   flow          155 m/s (the middle speed of the sweep below), sea-level density 1.225 kg/m^3,
 #                 alpha 0 deg.
 #   time          dt 1 ms (15 deg of the rotor a step), 1 s simulated (about 7 cycles of the first
-#                 bending mode). Step study (README, "The seed system's time step", on
+#                 bending mode). Step study (docs/history.md, "The seed system's time step", on
 #                 VALIDATION.md's reconstruction, before session 24), the 130 m/s
 #                 windmilling point on the 24 x 12 lattice, 0.6 s, critical mode in-plane bending
 #                 1: fully coupled 13.3546 Hz, damping 2.437 % at 1 ms against 13.3549 Hz,
@@ -76,8 +76,8 @@
 #     pylon       pitch and yaw stiffness 40 000 N m/rad (the paper's failure case), no hinge damping.
 #   coupling      tolerance 1e-6, IQN-ILS keeping the columns of the last 8 steps (the default keeps
 #                 2), the structure predicting each step's first iterate (the default). Measured
-#                 (session 23 on VALIDATION.md's reconstruction, README "The panel point in session
-#                 23"): iterations a step 2.44
+#                 (session 23 on VALIDATION.md's reconstruction, docs/history.md, "The panel point
+#                 in session 23"): iterations a step 2.44
 #                 against 2.93 at 130 m/s on the panels, 2.18 against 2.41 at 170 m/s on the
 #                 lattice (diverging; the same growth rate, 2.153 /s), 1.32 hybrid at 178 m/s,
 #                 2.35 thrusting at 133 m/s; 20 steps stalled a fast-diverging regression case.

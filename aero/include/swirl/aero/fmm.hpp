@@ -66,7 +66,7 @@
 // times slower at 1e5 and 1e6 particles in a cube, whose leaves then are 2:1:1 rods.
 //
 // Accuracy: one parameter, the expansion order p (default 9; theta = 0.6 and leaf size 96 were
-// chosen by measurement, see swirl bench and the README: against order 8 at theta 0.55, about the
+// chosen by measurement, see swirl bench and docs/history.md: against order 8 at theta 0.55, about the
 // same error with a quarter fewer direct interactions): rms relative velocity error 7e-5 to 8e-5 on
 // random particles in a cube from 3e4 to 1e6 (the hardest case), 4e-5 to 6e-5 on sheets. Results do not
 // depend on the thread count: every sum has a fixed order.
