@@ -185,6 +185,17 @@ TEST_CASE("swirl schema lists every key with type, unit, default and meaning", "
 }
 
 namespace {
+// the POINTS of a legacy ASCII VTK file
+std::vector<std::array<double, 3>> vtk_points(const fs::path& file) {
+  std::istringstream in(slurp(file));
+  std::string w;
+  while (in >> w && w != "POINTS") {}
+  std::size_t n = 0;
+  in >> n >> w;
+  std::vector<std::array<double, 3>> p(n);
+  for (auto& q : p) in >> q[0] >> q[1] >> q[2];
+  return p;
+}
 std::string fmt_double(double x) {
   char b[32];
   std::snprintf(b, sizeof b, "%.12g", x);
@@ -311,7 +322,7 @@ TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that mat
 }
 
 TEST_CASE("output.vtk_every on an isolated propeller: lifting lines write blades, wake panels and particles, "
-          "blade elements say they write none",
+          "blade elements their blades where the lifting lines are",
           "[regression]") {
   const fs::path work = scratch("vtk_propeller");
   const std::string file = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml");
@@ -440,7 +451,7 @@ TEST_CASE("output.vtk_every on an isolated propeller: lifting lines write blades
 
   {
     // the propeller on its pylon hinges (examples/propeller_whirl_sweep.yaml, excited at the hub),
-    // blade elements: the pylon from pivot to hub (hub_ahead 0.4 m), no blades
+    // blade elements: the pylon from pivot to hub (hub_ahead 0.4 m), and the blades at the hub
     const fs::path o = work / "pylon";
     const std::string sweep = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl_sweep.yaml");
     const Output p = run_swirl("run " + sweep + " --set time.steps=40 --set output.vtk_every=20 -q --out " +
@@ -448,7 +459,7 @@ TEST_CASE("output.vtk_every on an isolated propeller: lifting lines write blades
     INFO(p.err);
     REQUIRE(p.code == 0);
     for (const char* step : {"000000", "000020", "000040"}) CHECK(fs::exists(o / "vtk" / (std::string("structure_") + step + ".vtk")));
-    CHECK(!fs::exists(o / "vtk" / "blades_000040.vtk"));
+    CHECK(fs::exists(o / "vtk" / "blades_000040.vtk"));
     std::istringstream sin(slurp(o / "vtk" / "structure_000040.vtk"));
     std::string word;
     while (sin >> word && word != "POINTS") {}
@@ -462,18 +473,52 @@ TEST_CASE("output.vtk_every on an isolated propeller: lifting lines write blades
                 q[0][2], q[1][0], q[1][1], q[1][2], len);
     CHECK(std::abs(len - 0.4) <= 1e-9);  // a rigid pylon turning about its pivot
     CHECK(std::hypot(q[1][1], q[1][2]) > 1e-6);  // the impulse has moved the hub off the axis
+    // every blade's quarter-chord line (a quarter of the way from leading to trailing edge) is a
+    // radius of the moved hub's disc: at its tip r = R from the hub centre, normal to the hub's axis
+    const auto bp = vtk_points(o / "vtk" / "blades_000040.vtk");
+    const std::size_t nn = bp.size() / 8;  // 4 blades, two rows each
+    REQUIRE(bp.size() == 8 * nn);
+    const double axis[3] = {q[0][0] - q[1][0], q[0][1] - q[1][1], q[0][2] - q[1][2]};  // hub -> pivot
+    double worst_r = 0.0, worst_axial = 0.0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const auto &le = bp[2 * k * nn + nn - 1], &te = bp[(2 * k + 1) * nn + nn - 1];
+      double d[3], dot = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        d[a] = 0.75 * le[a] + 0.25 * te[a] - q[1][a];
+        dot += d[a] * axis[a] / 0.4;
+      }
+      worst_r = std::max(worst_r, std::abs(std::hypot(d[0], d[1], d[2]) - 0.9));
+      worst_axial = std::max(worst_axial, std::abs(dot));
+    }
+    std::printf("pylon run: blade tips' quarter chord %.3e m from R = 0.9 m, %.3e m off the disc plane\n", worst_r,
+                worst_axial);
+    CHECK(worst_r <= 1e-8);
+    CHECK(worst_axial <= 1e-8);
     const auto jp = nlohmann::json::parse(slurp(o / "run.json"));
     CHECK(jp["vtk"].get<std::string>().find("the pylon (structure_*.vtk)") != std::string::npos);
   }
 
-  // blade elements: nothing to draw, said in run.json, no vtk folder
+  // blade elements: their blades at the same azimuth, pitch and chord as the lifting lines' (the
+  // same rotor, speed, collective and step), and no wake
   const Output b = run_swirl("run " + file + sets + " --set interaction=hybrid --out " + quote((work / "be").string()), work);
   INFO(b.err);
   REQUIRE(b.code == 0);
-  CHECK(!fs::exists(work / "be" / "vtk"));
+  CHECK(!fs::exists(work / "be" / "vtk" / "wake_000010.vtk"));
+  for (const char* step : {"000000", "000010"}) {
+    const auto pl = vtk_points(work / "ll" / "vtk" / (std::string("blades_") + step + ".vtk"));
+    const auto pb = vtk_points(work / "be" / "vtk" / (std::string("blades_") + step + ".vtk"));
+    REQUIRE(pb.size() == pl.size());
+    double worst = 0.0;
+    for (std::size_t k = 0; k < pl.size(); ++k)
+      worst = std::max(worst, std::hypot(pb[k][0] - pl[k][0], pb[k][1] - pl[k][1], pb[k][2] - pl[k][2]));
+    std::printf("step %s: blade elements' outline %.3e m from the lifting lines' (%zu points)\n", step, worst, pl.size());
+    CHECK(worst <= 1e-8);
+  }
+  const std::string be_blades = slurp(work / "be" / "vtk" / "blades_000010.vtk");
+  for (const char* field : {"SCALARS dT_dr_N_per_m", "SCALARS dF_dr_N_per_m", "SCALARS alpha_deg"})
+    CHECK(be_blades.find(field) != std::string::npos);
   const auto jb = nlohmann::json::parse(slurp(work / "be" / "run.json"));
-  CHECK(jb["vtk"].get<std::string>().find("not written: the blade elements have no wake or surface") !=
-        std::string::npos);
+  CHECK(jb["vtk"].get<std::string>().find("blade elements") != std::string::npos);
 }
 
 TEST_CASE("swirl run with lifting lines equals the library's lifting-line wing, and a flat airfoil is bad input",

@@ -406,6 +406,10 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
     output::write_vtk(dir, s, grid.nc, grid.ns);
     for (std::size_t i = 0; i < rw.size(); ++i)
       output::write_vtk(dir, *ia.ll[i], rw[i], fmt::format("propeller{}_", i), step);
+    if (hybrid)
+      for (std::size_t i = 0; i < rotors.size(); ++i)
+        output::write_vtk(dir, rotors[i], rotor_state[i], rotor_now[i], {hubs[i].p, hubs[i].R, collective[i]},
+                          fmt::format("propeller{}_", i), step, static_cast<double>(step) * dt);
   };
   if (vtk_every > 0) write_vtk_all(0);
   aero::UvlmState good = s;

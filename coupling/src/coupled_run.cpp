@@ -372,6 +372,10 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     output::write_vtk(dir, structure_snapshot(f_now), step, t);
     for (std::size_t i = 0; i < ll_state.size(); ++i)
       output::write_vtk(dir, *ll[i], ll_state[i], fmt::format("propeller{}_", i), step);
+    if (!lines)
+      for (std::size_t i = 0; i < rotors.size(); ++i)
+        output::write_vtk(dir, rotors[i], rotor_state[i], rotor_now[i], {f_now[nb + i].p, f_now[nb + i].R, collective[i]},
+                          fmt::format("propeller{}_", i), step, t);
   };
   if (vtk_every > 0) {
     output::write_vtk(dir, aero_state, grid.nc, grid.ns);

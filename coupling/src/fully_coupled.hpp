@@ -460,33 +460,26 @@ inline nlohmann::json lines_trim_facts(const LinesTrim& t, double be_collective_
 }
 
 // An isolated propeller's VTK snapshots (output.vtk_every > 0), for run.json: lifting lines draw
-// blades, wake panels and particles; blade elements have no wake or surface to draw, which
-// run.json and (unless quiet) stderr say rather than writing nothing silently. "" when off.
-inline std::string propeller_vtk_note(long vtk_every, bool lines, bool quiet, bool pylon = false) {
+// blades, wake panels and particles; blade elements draw their blades alone (their inflow is a
+// state, not a wake). "" when off.
+inline std::string propeller_vtk_note(long vtk_every, bool lines, bool pylon = false) {
   if (vtk_every <= 0) return {};
   const std::string structure = pylon ? "the pylon (structure_*.vtk) and " : "";
   if (lines) return fmt::format("{}blades, wake panels and particles every {} steps in vtk/", structure, vtk_every);
-  if (pylon)
-    return fmt::format("the pylon (structure_*.vtk) every {} steps in vtk/; blades not written: the blade "
-                       "elements have no wake or surface to draw (they are drawn with interaction: fully_coupled)",
-                       vtk_every);
-  const std::string note = "not written: the blade elements have no wake or surface to draw (output.vtk_every "
-                           "applies to lifting lines, interaction: fully_coupled)";
-  if (!quiet) std::cerr << "note: output.vtk_every: " << note << "\n";
-  return note;
+  return fmt::format("{}the blade elements (blades_*.vtk; no wake: their inflow is the Pitt-Peters state's) every {} "
+                     "steps in vtk/", structure, vtk_every);
 }
 
-// A wing run's VTK snapshots, for run.json: what the files hold (vtk.hpp), and that propellers
-// flown by blade elements are not drawn (they have no wake or surface). "" when off.
+// A wing run's VTK snapshots, for run.json: what the files hold (vtk.hpp); propellers with
+// interaction none have no aerodynamics and are not drawn. "" when off.
 inline std::string wing_vtk_note(long vtk_every, bool structure, std::size_t propellers, const std::string& interaction) {
   if (vtk_every <= 0) return {};
   std::string what = structure ? "the wing's surface, wake panels and particles and the structure (beam, pylons)"
                                : "the wing's surface, wake panels and particles";
   if (propellers > 0 && interaction == "fully_coupled") what += ", the propellers' blades and wake panels";
+  if (propellers > 0 && interaction == "hybrid") what += ", the propellers' blade elements (no wake)";
   std::string note = fmt::format("{} every {} steps in vtk/", what, vtk_every);
-  if (propellers > 0 && interaction != "fully_coupled")
-    note += interaction == "hybrid" ? "; the propellers not drawn: the blade elements have no wake or surface"
-                                    : "; the propellers not drawn: interaction none gives them no aerodynamics";
+  if (propellers > 0 && interaction == "none") note += "; the propellers not drawn: interaction none gives them no aerodynamics";
   return note;
 }
 

@@ -72,7 +72,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
   const double omega = c.real("propellers.0.rpm") * 2.0 * std::numbers::pi / 60.0;
   if (!(omega > 0.0)) c.fail("propellers.0.rpm", "an isolated propeller run needs a spinning rotor (rpm > 0)");
   const long vtk_every = c.integer("output.vtk_every");
-  const std::string vtk_note = propeller_vtk_note(vtk_every, lines, st.quiet);
+  const std::string vtk_note = propeller_vtk_note(vtk_every, lines);
   aero::RotorState bem_state;
   const double be_collective = trimmed_collective(c, 0, *rotor, bem_state);
   // lifting lines with a trim condition: trimmed first in their own wake, from the blade
@@ -183,6 +183,8 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     in.collective = collective;
     aero::RotorState s;
     aero::RotorLoads L = aero::calc_rotor_loads(*rotor, s, in);
+    const output::BladeElementPose drawn{setting.pose.hub_G, setting.pose.R_GH, collective};
+    if (vtk_every > 0) output::write_vtk(dir, *rotor, s, L, drawn, "", 0, 0.0);
     record(0.0, L, 0, 0);
     keep(0.0, L);
     aero::RotorLoads good = L;
@@ -205,6 +207,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
       record(t, L, 0, 0);
       keep(t, L);
       good = L;
+      if (vtk_every > 0 && k % vtk_every == 0) output::write_vtk(dir, *rotor, s, L, drawn, "", k, t);
       progress(k, t, 0);
     }
     write_all(L, "completed", steps, static_cast<double>(steps) * dt);

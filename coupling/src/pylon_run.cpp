@@ -52,7 +52,7 @@ int run_pylon(const caseio::Case& c, const PropellerRunSettings& st) {
   const double omega = c.real("propellers.0.rpm") * 2.0 * std::numbers::pi / 60.0;
   if (!(omega > 0.0)) c.fail("propellers.0.rpm", "a propeller run needs a spinning rotor (rpm > 0)");
   const long vtk_every = c.integer("output.vtk_every");
-  const std::string vtk_note = propeller_vtk_note(vtk_every, lines, st.quiet, true);
+  const std::string vtk_note = propeller_vtk_note(vtk_every, lines, true);
   const double R = rotor->radius();
 
   // --- the structure: the pylon on its pitch and yaw hinges about the pivot, the rotor spinning
@@ -173,7 +173,7 @@ int run_pylon(const caseio::Case& c, const PropellerRunSettings& st) {
   }
   record(0.0, f_now, loads_now, 0, 0, 0.0);
   // VTK: the pylon from its pivot (hub_ahead behind the hub centre along the hub's axis) to the hub,
-  // and the lifting lines' blades, wake panels and particles
+  // and the propeller: the lifting lines' blades, wake panels and particles, or the blade elements
   const double hub_ahead = c.real("propellers.0.hub_ahead");
   auto write_vtk_all = [&](long step, double t) {
     output::StructureSnapshot sn;
@@ -182,7 +182,10 @@ int run_pylon(const caseio::Case& c, const PropellerRunSettings& st) {
     sn.hub_rest = {rest.p};
     sn.pivot_rest = {Vec3(rest.p + hub_ahead * rest.R.col(0))};
     output::write_vtk(dir, sn, step, t);
-    if (lines) output::write_vtk(dir, *ll, lw, "", step);
+    if (lines)
+      output::write_vtk(dir, *ll, lw, "", step);
+    else
+      output::write_vtk(dir, *rotor, be, loads_now, {f_now.p, f_now.R, collective}, "", step, t);
   };
   if (vtk_every > 0) write_vtk_all(0, 0.0);
   Accelerator acc(scheme, c.real("coupling.relaxation"), static_cast<int>(c.integer("coupling.reuse")));

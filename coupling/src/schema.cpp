@@ -295,7 +295,7 @@ std::vector<Option> build() {
   add(section("output", "output files").implicit());
   add(Decl("output.dir", Kind::Text, "", "output folder").computed("out/<case>"));
   add(integer("output.vtk_every", "write VTK snapshots (surface, wake panels, particles, beam and pylons, "
-                                  "lifting-line propellers' blades; legacy ASCII in output.dir/vtk) every "
+                                  "propellers' blades; legacy ASCII in output.dir/vtk) every "
                                   "this many steps (0: never)").def("0")
           .ge(0));
   return v;

@@ -3,8 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 namespace swirl::output {
 
@@ -155,6 +157,63 @@ void write_vtk(const std::filesystem::path& dir, const aero::LiftingLineRotor& m
   }
   if (prefix.empty() || s.particles.size() > 0)
     write_particles(out / (prefix + "particles_" + number + ".vtk"), s.particles, s.step, s.t);
+}
+
+std::vector<Vec3> blade_element_outline(const aero::Rotor& rotor, const aero::RotorState& s,
+                                        const aero::RotorLoads& loads, const BladeElementPose& pose) {
+  const int nb = rotor.blades();
+  const std::size_t nn = rotor.node_r().size();
+  const bool own = static_cast<int>(loads.blades.size()) == nb;  // actual azimuth sampling
+  const double pi = 3.14159265358979323846;
+  std::vector<Vec3> p;
+  p.reserve(static_cast<std::size_t>(2 * nb) * nn);
+  for (int k = 0; k < nb; ++k) {
+    const double az = own ? loads.blades[static_cast<std::size_t>(k)].azimuth
+                          : s.azimuth + rotor.sense() * 2.0 * pi * k / nb;
+    const Vec3 er(0.0, std::cos(az), std::sin(az));
+    const Vec3 motion = rotor.sense() * Vec3(0.0, -std::sin(az), std::cos(az));  // the blade's way
+    for (const double at : {-0.25, 0.75})  // the leading edge row, then the trailing edge row
+      for (std::size_t j = 0; j < nn; ++j) {
+        const double beta = pose.collective + rotor.node_twist_rel()[j];
+        const Vec3 chord = -std::cos(beta) * motion + std::sin(beta) * Vec3::UnitX();  // LE -> TE
+        const Vec3 q = rotor.node_r()[j] * er + at * rotor.node_chord()[j] * chord;
+        p.push_back(pose.hub_G + pose.R_GH * q);
+      }
+  }
+  return p;
+}
+
+void write_vtk(const std::filesystem::path& dir, const aero::Rotor& rotor, const aero::RotorState& s,
+               const aero::RotorLoads& loads, const BladeElementPose& pose, const std::string& prefix, long step,
+               double t) {
+  const int nb = rotor.blades(), ns = static_cast<int>(rotor.r().size());
+  const std::vector<Vec3> p = blade_element_outline(rotor, s, loads, pose);
+  std::ostringstream o;
+  o << header(fmt::format("swirl propeller blade elements, step {}, t = {:.10g} s", step, t));
+  points(o, p);
+  const int n = nb * ns;
+  o << "POLYGONS " << n << " " << 5 * n << "\n";
+  for (int k = 0; k < nb; ++k)
+    for (int j = 0; j < ns; ++j) {
+      const int a = k * 2 * (ns + 1) + j;
+      o << "4 " << a << " " << a + 1 << " " << a + ns + 2 << " " << a + ns + 1 << "\n";
+    }
+  // per blade and element; a revolution-averaged sampling has one mean blade, drawn on every blade
+  const auto value = [&](int k, int j, const std::vector<double> aero::BladeLoads::*field, double scale) {
+    if (loads.blades.empty()) return 0.0;
+    const auto& b = loads.blades[static_cast<std::size_t>(k) % loads.blades.size()];
+    return (b.*field)[static_cast<std::size_t>(j)] * scale;
+  };
+  o << "CELL_DATA " << n << "\n";
+  const double deg = 180.0 / 3.14159265358979323846;
+  for (const auto& [name, field, scale] :
+       {std::tuple{"dT_dr_N_per_m", &aero::BladeLoads::dT_dr, 1.0}, std::tuple{"dF_dr_N_per_m", &aero::BladeLoads::dF_dr, 1.0},
+        std::tuple{"alpha_deg", &aero::BladeLoads::alpha, deg}}) {
+    o << "SCALARS " << name << " double 1\nLOOKUP_TABLE default\n";
+    for (int k = 0; k < nb; ++k)
+      for (int j = 0; j < ns; ++j) o << fmt::format("{:.10g}\n", value(k, j, field, scale));
+  }
+  write_file_atomic(dir / "vtk" / fmt::format("{}blades_{:06d}.vtk", prefix, step), o.str());
 }
 
 void write_vtk(const std::filesystem::path& dir, const StructureSnapshot& s, long step, double t) {

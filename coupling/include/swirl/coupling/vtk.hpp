@@ -22,10 +22,18 @@
 // propellerP_blades_SSSSSS.vtk and propellerP_wake_SSSSSS.vtk for propeller P (from 0), and
 // propellerP_particles_SSSSSS.vtk while that propeller keeps particles of its own
 // (interaction_paths other than both; with both they join the wing's particles file).
+// A propeller flown by blade elements (interaction: hybrid, or an isolated or pylon-mounted propeller
+// without lifting lines) writes blades_SSSSSS.vtk alone, or propellerP_blades_SSSSSS.vtk beside a
+// wing: every blade's elements as quads from the leading to the trailing edge of the chord line,
+// pitched at collective + twist, the quarter chord on the blade's radial line through the hub
+// centre (the lifting lines' geometry), frame G, m; cell data dT_dr_N_per_m (thrust per length,
+// along -x_H), dF_dr_N_per_m (in-plane force per length, against the rotation) and alpha_deg. The
+// elements have no wake to draw: their inflow is the Pitt-Peters state's.
 // A coupled run (a wing with wing.structure) also writes
 //   structure_SSSSSS.vtk  the beam's nodes on the elastic axis as one polyline, then each pylon as
 //                         a line from its pivot to its hub centre, frame G, m; point data
 //                         displacement_m (from the structure at rest)
+#include "swirl/aero/rotor.hpp"
 #include "swirl/aero/rotor_wake.hpp"
 #include "swirl/aero/uvlm.hpp"
 
@@ -44,5 +52,20 @@ void write_vtk(const std::filesystem::path& dir, const StructureSnapshot& s, lon
 /// step_number: the file's step (the state's own when negative).
 void write_vtk(const std::filesystem::path& dir, const aero::LiftingLineRotor& m, const aero::RotorWakeState& s,
                const std::string& prefix = "", long step_number = -1);
+
+/// Where a blade-element propeller is drawn: hub centre and hub axes in G, collective at 0.75 R (rad).
+struct BladeElementPose {
+  aero::Vec3 hub_G = aero::Vec3::Zero();
+  Eigen::Matrix3d R_GH = Eigen::Matrix3d::Identity();
+  double collective = 0;
+};
+/// The blade elements' outline: per blade the leading edge row, then the trailing edge row, at the
+/// element edges (radial_elements + 1 points a row), as the lifting lines' Outline orders them.
+std::vector<aero::Vec3> blade_element_outline(const aero::Rotor& rotor, const aero::RotorState& s,
+                                              const aero::RotorLoads& loads, const BladeElementPose& pose);
+/// prefix as for the lifting lines; loads: calc_rotor_loads or step_rotor's for the state s.
+void write_vtk(const std::filesystem::path& dir, const aero::Rotor& rotor, const aero::RotorState& s,
+               const aero::RotorLoads& loads, const BladeElementPose& pose, const std::string& prefix, long step,
+               double t);
 
 }  // namespace swirl::output
