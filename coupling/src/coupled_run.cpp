@@ -361,14 +361,11 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     for (std::size_t i = 0; i < pylons.size(); ++i) {
       const double a = c.real(fmt::format("propellers.{}.hub_ahead", i));
       const multibody::MarkerState h = structure.marker(pylons[i].hub);
-      sn.hub.push_back(h.p_G);
-      sn.pivot.push_back(h.p_G + a * h.R_GM.col(0));
-      sn.hub_rest.push_back(pylons[i].hub_rest);
-      sn.pivot_rest.push_back(pylons[i].hub_rest + a * pylons[i].Rhub0.col(0));
+      sn.add_pylon(h.p_G, h.R_GM, pylons[i].hub_rest, pylons[i].Rhub0, a);
     }
     return sn;
   };
-  auto write_propellers_vtk = [&](long step, double t) {
+  auto write_structure_and_propellers_vtk = [&](long step, double t) {
     output::write_vtk(dir, structure_snapshot(f_now), step, t);
     for (std::size_t i = 0; i < ll_state.size(); ++i)
       output::write_vtk(dir, *ll[i], ll_state[i], fmt::format("propeller{}_", i), step);
@@ -379,7 +376,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   };
   if (vtk_every > 0) {
     output::write_vtk(dir, aero_state, grid.nc, grid.ns);
-    write_propellers_vtk(0, 0.0);
+    write_structure_and_propellers_vtk(0, 0.0);
   }
   Accelerator acc(scheme, c.real("coupling.relaxation"), static_cast<int>(c.integer("coupling.reuse")));
   const bool predict_structure = c.text("coupling.predictor") == "structure";
@@ -561,7 +558,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     record(t1, f_now, aero_state, it, res);
     if (vtk_every > 0 && (n + 1) % vtk_every == 0) {
       output::write_vtk(dir, aero_state, grid.nc, grid.ns);
-      write_propellers_vtk(n + 1, t1);
+      write_structure_and_propellers_vtk(n + 1, t1);
     }
     if (!st.quiet && (since(last_print) > 1.0 || n + 1 == steps)) {
       last_print = clock::now();

@@ -177,10 +177,7 @@ int run_pylon(const caseio::Case& c, const PropellerRunSettings& st) {
   const double hub_ahead = c.real("propellers.0.hub_ahead");
   auto write_vtk_all = [&](long step, double t) {
     output::StructureSnapshot sn;
-    sn.hub = {f_now.p};
-    sn.pivot = {Vec3(f_now.p + hub_ahead * f_now.R.col(0))};
-    sn.hub_rest = {rest.p};
-    sn.pivot_rest = {Vec3(rest.p + hub_ahead * rest.R.col(0))};
+    sn.add_pylon(f_now.p, f_now.R, rest.p, rest.R, hub_ahead);
     output::write_vtk(dir, sn, step, t);
     if (lines)
       output::write_vtk(dir, *ll, lw, "", step);

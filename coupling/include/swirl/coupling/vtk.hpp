@@ -45,6 +45,15 @@ void write_vtk(const std::filesystem::path& dir, const aero::UvlmState& s, int n
 /// The structure as drawn: beam nodes root to tip and one (pivot, hub) pair per pylon, now and at rest.
 struct StructureSnapshot {
   std::vector<aero::Vec3> beam, beam_rest, pivot, hub, pivot_rest, hub_rest;
+  /// One pylon, now and at rest: the pivot hub_ahead behind the hub centre along the hub's axis x_H
+  /// (the columns of R_GH, R_GH_rest are the hub axes in G).
+  void add_pylon(const aero::Vec3& hub_G, const Eigen::Matrix3d& R_GH, const aero::Vec3& hub_rest_G,
+                 const Eigen::Matrix3d& R_GH_rest, double hub_ahead) {
+    hub.push_back(hub_G);
+    pivot.push_back(hub_G + hub_ahead * R_GH.col(0));
+    hub_rest.push_back(hub_rest_G);
+    pivot_rest.push_back(hub_rest_G + hub_ahead * R_GH_rest.col(0));
+  }
 };
 void write_vtk(const std::filesystem::path& dir, const StructureSnapshot& s, long step, double t);
 
