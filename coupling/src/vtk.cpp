@@ -34,6 +34,17 @@ void quads(std::ostringstream& o, int rows, int cols) {
     }
 }
 
+// nb blades of ns quads, blade k on its own 2 x (ns + 1) points (leading edge row, then trailing)
+void blade_strips(std::ostringstream& o, int nb, int ns) {
+  const int n = nb * ns;
+  o << "POLYGONS " << n << " " << 5 * n << "\n";
+  for (int k = 0; k < nb; ++k)
+    for (int j = 0; j < ns; ++j) {
+      const int a = k * 2 * (ns + 1) + j;
+      o << "4 " << a << " " << a + 1 << " " << a + ns + 2 << " " << a + ns + 1 << "\n";
+    }
+}
+
 void write_particles(const std::filesystem::path& file, const aero::ParticleSet& P, long step, double t) {
   const std::size_t n = P.size();
   std::ostringstream o;
@@ -109,12 +120,7 @@ void write_vtk(const std::filesystem::path& dir, const aero::LiftingLineRotor& m
     o << header(fmt::format("swirl propeller blades, step {}, t = {:.10g} s", s.step, s.t));
     points(o, p);
     const int n = nb * ns;
-    o << "POLYGONS " << n << " " << 5 * n << "\n";
-    for (int k = 0; k < nb; ++k)
-      for (int j = 0; j < ns; ++j) {
-        const int a = k * 2 * (ns + 1) + j;
-        o << "4 " << a << " " << a + 1 << " " << a + ns + 2 << " " << a + ns + 1 << "\n";
-      }
+    blade_strips(o, nb, ns);
     o << "CELL_DATA " << n << "\nSCALARS gamma_m2_per_s double 1\nLOOKUP_TABLE default\n";
     for (int q = 0; q < n; ++q) o << fmt::format("{:.10g}\n", s.gamma[static_cast<std::size_t>(q)]);
     const bool loads = static_cast<int>(s.loads.blades.size()) == nb;
@@ -192,12 +198,7 @@ void write_vtk(const std::filesystem::path& dir, const aero::Rotor& rotor, const
   o << header(fmt::format("swirl propeller blade elements, step {}, t = {:.10g} s", step, t));
   points(o, p);
   const int n = nb * ns;
-  o << "POLYGONS " << n << " " << 5 * n << "\n";
-  for (int k = 0; k < nb; ++k)
-    for (int j = 0; j < ns; ++j) {
-      const int a = k * 2 * (ns + 1) + j;
-      o << "4 " << a << " " << a + 1 << " " << a + ns + 2 << " " << a + ns + 1 << "\n";
-    }
+  blade_strips(o, nb, ns);
   // per blade and element; a revolution-averaged sampling has one mean blade, drawn on every blade
   const auto value = [&](int k, int j, const std::vector<double> aero::BladeLoads::*field, double scale) {
     if (loads.blades.empty()) return 0.0;
