@@ -38,6 +38,17 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   const Output again = run_swirl(cmd, work);
   CHECK(again.code == 0);
   CHECK(again.err.find("already done") != std::string::npos);
+  CHECK(again.err.find("running it again") == std::string::npos);
+  // a changed case runs every speed again: the finished runs are of another case
+  const Output changed = run_swirl(cmd + " --set excitation.force=2000", work);
+  INFO(changed.err);
+  CHECK(changed.code == 0);
+  CHECK(changed.err.find("already done") == std::string::npos);
+  CHECK(changed.err.find("'excitation.force' differs); running it again") != std::string::npos);
+  const auto j2 = nlohmann::json::parse(std::ifstream(work / "out" / "speed_15" / "run.json"));
+  std::printf("after --set excitation.force=2000: speed_15's run.json has force %s N\n",
+              j2["case"]["excitation"]["force"].dump().c_str());
+  CHECK(j2["case"]["excitation"]["force"].get<double>() == 2000.0);
   // a sweep needs an excitation
   std::ofstream(work / "noexc.yaml") << std::string(kWing) + kLightBeam +
       "sweep: {speeds: [10, 15]}\n";

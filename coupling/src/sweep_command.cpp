@@ -37,15 +37,47 @@ std::string column_of(const std::string& monitor) {
   return "pylon_yaw_rad";
 }
 
-bool completed(const fs::path& dir) {
+// The case of a speed's finished run (its run.json says completed and its history is there); null
+// when its run.json records none (a run written by other means, taken as it is).
+std::optional<nlohmann::json> finished_case(const fs::path& dir) {
   std::ifstream in(dir / "run.json");
-  if (!in || !fs::exists(dir / "history.csv")) return false;
+  if (!in || !fs::exists(dir / "history.csv")) return std::nullopt;
   try {
     const auto j = nlohmann::json::parse(in);
-    return j.value("status", "") == "completed";
+    if (j.value("status", "") != "completed") return std::nullopt;
+    return j.contains("case") ? j["case"] : nlohmann::json();
   } catch (const std::exception&) {
-    return false;
+    return std::nullopt;
   }
+}
+
+// A resolved case as a speed's run sees it, less what differs between the speeds by design: the
+// speed and the output folder.
+nlohmann::json without_speed_and_folder(nlohmann::json j) {
+  if (j.contains("flow") && j["flow"].is_object()) j["flow"].erase("speed");
+  if (j.contains("output") && j["output"].is_object()) j["output"].erase("dir");
+  return j;
+}
+
+// The first key (dotted path) at which two resolved cases differ, "" when they are the same.
+std::string first_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path = "") {
+  if (a.is_object() && b.is_object()) {
+    for (const auto& [k, v] : a.items()) {
+      const std::string key = path.empty() ? k : path + "." + k;
+      if (!b.contains(k)) return key;
+      if (std::string d = first_difference(v, b[k], key); !d.empty()) return d;
+    }
+    for (const auto& [k, v] : b.items())
+      if (!a.contains(k)) return path.empty() ? k : path + "." + k;
+    return "";
+  }
+  if (a.is_array() && b.is_array()) {
+    if (a.size() != b.size()) return path;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::string d = first_difference(a[i], b[i], fmt::format("{}.{}", path, i)); !d.empty()) return d;
+    return "";
+  }
+  return a == b ? "" : path;
 }
 
 // Starts `swirl run` for one speed; returns the child's pid.
@@ -191,16 +223,25 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   }
 
   // --- the runs
+  const nlohmann::json this_case = without_speed_and_folder(c.to_json());
   std::map<pid_t, double> running;
   std::map<double, int> exit_code;
   std::size_t next = 0;
   while (next < speeds.size() || !running.empty()) {
     while (next < speeds.size() && static_cast<int>(running.size()) < s.jobs) {
       const double v = speeds[next++];
-      if (completed(folder(v))) {
-        exit_code[v] = 0;
-        if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s already done in {}\n", v, folder(v).string());
-        continue;
+      // a finished speed is kept only when it ran this very case (the same file, --set values and
+      // defaults); otherwise it runs again
+      if (const auto done = finished_case(folder(v))) {
+        const std::string d = done->is_null() ? "" : first_difference(without_speed_and_folder(*done), this_case);
+        if (d.empty()) {
+          exit_code[v] = 0;
+          if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s already done in {}\n", v, folder(v).string());
+          continue;
+        }
+        if (!s.quiet)
+          std::cerr << fmt::format("sweep: {} m/s in {} was run with another case ('{}' differs); running it again\n",
+                                   v, folder(v).string(), d);
       }
       if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s started\n", v);
       try {
