@@ -328,6 +328,38 @@ TEST_CASE("swirl trim: windmilling and thrusting collectives of the seed propell
     else CHECK(std::fabs(j["thrust_N"].get<double>() - 750.0) <= 0.05);
     CHECK(std::fabs(j["collective_deg"].get<double>() - j["bem_collective_deg"].get<double>()) < 1.0);
   }
+  // a heavy thrust: the search from the middle of the collective range walks down into the turbulent
+  // windmill state, where steady BEM has no answer, and must go on upwards (it stopped there)
+  {
+    const Output r = run_swirl("trim " + file + " --set trim.condition=thrusting --set trim.thrust=6000 --out " +
+                                   quote((work / "heavy").string()), work);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const auto j = nlohmann::json::parse(std::ifstream(work / "heavy" / "trim.json"))["propellers"][0];
+    std::printf("trim thrusting 6000 N: collective %.3f deg (steady BEM %.3f deg), thrust %.2f N\n",
+                j["collective_deg"].get<double>(), j["bem_collective_deg"].get<double>(), j["thrust_N"].get<double>());
+    CHECK(std::fabs(j["thrust_N"].get<double>() - 6000.0) <= 0.05);
+  }
+  // at incidence the windmilling trim flies the inclined inflow: the run at the trimmed collective
+  // absorbs no mean torque over its last revolution (with the axial trim: 24 N m)
+  {
+    const std::string sets = " --set flow.alpha=5";
+    const Output t = run_swirl("trim " + file + sets + " --out " + quote((work / "alpha").string()), work);
+    INFO(t.err);
+    REQUIRE(t.code == 0);
+    const Output r = run_swirl("run " + file + sets + " --set time.steps=400 -q --out " + quote((work / "alpha_run").string()),
+                               work);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    const auto trim = nlohmann::json::parse(std::ifstream(work / "alpha" / "trim.json"))["propellers"][0];
+    const auto run = nlohmann::json::parse(std::ifstream(work / "alpha_run" / "run.json"));
+    const double q = run["mean_last_revolution"]["torque_Nm"].get<double>();
+    std::printf("windmilling at alpha 5 deg: collective %.3f deg (axial BEM at U cos alpha %.3f deg), the run's mean "
+                "torque over its last revolution %.4f N m (limit 0.05 N m)\n", trim["collective_deg"].get<double>(),
+                trim["bem_collective_deg"].get<double>(), q);
+    CHECK(std::fabs(q) <= 0.05);
+    CHECK(std::fabs(run["collective_deg"].get<double>() - trim["collective_deg"].get<double>()) <= 1e-9);
+  }
   // (with interaction: fully_coupled this case trims its lifting lines: the isolated-lines trim test)
   const Output far = run_swirl("trim " + file + " --set trim.condition=thrusting --set trim.thrust=1e6 --out " +
                                    quote((work / "far").string()), work);

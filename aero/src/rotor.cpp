@@ -468,38 +468,59 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
   double a = x0, b = x0;
   Eval ea = e0, eb = e0;
   bool found = false;
-  // walk both ways alternately until the sign changes
+  // walk both ways alternately until the sign changes; a side whose evaluation fails (steady BEM
+  // outside the momentum region, revolution means that do not settle) ends there, and the walk
+  // goes on along the other side
   double lo = x0, hi = x0;
   Eval elo = e0, ehi = e0;
-  while (!found && (lo > o.collective_min || hi < o.collective_max)) {
-    if (hi < o.collective_max) {
-      const double x = std::min(hi + o.scan_step, o.collective_max);
-      const Eval e = ev(x);
-      fmin = std::min(fmin, e.f);
-      fmax = std::max(fmax, e.f);
-      if ((e.f <= 0) != (ehi.f <= 0)) {
-        a = hi, ea = ehi, b = x, eb = e, found = true;
-        break;
-      }
-      hi = x, ehi = e;
+  bool lo_open = true, hi_open = true;
+  std::string failure;  // the first failed evaluation, for the message when nothing brackets
+  auto step = [&](double x, Eval& e) {
+    try {
+      e = ev(x);
+      return true;
+    } catch (const std::runtime_error& err) {
+      if (failure.empty()) failure = err.what();
+      return false;
     }
-    if (lo > o.collective_min) {
-      const double x = std::max(lo - o.scan_step, o.collective_min);
-      const Eval e = ev(x);
-      fmin = std::min(fmin, e.f);
-      fmax = std::max(fmax, e.f);
-      if ((e.f <= 0) != (elo.f <= 0)) {
-        a = x, ea = e, b = lo, eb = elo, found = true;
-        break;
+  };
+  while (!found && ((lo_open && lo > o.collective_min) || (hi_open && hi < o.collective_max))) {
+    if (hi_open && hi < o.collective_max) {
+      const double x = std::min(hi + o.scan_step, o.collective_max);
+      Eval e{};
+      if (!step(x, e)) {
+        hi_open = false;
+      } else {
+        fmin = std::min(fmin, e.f);
+        fmax = std::max(fmax, e.f);
+        if ((e.f <= 0) != (ehi.f <= 0)) {
+          a = hi, ea = ehi, b = x, eb = e, found = true;
+          break;
+        }
+        hi = x, ehi = e;
       }
-      lo = x, elo = e;
+    }
+    if (lo_open && lo > o.collective_min) {
+      const double x = std::max(lo - o.scan_step, o.collective_min);
+      Eval e{};
+      if (!step(x, e)) {
+        lo_open = false;
+      } else {
+        fmin = std::min(fmin, e.f);
+        fmax = std::max(fmax, e.f);
+        if ((e.f <= 0) != (elo.f <= 0)) {
+          a = x, ea = e, b = lo, eb = elo, found = true;
+          break;
+        }
+        lo = x, elo = e;
+      }
     }
   }
   if (!found) {
     std::ostringstream m;
-    m << "trim: no collective in [" << o.collective_min * 180 / pi << ", "
-      << o.collective_max * 180 / pi << "] deg reaches the target " << what << " (the residual "
-      << "ranges from " << fmin << " to " << fmax << ")";
+    m << "trim: no collective in [" << lo * 180 / pi << ", " << hi * 180 / pi << "] deg reaches the target "
+      << what << " (the residual ranges from " << fmin << " to " << fmax << ")";
+    if (!failure.empty()) m << "; beyond that range: " << failure;
     throw std::runtime_error(m.str());
   }
   int side = 0;

@@ -72,6 +72,11 @@ void check_thrust_reachable(const caseio::Case& c, const aero::Rotor& rotor, dou
                                       c.real("trim.thrust"), U, omega * 60 / (2 * std::numbers::pi), tmax));
 }
 
+Eigen::Vector3d trim_freestream(const caseio::Case& c, double U) {
+  const double alpha = c.radians("flow.alpha");
+  return U * Eigen::Vector3d(std::cos(alpha), 0.0, std::sin(alpha));
+}
+
 aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
   const std::string p = fmt::format("propellers.{}", i);
   aero::RotorSpec s;
@@ -107,7 +112,7 @@ double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Roto
   const double rho = c.real("flow.density");
   const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
   aero::RotorInputs in;
-  in.freestream_G = Eigen::Vector3d(U, 0, 0);
+  in.freestream_G = trim_freestream(c, U);
   in.omega = omega;
   in.density = rho;
   const std::string cond = c.text("trim.condition");
@@ -123,7 +128,8 @@ double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Roto
   }
   check_thrust_reachable(c, rotor, U, omega, rho);
   try {
-    in.collective = aero::trim_collective_bem(rotor, U, omega, rho, target).collective;
+    // steady BEM at the axial component starts the blade elements' trim in the whole inflow
+    in.collective = aero::trim_collective_bem(rotor, in.freestream_G.x(), omega, rho, target).collective;
     return aero::trim_collective(rotor, state, in, target).collective;
   } catch (const std::runtime_error& e) {
     throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
@@ -152,8 +158,10 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
   nlohmann::json out;
   out["condition"] = cond;
   out["speed_mps"] = U;
+  out["alpha_deg"] = c.real("flow.alpha");
   out["density_kg_m3"] = rho;
-  out["method"] = "blade elements with Pitt-Peters 3-state dynamic inflow, means over whole revolutions";
+  out["method"] = "blade elements with Pitt-Peters 3-state dynamic inflow in the free stream at flow.alpha, means "
+                  "over whole revolutions; bem_*: steady BEM at the axial component U cos(alpha)";
   out["propellers"] = nlohmann::json::array();
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     const aero::Rotor rotor = rotor_from_case(c, i);
@@ -162,10 +170,11 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
     aero::TrimResult bem, pp;
     check_thrust_reachable(c, rotor, U, omega, rho);
     try {
-      bem = aero::trim_collective_bem(rotor, U, omega, rho, target);
+      const Eigen::Vector3d V = trim_freestream(c, U);
+      bem = aero::trim_collective_bem(rotor, V.x(), omega, rho, target);
       aero::RotorState st;
       aero::RotorInputs in;
-      in.freestream_G = Eigen::Vector3d(U, 0, 0);
+      in.freestream_G = V;
       in.omega = omega;
       in.density = rho;
       in.collective = bem.collective;
