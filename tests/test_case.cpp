@@ -109,6 +109,7 @@ TEST_CASE("did-you-mean uses the edit distance", "[unit]") {
 #include "swirl/coupling/output.hpp"
 #include "swirl/coupling/version.hpp"
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -135,4 +136,26 @@ TEST_CASE("run.json holds the resolved case, version, commit, command line, thre
   int files = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.is_regular_file();
   CHECK(files == 1);
+}
+
+TEST_CASE("a run that fails before its first output replaces an earlier run's run.json, never its own", "[unit]") {
+  const Case c = Case::parse(kWing, "wing.yaml", {"flow.speed=12.5"});
+  const auto dir = std::filesystem::path(SWIRL_BINARY_DIR) / "test-scratch" / "stale";
+  std::filesystem::remove_all(dir);
+  swirl::output::write_run_json(dir, c, {});
+  const auto json = dir / "run.json";
+  // an earlier run's: written an hour before this run started
+  const auto start = std::filesystem::file_time_type::clock::now();
+  std::filesystem::last_write_time(json, start - std::chrono::hours(1));
+  CHECK(swirl::output::replace_stale_run_json(dir, c.to_json(), start));
+  const auto j = nlohmann::json::parse(std::ifstream(json));
+  std::printf("stale run.json replaced: status '%s'\n", j["status"].get<std::string>().c_str());
+  CHECK(j["status"] == "failed before its first output");
+  CHECK(j["case"]["flow"]["speed"] == 12.5);
+  // this run's own (written since it started) stays as it is, and a folder without one gets none
+  swirl::output::write_run_json(dir, c, {});
+  CHECK(!swirl::output::replace_stale_run_json(dir, c.to_json(), start));
+  CHECK(!nlohmann::json::parse(std::ifstream(json)).contains("status"));
+  CHECK(!swirl::output::replace_stale_run_json(dir / "none", c.to_json(), start));
+  CHECK(!std::filesystem::exists(dir / "none"));
 }

@@ -666,4 +666,18 @@ output: {dir: out/thick}
   CHECK(bad.code == 2);
   CHECK(bad.err.find("wing.airfoil") != std::string::npos);
   CHECK(!fs::exists(work / "bad"));
+  // no thick body: one panel a side (a singular system, or no lift at one strip) and the elliptic
+  // planform's zero tip chord (a non-finite pressure at step 0) are bad input, for swirl check too
+  for (const auto& [set, key] : {std::pair{"wing.aero_mesh.chordwise=1", "key 'wing.aero_mesh.chordwise'"},
+                                 std::pair{"wing.planform=elliptic", "key 'wing.planform'"}}) {
+    for (const char* cmd : {"run", "check"}) {
+      const Output e = run_swirl(std::string(cmd) + " " + quote(file.string()) + " --set " + set + " -q --out " +
+                                     quote((work / "thin").string()),
+                                 work);
+      std::printf("swirl %s --set %s: exit %d, %s", cmd, set, e.code, e.err.c_str());
+      CHECK(e.code == 2);
+      CHECK(e.err.find(key) != std::string::npos);
+      CHECK(!fs::exists(work / "thin"));
+    }
+  }
 }

@@ -166,6 +166,14 @@ SurfaceGrid build_thick_surface(const WingSpec& w) {
   if (!(w.airfoil.max_thickness() > 0.0))
     throw GeometryError("wing.airfoil", "surface panels need a thick airfoil (NACA 4-digit with "
                                         "thickness), got " + w.airfoil.name());
+  // one panel a side is a flat upper and lower panel on the same chord line: no thickness
+  if (w.chordwise < 2)
+    throw GeometryError("wing.aero_mesh.chordwise", "surface panels need at least 2 panels a side (upper and lower), "
+                                                    "got " + std::to_string(w.chordwise));
+  if (w.sections.empty() && w.elliptic)
+    throw GeometryError("wing.planform", "surface panels need a chord at every station, and the elliptic planform "
+                                         "closes to zero chord at the tip (no closed thick body there): give "
+                                         "wing.sections with a finite tip chord, or use vortex_lattice or lifting_line");
   const auto xi = spacing(w.chord_spacing, w.chordwise);
   const int n = w.chordwise;
   return mesh_sections(w, 2 * n, [&](int k) {

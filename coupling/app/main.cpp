@@ -11,6 +11,7 @@
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/modes_command.hpp"
+#include "swirl/coupling/output.hpp"
 #include "swirl/coupling/pk_command.hpp"
 #include "swirl/coupling/propeller_run.hpp"
 #include "swirl/coupling/schema.hpp"
@@ -29,6 +30,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
+#include <filesystem>
 #include <iostream>
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -38,6 +41,7 @@
 #include <vector>
 
 namespace {
+
 
 using swirl::InputError;
 
@@ -224,6 +228,38 @@ int run_mpe(const MpeArgs& a) {
   return 0;
 }
 
+// `swirl run`: the kind of run the case describes.
+int run_one(const swirl::caseio::Case& c, bool quiet, const std::string& command_line) {
+  if (c.has("wing.structure")) {
+    swirl::coupling::CoupledRunSettings cs;
+    cs.quiet = quiet;
+    cs.command_line = command_line;
+    const std::string why = swirl::coupling::coupled_run_missing(c);
+    if (!why.empty()) not_available("run", why);
+    return swirl::coupling::run_coupled(c, cs);
+  }
+  if (!c.has("wing") && c.has("excitation")) {
+    swirl::coupling::PropellerRunSettings ps;
+    ps.quiet = quiet;
+    ps.command_line = command_line;
+    return swirl::coupling::run_pylon(c, ps);
+  }
+  if (!c.has("wing") && c.count("propellers") > 0) {
+    const std::string why = swirl::coupling::propeller_run_missing(c);
+    if (!why.empty()) not_available("run", why);
+    swirl::coupling::PropellerRunSettings ps;
+    ps.quiet = quiet;
+    ps.command_line = command_line;
+    return swirl::coupling::run_propeller(c, ps);
+  }
+  const std::string missing = swirl::aero_run_missing(c);
+  if (!missing.empty()) not_available("run", missing);
+  swirl::AeroRunSettings settings;
+  settings.quiet = quiet;
+  settings.command_line = command_line;
+  return swirl::run_aero(c, settings);
+}
+
 int run(int argc, char** argv) {
   CLI::App app{"Swirl: mid-fidelity aeroelastic solver for wing-propeller systems.\n"
                "Exit codes: 0 success, 2 bad input (nothing computed), 1 failure during the run."};
@@ -340,6 +376,8 @@ int run(int argc, char** argv) {
     // the structure's own rules (section inertia, segment frequency scales, pylon inertia, ...),
     // for the cases whose run builds one, so that a case that passes the check starts
     if (c.has("wing.structure") || (!c.has("wing") && c.has("excitation"))) (void)swirl::coupling::build_structure(c);
+    // and the wing's aerodynamic grid (degenerate panels, a thick body without a tip chord, ...)
+    if (c.has("wing")) (void)swirl::wing_grid(c, swirl::wing_spec(c));
     std::cout << c.to_json().dump(2) << "\n";
     return 0;
   }
@@ -351,34 +389,16 @@ int run(int argc, char** argv) {
   if (*run_cmd) {
     if (check_fast) run_a.sets.push_back("wake.fmm_check=64");
     const auto c = run_a.load();
-    if (c.has("wing.structure")) {
-      swirl::coupling::CoupledRunSettings cs;
-      cs.quiet = run_a.quiet;
-      cs.command_line = command_line;
-      const std::string why = swirl::coupling::coupled_run_missing(c);
-      if (!why.empty()) not_available("run", why);
-      return swirl::coupling::run_coupled(c, cs);
+    const auto start = std::filesystem::file_time_type::clock::now();
+    try {
+      return run_one(c, run_a.quiet, command_line);
+    } catch (const swirl::InputError&) {
+      throw;
+    } catch (...) {
+      // an earlier run's run.json must not stand for this failed one (output.hpp)
+      swirl::output::replace_stale_run_json(c.text("output.dir"), c.to_json(), start);
+      throw;
     }
-    if (!c.has("wing") && c.has("excitation")) {
-      swirl::coupling::PropellerRunSettings ps;
-      ps.quiet = run_a.quiet;
-      ps.command_line = command_line;
-      return swirl::coupling::run_pylon(c, ps);
-    }
-    if (!c.has("wing") && c.count("propellers") > 0) {
-      const std::string why = swirl::coupling::propeller_run_missing(c);
-      if (!why.empty()) not_available("run", why);
-      swirl::coupling::PropellerRunSettings ps;
-      ps.quiet = run_a.quiet;
-      ps.command_line = command_line;
-      return swirl::coupling::run_propeller(c, ps);
-    }
-    const std::string missing = swirl::aero_run_missing(c);
-    if (!missing.empty()) not_available("run", missing);
-    swirl::AeroRunSettings settings;
-    settings.quiet = run_a.quiet;
-    settings.command_line = command_line;
-    return swirl::run_aero(c, settings);
   }
   if (*modes_cmd) {
     const auto c = modes_a.load();

@@ -80,7 +80,7 @@ std::vector<Option> build() {
              "turning the other way); free: the half wing alone")
           .def("symmetry"));
   add(choice("wing.planform", {"rectangular", "elliptic"},
-             "planform when no sections are given; elliptic: chord is the root chord")
+             "planform when no sections are given; elliptic: chord is the root chord (zero at the tip: not with surface panels)")
           .def("rectangular"));
   add(real("wing.chord", "m", "chord (root chord for an elliptic planform); not with sections")
           .gt(0.0));
@@ -110,7 +110,7 @@ std::vector<Option> build() {
              "polar (NACA0012)")
           .def("panel"));
   add(integer("wing.aero_mesh.spanwise", "strips along the half span").def("24").ge(1).le(1000));
-  add(integer("wing.aero_mesh.chordwise", "panels along the chord (per side for panels; lifting lines have one)")
+  add(integer("wing.aero_mesh.chordwise", "panels along the chord (per side for panels, at least 2; lifting lines have one)")
           .def("12").ge(1).le(500));
   add(choice("wing.aero_mesh.spacing", {"uniform", "cosine", "half-cosine"},
              "spanwise distribution; half-cosine clusters at the tip")

@@ -30,4 +30,12 @@ nlohmann::json run_json(const caseio::Case& c, const RunInfo& info);
 
 void write_run_json(const std::filesystem::path& dir, const caseio::Case& c, const RunInfo& info);
 
+/// After a run that failed (exit 1) before writing any output: a run.json in `dir` older than
+/// `start` is an earlier run's and may say completed beside files that are not this run's; it is
+/// replaced by one whose status says "failed before its first output", with `the_case` (the
+/// resolved case of the failed run). A run.json written since `start` is this run's and stays.
+/// Returns whether it replaced one; never throws (the failure's own message matters more).
+bool replace_stale_run_json(const std::filesystem::path& dir, const nlohmann::json& the_case,
+                            std::filesystem::file_time_type start);
+
 }  // namespace swirl::output
