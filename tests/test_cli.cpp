@@ -139,6 +139,13 @@ TEST_CASE("command line: --help and --version exit 0, unknown options exit 2", "
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.t_start': leaves 7 samples of each run") != std::string::npos);
   CHECK(!fs::exists(work / "window"));
+  // swirl check asks the same of the sweep, so that a case that passes the check starts
+  r = run_swirl("check " + goland + " --set 'sweep.band=[1000, 2000]'", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("key 'sweep.band'") != std::string::npos);
+  r = run_swirl("check " + goland + " --set time.duration=0.01 --set sweep.t_start=0.001", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("key 'sweep.t_start': leaves 7 samples of each run") != std::string::npos);
   // session 31: a flag given a value was read as true or false; a structure too short for
   // doubles reached the eigen solver as an "internal error"; a failing eigen solve was a "bug"
   r = run_swirl("run " + good + " --check-fast=3 --out " + quote((work / "flag").string()), work);

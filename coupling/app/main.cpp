@@ -378,6 +378,7 @@ int run(int argc, char** argv) {
     if (c.has("wing.structure") || (!c.has("wing") && c.has("excitation"))) (void)swirl::coupling::build_structure(c);
     // and the wing's aerodynamic grid (degenerate panels, a thick body without a tip chord, ...)
     if (c.has("wing")) (void)swirl::wing_grid(c, swirl::wing_spec(c));
+    swirl::coupling::check_sweep_window(c);  // and a sweep's matrix-pencil window
     std::cout << c.to_json().dump(2) << "\n";
     return 0;
   }

@@ -101,7 +101,7 @@ std::vector<Option> build() {
   add(real("wing.sections[].twist", "deg", "twist, nose up").def("0.0").ge(-45.0).le(45.0));
   add(real("wing.sections[].x_le", "m", "x of the leading edge").def("0.0"));
   add(real("wing.sections[].z_le", "m", "z of the leading edge").def("0.0"));
-  add(Decl("wing.airfoil", Kind::Text, "", "section shape: NACA followed by 4 digits, or flat")
+  add(Decl("wing.airfoil", Kind::Text, "", "section shape: NACA followed by 4 digits, or flat (lifting lines need a shipped polar: NACA0012)")
           .def("NACA0012"));
   add(section("wing.aero_mesh", "aerodynamic discretisation of the wing").implicit());
   add(choice("wing.aero_mesh.model", {"panel", "vortex_lattice", "lifting_line"},
@@ -176,7 +176,7 @@ std::vector<Option> build() {
   add(real("propellers[].collective", "deg",
            "blade pitch at 0.75 R (required unless trim sets it)")
           .ge(-90.0).le(90.0));
-  add(Decl("propellers[].airfoil", Kind::Text, "", "blade section: NACA followed by 4 digits, or flat")
+  add(Decl("propellers[].airfoil", Kind::Text, "", "blade section: NACA followed by 4 digits, or flat; the blades need a shipped polar: NACA0012 so far")
           .def("NACA0012"));
   add(section("propellers[].mass", "masses; absent keys: a massless propeller").implicit());
   add(real("propellers[].mass.blades", "kg", "mass of all blades together").def("0.0").ge(0.0));

@@ -194,6 +194,22 @@ const char* whirl_name(double circularity) {
   return "planar";
 }
 
+void check_sweep_window(const caseio::Case& c) {
+  if (!c.has("sweep")) return;
+  const double T = c.has("time.steps") ? c.real("time.dt") * double(c.integer("time.steps")) : c.real("time.duration");
+  if (!(c.real("sweep.t_start") < T))
+    c.fail("sweep.t_start", fmt::format("must be less than the simulated time, {} s", T));
+  // the histories hold one row a step: the window needs 16 of them, the band its Nyquist frequency
+  const double dt = c.real("time.dt");
+  const double rows = std::floor((T - c.real("sweep.t_start")) / dt + 1e-9) + 1.0;
+  if (rows < 16.0)
+    c.fail("sweep.t_start", fmt::format("leaves {} samples of each run ({} s to {} s at dt = {} s); at least 16 "
+                                        "are needed", rows, c.real("sweep.t_start"), T, dt));
+  if (c.has("sweep.band") && !(c.reals("sweep.band")[0] < 0.5 / dt))
+    c.fail("sweep.band", fmt::format("fmin = {} Hz is not below the histories' Nyquist frequency 1/(2 dt) = {} Hz",
+                                     c.reals("sweep.band")[0], 0.5 / dt));
+}
+
 int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   const auto wall0 = std::chrono::steady_clock::now();
   if (!c.has("sweep")) c.fail("sweep", "swirl sweep needs a 'sweep' section (speeds, monitor, t_start)");
@@ -206,21 +222,7 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   for (const auto& m : c.texts("sweep.monitor")) cols.push_back(column_of(m));
   const fs::path dir = c.text("output.dir");
   auto folder = [&](double v) { return dir / fmt::format("speed_{}", v); };  // shortest exact form
-  // the matrix pencil's window must lie inside every run
-  {
-    const double T = c.has("time.steps") ? c.real("time.dt") * double(c.integer("time.steps")) : c.real("time.duration");
-    if (!(c.real("sweep.t_start") < T))
-      c.fail("sweep.t_start", fmt::format("must be less than the simulated time, {} s", T));
-    // the histories hold one row a step: the window needs 16 of them, the band its Nyquist frequency
-    const double dt = c.real("time.dt");
-    const double rows = std::floor((T - c.real("sweep.t_start")) / dt + 1e-9) + 1.0;
-    if (rows < 16.0)
-      c.fail("sweep.t_start", fmt::format("leaves {} samples of each run ({} s to {} s at dt = {} s); at least 16 "
-                                          "are needed", rows, c.real("sweep.t_start"), T, dt));
-    if (c.has("sweep.band") && !(c.reals("sweep.band")[0] < 0.5 / dt))
-      c.fail("sweep.band", fmt::format("fmin = {} Hz is not below the histories' Nyquist frequency 1/(2 dt) = {} Hz",
-                                       c.reals("sweep.band")[0], 0.5 / dt));
-  }
+  check_sweep_window(c);
 
   // --- the runs
   const nlohmann::json this_case = without_speed_and_folder(c.to_json());

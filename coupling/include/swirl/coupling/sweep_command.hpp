@@ -39,6 +39,11 @@ class Case;
 
 namespace swirl::coupling {
 
+/// The matrix pencil's window inside every run of the sweep: sweep.t_start before the simulated
+/// time with at least 16 samples after it, sweep.band's lower end below the histories' Nyquist
+/// frequency; exit 2 (InputError naming the key) otherwise. Nothing when the case has no sweep.
+void check_sweep_window(const caseio::Case& c);
+
 struct SweepSettings {
   int jobs = 1;
   /// OpenMP threads of each run: > 0 as given (--threads), else the threads available divided
