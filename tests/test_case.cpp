@@ -144,18 +144,22 @@ TEST_CASE("a run that fails before its first output replaces an earlier run's ru
   std::filesystem::remove_all(dir);
   swirl::output::write_run_json(dir, c, {});
   const auto json = dir / "run.json";
-  // an earlier run's: written an hour before this run started
-  const auto start = std::filesystem::file_time_type::clock::now();
-  std::filesystem::last_write_time(json, start - std::chrono::hours(1));
-  CHECK(swirl::output::replace_stale_run_json(dir, c.to_json(), start));
+  // an earlier run's, written an hour ago, as the run finds it when it starts
+  std::filesystem::last_write_time(json, std::filesystem::file_time_type::clock::now() - std::chrono::hours(1));
+  const auto earlier = swirl::output::earlier_run_json(dir);
+  REQUIRE(earlier.has_value());
+  CHECK(swirl::output::replace_stale_run_json(dir, c.to_json(), earlier));
   const auto j = nlohmann::json::parse(std::ifstream(json));
   std::printf("stale run.json replaced: status '%s'\n", j["status"].get<std::string>().c_str());
   CHECK(j["status"] == "failed before its first output");
   CHECK(j["case"]["flow"]["speed"] == 12.5);
   // this run's own (written since it started) stays as it is, and a folder without one gets none
+  std::filesystem::last_write_time(json, std::filesystem::file_time_type::clock::now() - std::chrono::hours(1));
+  const auto earlier2 = swirl::output::earlier_run_json(dir);
   swirl::output::write_run_json(dir, c, {});
-  CHECK(!swirl::output::replace_stale_run_json(dir, c.to_json(), start));
+  CHECK(!swirl::output::replace_stale_run_json(dir, c.to_json(), earlier2));
   CHECK(!nlohmann::json::parse(std::ifstream(json)).contains("status"));
-  CHECK(!swirl::output::replace_stale_run_json(dir / "none", c.to_json(), start));
+  CHECK(!swirl::output::earlier_run_json(dir / "none").has_value());
+  CHECK(!swirl::output::replace_stale_run_json(dir / "none", c.to_json(), swirl::output::earlier_run_json(dir / "none")));
   CHECK(!std::filesystem::exists(dir / "none"));
 }

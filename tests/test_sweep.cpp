@@ -39,6 +39,11 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   CHECK(again.code == 0);
   CHECK(again.err.find("already done") != std::string::npos);
   CHECK(again.err.find("running it again") == std::string::npos);
+  // the sweep section is not the runs': another window re-analyses the finished runs
+  const Output window = run_swirl(cmd + " --set sweep.t_start=0.06", work);
+  CHECK(window.code == 0);
+  CHECK(window.err.find("running it again") == std::string::npos);
+  CHECK(window.err.find("20 m/s already done") != std::string::npos);
   // a changed case runs every speed again: the finished runs are of another case
   const Output changed = run_swirl(cmd + " --set excitation.force=2000", work);
   INFO(changed.err);

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace swirl::aero {
 namespace {
@@ -462,15 +463,37 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
     return eval(x);
   };
   double x0 = std::min(std::max(start, o.collective_min), o.collective_max);
-  Eval e0 = ev(x0);
+  // the walk starts at the start or, where that evaluation fails (steady BEM in the turbulent
+  // windmill state at a high advance ratio), at the nearest collective of the scan that does not
+  Eval e0{};
+  {
+    std::vector<double> tries = {x0};
+    for (double d = o.scan_step; x0 + d <= o.collective_max || x0 - d >= o.collective_min; d += o.scan_step) {
+      if (x0 + d <= o.collective_max) tries.push_back(x0 + d);
+      if (x0 - d >= o.collective_min) tries.push_back(x0 - d);
+    }
+    std::string first;
+    bool ok = false;
+    for (const double x : tries) {
+      try {
+        e0 = ev(x);
+        x0 = x;
+        ok = true;
+        break;
+      } catch (const std::runtime_error& err) {
+        if (first.empty()) first = err.what();
+      }
+    }
+    if (!ok) throw std::runtime_error("trim: no collective in the search range can be evaluated: " + first);
+  }
   double fmin = e0.f, fmax = e0.f;
   if (std::abs(e0.f) <= tol) return {x0, e0.thrust, e0.torque, e0.power, n};
   double a = x0, b = x0;
   Eval ea = e0, eb = e0;
   bool found = false;
   // walk both ways alternately until the sign changes; a side whose evaluation fails (steady BEM
-  // outside the momentum region, revolution means that do not settle) ends there, and the walk
-  // goes on along the other side
+  // outside the momentum region, revolution means that do not settle) ends there, for good (a
+  // region beyond it is not sought), and the walk goes on along the other side
   double lo = x0, hi = x0;
   Eval elo = e0, ehi = e0;
   bool lo_open = true, hi_open = true;

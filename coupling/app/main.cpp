@@ -390,14 +390,14 @@ int run(int argc, char** argv) {
   if (*run_cmd) {
     if (check_fast) run_a.sets.push_back("wake.fmm_check=64");
     const auto c = run_a.load();
-    const auto start = std::filesystem::file_time_type::clock::now();
+    const auto earlier = swirl::output::earlier_run_json(c.text("output.dir"));
     try {
       return run_one(c, run_a.quiet, command_line);
     } catch (const swirl::InputError&) {
       throw;
     } catch (...) {
       // an earlier run's run.json must not stand for this failed one (output.hpp)
-      swirl::output::replace_stale_run_json(c.text("output.dir"), c.to_json(), start);
+      swirl::output::replace_stale_run_json(c.text("output.dir"), c.to_json(), earlier);
       throw;
     }
   }

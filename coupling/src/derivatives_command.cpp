@@ -179,7 +179,7 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
 
   const aero::Rotor rotor = rotor_from_case(c, 0);
   aero::RotorState settled;
-  const double collective = trimmed_collective(c, 0, rotor, settled);
+  const double collective = trimmed_collective_axial(c, 0, rotor, settled, c.real("flow.speed"));
   const flutter::PropellerDerivatives qs = quasi_steady(rotor, collective, rho, U, omega);
   // the blade-element-momentum set is a comparison: where the local momentum has no solution (an
   // element beyond the momentum region at this collective) its columns are nan, with a warning

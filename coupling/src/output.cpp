@@ -56,18 +56,25 @@ void write_run_json(const std::filesystem::path& dir, const caseio::Case& c, con
   write_file_atomic(dir / "run.json", run_json(c, info).dump(2) + "\n");
 }
 
+std::optional<std::filesystem::file_time_type> earlier_run_json(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto t = std::filesystem::last_write_time(dir / "run.json", ec);
+  if (ec) return std::nullopt;
+  return t;
+}
+
 bool replace_stale_run_json(const std::filesystem::path& dir, const nlohmann::json& the_case,
-                            std::filesystem::file_time_type start) {
+                            std::optional<std::filesystem::file_time_type> earlier) {
   try {
+    if (!earlier) return false;
     const std::filesystem::path json = dir / "run.json";
     std::error_code ec;
-    if (!std::filesystem::exists(json, ec)) return false;
     const auto written = std::filesystem::last_write_time(json, ec);
-    if (ec || written >= start) return false;
+    if (ec || written != *earlier) return false;  // gone, or written by this run
     nlohmann::json j;
     j["status"] = "failed before its first output";
-    j["note"] = "this run failed (exit 1, the message on stderr) before writing any output; the other files in this "
-                "folder are an earlier run's";
+    j["note"] = "this run failed (exit 1, the message on stderr) before writing its run.json; other files in this "
+                "folder may be an earlier run's";
     j["swirl_version"] = version();
     j["case"] = the_case;
     write_file_atomic(json, j.dump(2) + "\n");

@@ -301,7 +301,7 @@ struct Aero {
     for (std::size_t i = 0; i < L->props.size(); ++i) {
       const aero::Rotor& rotor = rotor_of(i);
       aero::RotorState settled;
-      const double col = trimmed_collective(*c, i, rotor, settled, U);
+      const double col = trimmed_collective_axial(*c, i, rotor, settled, U);
       Table t;
       for (double k : k_id) t.push_back(identify_derivatives(rotor, settled, col, rho, U, L->props[i].omega, k));
       v.push_back(std::move(t));

@@ -51,11 +51,14 @@ std::optional<nlohmann::json> finished_case(const fs::path& dir) {
   }
 }
 
-// A resolved case as a speed's run sees it, less what differs between the speeds by design: the
-// speed and the output folder.
-nlohmann::json without_speed_and_folder(nlohmann::json j) {
+// A resolved case as a speed's run sees it, less what differs between the speeds by design (the
+// speed and the output folder) and what `swirl run` does not read (the sweep section: more
+// speeds, another window or band re-analyse the finished runs).
+nlohmann::json as_run(nlohmann::json j) {
+  if (!j.is_object()) return j;
   if (j.contains("flow") && j["flow"].is_object()) j["flow"].erase("speed");
   if (j.contains("output") && j["output"].is_object()) j["output"].erase("dir");
+  j.erase("sweep");
   return j;
 }
 
@@ -77,7 +80,7 @@ std::string first_difference(const nlohmann::json& a, const nlohmann::json& b, c
       if (std::string d = first_difference(a[i], b[i], fmt::format("{}.{}", path, i)); !d.empty()) return d;
     return "";
   }
-  return a == b ? "" : path;
+  return a == b ? "" : path.empty() ? "case" : path;
 }
 
 // Starts `swirl run` for one speed; returns the child's pid.
@@ -225,7 +228,7 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   check_sweep_window(c);
 
   // --- the runs
-  const nlohmann::json this_case = without_speed_and_folder(c.to_json());
+  const nlohmann::json this_case = as_run(c.to_json());
   std::map<pid_t, double> running;
   std::map<double, int> exit_code;
   std::size_t next = 0;
@@ -235,7 +238,9 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
       // a finished speed is kept only when it ran this very case (the same file, --set values and
       // defaults); otherwise it runs again
       if (const auto done = finished_case(folder(v))) {
-        const std::string d = done->is_null() ? "" : first_difference(without_speed_and_folder(*done), this_case);
+        const std::string d = done->is_null()       ? ""
+                              : !done->is_object() ? "case"
+                                                   : first_difference(as_run(*done), this_case);
         if (d.empty()) {
           exit_code[v] = 0;
           if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s already done in {}\n", v, folder(v).string());

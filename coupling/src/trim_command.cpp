@@ -103,16 +103,15 @@ aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
   }
 }
 
-double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state) {
-  return trimmed_collective(c, i, rotor, state, c.real("flow.speed"));
-}
+namespace {
 
-double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
-                          double U) {
+double trimmed_in(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
+                  const Eigen::Vector3d& freestream) {
+  const double U = freestream.norm();
   const double rho = c.real("flow.density");
   const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
   aero::RotorInputs in;
-  in.freestream_G = trim_freestream(c, U);
+  in.freestream_G = freestream;
   in.omega = omega;
   in.density = rho;
   const std::string cond = c.text("trim.condition");
@@ -134,6 +133,17 @@ double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Roto
   } catch (const std::runtime_error& e) {
     throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
   }
+}
+
+}  // namespace
+
+double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state) {
+  return trimmed_in(c, i, rotor, state, trim_freestream(c, c.real("flow.speed")));
+}
+
+double trimmed_collective_axial(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
+                                double U) {
+  return trimmed_in(c, i, rotor, state, Eigen::Vector3d(U, 0.0, 0.0));
 }
 
 int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet) {
@@ -180,7 +190,10 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
       in.collective = bem.collective;
       pp = aero::trim_collective(rotor, st, in, target);
     } catch (const std::runtime_error& e) {
-      if (cond == "thrusting" && std::string(e.what()).find("reach") != std::string::npos)
+      // unreachable (exit 2) only when the search saw every collective it tried: a model that
+      // failed to settle is a failure of the run (exit 1)
+      const std::string why = e.what();
+      if (cond == "thrusting" && why.find("reach") != std::string::npos && why.find("did not settle") == std::string::npos)
         c.fail("trim.thrust", fmt::format("propeller {}: {}", i, e.what()));
       throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
     }

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace swirl::caseio {
@@ -30,12 +31,15 @@ nlohmann::json run_json(const caseio::Case& c, const RunInfo& info);
 
 void write_run_json(const std::filesystem::path& dir, const caseio::Case& c, const RunInfo& info);
 
-/// After a run that failed (exit 1) before writing any output: a run.json in `dir` older than
-/// `start` is an earlier run's and may say completed beside files that are not this run's; it is
-/// replaced by one whose status says "failed before its first output", with `the_case` (the
-/// resolved case of the failed run). A run.json written since `start` is this run's and stays.
+/// The modification time of the run.json in `dir` when a run starts (an earlier run's), if any.
+std::optional<std::filesystem::file_time_type> earlier_run_json(const std::filesystem::path& dir);
+
+/// After a run that failed (exit 1) before writing its own run.json: the earlier run's (`earlier`,
+/// from earlier_run_json at the start, still unchanged) may say completed beside files that are
+/// not this run's; it is replaced by one whose status says "failed before its first output", with
+/// `the_case` (the resolved case of the failed run). A run.json the run wrote itself stays.
 /// Returns whether it replaced one; never throws (the failure's own message matters more).
 bool replace_stale_run_json(const std::filesystem::path& dir, const nlohmann::json& the_case,
-                            std::filesystem::file_time_type start);
+                            std::optional<std::filesystem::file_time_type> earlier);
 
 }  // namespace swirl::output

@@ -41,9 +41,10 @@ Eigen::Vector3d trim_freestream(const caseio::Case& c, double U);
 /// steady BEM at the axial component starts it. The case's collective when trim.condition is
 /// none. `state` ends settled at that collective.
 double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state);
-/// The same at free-stream speed U (m/s) instead of the case's flow.speed.
-double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
-                          double U);
+/// The same in axial flow at U (m/s), whatever flow.alpha: the trim about which the propeller
+/// derivatives of `swirl pk` and `swirl derivatives` are taken, in axial flow.
+double trimmed_collective_axial(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
+                                double U);
 
 /// With trim.condition thrusting: exits 2 naming trim.thrust when the steady BEM cannot reach the
 /// thrust at speed U (collectives up to 30 deg above the inflow angle at 0.75 R).
