@@ -1,12 +1,14 @@
 // Case files: defaults resolved from the schema, typed access, cross-key rules.
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/ranges.hpp"
 #include "swirl/coupling/schema.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -162,4 +164,27 @@ TEST_CASE("a run that fails before its first output replaces an earlier run's ru
   CHECK(!swirl::output::earlier_run_json(dir / "none").has_value());
   CHECK(!swirl::output::replace_stale_run_json(dir / "none", c.to_json(), swirl::output::earlier_run_json(dir / "none")));
   CHECK(!std::filesystem::exists(dir / "none"));
+}
+
+TEST_CASE("command-line ranges A:B:STEP start at A and end at B, also when STEP does not divide B - A", "[unit]") {
+  using swirl::coupling::parse_range;
+  const auto exact = parse_range("100:150:10", "--speeds", "m/s", false);
+  REQUIRE(exact.size() == 6);
+  CHECK(exact.front() == 100.0);
+  CHECK(exact.back() == 150.0);
+  // 0.1 steps accumulate rounding: the end is reached once, not twice
+  const auto fine = parse_range("0:1:0.1", "--k", "", true);
+  REQUIRE(fine.size() == 11);
+  CHECK(std::abs(fine.back() - 1.0) < 1e-12);
+  const auto ragged = parse_range("100:155:10", "--speeds", "m/s", false);
+  std::printf("100:155:10 -> %zu speeds, last %.1f m/s (expected 7, 155)\n", ragged.size(), ragged.back());
+  REQUIRE(ragged.size() == 7);
+  CHECK(ragged[5] == 150.0);
+  CHECK(ragged.back() == 155.0);
+  const auto single = parse_range("1200:1200:100", "--rpm", "rev/min", true);
+  REQUIRE(single.size() == 1);
+  CHECK(single[0] == 1200.0);
+  CHECK_THROWS_AS(parse_range("150:100:10", "--speeds", "m/s", false), InputError);
+  CHECK_THROWS_AS(parse_range("100:100:10", "--speeds", "m/s", false), InputError);
+  CHECK_THROWS_AS(parse_range("100:150", "--speeds", "m/s", false), InputError);
 }

@@ -31,7 +31,10 @@ std::vector<double> parse_range(const std::string& text, const std::string& opti
                                  allow_single ? "<=" : "<", unit));
   if ((v[1] - v[0]) / v[2] > 10000) throw InputError(fmt::format("{} {}: more than 10000 values", option, text));
   std::vector<double> r;
-  for (int i = 0; v[0] + i * v[2] <= v[1] * (1 + 1e-12) + 1e-12; ++i) r.push_back(v[0] + i * v[2]);
+  const double tol = 1e-12 * (std::abs(v[1]) + v[2]);
+  for (int i = 0; v[0] + i * v[2] <= v[1] + tol; ++i) r.push_back(v[0] + i * v[2]);
+  // the range ends at B: a STEP that does not divide B - A ends with a shorter last step
+  if (r.back() < v[1] - tol) r.push_back(v[1]);
   return r;
 }
 
