@@ -299,4 +299,13 @@ TEST_CASE("Windmilling trim at 133 m/s and 2500 rpm (seed propeller)", "[validat
   narrow.collective_max = 60 * deg;
   CHECK_THROWS_WITH(trim_collective_bem(rotor, V133, omega2500, rho, {TrimTarget::Kind::thrust, 1e6}, {}, narrow),
                     Catch::Contains("no collective in [30, 60] deg reaches the target thrust"));
+  CHECK_THROWS_AS(trim_collective_bem(rotor, V133, omega2500, rho, {TrimTarget::Kind::thrust, 1e6}, {}, narrow),
+                  TrimUnreachableError);
+  // means that cannot settle in two revolutions (from a state at rest) are the model's failure,
+  // not an unreachable target, even when the walk finds no bracket before them
+  TrimOptions hasty = o;
+  hasty.max_revolutions = 2;
+  hasty.settle_fraction = 1e-9;
+  RotorState rest;
+  CHECK_THROWS_AS(trim_collective(rotor, rest, axial(V133, pp.collective), {}, {}, hasty), UnsettledError);
 }

@@ -462,6 +462,19 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
     ++n;
     return eval(x);
   };
+  // one evaluation; a failure is recorded (the first message; whether a model failed to settle)
+  std::string failure;
+  bool unsettled = false;
+  auto step = [&](double x, Eval& e) {
+    try {
+      e = ev(x);
+      return true;
+    } catch (const std::runtime_error& err) {
+      if (failure.empty()) failure = err.what();
+      if (dynamic_cast<const UnsettledError*>(&err)) unsettled = true;
+      return false;
+    }
+  };
   double x0 = std::min(std::max(start, o.collective_min), o.collective_max);
   // the walk starts at the start or, where that evaluation fails (steady BEM in the turbulent
   // windmill state at a high advance ratio), at the nearest collective of the scan that does not
@@ -472,79 +485,68 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
       if (x0 + d <= o.collective_max) tries.push_back(x0 + d);
       if (x0 - d >= o.collective_min) tries.push_back(x0 - d);
     }
-    std::string first;
     bool ok = false;
-    for (const double x : tries) {
-      try {
-        e0 = ev(x);
+    for (const double x : tries)
+      if ((ok = step(x, e0))) {
         x0 = x;
-        ok = true;
         break;
-      } catch (const std::runtime_error& err) {
-        if (first.empty()) first = err.what();
       }
+    if (!ok) {
+      const std::string m = "trim: no collective in the search range can be evaluated: " + failure;
+      if (unsettled) throw UnsettledError(m);
+      throw std::runtime_error(m);
     }
-    if (!ok) throw std::runtime_error("trim: no collective in the search range can be evaluated: " + first);
+    // the walk meets again the collectives that failed near the start and records them then
+    failure.clear();
+    unsettled = false;
   }
   double fmin = e0.f, fmax = e0.f;
   if (std::abs(e0.f) <= tol) return {x0, e0.thrust, e0.torque, e0.power, n};
-  double a = x0, b = x0;
-  Eval ea = e0, eb = e0;
-  bool found = false;
   // walk both ways alternately until the sign changes; a side whose evaluation fails (steady BEM
   // outside the momentum region, revolution means that do not settle) ends there, for good (a
   // region beyond it is not sought), and the walk goes on along the other side
-  double lo = x0, hi = x0;
-  Eval elo = e0, ehi = e0;
-  bool lo_open = true, hi_open = true;
-  std::string failure;  // the first failed evaluation, for the message when nothing brackets
-  auto step = [&](double x, Eval& e) {
-    try {
-      e = ev(x);
-      return true;
-    } catch (const std::runtime_error& err) {
-      if (failure.empty()) failure = err.what();
+  struct Side {
+    double x;
+    Eval e;
+    double dir;  // +1 up, -1 down
+    bool open;
+  };
+  Side up{x0, e0, +1.0, true}, down{x0, e0, -1.0, true};
+  double a = x0, b = x0;  // the bracket, a < b
+  Eval ea = e0, eb = e0;
+  auto can_go = [&](const Side& s) { return s.open && (s.dir > 0 ? s.x < o.collective_max : s.x > o.collective_min); };
+  // one step along a side; true when it brackets the root
+  auto advance = [&](Side& s) {
+    const double x = s.dir > 0 ? std::min(s.x + o.scan_step, o.collective_max)
+                               : std::max(s.x - o.scan_step, o.collective_min);
+    Eval e{};
+    if (!step(x, e)) {
+      s.open = false;
       return false;
     }
+    fmin = std::min(fmin, e.f);
+    fmax = std::max(fmax, e.f);
+    if ((e.f <= 0) != (s.e.f <= 0)) {
+      if (s.dir > 0) a = s.x, ea = s.e, b = x, eb = e;
+      else a = x, ea = e, b = s.x, eb = s.e;
+      return true;
+    }
+    s.x = x, s.e = e;
+    return false;
   };
-  while (!found && ((lo_open && lo > o.collective_min) || (hi_open && hi < o.collective_max))) {
-    if (hi_open && hi < o.collective_max) {
-      const double x = std::min(hi + o.scan_step, o.collective_max);
-      Eval e{};
-      if (!step(x, e)) {
-        hi_open = false;
-      } else {
-        fmin = std::min(fmin, e.f);
-        fmax = std::max(fmax, e.f);
-        if ((e.f <= 0) != (ehi.f <= 0)) {
-          a = hi, ea = ehi, b = x, eb = e, found = true;
-          break;
-        }
-        hi = x, ehi = e;
-      }
-    }
-    if (lo_open && lo > o.collective_min) {
-      const double x = std::max(lo - o.scan_step, o.collective_min);
-      Eval e{};
-      if (!step(x, e)) {
-        lo_open = false;
-      } else {
-        fmin = std::min(fmin, e.f);
-        fmax = std::max(fmax, e.f);
-        if ((e.f <= 0) != (elo.f <= 0)) {
-          a = x, ea = e, b = lo, eb = elo, found = true;
-          break;
-        }
-        lo = x, elo = e;
-      }
-    }
+  bool found = false;
+  while (!found && (can_go(up) || can_go(down))) {
+    if (can_go(up)) found = advance(up);
+    if (!found && can_go(down)) found = advance(down);
   }
   if (!found) {
     std::ostringstream m;
-    m << "trim: no collective in [" << lo * 180 / pi << ", " << hi * 180 / pi << "] deg reaches the target "
+    m << "trim: no collective in [" << down.x * 180 / pi << ", " << up.x * 180 / pi << "] deg reaches the target "
       << what << " (the residual ranges from " << fmin << " to " << fmax << ")";
     if (!failure.empty()) m << "; beyond that range: " << failure;
-    throw std::runtime_error(m.str());
+    // a search cut short where the model did not settle has not shown the target out of reach
+    if (unsettled) throw UnsettledError(m.str());
+    throw TrimUnreachableError(m.str());
   }
   int side = 0;
   for (int it = 0; it < o.max_iterations; ++it) {
@@ -606,7 +608,7 @@ TrimResult trim_collective(const Rotor& rotor, RotorState& state, const RotorInp
     std::ostringstream msg;
     msg << "trim: the revolution means did not settle in " << opt.max_revolutions
         << " revolutions at collective " << x * 180 / pi << " deg";
-    throw std::runtime_error(msg.str());
+    throw UnsettledError(msg.str());
   };
   const TrimResult r = find_collective(eval, in.collective, tol, opt, wm ? "torque 0" : "thrust");
   state = settled;

@@ -97,12 +97,16 @@ long step_count(const caseio::Case& c) {
   return steps;
 }
 
+aero::Vec3 freestream(const caseio::Case& c, double U) {
+  const double alpha = c.radians("flow.alpha");
+  return U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+}
+
 aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise) {
   const double U = c.real("flow.speed");
   if (!(U > 0.0)) c.fail("flow.speed", "an aerodynamic run needs a positive free-stream speed");
-  const double alpha = c.radians("flow.alpha");
   aero::UvlmOptions o;
-  o.freestream_G = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  o.freestream_G = freestream(c, U);
   o.density = c.real("flow.density");
   o.dt = c.real("time.dt");
   o.panel_rows = static_cast<int>(c.integer("wake.panel_rows"));

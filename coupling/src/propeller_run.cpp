@@ -41,8 +41,7 @@ std::string propeller_run_missing(const caseio::Case& c) {
 
 IsolatedLines isolated_lines(const caseio::Case& c, const aero::Rotor& rotor, double collective, long steps) {
   IsolatedLines l;
-  const double U = c.real("flow.speed"), alpha = c.radians("flow.alpha");
-  l.freestream_G = U * Vec3(std::cos(alpha), 0.0, std::sin(alpha));
+  l.freestream_G = freestream(c, c.real("flow.speed"));
   const std::vector<double>& h = c.reals("propellers.0.hub");  // required without a wing
   l.pose.hub_G = Vec3(h[0], h[1], h[2]);
   l.pose.omega = c.real("propellers.0.rpm") * 2.0 * std::numbers::pi / 60.0;

@@ -2,6 +2,7 @@
 
 #include "swirl/aero/polar.hpp"
 #include "swirl/aero/rotor.hpp"
+#include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/coupled_run.hpp"
 #include "swirl/coupling/errors.hpp"
@@ -72,11 +73,6 @@ void check_thrust_reachable(const caseio::Case& c, const aero::Rotor& rotor, dou
                                       c.real("trim.thrust"), U, omega * 60 / (2 * std::numbers::pi), tmax));
 }
 
-Eigen::Vector3d trim_freestream(const caseio::Case& c, double U) {
-  const double alpha = c.radians("flow.alpha");
-  return U * Eigen::Vector3d(std::cos(alpha), 0.0, std::sin(alpha));
-}
-
 aero::Rotor rotor_from_case(const caseio::Case& c, std::size_t i) {
   const std::string p = fmt::format("propellers.{}", i);
   aero::RotorSpec s;
@@ -138,7 +134,7 @@ double trimmed_in(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor
 }  // namespace
 
 double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state) {
-  return trimmed_in(c, i, rotor, state, trim_freestream(c, c.real("flow.speed")));
+  return trimmed_in(c, i, rotor, state, freestream(c, c.real("flow.speed")));
 }
 
 double trimmed_collective_axial(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
@@ -180,7 +176,7 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
     aero::TrimResult bem, pp;
     check_thrust_reachable(c, rotor, U, omega, rho);
     try {
-      const Eigen::Vector3d V = trim_freestream(c, U);
+      const Eigen::Vector3d V = freestream(c, U);
       bem = aero::trim_collective_bem(rotor, V.x(), omega, rho, target);
       aero::RotorState st;
       aero::RotorInputs in;
@@ -189,12 +185,12 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
       in.density = rho;
       in.collective = bem.collective;
       pp = aero::trim_collective(rotor, st, in, target);
+    } catch (const aero::TrimUnreachableError& e) {
+      // out of reach (exit 2) only when the search saw every collective it walked through; a
+      // model that failed to settle is a failure of the run (exit 1, below)
+      if (cond == "thrusting") c.fail("trim.thrust", fmt::format("propeller {}: {}", i, e.what()));
+      throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
     } catch (const std::runtime_error& e) {
-      // unreachable (exit 2) only when the search saw every collective it tried: a model that
-      // failed to settle is a failure of the run (exit 1)
-      const std::string why = e.what();
-      if (cond == "thrusting" && why.find("reach") != std::string::npos && why.find("did not settle") == std::string::npos)
-        c.fail("trim.thrust", fmt::format("propeller {}: {}", i, e.what()));
       throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
     }
     const double deg = 180.0 / std::numbers::pi;

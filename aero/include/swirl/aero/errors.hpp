@@ -32,4 +32,20 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A trim's revolution means did not settle at one of the collectives it tried (the model's
+/// failure, not the target's).
+class UnsettledError : public ConvergenceError {
+public:
+  using ConvergenceError::ConvergenceError;
+};
+
+/// A trim found no collective in its range that reaches the target, having evaluated every
+/// collective it walked through or stopped only where the model has no solution (steady BEM
+/// outside the momentum region): the target is out of reach, bad input rather than a failed run.
+/// A search cut short by an UnsettledError throws that kind instead.
+class TrimUnreachableError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace swirl::aero

@@ -290,14 +290,17 @@ struct TrimResult {
   double thrust = 0, torque = 0, power = 0;
   int iterations = 0;      ///< residual evaluations
 };
-/// Steady BEM trim at axial speed V. Throws std::runtime_error when no collective in the range
-/// reaches the target (with the reachable range) or the iteration does not converge.
+/// Steady BEM trim at axial speed V. Throws TrimUnreachableError when no collective in the range
+/// reaches the target (with the range of the residual), std::runtime_error when no collective
+/// of the range can be evaluated or the iteration does not converge.
 TrimResult trim_collective_bem(const Rotor& rotor, double axial_speed, double omega, double density,
                                const TrimTarget& target, const BemOptions& bem = {},
                                const TrimOptions& opt = {});
 /// Pitt-Peters trim: each trial collective is marched from `state` until the means over
 /// consecutive whole revolutions agree; the mean over the last revolution is the residual.
-/// On success `state` holds the settled state at the trimmed collective. Throws like the BEM trim.
+/// On success `state` holds the settled state at the trimmed collective. Throws like the BEM
+/// trim, and UnsettledError (also when it cut the search for a bracket short) where the means
+/// did not settle in max_revolutions.
 TrimResult trim_collective(const Rotor& rotor, RotorState& state, const RotorInputs& in,
                            const TrimTarget& target, const RotorOptions& ro = {},
                            const TrimOptions& opt = {});

@@ -41,6 +41,9 @@ std::string aero_run_missing(const caseio::Case& c);
 aero::WingSpec wing_spec(const caseio::Case& c);
 /// The mean-surface grid (vortex_lattice) or the closed thick grid (panel).
 aero::SurfaceGrid wing_grid(const caseio::Case& c, const aero::WingSpec& spec);
+/// The case's free stream at speed U (m/s), global axes: U at flow.alpha in the x-z plane,
+/// U (cos alpha, 0, sin alpha). Every run and trim flies this one.
+aero::Vec3 freestream(const caseio::Case& c, double U);
 aero::UvlmOptions uvlm_options(const caseio::Case& c, long steps, int spanwise);
 long step_count(const caseio::Case& c);
 /// The lifting-line rotor options of propellers.<i> in free stream `freestream_G`: flow.density,

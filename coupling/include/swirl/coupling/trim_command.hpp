@@ -31,12 +31,8 @@ void write_trim_outputs(const caseio::Case& c, const nlohmann::json& out, const 
 /// naming the key) for any other airfoil.
 std::shared_ptr<const aero::Polar> shipped_polar(const caseio::Case& c, const std::string& key);
 
-/// The free stream that the trims fly, m/s, global axes (the hubs' axes at rest): U at flow.alpha
-/// in the x-z plane, U (cos alpha, 0, sin alpha).
-Eigen::Vector3d trim_freestream(const caseio::Case& c, double U);
-
 /// Collective (rad, at 0.75 R) of propellers.<i> for the case's trim condition at the case
-/// speed, by blade elements with Pitt-Peters inflow in the case's free stream (trim_freestream:
+/// speed, by blade elements with Pitt-Peters inflow in the case's free stream (aero_run.hpp's freestream:
 /// at flow.alpha the disc's inflow is inclined, and the revolution means hold the edgewise part);
 /// steady BEM at the axial component starts it. The case's collective when trim.condition is
 /// none. `state` ends settled at that collective.
