@@ -16,6 +16,7 @@ add_library(swirl_coupling
   src/propeller_run.cpp
   src/pylon_run.cpp
   src/ranges.cpp
+  src/run_check.cpp
   src/schema.cpp
   src/strip_theory.cpp
   src/structure_from_case.cpp

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -139,13 +140,16 @@ TEST_CASE("command line: --help and --version exit 0, unknown options exit 2", "
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.t_start': leaves 7 samples of each run") != std::string::npos);
   CHECK(!fs::exists(work / "window"));
-  // swirl check asks the same of the sweep, so that a case that passes the check starts
-  r = run_swirl("check " + goland + " --set 'sweep.band=[1000, 2000]'", work);
+  // swirl check --for sweep asks the same of the sweep, so that a case that passes the check starts
+  r = run_swirl("check --for sweep " + goland + " --set 'sweep.band=[1000, 2000]'", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.band'") != std::string::npos);
-  r = run_swirl("check " + goland + " --set time.duration=0.01 --set sweep.t_start=0.001", work);
+  r = run_swirl("check --for sweep " + goland + " --set time.duration=0.01 --set sweep.t_start=0.001", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.t_start': leaves 7 samples of each run") != std::string::npos);
+  // ... while swirl run does not read the sweep section, so its check (the default) passes
+  r = run_swirl("check " + goland + " --set time.duration=0.01 --set sweep.t_start=0.001", work);
+  CHECK(r.code == 0);
   // session 31: a flag given a value was read as true or false; a structure too short for
   // doubles reached the eigen solver as an "internal error"; a failing eigen solve was a "bug"
   r = run_swirl("run " + good + " --check-fast=3 --out " + quote((work / "flag").string()), work);
@@ -272,6 +276,14 @@ TEST_CASE("every example validates, and swirl bench prints its figures", "[regre
     const Output r = run_swirl("check " + quote(e.path().string()), work);
     INFO(e.path().filename().string() << ": " << r.err);
     CHECK(r.code == 0);
+    // an example with a sweep section is ready for swirl sweep too
+    std::ifstream in(e.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("\nsweep:") != std::string::npos) {
+      const Output w = run_swirl("check --for sweep " + quote(e.path().string()), work);
+      INFO("--for sweep: " << w.err);
+      CHECK(w.code == 0);
+    }
   }
   std::printf("%d examples validate\n", n);
   CHECK(n >= 4);
@@ -687,4 +699,55 @@ output: {dir: out/thick}
       CHECK(!fs::exists(work / "thin"));
     }
   }
+}
+
+TEST_CASE("swirl check asks what the command asks before it starts: run by default, sweep, trim", "[regression]") {
+  // session 34, from an independent bug hunt: these cases passed the check and stopped the run
+  // with exit 2, or (the last) failed the check on the sweep's window that swirl run never reads
+  const fs::path work = scratch("check-for");
+  const std::string ex = std::string(SWIRL_SOURCE_DIR) + "/examples/";
+  const std::string whirl = quote(ex + "propeller_whirl.yaml") + " --set time.steps=10";
+  const std::string seed = quote(ex + "wing_propeller.yaml") + " --set time.steps=10";
+  const std::string ar8 = quote(ex + "wing_ar8.yaml") + " --set time.steps=3";
+  struct Bad {
+    std::string args, key;
+  };
+  const std::vector<Bad> bad = {
+      {whirl + " --set interaction=none", "key 'interaction': is none: an isolated propeller is flown by"},
+      {whirl + " --set propellers.0.rpm=0", "key 'propellers.0.rpm': must be > 0"},
+      {whirl + " --set propellers.0.airfoil=NACA2412", "key 'propellers.0.airfoil': no polar table ships"},
+      {seed + " --set interaction=none", "key 'trim.condition': is windmilling, but interaction: none"},
+      {seed + " --set interaction=hybrid --set propellers.0.rpm=0", "key 'propellers.0.rpm': must be > 0"},
+      {ar8 + " --set wing.aero_mesh.model=lifting_line --set wing.airfoil=NACA2412",
+       "key 'wing.airfoil': no polar table ships"},
+  };
+  for (const auto& b : bad) {
+    const Output k = run_swirl("check " + b.args, work);
+    const fs::path out = work / "out";
+    const Output r = run_swirl("run " + b.args + " -q --out " + quote(out.string()), work);
+    std::printf("  %s\n    check -> exit %d, run -> exit %d: %s", b.args.c_str(), k.code, r.code, r.err.c_str());
+    CHECK(k.code == 2);
+    CHECK(r.code == 2);
+    CHECK(k.err.find(b.key) != std::string::npos);
+    CHECK(r.err.find(b.key) != std::string::npos);
+    CHECK(!fs::exists(out));
+  }
+  // the same case is fine for the commands that fly no propeller aerodynamics of their own
+  CHECK(run_swirl("check --for modes " + seed + " --set interaction=none", work).code == 0);
+  // a sweep asks for its section, and trim for a condition
+  Output r = run_swirl("check --for sweep " + whirl, work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("key 'sweep'") != std::string::npos);
+  r = run_swirl("check --for trim " + whirl + " --set trim.condition=none --set propellers.0.collective=30", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("key 'trim.condition': is none") != std::string::npos);
+  r = run_swirl("check --for sweep " + quote(ex + "propeller_whirl_sweep.yaml"), work);
+  CHECK(r.code == 0);
+  r = run_swirl("check --for nothing " + whirl, work);
+  CHECK(r.code == 2);
+  // the structure benchmark on a case without a structure is bad input, not an internal error
+  r = run_swirl("bench --case " + quote(ex + "wing_ar8.yaml") + " --no-end-to-end --max-particles 10000", work);
+  std::printf("  bench --case wing_ar8.yaml -> exit %d: %s", r.code, r.err.c_str());
+  CHECK(r.code == 2);
+  CHECK(r.err.find("the structure benchmark needs a case with a structure") != std::string::npos);
 }

@@ -9,6 +9,7 @@
 #include "swirl/aero/source_tree.hpp"
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
+#include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
 #include "swirl/multibody/structure.hpp"
@@ -45,11 +46,18 @@ struct Timer {
 // Structure alone: the seed wing with its propeller stepped under constant loads.
 nlohmann::json bench_structure(const std::string& seed_case) {
   const auto c = caseio::Case::load(seed_case);
+  // the cases whose run builds a structure: a wing with wing.structure, or a propeller on its
+  // pylon hinges excited at the hub (as `swirl check` builds them)
+  const bool wing = c.has("wing.structure"), pylon = !c.has("wing") && c.has("excitation");
+  if (!wing && !pylon)
+    throw swirl::InputError(fmt::format("swirl bench --case {}: the structure benchmark needs a case with a structure "
+                                 "(wing.structure, or one propeller on its pylon hinges with an excitation)",
+                                 seed_case));
   const auto model = coupling::build_structure(c);
   multibody::Structure st(*model);
   std::vector<multibody::MarkerLoad> loads(model->markers().size());
-  loads[model->marker("node" + std::to_string(c.integer("wing.structure.elements")))].F_G = {0, 0, 1000.0};
-  loads[model->marker("hub0")].F_G = {-500.0, 0, 50.0};
+  if (wing) loads[model->marker("node" + std::to_string(c.integer("wing.structure.elements")))].F_G = {0, 0, 1000.0};
+  if (c.count("propellers") > 0) loads[model->marker("hub0")].F_G = {-500.0, 0, 50.0};
   st.set_loads(loads);
   const double dt = c.real("time.dt"), T = 0.5;
   const int steps = static_cast<int>(std::lround(T / dt));

@@ -14,6 +14,7 @@
 #include "swirl/coupling/output.hpp"
 #include "swirl/coupling/pk_command.hpp"
 #include "swirl/coupling/propeller_run.hpp"
+#include "swirl/coupling/run_check.hpp"
 #include "swirl/coupling/schema.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
 #include "swirl/coupling/sweep_command.hpp"
@@ -230,12 +231,11 @@ int run_mpe(const MpeArgs& a) {
 
 // `swirl run`: the kind of run the case describes.
 int run_one(const swirl::caseio::Case& c, bool quiet, const std::string& command_line) {
+  swirl::coupling::check_run(c);  // what swirl check asks too
   if (c.has("wing.structure")) {
     swirl::coupling::CoupledRunSettings cs;
     cs.quiet = quiet;
     cs.command_line = command_line;
-    const std::string why = swirl::coupling::coupled_run_missing(c);
-    if (!why.empty()) not_available("run", why);
     return swirl::coupling::run_coupled(c, cs);
   }
   if (!c.has("wing") && c.has("excitation")) {
@@ -245,8 +245,6 @@ int run_one(const swirl::caseio::Case& c, bool quiet, const std::string& command
     return swirl::coupling::run_pylon(c, ps);
   }
   if (!c.has("wing") && c.count("propellers") > 0) {
-    const std::string why = swirl::coupling::propeller_run_missing(c);
-    if (!why.empty()) not_available("run", why);
     swirl::coupling::PropellerRunSettings ps;
     ps.quiet = quiet;
     ps.command_line = command_line;
@@ -299,7 +297,7 @@ int run(int argc, char** argv) {
                      "(forced motion of the blade-element / Pitt-Peters rotor at k = 0.1, 0.5, 1 at each speed)")
       ->check(CLI::IsMember({"quasi-steady", "bem", "identified"}));
   pk_cmd->add_flag("--whirl-map", pk.whirl_map, "pylon stiffness for neutral whirl stability -> whirl_map.csv");
-  pk_cmd->add_option("--ratios", pk.ratios, "A:B:STEP yaw/pitch stiffness ratios for --whirl-map (default 0.2:2.0:0.1)");
+  auto* ratios_opt = pk_cmd->add_option("--ratios", pk.ratios, "A:B:STEP yaw/pitch stiffness ratios for --whirl-map (default 0.2:2.0:0.1)");
   CaseArgs der_a;
   auto* der_cmd = app.add_subcommand("derivatives", "propeller whirl derivatives identified by forced harmonic motion -> derivatives.csv");
   der_a.attach(der_cmd);
@@ -307,6 +305,10 @@ int run(int argc, char** argv) {
   der_cmd->add_option("--k", der_k, "A:B:STEP reduced frequencies w R / U (default 0.05:0.45:0.2)");
   auto* check_cmd = app.add_subcommand("check", "validate a case file and print the resolved case (JSON)");
   check_a.attach(check_cmd);
+  std::string check_for = "run";
+  check_cmd->add_option("--for", check_for, "the command the case is for: run (default), sweep (run and the "
+                                            "sweep's window), trim, or modes / pk / derivatives (the case's rules)")
+      ->check(CLI::IsMember({"run", "sweep", "trim", "modes", "pk", "derivatives"}));
 
   MpeArgs mpe;
   auto* mpe_cmd = app.add_subcommand("mpe", "matrix pencil on a time history (CSV) -> table on stdout");
@@ -378,7 +380,10 @@ int run(int argc, char** argv) {
     if (c.has("wing.structure") || (!c.has("wing") && c.has("excitation"))) (void)swirl::coupling::build_structure(c);
     // and the wing's aerodynamic grid (degenerate panels, a thick body without a tip chord, ...)
     if (c.has("wing")) (void)swirl::wing_grid(c, swirl::wing_spec(c));
-    swirl::coupling::check_sweep_window(c);  // and a sweep's matrix-pencil window
+    // and what the command asks before it starts: a sweep runs `swirl run` at every speed
+    if (check_for == "run") swirl::coupling::check_run(c);
+    if (check_for == "sweep") swirl::coupling::check_sweep(c);  // and the matrix pencil's window
+    if (check_for == "trim") swirl::coupling::check_trim(c);
     std::cout << c.to_json().dump(2) << "\n";
     return 0;
   }
@@ -422,6 +427,8 @@ int run(int argc, char** argv) {
     return swirl::coupling::run_sweep(c, ss);
   }
   if (*pk_cmd) {
+    if (ratios_opt->count() > 0 && !pk.whirl_map)
+      throw swirl::InputError("--ratios is for --whirl-map (the yaw/pitch stiffness ratios of the whirl map)");
     const auto c = pk_a.load();
     pk.command_line = command_line;
     pk.quiet = pk_a.quiet;

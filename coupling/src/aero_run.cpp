@@ -28,7 +28,7 @@ using aero::Vec3;
 std::string aero_run_missing(const caseio::Case& c) {
   if (c.has("wing.structure")) return "the structural model (this case has wing.structure)";
   if (!c.has("wing")) return "a wing (isolated propellers need the propeller aerodynamics)";
-  return c.count("propellers") > 0 ? coupling::propeller_aero_missing(c) : std::string();
+  return "";
 }
 
 namespace {

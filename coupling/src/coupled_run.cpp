@@ -1,4 +1,5 @@
 #include "swirl/coupling/coupled_run.hpp"
+#include "swirl/coupling/run_check.hpp"
 #include "fully_coupled.hpp"
 #include "swirl/coupling/vtk.hpp"
 
@@ -32,11 +33,6 @@
 #include <type_traits>
 
 namespace swirl::coupling {
-
-std::string coupled_run_missing(const caseio::Case& c) {
-  if (!c.has("wing.structure")) return "";
-  return propeller_aero_missing(c);
-}
 
 namespace {
 
@@ -584,8 +580,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
 
 int run_coupled(const caseio::Case& c, const CoupledRunSettings& st) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const std::string missing = coupled_run_missing(c);
-  if (!missing.empty()) throw InputError(fmt::format("'swirl run' cannot run this case yet: it needs {}", missing));
+  check_run(c);
   const aero::WingSpec spec = wing_spec(c);
   const aero::SurfaceGrid grid = wing_grid(c, spec);
   const aero::UvlmOptions o = fully_coupled_options(c, spec);

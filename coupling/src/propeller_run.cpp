@@ -1,4 +1,5 @@
 #include "swirl/coupling/propeller_run.hpp"
+#include "swirl/coupling/run_check.hpp"
 #include "fully_coupled.hpp"  // the isolated lifting lines' trim
 
 #include "swirl/aero/fmm.hpp"
@@ -34,8 +35,6 @@ std::string propeller_run_missing(const caseio::Case& c) {
   if (c.count("propellers") != 1)
     return fmt::format("exactly one propeller without a wing (this case has {}; propellers do not see each "
                        "other's wakes yet)", c.count("propellers"));
-  if (c.text("interaction") == "none")
-    return "interaction: hybrid (blade elements) or fully_coupled (lifting lines) to fly an isolated propeller";
   return "";
 }
 
@@ -62,8 +61,7 @@ std::string num(double x) { return fmt::format("{:.10g}", x); }
 
 int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
   const auto wall0 = std::chrono::steady_clock::now();
-  const std::string why = propeller_run_missing(c);
-  if (!why.empty()) throw InputError("'swirl run' cannot run this case yet: it needs " + why);
+  check_run(c);
   const bool lines = c.text("interaction") == "fully_coupled";
   const double rho = c.real("flow.density"), dt = c.real("time.dt");
   const long steps = step_count(c);

@@ -4,6 +4,7 @@
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/matrix_pencil.hpp"
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/run_check.hpp"
 #include "swirl/coupling/time_history.hpp"
 
 #include <fmt/format.h>
@@ -213,19 +214,24 @@ void check_sweep_window(const caseio::Case& c) {
                                      c.reals("sweep.band")[0], 0.5 / dt));
 }
 
-int run_sweep(const caseio::Case& c, const SweepSettings& s) {
-  const auto wall0 = std::chrono::steady_clock::now();
+void check_sweep(const caseio::Case& c) {
   if (!c.has("sweep")) c.fail("sweep", "swirl sweep needs a 'sweep' section (speeds, monitor, t_start)");
   if (!c.has("wing.structure") && (c.has("wing") || !c.has("excitation")))
     c.fail("wing", "a time-domain flutter sweep needs a flexible wing ('wing.structure'), or an isolated propeller on "
                    "its pylon excited at the hub");
   if (!c.has("excitation")) c.fail("excitation", "a sweep needs an excitation to start the response");
+  check_run(c);  // each speed is a `swirl run` of this case
+  check_sweep_window(c);
+}
+
+int run_sweep(const caseio::Case& c, const SweepSettings& s) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  check_sweep(c);
   const std::vector<double>& speeds = c.reals("sweep.speeds");
   std::vector<std::string> cols;
   for (const auto& m : c.texts("sweep.monitor")) cols.push_back(column_of(m));
   const fs::path dir = c.text("output.dir");
   auto folder = [&](double v) { return dir / fmt::format("speed_{}", v); };  // shortest exact form
-  check_sweep_window(c);
 
   // --- the runs
   const nlohmann::json this_case = as_run(c.to_json());

@@ -7,6 +7,7 @@
 #include "swirl/coupling/coupled_run.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/run_check.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -17,16 +18,6 @@
 #include <numbers>
 
 namespace swirl::coupling {
-
-std::string propeller_aero_missing(const caseio::Case& c) {
-  if (c.text("interaction") == "none" && c.text("trim.condition") != "none")
-    return "propeller trim with interaction: none (trim needs the propeller aerodynamics: interaction: hybrid "
-           "or fully_coupled)";
-  for (std::size_t i = 0; i < c.count("propellers"); ++i)
-    if (c.text("interaction") != "none" && c.real(fmt::format("propellers.{}.rpm", i)) <= 0)
-      return fmt::format("a spinning rotor for propellers.{} (rpm > 0) in interaction: {}", i, c.text("interaction"));
-  return "";
-}
 
 std::string trim_missing(const caseio::Case& c) {
   if (c.text("interaction") == "fully_coupled" && !c.has("wing") && c.count("propellers") != 1)
@@ -144,18 +135,10 @@ double trimmed_collective_axial(const caseio::Case& c, std::size_t i, const aero
 
 int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet) {
   const auto wall0 = std::chrono::steady_clock::now();
+  check_trim(c);  // what swirl check --for trim asks too
   const std::string cond = c.text("trim.condition");
-  if (cond == "none") c.fail("trim.condition", "is none: there is nothing to trim (windmilling or thrusting)");
-  const std::string why = trim_missing(c);
-  if (!why.empty()) throw InputError(fmt::format("'swirl trim' is not available for this case yet: it needs {}", why));
   const double U = c.real("flow.speed"), rho = c.real("flow.density");
-  if (!(U > 0)) c.fail("flow.speed", "trim needs a freestream speed > 0");
-  if (c.text("interaction") == "fully_coupled") {
-    for (std::size_t i = 0; i < c.count("propellers"); ++i)
-      if (!(c.real(fmt::format("propellers.{}.rpm", i)) > 0))
-        c.fail(fmt::format("propellers.{}.rpm", i), "trim needs a spinning rotor");
-    return run_trim_fully_coupled(c, command_line, quiet);
-  }
+  if (c.text("interaction") == "fully_coupled") return run_trim_fully_coupled(c, command_line, quiet);
   aero::TrimTarget target;
   if (cond == "thrusting") {
     target.kind = aero::TrimTarget::Kind::thrust;
@@ -172,7 +155,6 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     const aero::Rotor rotor = rotor_from_case(c, i);
     const double omega = c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0;
-    if (!(omega > 0)) c.fail(fmt::format("propellers.{}.rpm", i), "trim needs a spinning rotor");
     aero::TrimResult bem, pp;
     check_thrust_reachable(c, rotor, U, omega, rho);
     try {

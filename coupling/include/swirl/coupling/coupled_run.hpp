@@ -35,9 +35,6 @@ struct CoupledRunSettings {
   std::string command_line;
 };
 
-/// Empty when this build can run the case coupled; otherwise what is missing.
-std::string coupled_run_missing(const caseio::Case& c);
-
 int run_coupled(const caseio::Case& c, const CoupledRunSettings& settings);
 
 /// `swirl trim` with interaction: fully_coupled: the lifting-line propellers trimmed in the

@@ -44,6 +44,11 @@ namespace swirl::coupling {
 /// frequency; exit 2 (InputError naming the key) otherwise. Nothing when the case has no sweep.
 void check_sweep_window(const caseio::Case& c);
 
+/// What `swirl sweep` asks of a case before its first run (`swirl check --for sweep` too): a
+/// sweep section, a flexible wing or a propeller on its pylon, an excitation, what `swirl run`
+/// asks (check_run), and the window (check_sweep_window). InputError naming the key otherwise.
+void check_sweep(const caseio::Case& c);
+
 struct SweepSettings {
   int jobs = 1;
   /// OpenMP threads of each run: > 0 as given (--threads), else the threads available divided

@@ -46,10 +46,6 @@ double trimmed_collective_axial(const caseio::Case& c, std::size_t i, const aero
 /// thrust at speed U (collectives up to 30 deg above the inflow angle at 0.75 R).
 void check_thrust_reachable(const caseio::Case& c, const aero::Rotor& rotor, double U, double omega, double rho);
 
-/// Empty when the case's propellers can be flown aerodynamically (trim needs interaction hybrid or
-/// fully_coupled; those need spinning rotors); otherwise what is missing.
-std::string propeller_aero_missing(const caseio::Case& c);
-
 /// Empty when this build can trim the case; otherwise what is missing.
 std::string trim_missing(const caseio::Case& c);
 

@@ -1,0 +1,25 @@
+#pragma once
+// What `swirl run` asks of a case before it computes anything, in one place, so that
+// `swirl check` (its default) and `swirl sweep` (before its first speed) ask the same.
+#include <string>
+
+namespace swirl::caseio {
+class Case;
+}
+
+namespace swirl::coupling {
+
+/// The checks of `swirl run` that go beyond the case's own rules (Case::parse) and that need no
+/// model built: the combinations of keys the run's kind cannot fly (InputError naming the key:
+/// a trim or an isolated propeller with interaction: none, a rotor at rest flown by blade
+/// elements or lifting lines, an airfoil without a shipped polar where lifting lines or blade
+/// elements need one), and the capabilities not landed yet (InputError saying so). The kind is
+/// the one `swirl run` picks: a flexible wing (wing.structure), a propeller on its pylon excited
+/// at the hub, an isolated propeller, or a rigid wing with or without propellers.
+void check_run(const caseio::Case& c);
+
+/// The checks of `swirl trim` before it computes: trim.condition not none, a speed > 0, spinning
+/// rotors, shipped polars, and what the build lacks (trim_missing).
+void check_trim(const caseio::Case& c);
+
+}  // namespace swirl::coupling
