@@ -137,6 +137,34 @@ std::vector<swirl::flutter::PkRoot> seed_pylon_roots(double K_pitch, double K_ya
 }
 }  // namespace
 
+TEST_CASE("swirl pk: static divergence is sought in the range of the sweep, and a range past it says so",
+          "[regression]") {
+  // Until session 34 a range that began past a divergence reported a speed below it (one bisection
+  // from the structure at rest to the first speed)
+  const std::string seed = quote(kExamples + "wing_propeller.yaml");
+  const auto full = pk_json(seed + " --speeds 60:200:10", "div-full");
+  const auto past = pk_json(seed + " --speeds 190:200:10", "div-past");
+  const auto one = pk_json(seed + " --speeds 150:150:10", "div-one");
+  REQUIRE(!full["divergence_speed_mps"].is_null());
+  const double Ud = full["divergence_speed_mps"];
+  std::printf("seed system p-k: divergence %.2f m/s over 60-200 m/s; over 190-200 m/s: %s; at 150 m/s alone: %s\n",
+              Ud, past["divergence_reason"].get<std::string>().c_str(),
+              one["divergence_reason"].get<std::string>().c_str());
+  CHECK(Ud > 60.0);
+  CHECK(Ud < 190.0);
+  CHECK(past["divergence_speed_mps"].is_null());
+  CHECK(past["divergence_reason"].get<std::string>().find("already past a static divergence at the lowest speed, 190") !=
+        std::string::npos);
+  // one speed: its roots, and neither flutter nor divergence between it and itself
+  CHECK(one["divergence_speed_mps"].is_null());
+  CHECK(one["flutter_speed_mps"].is_null());
+  // the same flutter speed whether the sweep's range reaches divergence or not
+  const auto below = pk_json(seed + " --speeds 60:170:10", "div-below");
+  REQUIRE(!below["flutter_speed_mps"].is_null());
+  CHECK(below["flutter_speed_mps"].get<double>() == Approx(full["flutter_speed_mps"].get<double>()).epsilon(1e-7));
+  CHECK(below["divergence_speed_mps"].is_null());
+}
+
 TEST_CASE("propeller on a pylon: the beam-model chain equals the two-degree-of-freedom equations", "[regression]") {
   const auto roots = seed_pylon_roots(188000, 188000);
 
@@ -208,7 +236,8 @@ TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]"
   struct Bad { std::string args, message; };
   const std::vector<Bad> bad = {
       {"pk " + quote(rigid.string()) + " --speeds 10:50:10", "nothing to analyse"},
-      {"pk " + goland + " --speeds 150:100:5", "--speeds 150:100:5: needs 0 <= A < B"},
+      {"pk " + goland + " --speeds 150:100:5", "--speeds 150:100:5: needs 0 <= A <= B"},
+      {"pk " + goland + " --speeds 100:150:5 --ratios 0.5:1:0.5", "--ratios is for --whirl-map"},
       {"pk " + goland + " --speeds 100:150", "--speeds 100:150: expected A:B:STEP"},
       {"pk " + goland + " --speeds 100:150:0", "STEP > 0"},
       {"pk " + goland, "give --speeds"},
@@ -219,6 +248,10 @@ TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]"
       {"pk " + quote(kExamples + "propeller_whirl.yaml") + " --whirl-map --derivatives bem",
        "--derivatives bem is for --speeds"},
       {"pk " + goland + " --speeds 100:150:5 --derivatives bem", "key 'propellers': --derivatives bem needs a propeller"},
+      // session 34: a windmilling trim at 0 m/s returned a bound of the bisection (-25 deg, -12.7 kN)
+      {"pk " + quote(kExamples + "propeller_whirl.yaml") + " --speeds 0:20:10", "starts at 0 m/s, where the windmilling"},
+      // and a tiny reduced frequency forced a period of 42 000 s, a run without end
+      {"derivatives " + quote(kExamples + "propeller_whirl.yaml") + " --k 1e-6:2e-6:1e-6", "forces a period of"},
   };
   for (const auto& b : bad) {
     const Output r = run_swirl(b.args + out, work);
@@ -253,7 +286,8 @@ std::vector<DerivativeRow> seed_derivatives(const std::string& sets, const std::
     std::stringstream ss(line);
     std::vector<std::string> f;
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    REQUIRE(f.size() == 11);
+    REQUIRE(f.size() == 12);  // the last: the damping columns' unit, the stiffness unit times s
+    CHECK(f[11] == f[6].substr(0, f[6].rfind('/')) + " s" + f[6].substr(f[6].rfind('/')));
     rows.push_back({f[2], f[3], std::stod(f[4]), std::stod(f[5]), std::stod(f[7]), std::stod(f[8]), std::stod(f[9]),
                     std::stod(f[10])});
   }

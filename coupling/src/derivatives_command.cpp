@@ -176,8 +176,24 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   if (!(omega > 0)) c.fail("propellers.0.rpm", "derivatives need a spinning rotor (rpm > 0)");
   const std::vector<double> ks = parse_range(k_range, "--k", "reduced frequency w R / U", true);
   if (ks.front() <= 0) throw InputError(fmt::format("--k {}: reduced frequencies must be > 0", k_range));
+  const bool lines = c.text("interaction") == "fully_coupled";
+  // the forced motions' length grows as 1/k: a bound, so that a tiny k is bad input rather than a
+  // run without end (the quasi-steady columns beside are the low-k limit)
+  const double radius = c.real("propellers.0.radius");
+  auto steps_per_motion = [&](double k) {
+    const double T = 2 * kPi / (k * U / radius);
+    return lines ? 4.0 * std::round(T / c.real("time.dt")) : 8.0 * std::max(200.0, std::ceil(T / 5e-4));
+  };
+  constexpr double kMaxStepsPerMotion = 2e5;
+  for (double k : ks)
+    if (steps_per_motion(k) > kMaxStepsPerMotion)
+      throw InputError(fmt::format("--k {}: k = {:g} forces a period of {:.4g} s, {:.3g} steps of the {} per motion "
+                                   "(at most {:g}); the quasi-steady columns are the low-k limit",
+                                   k_range, k, 2 * kPi / (k * U / radius), steps_per_motion(k),
+                                   lines ? "lifting lines" : "blade elements", kMaxStepsPerMotion));
 
   const aero::Rotor rotor = rotor_from_case(c, 0);
+  if (!quiet) fmt::print(stderr, "derivatives: trimming the blade elements at {} m/s...\n", U);
   aero::RotorState settled;
   const double collective = trimmed_collective_axial(c, 0, rotor, settled, c.real("flow.speed"));
   const flutter::PropellerDerivatives qs = quasi_steady(rotor, collective, rho, U, omega);
@@ -195,8 +211,12 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   const char* load[4] = {"F_y", "F_z", "M_y", "M_z"};
   const char* units_k[4][4] = {{"N/m", "N/m", "N/rad", "N/rad"}, {"N/m", "N/m", "N/rad", "N/rad"},
                                {"N m/m", "N m/m", "N m/rad", "N m/rad"}, {"N m/m", "N m/m", "N m/rad", "N m/rad"}};
+  const char* units_c[4][4] = {{"N s/m", "N s/m", "N s/rad", "N s/rad"}, {"N s/m", "N s/m", "N s/rad", "N s/rad"},
+                               {"N m s/m", "N m s/m", "N m s/rad", "N m s/rad"},
+                               {"N m s/m", "N m s/m", "N m s/rad", "N m s/rad"}};
+  // the units of a row's stiffness and damping columns (all three sets) are in its last columns
   std::string csv = "reduced_frequency,frequency_hz,motion,load,stiffness,damping,stiffness_unit,"
-                    "quasi_steady_stiffness,quasi_steady_damping,bem_stiffness,bem_damping\n";
+                    "quasi_steady_stiffness,quasi_steady_damping,bem_stiffness,bem_damping,damping_unit\n";
   nlohmann::json j = nlohmann::json::array();
   // interaction: fully_coupled: the lifting-line rotor with its particle wake (an isolated
   // propeller: hub at the origin, shaft along +x). With a trim condition it is trimmed in its own
@@ -204,7 +224,6 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
   // trim's last state, the wake developed over at least four revolutions; with trim: none it
   // settles over four revolutions at the case's collective. The quasi-steady and BEM comparison
   // sets stay at the blade elements' collective.
-  const bool lines = c.text("interaction") == "fully_coupled";
   std::optional<aero::LiftingLineRotor> ll;
   aero::RotorWakeState ll_settled;
   aero::RotorPose pose0;
@@ -232,8 +251,12 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
       }
     }
   }
-  for (double k : ks) {
+  for (std::size_t ik = 0; ik < ks.size(); ++ik) {
+    const double k = ks[ik];
     const double w = k * U / rotor.radius();
+    if (!quiet)
+      fmt::print(stderr, "derivatives: k = {:g} ({} of {}): four forced motions of {:.0f} steps each\n", k, ik + 1,
+                 ks.size(), steps_per_motion(k));
     flutter::PropellerDerivatives id;
     try {
       id = lines ? identify_derivatives_lines(*ll, ll_settled, pose0, U, k)
@@ -251,8 +274,9 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
     jk["reduced_frequency"] = k;
     for (int l = 0; l < 4; ++l)
       for (int m = 0; m < 4; ++m) {
-        csv += fmt::format("{:.6g},{:.6g},{},{},{:.8g},{:.8g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", k, w / (2 * kPi), motion[m],
-                           load[l], K(l, m), C(l, m), units_k[l][m], qs.K(l, m), qs.C(l, m), qb.K(l, m), qb.C(l, m));
+        csv += fmt::format("{:.6g},{:.6g},{},{},{:.8g},{:.8g},{},{:.8g},{:.8g},{:.8g},{:.8g},{}\n", k, w / (2 * kPi),
+                           motion[m], load[l], K(l, m), C(l, m), units_k[l][m], qs.K(l, m), qs.C(l, m), qb.K(l, m),
+                           qb.C(l, m), units_c[l][m]);
         jk["stiffness"].push_back(K(l, m));
         jk["damping"].push_back(C(l, m));
       }

@@ -390,30 +390,49 @@ std::string quoted(const std::string& s) {
   return o + "\"";
 }
 
-// Lowest speed in [speeds] where det(K - Re Q(U, 0)) changes sign, refined by bisection.
-std::optional<double> divergence(const Reduced& r, const flutter::AeroOperator& Q, const std::vector<double>& speeds) {
-  auto det = [&](double U) { return (r.K - Q(U, 1e-6).real()).determinant(); };
-  double prevU = 0.0, prev = r.K.determinant();
-  for (double U : speeds) {
-    if (U <= 0) continue;
-    const double d = det(U);
-    if ((d > 0) != (prev > 0)) {
-      double a = prevU, b = U, fa = prev;
-      for (int it = 0; it < 60; ++it) {
-        const double mid = 0.5 * (a + b), fm = det(mid);
-        if ((fm > 0) == (fa > 0)) {
-          a = mid;
-          fa = fm;
-        } else {
-          b = mid;
-        }
-      }
-      return 0.5 * (a + b);
-    }
-    prevU = U;
-    prev = d;
+// Static divergence in the range of the sweep: the lowest speed where det(K - Re Q(U, 0)) changes
+// sign, sought from the first speed in steps of at most max_step (the p-k's continuation step)
+// and refined by bisection. The aerodynamics are asked for at no speed below the first (a
+// windmilling propeller has no trim at low speeds); where the determinant at the first speed
+// already has the other sign than the structure's at rest, divergence lies below the range.
+struct Divergence {
+  std::optional<double> speed;
+  bool below_first = false;
+};
+Divergence divergence(const Reduced& r, const flutter::AeroOperator& Q, const std::vector<double>& speeds,
+                      double max_step) {
+  auto det = [&](double U) { return U > 0 ? (r.K - Q(U, 1e-6).real()).determinant() : r.K.determinant(); };
+  Divergence out;
+  double prevU = speeds.front(), prev = det(prevU);
+  if (speeds.front() > 0 && (prev > 0) != (r.K.determinant() > 0)) {
+    out.below_first = true;
+    return out;
   }
-  return std::nullopt;
+  for (std::size_t i = 1; i < speeds.size(); ++i) {
+    const double from = speeds[i - 1], to = speeds[i];
+    const int n = std::max(1, static_cast<int>(std::ceil((to - from) / max_step - 1e-9)));
+    for (int k = 1; k <= n; ++k) {
+      const double U = k == n ? to : from + (to - from) * k / n;
+      const double d = det(U);
+      if ((d > 0) != (prev > 0)) {
+        double a = prevU, b = U, fa = prev;
+        for (int it = 0; it < 60; ++it) {
+          const double mid = 0.5 * (a + b), fm = det(mid);
+          if ((fm > 0) == (fa > 0)) {
+            a = mid;
+            fa = fm;
+          } else {
+            b = mid;
+          }
+        }
+        out.speed = 0.5 * (a + b);
+        return out;
+      }
+      prevU = U;
+      prev = d;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -421,8 +440,16 @@ std::optional<double> divergence(const Reduced& r, const flutter::AeroOperator& 
 int run_pk(const caseio::Case& c, const PkArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
   if (a.speeds.empty() && !a.whirl_map) throw InputError("swirl pk: give --speeds A:B:STEP (m/s) or --whirl-map");
-  const std::vector<double> speeds = a.speeds.empty() ? std::vector<double>{} : parse_range(a.speeds, "--speeds", "m/s", false);
+  const std::vector<double> speeds = a.speeds.empty() ? std::vector<double>{} : parse_range(a.speeds, "--speeds", "m/s", true);
   if (a.modes < 1) throw InputError("--modes must be >= 1");
+  // a windmilling rotor turns in a free stream: at 0 m/s no collective gives zero torque (the
+  // strip derivatives' torque vanishes for every collective there, and a bisection would return
+  // a bound of its bracket)
+  if (!speeds.empty() && speeds.front() <= 0 && !a.wing_alone && c.count("propellers") > 0 &&
+      c.text("trim.condition") == "windmilling")
+    throw InputError(fmt::format("--speeds {}: starts at 0 m/s, where the windmilling propeller (trim.condition: "
+                                 "windmilling) has no trim; start the speeds above 0, or give trim.condition: "
+                                 "none with a collective", a.speeds));
   if (a.whirl_map) {
     if (a.wing_alone || c.count("propellers") == 0)
       c.fail("propellers", "--whirl-map needs a propeller");
@@ -505,7 +532,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
                            quoted(describe(L, roots0[m].frequency_hz)));
       }
     output::write_file_atomic(dir / "pk.csv", csv);
-    const auto div = divergence(r, Q, speeds);
+    const Divergence div = divergence(r, Q, speeds, flutter::PkOptions{}.max_speed_step);
     nlohmann::json j;
     if (res.flutter) {
       j["flutter_speed_mps"] = res.flutter->speed_mps;
@@ -529,11 +556,15 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
                                           root.damping_ratio);
       }
     }
-    if (div) {
-      j["divergence_speed_mps"] = *div;
+    const std::string no_divergence =
+        div.below_first ? fmt::format("already past a static divergence at the lowest speed, {} m/s (det(K - Re Q) "
+                                      "has the other sign than at rest); divergence lies below it", speeds.front())
+                        : fmt::format("no static divergence between {} and {} m/s", speeds.front(), speeds.back());
+    if (div.speed) {
+      j["divergence_speed_mps"] = *div.speed;
     } else {
       j["divergence_speed_mps"] = nullptr;
-      j["divergence_reason"] = fmt::format("no static divergence between {} and {} m/s", speeds.front(), speeds.back());
+      j["divergence_reason"] = no_divergence;
     }
     j["lift_slope_per_rad"] = lift_slope;
     if (summary.contains("propeller_derivatives")) j["propeller_derivatives"] = summary["propeller_derivatives"];
@@ -579,8 +610,8 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
                  makeup_text(j["flutter_mode_at_flutter"]));
     else
       fmt::print("flutter: none: {}\n", j["flutter_reason"].get<std::string>());
-    if (div) fmt::print("divergence: {:.2f} m/s\n", *div);
-    else fmt::print("divergence: none between {} and {} m/s\n", speeds.front(), speeds.back());
+    if (div.speed) fmt::print("divergence: {:.2f} m/s\n", *div.speed);
+    else fmt::print("divergence: {}\n", no_divergence);
     if (unconverged > 0)
       fmt::print(stderr, "swirl: warning: {} p-k roots did not converge (converged = 0 in pk.csv)\n", unconverged);
     if (shared > 0)
