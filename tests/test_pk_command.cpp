@@ -157,7 +157,20 @@ TEST_CASE("swirl pk: static divergence is sought in the range of the sweep, and 
         std::string::npos);
   // one speed: its roots, and neither flutter nor divergence between it and itself
   CHECK(one["divergence_speed_mps"].is_null());
+  CHECK(one["divergence_reason"] == "no static divergence between 150 and 150 m/s");
   CHECK(one["flutter_speed_mps"].is_null());
+  {
+    std::ifstream in(fs::path(SWIRL_BINARY_DIR) / "test-scratch" / "div-one" / "out" / "pk.csv");
+    std::string line;
+    std::getline(in, line);
+    int rows = 0;
+    while (std::getline(in, line)) {
+      ++rows;
+      CHECK(line.rfind("150,", 0) == 0);
+    }
+    std::printf("pk --speeds 150:150:10: %d rows, all at 150 m/s (one per mode kept, 12)\n", rows);
+    CHECK(rows == one["structural_modes_kept"].get<int>());
+  }
   // the same flutter speed whether the sweep's range reaches divergence or not
   const auto below = pk_json(seed + " --speeds 60:170:10", "div-below");
   REQUIRE(!below["flutter_speed_mps"].is_null());
@@ -252,6 +265,8 @@ TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]"
       {"pk " + quote(kExamples + "propeller_whirl.yaml") + " --speeds 0:20:10", "starts at 0 m/s, where the windmilling"},
       // and a tiny reduced frequency forced a period of 42 000 s, a run without end
       {"derivatives " + quote(kExamples + "propeller_whirl.yaml") + " --k 1e-6:2e-6:1e-6", "forces a period of"},
+      {"pk " + quote(kExamples + "propeller_whirl.yaml") + " --speeds 0:20:10 --derivatives identified --set trim.condition=none "
+       "--set propellers.0.collective=30", "--derivatives identified needs speeds above 0 m/s"},
   };
   for (const auto& b : bad) {
     const Output r = run_swirl(b.args + out, work);

@@ -309,3 +309,38 @@ TEST_CASE("Windmilling trim at 133 m/s and 2500 rpm (seed propeller)", "[validat
   RotorState rest;
   CHECK_THROWS_AS(trim_collective(rotor, rest, axial(V133, pp.collective), {}, {}, hasty), UnsettledError);
 }
+
+TEST_CASE("the trims' collective search: a root bracketed from the start, and a search cut short says why",
+          "[unit]") {
+  using detail::TrimEval;
+  TrimOptions o;  // -0.35 .. 1.4 rad in steps of scan_step
+  const double tol = 1e-10;
+  // f = x - 0.9 from 0.2: bracketed upwards, refined to the tolerance
+  const TrimResult r = detail::find_collective([](double x) { return TrimEval{x - 0.9, 0, 0, 0}; }, 0.2, tol, o, "f 0");
+  std::printf("find_collective: root %.12f rad (exact 0.9) after %d evaluations\n", r.collective, r.iterations);
+  CHECK(std::abs(r.collective - 0.9) <= tol);
+  // the root lies above 0.5 rad, where the model fails; the walk downwards finds no sign change
+  auto failing_above = [](auto error) {
+    return [error](double x) {
+      if (x > 0.5) throw decltype(error)("no model above 0.5 rad");
+      return TrimEval{x - 0.9, 0, 0, 0};
+    };
+  };
+  // where the model has no solution (steady BEM outside its momentum region) the target is out of reach
+  CHECK_THROWS_AS(detail::find_collective(failing_above(BemRegionError("")), 0.2, tol, o, "f 0"), TrimUnreachableError);
+  // where it did not settle, or failed otherwise, the search says that, not "out of reach"
+  CHECK_THROWS_AS(detail::find_collective(failing_above(UnsettledError("")), 0.2, tol, o, "f 0"), UnsettledError);
+  try {
+    detail::find_collective(failing_above(ConvergenceError("")), 0.2, tol, o, "f 0");
+    FAIL("no exception");
+  } catch (const TrimUnreachableError&) {
+    FAIL("a failed blade-element iteration taken for an unreachable target");
+  } catch (const ConvergenceError& e) {
+    CHECK(std::string(e.what()).find("no collective in [") != std::string::npos);
+  }
+  // no bracket and no failure: out of reach, with the range of the residual
+  CHECK_THROWS_WITH(detail::find_collective([](double x) { return TrimEval{x + 1.0, 0, 0, 0}; }, 0.2, tol, o, "f 0"),
+                    Catch::Contains("the residual ranges from 0.65 to 2.4"));
+  CHECK_THROWS_AS(detail::find_collective([](double x) { return TrimEval{x + 1.0, 0, 0, 0}; }, 0.2, tol, o, "f 0"),
+                  TrimUnreachableError);
+}

@@ -310,7 +310,7 @@ RotorLoads step_rotor(const Rotor& rotor, RotorState& st, const RotorInputs& in,
   if (!st.lambda.allFinite()) {
     std::ostringstream m;
     m << "rotor step: the inflow became non-finite at t = " << st.time << " s (dt = " << dt << " s)";
-    throw std::runtime_error(m.str());
+    throw NonFiniteError(m.str());
   }
   return calc_rotor_loads(rotor, st, in, opt);
 }
@@ -379,7 +379,7 @@ BemElement solve_bem_element(const Rotor& rotor, std::size_t i, double V, double
     std::ostringstream m;
     m << "BEM: no flow angle in (0, 90] deg balances element " << i << " (r = " << r
       << " m) at collective " << collective * 180 / pi << " deg, V = " << V << " m/s";
-    throw std::runtime_error(m.str());
+    throw BemRegionError(m.str());
   }
   for (int it = 0; it < 200 && b - a > 1e-13; ++it) {
     const double m = 0.5 * (a + b), fm = residual(m);
@@ -407,7 +407,7 @@ BemElement solve_bem_element(const Rotor& rotor, std::size_t i, double V, double
     std::ostringstream m;
     m << "BEM: element " << i << " (r = " << r << " m) is beyond the momentum region (v/V = "
       << e.v / V << " < -0.4, turbulent windmill state) at collective " << collective * 180 / pi << " deg";
-    throw std::runtime_error(m.str());
+    throw BemRegionError(m.str());
   }
   e.dT_dr = 0.5 * rho * W2 * c * Cn;
   e.dF_dr = 0.5 * rho * W2 * c * Ct;
@@ -445,16 +445,11 @@ BemResult solve_bem(const Rotor& rotor, double V, double omega, double rho, doub
 }
 
 // ---------------------------------------------------------------------------------------------
-namespace {
+namespace detail {
 
-struct Eval {
-  double f, thrust, torque, power;
-};
-
-// Finds the collective where f = 0: a bracket from the start point outwards in scan_step steps,
-// then the Illinois variant of regula falsi until |f| <= tol.
-TrimResult find_collective(const std::function<Eval(double)>& eval, double start, double tol,
+TrimResult find_collective(const std::function<TrimEval(double)>& eval, double start, double tol,
                            const TrimOptions& o, const char* what) {
+  using Eval = TrimEval;
   if (!(o.collective_max > o.collective_min) || !(o.scan_step > 0) || !(tol > 0))
     throw std::invalid_argument("trim: needs collective_max > collective_min, scan_step > 0, tolerance > 0");
   int n = 0;
@@ -462,9 +457,10 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
     ++n;
     return eval(x);
   };
-  // one evaluation; a failure is recorded (the first message; whether a model failed to settle)
+  // one evaluation; a failure is recorded (the first message, and whether the model failed, not
+  // only had no solution there: means that did not settle, any other failure than BemRegionError)
   std::string failure;
-  bool unsettled = false;
+  bool unsettled = false, failed = false;
   auto step = [&](double x, Eval& e) {
     try {
       e = ev(x);
@@ -472,6 +468,7 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
     } catch (const std::runtime_error& err) {
       if (failure.empty()) failure = err.what();
       if (dynamic_cast<const UnsettledError*>(&err)) unsettled = true;
+      else if (!dynamic_cast<const BemRegionError*>(&err)) failed = true;
       return false;
     }
   };
@@ -494,11 +491,12 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
     if (!ok) {
       const std::string m = "trim: no collective in the search range can be evaluated: " + failure;
       if (unsettled) throw UnsettledError(m);
+      if (failed) throw ConvergenceError(m);
       throw std::runtime_error(m);
     }
     // the walk meets again the collectives that failed near the start and records them then
     failure.clear();
-    unsettled = false;
+    unsettled = failed = false;
   }
   double fmin = e0.f, fmax = e0.f;
   if (std::abs(e0.f) <= tol) return {x0, e0.thrust, e0.torque, e0.power, n};
@@ -544,8 +542,9 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
     m << "trim: no collective in [" << down.x * 180 / pi << ", " << up.x * 180 / pi << "] deg reaches the target "
       << what << " (the residual ranges from " << fmin << " to " << fmax << ")";
     if (!failure.empty()) m << "; beyond that range: " << failure;
-    // a search cut short where the model did not settle has not shown the target out of reach
+    // a search cut short where the model failed has not shown the target out of reach
     if (unsettled) throw UnsettledError(m.str());
+    if (failed) throw ConvergenceError(m.str());
     throw TrimUnreachableError(m.str());
   }
   int side = 0;
@@ -570,7 +569,7 @@ TrimResult find_collective(const std::function<Eval(double)>& eval, double start
   throw std::runtime_error(m.str());
 }
 
-}  // namespace
+}  // namespace detail
 
 TrimResult trim_collective_bem(const Rotor& rotor, double V, double omega, double rho,
                                const TrimTarget& target, const BemOptions& bem,
@@ -578,10 +577,10 @@ TrimResult trim_collective_bem(const Rotor& rotor, double V, double omega, doubl
   const bool wm = target.kind == TrimTarget::Kind::windmilling;
   auto eval = [&](double x) {
     const BemResult r = solve_bem(rotor, V, omega, rho, x, bem);
-    return Eval{wm ? r.torque : r.thrust - target.thrust, r.thrust, r.torque, r.power};
+    return detail::TrimEval{wm ? r.torque : r.thrust - target.thrust, r.thrust, r.torque, r.power};
   };
   const double start = 0.5 * (opt.collective_min + opt.collective_max);
-  return find_collective(eval, start, wm ? opt.torque_tolerance : opt.thrust_tolerance, opt,
+  return detail::find_collective(eval, start, wm ? opt.torque_tolerance : opt.thrust_tolerance, opt,
                          wm ? "torque 0" : "thrust");
 }
 
@@ -602,7 +601,7 @@ TrimResult trim_collective(const Rotor& rotor, RotorState& state, const RotorInp
       prev = m;
       if (change < opt.settle_fraction * tol) {
         settled = s;
-        return Eval{wm ? m.torque : m.thrust - target.thrust, m.thrust, m.torque, m.power};
+        return detail::TrimEval{wm ? m.torque : m.thrust - target.thrust, m.thrust, m.torque, m.power};
       }
     }
     std::ostringstream msg;
@@ -610,7 +609,7 @@ TrimResult trim_collective(const Rotor& rotor, RotorState& state, const RotorInp
         << " revolutions at collective " << x * 180 / pi << " deg";
     throw UnsettledError(msg.str());
   };
-  const TrimResult r = find_collective(eval, in.collective, tol, opt, wm ? "torque 0" : "thrust");
+  const TrimResult r = detail::find_collective(eval, in.collective, tol, opt, wm ? "torque 0" : "thrust");
   state = settled;
   return r;
 }

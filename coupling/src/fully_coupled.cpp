@@ -21,9 +21,13 @@ aero::TrimResult steady_bem_trim(const caseio::Case& c, std::size_t i, const aer
     target.kind = aero::TrimTarget::Kind::thrust;
     target.thrust = c.real("trim.thrust");
   }
-  return aero::trim_collective_bem(rotor, c.real("flow.speed"),
-                                   c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0,
-                                   c.real("flow.density"), target);
+  try {
+    return aero::trim_collective_bem(rotor, c.real("flow.speed"),
+                                     c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0,
+                                     c.real("flow.density"), target);
+  } catch (const std::runtime_error& e) {
+    trim_failed(c, i, c.real("flow.speed"), e);
+  }
 }
 
 // trim.json of a lifting-line trim: the trimmed collectives beside the blade elements' (bem_col)

@@ -279,6 +279,8 @@ struct Aero {
         col = aero::trim_collective_bem(rotor, U, omega, rho, target, bo).collective;
       }
       return {col, flutter::propeller_derivatives_bem(rotor, col, rho, U, omega, bo)};
+    } catch (const aero::TrimUnreachableError& e) {
+      trim_failed(*c, i, U, e);
     } catch (const std::runtime_error& e) {
       throw RunError(fmt::format("p-k: the BEM of propeller {} at {} m/s failed: {}", i, U, e.what()));
     }
@@ -478,6 +480,10 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
   aero.rho = rho;
   aero.lift_slope = lift_slope;
   if (a.derivatives == "identified") {
+    // the forced motion's frequency is k U / R: nothing to force at rest
+    if (!speeds.empty() && speeds.front() <= 0)
+      throw InputError(fmt::format("--speeds {}: --derivatives identified needs speeds above 0 m/s (the forced "
+                                   "motion's frequency is k U / R)", a.speeds));
     if (L.props.empty()) c.fail("propellers", "--derivatives identified needs a propeller with its aerodynamics");
     if (a.whirl_map) throw InputError("--derivatives identified is for --speeds (the whirl map uses quasi-steady derivatives)");
     aero.identified = true;

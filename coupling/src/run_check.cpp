@@ -7,6 +7,8 @@
 
 #include <fmt/format.h>
 
+#include <optional>
+
 namespace swirl::coupling {
 
 namespace {
@@ -38,10 +40,18 @@ void check_propellers_flown(const caseio::Case& c) {
   }
 }
 
+// A wing's aerodynamics, rigid or flexible, at speed U: a free stream, and the lifting lines' polar.
+void check_wing_flown(const caseio::Case& c, double U) {
+  if (!(U > 0)) c.fail("flow.speed", "an aerodynamic run needs a positive free-stream speed");
+  if (c.text("wing.aero_mesh.model") == "lifting_line") (void)shipped_polar(c, "wing.airfoil");
+}
+
 }  // namespace
 
-void check_run(const caseio::Case& c) {
+void check_run(const caseio::Case& c, std::optional<double> speed) {
+  const double U = speed ? *speed : c.real("flow.speed");
   if (c.has("wing.structure")) {  // a flexible wing, its propellers on their pylons
+    check_wing_flown(c, U);
     check_propellers_flown(c);
     return;
   }
@@ -59,8 +69,12 @@ void check_run(const caseio::Case& c) {
     return;
   }
   // a rigid wing, and its propellers on their hubs at rest
-  if (c.text("wing.aero_mesh.model") == "lifting_line") (void)shipped_polar(c, "wing.airfoil");
+  check_wing_flown(c, U);
   check_propellers_flown(c);
+  if (c.count("propellers") > 0 && c.text("interaction") != "none" &&
+      (c.has("wing.motion.pitch") || c.has("wing.motion.plunge")))
+    c.fail("wing.motion", "a prescribed wing motion with propellers: in an aero-only run the propellers stay on "
+                          "their hubs at rest (give the wing a structure, or leave the motion out)");
 }
 
 void check_trim(const caseio::Case& c) {
@@ -74,6 +88,8 @@ void check_trim(const caseio::Case& c) {
     if (!(c.real(p + ".rpm") > 0)) c.fail(p + ".rpm", "trim needs a spinning rotor");
     (void)shipped_polar(c, p + ".airfoil");
   }
+  // lifting lines trimmed in the wing's particle wake
+  if (c.text("interaction") == "fully_coupled" && c.has("wing")) check_wing_flown(c, c.real("flow.speed"));
 }
 
 }  // namespace swirl::coupling

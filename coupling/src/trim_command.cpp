@@ -118,7 +118,7 @@ double trimmed_in(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor
     in.collective = aero::trim_collective_bem(rotor, in.freestream_G.x(), omega, rho, target).collective;
     return aero::trim_collective(rotor, state, in, target).collective;
   } catch (const std::runtime_error& e) {
-    throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
+    trim_failed(c, i, U, e);
   }
 }
 
@@ -131,6 +131,14 @@ double trimmed_collective(const caseio::Case& c, std::size_t i, const aero::Roto
 double trimmed_collective_axial(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor, aero::RotorState& state,
                                 double U) {
   return trimmed_in(c, i, rotor, state, Eigen::Vector3d(U, 0.0, 0.0));
+}
+
+void trim_failed(const caseio::Case& c, std::size_t i, double U, const std::exception& e) {
+  // out of reach only when the search saw every collective it walked through (or stopped where
+  // the model has no solution); a model that failed on the way is a failure of the run
+  if (dynamic_cast<const aero::TrimUnreachableError*>(&e) && c.text("trim.condition") == "thrusting")
+    c.fail("trim.thrust", fmt::format("propeller {} at {} m/s: {}", i, U, e.what()));
+  throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
 }
 
 int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet) {
@@ -167,13 +175,8 @@ int run_trim(const caseio::Case& c, const std::string& command_line, bool quiet)
       in.density = rho;
       in.collective = bem.collective;
       pp = aero::trim_collective(rotor, st, in, target);
-    } catch (const aero::TrimUnreachableError& e) {
-      // out of reach (exit 2) only when the search saw every collective it walked through; a
-      // model that failed to settle is a failure of the run (exit 1, below)
-      if (cond == "thrusting") c.fail("trim.thrust", fmt::format("propeller {}: {}", i, e.what()));
-      throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
     } catch (const std::runtime_error& e) {
-      throw RunError(fmt::format("trim of propeller {} at {} m/s did not converge: {}", i, U, e.what()));
+      trim_failed(c, i, U, e);
     }
     const double deg = 180.0 / std::numbers::pi;
     out["propellers"].push_back({{"propeller", i},

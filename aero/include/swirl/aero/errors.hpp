@@ -32,6 +32,14 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// The steady blade-element momentum theory has no solution at this collective and speed (no
+/// flow angle balances an element, or an element is beyond the momentum region): the model's
+/// limit, not a failure of a run. A trim's walk stops on that side and goes on along the other.
+class BemRegionError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A trim's revolution means did not settle at one of the collectives it tried (the model's
 /// failure, not the target's).
 class UnsettledError : public ConvergenceError {
@@ -40,9 +48,10 @@ public:
 };
 
 /// A trim found no collective in its range that reaches the target, having evaluated every
-/// collective it walked through or stopped only where the model has no solution (steady BEM
-/// outside the momentum region): the target is out of reach, bad input rather than a failed run.
-/// A search cut short by an UnsettledError throws that kind instead.
+/// collective it walked through or stopped only where the model has no solution (BemRegionError):
+/// the target is out of reach, bad input rather than a failed run. A search cut short by any
+/// other failure (means that did not settle: UnsettledError; a blade element's iteration, a
+/// non-finite inflow: ConvergenceError) throws that kind instead.
 class TrimUnreachableError : public std::runtime_error {
 public:
   using std::runtime_error::runtime_error;

@@ -72,6 +72,7 @@
 
 #include <Eigen/Dense>
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -304,5 +305,19 @@ TrimResult trim_collective_bem(const Rotor& rotor, double axial_speed, double om
 TrimResult trim_collective(const Rotor& rotor, RotorState& state, const RotorInputs& in,
                            const TrimTarget& target, const RotorOptions& ro = {},
                            const TrimOptions& opt = {});
+
+namespace detail {
+/// One evaluation of a trim's residual f (torque, or thrust minus the target) at a collective.
+struct TrimEval {
+  double f, thrust, torque, power;
+};
+/// The search both trims use (exposed for its tests): from `start` (or the nearest collective of
+/// the scan that evaluates) outwards in scan_step steps both ways until f changes sign, a side
+/// ending where an evaluation throws; then the Illinois variant of regula falsi to |f| <= tol.
+/// No bracket: TrimUnreachableError when every failure was a BemRegionError, else the failure's
+/// kind (UnsettledError, ConvergenceError).
+TrimResult find_collective(const std::function<TrimEval(double)>& eval, double start, double tol,
+                           const TrimOptions& o, const char* what);
+}  // namespace detail
 
 }  // namespace swirl::aero

@@ -1,6 +1,7 @@
 #pragma once
 // What `swirl run` asks of a case before it computes anything, in one place, so that
 // `swirl check` (its default) and `swirl sweep` (before its first speed) ask the same.
+#include <optional>
 #include <string>
 
 namespace swirl::caseio {
@@ -15,8 +16,9 @@ namespace swirl::coupling {
 /// elements or lifting lines, an airfoil without a shipped polar where lifting lines or blade
 /// elements need one), and the capabilities not landed yet (InputError saying so). The kind is
 /// the one `swirl run` picks: a flexible wing (wing.structure), a propeller on its pylon excited
-/// at the hub, an isolated propeller, or a rigid wing with or without propellers.
-void check_run(const caseio::Case& c);
+/// at the hub, an isolated propeller, or a rigid wing with or without propellers. `speed` in
+/// place of flow.speed (a sweep's speeds replace it).
+void check_run(const caseio::Case& c, std::optional<double> speed = std::nullopt);
 
 /// The checks of `swirl trim` before it computes: trim.condition not none, a speed > 0, spinning
 /// rotors, shipped polars, and what the build lacks (trim_missing).

@@ -46,6 +46,11 @@ double trimmed_collective_axial(const caseio::Case& c, std::size_t i, const aero
 /// thrust at speed U (collectives up to 30 deg above the inflow angle at 0.75 R).
 void check_thrust_reachable(const caseio::Case& c, const aero::Rotor& rotor, double U, double omega, double rho);
 
+/// A failed trim of propellers.<i> at U m/s: with trim.condition thrusting, a target out of reach
+/// (aero::TrimUnreachableError) is bad input naming trim.thrust (exit 2); any other failure, and
+/// a windmilling trim without a zero-torque collective, a failed run (RunError, exit 1).
+[[noreturn]] void trim_failed(const caseio::Case& c, std::size_t i, double U, const std::exception& e);
+
 /// Empty when this build can trim the case; otherwise what is missing.
 std::string trim_missing(const caseio::Case& c);
 
