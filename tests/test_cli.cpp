@@ -257,6 +257,9 @@ TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regr
       {"mpe " + quote((work / "short.csv").string()) + " --column tip_heave_m --modes 3", "too few"},
       {"mpe " + quote(csv.string()) + " --column tip_heave_m --band 5:1", "FMIN < FMAX"},
       {"mpe /no/such.csv --column x", "cannot open"},
+      // session 34: a window edge of nan was ignored (the whole record analysed, exit 0)
+      {"mpe " + quote(csv.string()) + " --column tip_heave_m --t0 nan", "--t0 nan: needs a finite time"},
+      {"mpe " + quote(csv.string()) + " --column tip_heave_m --t0 2 --t1 1", "needs t0 < t1"},
   };
   for (const auto& b : bad) {
     r = run_swirl(b.args, work);
@@ -338,6 +341,21 @@ TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that mat
   std::printf("step 15: %ld particles in history.csv\n", particles);
   CHECK(particles > 0);  // the panel rows have begun to turn into particles
   CHECK(parts.find("POINTS " + std::to_string(particles) + " double") != std::string::npos);
+  // a later run into the same folder leaves its own snapshots only (session 34: the earlier run's
+  // steps 5 and 15 stayed and joined ParaView's series); a file of the user's own stays
+  std::ofstream(work / "vtk" / "notes.txt") << "mine\n";
+  const Output again = run_swirl("run " + quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_ar8.yaml") +
+                                     " --set time.steps=10 --set output.vtk_every=10 -q --out " + quote(work.string()),
+                                 work);
+  REQUIRE(again.code == 0);
+  int snapshots = 0;
+  for (const auto& e : fs::directory_iterator(work / "vtk")) snapshots += e.path().extension() == ".vtk";
+  std::printf("a second run (10 steps, every 10) into the same folder: %d snapshots (expected 6)\n", snapshots);
+  CHECK(snapshots == 6);  // surface, wake, particles at steps 0 and 10
+  CHECK(!fs::exists(work / "vtk" / "surface_000005.vtk"));
+  CHECK(!fs::exists(work / "vtk" / "surface_000015.vtk"));
+  CHECK(fs::exists(work / "vtk" / "surface_000010.vtk"));
+  CHECK(fs::exists(work / "vtk" / "notes.txt"));
 }
 
 TEST_CASE("output.vtk_every on an isolated propeller: lifting lines write blades, wake panels and particles, "

@@ -10,6 +10,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -723,4 +725,44 @@ TEST_CASE("swirl run flies an isolated propeller by blade elements or by lifting
   CHECK(two.code == 2);
   CHECK(two.err.find("interaction") != std::string::npos);
   CHECK(!fs::exists(work / "none"));
+}
+
+TEST_CASE("the blended impulse gives the structure F0 T / 2 whatever the time step, also one longer than the impulse",
+          "[regression]") {
+  // session 34, from an independent bug hunt: the excitation entered each step as the mean of its
+  // two end samples, so a 2 ms impulse gave 0.75 of itself at 1.5 ms steps (examples/goland.yaml)
+  // and nothing at 3 ms. In near vacuum the tip's response a quarter of the first bending period
+  // later (about 31 ms) scales with the impulse, which is over long before.
+  const fs::path work = scratch("impulse-dt");
+  const std::string base = R"(case: impulse
+flow: {speed: 150.0, density: 1.0e-6}
+time: {dt: 0.001, duration: 0.03}
+wing:
+  semi_span: 6.096
+  chord: 1.8288
+  airfoil: flat
+  aero_mesh: {model: vortex_lattice, spanwise: 4, chordwise: 2}
+  structure: {elements: 10, elastic_axis: 0.33, cg: 0.43, mass_per_length: 35.71, inertia_per_length: 8.64,
+              EI_flap: 9.77e6, EI_lag: 9.77e8, GJ: 0.99e6}
+excitation: {station: tip, force: 1000, duration: 0.002, chord_offset: -0.25}
+)";
+  std::ofstream(work / "impulse.yaml") << base;
+  double ref = 0;
+  for (const double dt : {0.001, 0.0015, 0.003}) {
+    const std::string out = (work / fmt::format("dt{}", dt)).string();
+    const Output r = run_swirl("run " + quote((work / "impulse.yaml").string()) + fmt::format(" --set time.dt={}", dt) +
+                                   " -q --out " + quote(out), work);
+    INFO(r.err);
+    REQUIRE(r.code == 0);
+    std::vector<std::string> names;
+    const auto rows = read_rows(fs::path(out) / "history.csv", names);
+    const std::size_t col = static_cast<std::size_t>(std::find(names.begin(), names.end(), "tip_heave_m") - names.begin());
+    REQUIRE(col < names.size());
+    const double heave = rows.back()[col];
+    if (dt == 0.001) ref = heave;
+    std::printf("impulse 1000 N over 2 ms, dt = %.4f s: tip heave %.6e m at %.3f s (%.4f of the 1 ms run)\n", dt, heave,
+                rows.back()[0], heave / ref);
+    CHECK(heave > 0);
+    CHECK(heave == Approx(ref).epsilon(0.02));
+  }
 }

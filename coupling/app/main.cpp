@@ -30,6 +30,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -122,6 +123,10 @@ struct MpeArgs {
 };
 
 int run_mpe(const MpeArgs& a) {
+  for (const auto& [name, v] : {std::pair{"--t0", a.t0}, std::pair{"--t1", a.t1}})
+    if (v && !std::isfinite(*v)) throw InputError(fmt::format("{} {}: needs a finite time (s)", name, *v));
+  if (a.t0 && a.t1 && !(*a.t1 > *a.t0))
+    throw InputError(fmt::format("--t0 {} --t1 {}: needs t0 < t1", *a.t0, *a.t1));
   const swirl::TimeHistory h = swirl::read_csv(a.file);
   const int tcol = a.time_column.empty() ? 0 : h.column(a.time_column, a.file);
   std::vector<int> cols;

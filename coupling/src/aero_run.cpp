@@ -415,6 +415,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
         output::write_vtk(dir, rotors[i], rotor_state[i], rotor_now[i], {hubs[i].p, hubs[i].R, collective[i]},
                           fmt::format("propeller{}_", i), step, static_cast<double>(step) * dt);
   };
+  output::clear_vtk_snapshots(dir);  // an earlier run's snapshots would join this run's series
   if (vtk_every > 0) write_vtk_all(0);
   aero::UvlmState good = s;
   std::vector<aero::RotorLoads> rotor_good = rotor_now;

@@ -130,6 +130,20 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   const WingTransfer transfer(X, rest_beam);
   const std::size_t n_aero = grid.node_count();
   auto impulse = [&](double t) { return excite ? blended_impulse(t, F0, t0_imp, T_imp) : 0.0; };
+  // the beam loads of an excitation force Fz alone at frames f (beam nodes first)
+  auto excitation_loads = [&](const std::vector<NodeFrame>& f_all, double Fz) {
+    const std::vector<NodeFrame> f(f_all.begin(), f_all.begin() + static_cast<long>(nb));
+    std::vector<Vec3> F(X.size(), Vec3::Zero()), C(X.size(), Vec3::Zero());
+    F[n_aero] = Vec3(0.0, 0.0, Fz);
+    std::vector<Vec3> Fn, Mn;
+    transfer.loads(f, F, C, Fn, Mn);
+    std::vector<multibody::MarkerLoad> loads(structure_model->markers().size());
+    for (std::size_t k = 0; k < nb; ++k) {
+      loads[static_cast<std::size_t>(node_marker[k])].F_G = Fn[k];
+      loads[static_cast<std::size_t>(node_marker[k])].M_G = Mn[k];
+    }
+    return loads;
+  };
   // point loads: panel forces shared by their four corners (same resultant and moment)
   auto node_loads = [&](const aero::UvlmState& s, const std::vector<NodeFrame>& f_all, double t) {
     const std::vector<NodeFrame> f(f_all.begin(), f_all.begin() + static_cast<long>(nb));
@@ -344,6 +358,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       rotor_now[i] = aero::calc_rotor_loads(rotors[i], rotor_state[i], in);
     }
   }
+  output::clear_vtk_snapshots(dir);  // an earlier run's snapshots would join this run's series
   record(0.0, f_now, aero_state, 0, 0.0);
   const long vtk_every = c.integer("output.vtk_every");
   // the structure as drawn: beam nodes, and each pylon from its pivot (hub_ahead behind the hub
@@ -506,6 +521,18 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       if (hybrid) t_props += since(th);
       t_aero = t_wake + t_props + t_wing;
       std::vector<multibody::MarkerLoad> step_loads = average(loads_now, loads_new);
+      if (excite) {
+        // the excitation by its exact mean over the step, not the mean of its end samples
+        const double t0s = static_cast<double>(n) * dt, mean = blended_impulse_mean(t0s, t1, F0, t0_imp, T_imp);
+        const double d0 = mean - impulse(t0s), d1 = mean - impulse(t1);
+        if (d0 != 0.0 || d1 != 0.0) {
+          const auto e0 = excitation_loads(f_now, 0.5 * d0), e1 = excitation_loads(f_guess, 0.5 * d1);
+          for (std::size_t k = 0; k < step_loads.size(); ++k) {
+            step_loads[k].F_G += e0[k].F_G + e1[k].F_G;
+            step_loads[k].M_G += e0[k].M_G + e1[k].M_G;
+          }
+        }
+      }
       add_rotor(step_loads, rotor_now, rotor_new);
       structure.restore(struct_chk);
       structure.set_loads(step_loads);

@@ -239,6 +239,16 @@ inline double blended_impulse(double t, double F0, double t0, double T) {
   return 0.5 * F0 * (1.0 - std::cos(2.0 * std::numbers::pi * (t - t0) / T));
 }
 
+// Its mean over the step [ta, tb] (ta < tb), in closed form: what a step under constant loads
+// must carry so that the structure receives the impulse F0 T / 2 whatever the step (the mean of
+// the two end samples gave 0.75 of it at T = 4/3 dt, and none at T <= dt).
+inline double blended_impulse_mean(double ta, double tb, double F0, double t0, double T) {
+  const double a = std::max(ta, t0), b = std::min(tb, t0 + T);
+  if (!(b > a)) return 0.0;
+  const double w = 2.0 * std::numbers::pi / T;
+  return 0.5 * F0 * ((b - a) - (std::sin(w * (b - t0)) - std::sin(w * (a - t0))) / w) / (tb - ta);
+}
+
 inline NodeFrame frame_of(const multibody::MarkerState& ms) {
   NodeFrame n;
   n.p = ms.p_G;

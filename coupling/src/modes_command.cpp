@@ -47,7 +47,7 @@ int run_modes(const caseio::Case& c, const std::string& rpm_range, const std::st
   const double dt = c.real("time.dt");
   fmt::print("# structural modes of {} about the undeformed state, rotors spinning at the case rpm\n", c.file());
   fmt::print("# {} free coordinates; {} oscillatory modes ({} overdamped left out); highest undamped "
-             "frequency {:.1f} Hz; stepping: {} fixed sub-steps of {:.3g} us per time step of {:g} s\n",
+             "frequency without spin {:.1f} Hz (what sizes the sub-steps); stepping: {} fixed sub-steps of {:.3g} us per time step of {:g} s\n",
              model->free_dofs(), r.modes.size(), r.overdamped, model->omega_max() / (2 * M_PI),
              model->substeps(dt), 1e6 * dt / model->substeps(dt), dt);
   fmt::print("{:>4}  {:>12}  {:>13}  {}\n", "mode", "frequency_hz", "damping_ratio", "description");

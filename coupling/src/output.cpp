@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <fstream>
+#include <regex>
 #include <system_error>
 #include <unistd.h>
 
@@ -36,6 +37,20 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
     std::filesystem::remove(tmp, ec);
     throw RunError(fmt::format("cannot write {}: {}", path.string(), ec.message()));
   }
+}
+
+void clear_vtk_snapshots(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  const fs::path vtk = dir / "vtk";
+  std::error_code ec;
+  if (!fs::is_directory(vtk, ec)) return;
+  static const std::regex snapshot("[A-Za-z0-9_]+_[0-9]{6}\\.vtk");
+  for (const auto& e : fs::directory_iterator(vtk, ec)) {
+    if (!e.is_regular_file(ec) || !std::regex_match(e.path().filename().string(), snapshot)) continue;
+    if (!fs::remove(e.path(), ec) && ec)
+      throw RunError(fmt::format("cannot remove the earlier snapshot {}: {}", e.path().string(), ec.message()));
+  }
+  if (fs::is_empty(vtk, ec)) fs::remove(vtk, ec);
 }
 
 nlohmann::json run_json(const caseio::Case& c, const RunInfo& info) {

@@ -181,6 +181,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     aero::RotorState s;
     aero::RotorLoads L = aero::calc_rotor_loads(*rotor, s, in);
     const output::BladeElementPose drawn{setting.pose.hub_G, setting.pose.R_GH, collective};
+    output::clear_vtk_snapshots(dir);  // an earlier run's snapshots would join this run's series
     if (vtk_every > 0) output::write_vtk(dir, *rotor, s, L, drawn, "", 0, 0.0);
     record(0.0, L, 0, 0);
     keep(0.0, L);
@@ -229,6 +230,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
     aero::RotorWakeState s;
     try {
       s = m.start(pose);
+      output::clear_vtk_snapshots(dir);  // an earlier run's snapshots would join this run's series
       if (vtk_every > 0) output::write_vtk(dir, m, s);
       record(0.0, s.loads, 0, s.iterations);
       keep(0.0, s.loads);

@@ -95,7 +95,7 @@ int run_pylon(const caseio::Case& c, const PropellerRunSettings& st) {
   auto marker_loads = [&](const aero::RotorLoads& a, const aero::RotorLoads& b, double ta, double tb) {
     std::vector<multibody::MarkerLoad> loads(structure_model->markers().size());
     auto& L = loads[static_cast<std::size_t>(hub)];
-    L.F_G = 0.5 * (a.force_G + b.force_G) + Vec3(0.0, 0.0, 0.5 * (impulse(ta) + impulse(tb)));
+    L.F_G = 0.5 * (a.force_G + b.force_G) + Vec3(0.0, 0.0, blended_impulse_mean(ta, tb, F0, t0_imp, T_imp));
     L.M_G = 0.5 * (a.moment_G + b.moment_G);
     return loads;
   };
@@ -171,6 +171,7 @@ int run_pylon(const caseio::Case& c, const PropellerRunSettings& st) {
   } else {
     loads_now = aero::calc_rotor_loads(*rotor, be, inputs(rest));
   }
+  output::clear_vtk_snapshots(dir);  // an earlier run's snapshots would join this run's series
   record(0.0, f_now, loads_now, 0, 0, 0.0);
   // VTK: the pylon from its pivot (hub_ahead behind the hub centre along the hub's axis) to the hub,
   // and the propeller: the lifting lines' blades, wake panels and particles, or the blade elements

@@ -18,7 +18,9 @@
 //      the accelerator (acceleration.hpp) proposes the next frames and the step repeats from 2.
 //   A step that does not converge in coupling.max_iterations stops the run (exit 1).
 // Excitation (blended_impulse): F(t) = F0 (1 - cos(2 pi (t - t0) / T)) / 2 for t0 <= t <= t0 + T,
-// along +z at (x_ea + chord_offset c, y_station, 0), moved to the beam like an aerodynamic load.
+// along +z at (x_ea + chord_offset c, y_station, 0), moved to the beam like an aerodynamic load;
+// each step carries its exact mean over the step (blended_impulse_mean), so that the structure
+// receives F0 T / 2 at any step.
 // Writes history.csv (time_s, tip_heave_m, tip_pitch_rad, lift_N, drag_N, excitation_N,
 // particles, coupling_iterations, coupling_residual), loads.csv (sectional loads of the last
 // step) and run.json.
