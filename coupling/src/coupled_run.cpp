@@ -130,11 +130,9 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   const WingTransfer transfer(X, rest_beam);
   const std::size_t n_aero = grid.node_count();
   auto impulse = [&](double t) { return excite ? blended_impulse(t, F0, t0_imp, T_imp) : 0.0; };
-  // the beam loads of an excitation force Fz alone at frames f (beam nodes first)
-  auto excitation_loads = [&](const std::vector<NodeFrame>& f_all, double Fz) {
+  // the beam's marker loads of point forces F and moments C at the transfer points, frames f
+  auto beam_loads = [&](const std::vector<NodeFrame>& f_all, const std::vector<Vec3>& F, const std::vector<Vec3>& C) {
     const std::vector<NodeFrame> f(f_all.begin(), f_all.begin() + static_cast<long>(nb));
-    std::vector<Vec3> F(X.size(), Vec3::Zero()), C(X.size(), Vec3::Zero());
-    F[n_aero] = Vec3(0.0, 0.0, Fz);
     std::vector<Vec3> Fn, Mn;
     transfer.loads(f, F, C, Fn, Mn);
     std::vector<multibody::MarkerLoad> loads(structure_model->markers().size());
@@ -144,9 +142,14 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     }
     return loads;
   };
+  // the beam loads of an excitation force Fz alone
+  auto excitation_loads = [&](const std::vector<NodeFrame>& f_all, double Fz) {
+    std::vector<Vec3> F(X.size(), Vec3::Zero()), C(X.size(), Vec3::Zero());
+    F[n_aero] = Vec3(0.0, 0.0, Fz);
+    return beam_loads(f_all, F, C);
+  };
   // point loads: panel forces shared by their four corners (same resultant and moment)
   auto node_loads = [&](const aero::UvlmState& s, const std::vector<NodeFrame>& f_all, double t) {
-    const std::vector<NodeFrame> f(f_all.begin(), f_all.begin() + static_cast<long>(nb));
     std::vector<Vec3> F(X.size(), Vec3::Zero()), C(X.size(), Vec3::Zero());
     const int np = panel_count(aero_model);
     for (int pp = 0; pp < np; ++pp) {
@@ -162,14 +165,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
       }
     }
     if (excite) F[n_aero] = Vec3(0.0, 0.0, impulse(t));
-    std::vector<Vec3> Fn, Mn;
-    transfer.loads(f, F, C, Fn, Mn);
-    std::vector<multibody::MarkerLoad> loads(structure_model->markers().size());
-    for (std::size_t k = 0; k < nb; ++k) {
-      loads[static_cast<std::size_t>(node_marker[k])].F_G = Fn[k];
-      loads[static_cast<std::size_t>(node_marker[k])].M_G = Mn[k];
-    }
-    return loads;
+    return beam_loads(f_all, F, C);
   };
   // rotor loads at the hubs for hub frames f (beam nodes first), from the rotor checkpoints
   const Vec3 V_inf = o.freestream_G;
