@@ -344,18 +344,21 @@ TEST_CASE("output.vtk_every writes surface, wake and particle snapshots that mat
   // a later run into the same folder leaves its own snapshots only (session 34: the earlier run's
   // steps 5 and 15 stayed and joined ParaView's series); a file of the user's own stays
   std::ofstream(work / "vtk" / "notes.txt") << "mine\n";
+  std::ofstream(work / "vtk" / "mesh_000001.vtk") << "mine\n";  // named like a snapshot, not one of ours
   const Output again = run_swirl("run " + quote(std::string(SWIRL_SOURCE_DIR) + "/examples/wing_ar8.yaml") +
                                      " --set time.steps=10 --set output.vtk_every=10 -q --out " + quote(work.string()),
                                  work);
   REQUIRE(again.code == 0);
   int snapshots = 0;
   for (const auto& e : fs::directory_iterator(work / "vtk")) snapshots += e.path().extension() == ".vtk";
-  std::printf("a second run (10 steps, every 10) into the same folder: %d snapshots (expected 6)\n", snapshots);
-  CHECK(snapshots == 6);  // surface, wake, particles at steps 0 and 10
+  std::printf("a second run (10 steps, every 10) into the same folder: %d .vtk files (expected 7: 6 snapshots "
+              "and a file of the user's)\n", snapshots);
+  CHECK(snapshots == 7);  // surface, wake, particles at steps 0 and 10, and the user's mesh
   CHECK(!fs::exists(work / "vtk" / "surface_000005.vtk"));
   CHECK(!fs::exists(work / "vtk" / "surface_000015.vtk"));
   CHECK(fs::exists(work / "vtk" / "surface_000010.vtk"));
   CHECK(fs::exists(work / "vtk" / "notes.txt"));
+  CHECK(fs::exists(work / "vtk" / "mesh_000001.vtk"));
 }
 
 TEST_CASE("output.vtk_every on an isolated propeller: lifting lines write blades, wake panels and particles, "

@@ -44,7 +44,8 @@ void clear_vtk_snapshots(const std::filesystem::path& dir) {
   const fs::path vtk = dir / "vtk";
   std::error_code ec;
   if (!fs::is_directory(vtk, ec)) return;
-  static const std::regex snapshot("[A-Za-z0-9_]+_[0-9]{6}\\.vtk");
+  // the names vtk.cpp writes (steps of six digits or more); nothing else in the folder
+  static const std::regex snapshot("(propeller[0-9]+_)?(surface|wake|particles|blades|structure)_[0-9]{6,}\\.vtk");
   for (const auto& e : fs::directory_iterator(vtk, ec)) {
     if (!e.is_regular_file(ec) || !std::regex_match(e.path().filename().string(), snapshot)) continue;
     if (!fs::remove(e.path(), ec) && ec)

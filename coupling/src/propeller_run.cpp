@@ -228,9 +228,9 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
                                   good_t, dir.string()));
     };
     aero::RotorWakeState s;
+    output::clear_vtk_snapshots(dir);  // an earlier run's snapshots would join this run's series
     try {
       s = m.start(pose);
-      output::clear_vtk_snapshots(dir);  // an earlier run's snapshots would join this run's series
       if (vtk_every > 0) output::write_vtk(dir, m, s);
       record(0.0, s.loads, 0, s.iterations);
       keep(0.0, s.loads);

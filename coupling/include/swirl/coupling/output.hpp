@@ -17,9 +17,10 @@ namespace swirl::output {
 /// Creates the folder. Throws RunError when the file cannot be written.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 
-/// Removes an earlier run's VTK snapshots from `dir`/vtk (files named PREFIX_NNNNNN.vtk, as the
-/// runs name them; nothing else is touched, and the folder goes when it is left empty), so that a
-/// run's vtk/ holds its own snapshots only. Each run calls it when its time marching starts,
+/// Removes an earlier run's VTK snapshots from `dir`/vtk (the names vtk.hpp writes: surface_,
+/// wake_, particles_, blades_, structure_, optionally after propellerP_, then the step; nothing
+/// else is touched, and the folder goes when it is left empty), so that a run's vtk/ holds its own
+/// snapshots only, also when it writes none. Each run calls it when its time marching starts,
 /// after every check of its input. Throws RunError when a snapshot cannot be removed.
 void clear_vtk_snapshots(const std::filesystem::path& dir);
 
