@@ -54,6 +54,24 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
   std::printf("after --set excitation.force=2000: speed_15's run.json has force %s N\n",
               j2["case"]["excitation"]["force"].dump().c_str());
   CHECK(j2["case"]["excitation"]["force"].get<double>() == 2000.0);
+  // a speed finished by another build runs again (an upgrade may change its numbers); the others stay
+  {
+    const fs::path json = work / "out" / "speed_15" / "run.json";
+    auto old = nlohmann::json::parse(std::ifstream(json));
+    old["git_commit"] = "0123456789ab";
+    std::ofstream(json) << old.dump(2);
+  }
+  const Output upgraded = run_swirl(cmd + " --set excitation.force=2000", work);
+  INFO(upgraded.err);
+  CHECK(upgraded.code == 0);
+  CHECK(upgraded.err.find("15 m/s in") != std::string::npos);
+  CHECK(upgraded.err.find("(commit 0123456789ab), this is swirl") != std::string::npos);
+  CHECK(upgraded.err.find("10 m/s already done") != std::string::npos);
+  CHECK(upgraded.err.find("20 m/s already done") != std::string::npos);
+  const auto j3 = nlohmann::json::parse(std::ifstream(work / "out" / "speed_15" / "run.json"));
+  std::printf("speed_15 of commit 0123456789ab ran again: its run.json now has commit %s\n",
+              j3["git_commit"].dump().c_str());
+  CHECK(j3["git_commit"] != "0123456789ab");
   // a sweep needs an excitation
   std::ofstream(work / "noexc.yaml") << std::string(kWing) + kLightBeam +
       "sweep: {speeds: [10, 15]}\n";

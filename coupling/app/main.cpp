@@ -88,11 +88,6 @@ struct CaseArgs {
   }
 };
 
-[[noreturn]] void not_available(const std::string& command, const std::string& what) {
-  throw InputError(fmt::format("'swirl {}' is not available yet: it needs {}, which this build does "
-                               "not have (the case file itself is valid)", command, what));
-}
-
 std::pair<double, double> parse_band(const std::string& text) {
   const auto colon = text.find(':');
   double a = 0, b = 0;
@@ -236,7 +231,7 @@ int run_mpe(const MpeArgs& a) {
 
 // `swirl run`: the kind of run the case describes.
 int run_one(const swirl::caseio::Case& c, bool quiet, const std::string& command_line) {
-  swirl::coupling::check_run(c);  // what swirl check asks too
+  // each run checks what swirl check asks too (coupling::check_run)
   if (c.has("wing.structure")) {
     swirl::coupling::CoupledRunSettings cs;
     cs.quiet = quiet;
@@ -255,8 +250,7 @@ int run_one(const swirl::caseio::Case& c, bool quiet, const std::string& command
     ps.command_line = command_line;
     return swirl::coupling::run_propeller(c, ps);
   }
-  const std::string missing = swirl::aero_run_missing(c);
-  if (!missing.empty()) not_available("run", missing);
+  // Case::parse holds a case to a wing or propellers: what is left is a rigid wing
   swirl::AeroRunSettings settings;
   settings.quiet = quiet;
   settings.command_line = command_line;

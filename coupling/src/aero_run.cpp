@@ -5,6 +5,7 @@
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
 #include "swirl/coupling/output.hpp"
+#include "swirl/coupling/run_check.hpp"
 #include "swirl/coupling/trim_command.hpp"
 #include "swirl/coupling/vtk.hpp"
 #include "fully_coupled.hpp"
@@ -24,12 +25,6 @@ namespace swirl {
 
 namespace aero = swirl::aero;
 using aero::Vec3;
-
-std::string aero_run_missing(const caseio::Case& c) {
-  if (c.has("wing.structure")) return "the structural model (this case has wing.structure)";
-  if (!c.has("wing")) return "a wing (isolated propellers need the propeller aerodynamics)";
-  return "";
-}
 
 namespace {
 
@@ -235,9 +230,6 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
   const std::size_t nprop = c.count("propellers");
   const bool hybrid = nprop > 0 && c.text("interaction") == "hybrid";
   const bool fc = nprop > 0 && c.text("interaction") == "fully_coupled";
-  if ((hybrid || fc) && (c.has("wing.motion.pitch") || c.has("wing.motion.plunge")))
-    c.fail("wing.motion", "a prescribed wing motion with propellers: in an aero-only run the propellers stay on "
-                          "their hubs at rest (give the wing a structure, or leave the motion out)");
   const std::vector<coupling::NodeFrame> hubs = (hybrid || fc) ? coupling::rest_hubs(c) : std::vector<coupling::NodeFrame>{};
   std::vector<aero::Rotor> rotors;
   std::vector<aero::RotorState> rotor_state;
@@ -508,6 +500,7 @@ int run_aero_with(const caseio::Case& c, const AeroRunSettings& st, const aero::
 
 int run_aero(const caseio::Case& c, const AeroRunSettings& st) {
   const auto wall0 = std::chrono::steady_clock::now();
+  coupling::check_run(c);  // what swirl check asks too
   const aero::WingSpec spec = wing_spec(c);
   const aero::SurfaceGrid grid = wing_grid(c, spec);
   // with fully coupled propellers the wing's particle set also holds theirs

@@ -9,6 +9,7 @@
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/errors.hpp"
+#include "swirl/coupling/run_check.hpp"
 #include "swirl/coupling/output.hpp"
 #include "swirl/coupling/structure_from_case.hpp"
 #include "swirl/coupling/trim_command.hpp"
@@ -44,6 +45,7 @@ std::string num(double x) { return fmt::format("{:.10g}", x); }
 int run_pylon(const caseio::Case& c, const PropellerRunSettings& st) {
   using clock = std::chrono::steady_clock;
   const auto wall0 = clock::now();
+  check_run(c);
   auto since = [](clock::time_point a) { return std::chrono::duration<double>(clock::now() - a).count(); };
   const bool lines = c.text("interaction") == "fully_coupled";
   const double rho = c.real("flow.density"), dt = c.real("time.dt");

@@ -6,6 +6,7 @@
 #include "swirl/coupling/output.hpp"
 #include "swirl/coupling/run_check.hpp"
 #include "swirl/coupling/time_history.hpp"
+#include "swirl/coupling/version.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -38,15 +39,27 @@ std::string column_of(const std::string& monitor) {
   return "pylon_yaw_rad";
 }
 
-// The case of a speed's finished run (its run.json says completed and its history is there); null
-// when its run.json records none (a run written by other means, taken as it is).
-std::optional<nlohmann::json> finished_case(const fs::path& dir) {
+// A speed's finished run (its run.json says completed and its history is there): its case, and the
+// build that ran it. Without a case in its run.json (a run written by other means) it is taken as
+// it is.
+struct FinishedRun {
+  nlohmann::json the_case;  // null: none recorded
+  std::string build;        // "version (commit c)"; "" when not recorded
+};
+
+std::string this_build() { return fmt::format("{} (commit {})", version(), git_commit()); }
+
+std::optional<FinishedRun> finished_run(const fs::path& dir) {
   std::ifstream in(dir / "run.json");
   if (!in || !fs::exists(dir / "history.csv")) return std::nullopt;
   try {
     const auto j = nlohmann::json::parse(in);
     if (j.value("status", "") != "completed") return std::nullopt;
-    return j.contains("case") ? j["case"] : nlohmann::json();
+    FinishedRun r;
+    if (j.contains("case")) r.the_case = j["case"];
+    if (j.contains("swirl_version") || j.contains("git_commit"))
+      r.build = fmt::format("{} (commit {})", j.value("swirl_version", "?"), j.value("git_commit", "?"));
+    return r;
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -241,20 +254,25 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
   while (next < speeds.size() || !running.empty()) {
     while (next < speeds.size() && static_cast<int>(running.size()) < s.jobs) {
       const double v = speeds[next++];
-      // a finished speed is kept only when it ran this very case (the same file, --set values and
-      // defaults); otherwise it runs again
-      if (const auto done = finished_case(folder(v))) {
-        const std::string d = done->is_null()       ? ""
-                              : !done->is_object() ? "case"
-                                                   : first_difference(as_run(*done), this_case);
-        if (d.empty()) {
+      // a finished speed is kept only when this build ran this very case (the same file, --set
+      // values and defaults); otherwise it runs again
+      if (const auto done = finished_run(folder(v))) {
+        const nlohmann::json& dc = done->the_case;
+        const std::string d = dc.is_null() ? "" : !dc.is_object() ? "case" : first_difference(as_run(dc), this_case);
+        const bool same_build = dc.is_null() || done->build == this_build();
+        if (d.empty() && same_build) {
           exit_code[v] = 0;
           if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s already done in {}\n", v, folder(v).string());
           continue;
         }
-        if (!s.quiet)
-          std::cerr << fmt::format("sweep: {} m/s in {} was run with another case ('{}' differs); running it again\n",
-                                   v, folder(v).string(), d);
+        if (!s.quiet) {
+          if (!d.empty())
+            std::cerr << fmt::format("sweep: {} m/s in {} was run with another case ('{}' differs); running it again\n",
+                                     v, folder(v).string(), d);
+          else
+            std::cerr << fmt::format("sweep: {} m/s in {} was run by swirl {}, this is swirl {}; running it again\n", v,
+                                     folder(v).string(), done->build.empty() ? "unrecorded" : done->build, this_build());
+        }
       }
       if (!s.quiet) std::cerr << fmt::format("sweep: {} m/s started\n", v);
       try {

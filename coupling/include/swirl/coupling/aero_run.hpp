@@ -34,9 +34,6 @@ struct AeroRunSettings {
   std::string command_line;
 };
 
-/// Empty when `swirl run` can run this case aero-only; otherwise what the build lacks for it.
-std::string aero_run_missing(const caseio::Case& c);
-
 /// The wing geometry and the lattice options of a case (shared with the coupled run).
 aero::WingSpec wing_spec(const caseio::Case& c);
 /// The mean-surface grid (vortex_lattice) or the closed thick grid (panel).
