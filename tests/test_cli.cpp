@@ -135,7 +135,7 @@ TEST_CASE("command line: --help and --version exit 0, unknown options exit 2", "
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.band': fmin = 1000 Hz is not below the histories' Nyquist frequency") != std::string::npos);
   CHECK(!fs::exists(work / "band"));
-  r = run_swirl("sweep " + goland + " --set time.duration=0.01 --set sweep.t_start=0.001 --out " +
+  r = run_swirl("sweep " + goland + " --set time.steps=7 --set sweep.t_start=0.001 --out " +
                     quote((work / "window").string()), work);
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.t_start': leaves 7 samples of each run") != std::string::npos);
@@ -144,11 +144,11 @@ TEST_CASE("command line: --help and --version exit 0, unknown options exit 2", "
   r = run_swirl("check --for sweep " + goland + " --set 'sweep.band=[1000, 2000]'", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.band'") != std::string::npos);
-  r = run_swirl("check --for sweep " + goland + " --set time.duration=0.01 --set sweep.t_start=0.001", work);
+  r = run_swirl("check --for sweep " + goland + " --set time.steps=7 --set sweep.t_start=0.001", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("key 'sweep.t_start': leaves 7 samples of each run") != std::string::npos);
   // ... while swirl run does not read the sweep section, so its check (the default) passes
-  r = run_swirl("check " + goland + " --set time.duration=0.01 --set sweep.t_start=0.001", work);
+  r = run_swirl("check " + goland + " --set time.steps=7 --set sweep.t_start=0.001", work);
   CHECK(r.code == 0);
   // session 31: a flag given a value was read as true or false; a structure too short for
   // doubles reached the eigen solver as an "internal error"; a failing eigen solve was a "bug"
@@ -741,6 +741,20 @@ TEST_CASE("swirl check asks what the command asks before it starts: run by defau
       {seed + " --set interaction=hybrid --set propellers.0.rpm=0", "key 'propellers.0.rpm': must be > 0"},
       {ar8 + " --set wing.aero_mesh.model=lifting_line --set wing.airfoil=NACA2412",
        "key 'wing.airfoil': no polar table ships"},
+      // session 35, from a third bug hunt: a thrust beyond the steady blade elements' largest, a
+      // rotor disc in the wing's chord (the default pivot_ahead = hub_ahead = 0), a dynamic pressure
+      // that underflows (exit 0 with NaN coefficients before), a mesh whose dense matrices cannot
+      // fit any machine (an internal error, bad_alloc, before), a duration of 2.5 steps (2 ran, no
+      // word), a --set path with a trailing dot (taken as flow.speed)
+      {whirl + " --set trim.condition=thrusting --set trim.thrust=1e7", "key 'trim.thrust': 10000000 N is out of reach"},
+      {seed + " --set propellers.0.pivot_ahead=0 --set propellers.0.hub_ahead=0",
+       "key 'propellers.0.hub_ahead': the rotor disc (plane x = 0.3 m"},
+      {ar8 + " --set flow.speed=1e-300", "key 'flow.speed': 1e-300 m/s gives a dynamic pressure"},
+      {ar8 + " --set wing.aero_mesh.spanwise=1000 --set wing.aero_mesh.chordwise=500",
+       "key 'wing.aero_mesh.spanwise': 1000000 panels and their dense influence matrices need at least"},
+      {quote(ex + "wing_ar8.yaml") + " --set time.duration=0.025",
+       "key 'time.duration': 0.025 s is 2.5 steps of time.dt = 0.01 s"},
+      {ar8 + " --set flow.speed.=3", "key 'flow.speed.': empty key component"},
   };
   for (const auto& b : bad) {
     const Output k = run_swirl("check " + b.args, work);
@@ -764,6 +778,9 @@ TEST_CASE("swirl check asks what the command asks before it starts: run by defau
   CHECK(r.err.find("key 'trim.condition': is none") != std::string::npos);
   r = run_swirl("check --for sweep " + quote(ex + "propeller_whirl_sweep.yaml"), work);
   CHECK(r.code == 0);
+  r = run_swirl("check --for trim " + whirl + " --set trim.condition=thrusting --set trim.thrust=1e7", work);
+  CHECK(r.code == 2);
+  CHECK(r.err.find("key 'trim.thrust': 10000000 N is out of reach at 133 m/s") != std::string::npos);
   r = run_swirl("check --for nothing " + whirl, work);
   CHECK(r.code == 2);
   // the structure benchmark on a case without a structure is bad input, not an internal error

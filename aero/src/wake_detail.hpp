@@ -276,7 +276,8 @@ inline int near_wake_rows(int panel_rows, double near_length, double reference_c
     std::ostringstream m;
     m << "the wake panels before the particles must span " << near_length << " m behind the trailing edge, "
       << "and at " << travel_per_step << " m of free-stream travel a step (flow.speed times time.dt) that is "
-      << std::setprecision(0) << std::fixed << rows << " rows, more than 1000000: take a larger time.dt";
+      << std::setprecision(rows < 1e15 ? 0 : 3) << (rows < 1e15 ? std::fixed : std::scientific) << rows
+      << " rows, more than 1000000: take a larger time.dt";
     throw GeometryError("time.dt", m.str());
   }
   return std::max(panel_rows, static_cast<int>(rows));

@@ -38,6 +38,7 @@
 #if defined(__GLIBC__)
 #include <malloc.h>
 #endif
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -461,6 +462,11 @@ int main(int argc, char** argv) {
   } catch (const swirl::aero::ConvergenceError& e) {
     std::fflush(stdout);
     std::cerr << "swirl: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fflush(stdout);
+    std::cerr << "swirl: error: out of memory: the case needs more memory than this machine gives the run (a "
+                 "coarser mesh, fewer steps or particles, or a larger machine); outputs written before are kept\n";
     return 1;
   } catch (const std::exception& e) {
     std::fflush(stdout);

@@ -434,6 +434,8 @@ void apply_override(YAML::Node& root, const std::string& spec, std::map<std::str
     if (p.empty()) throw InputError(fmt::format("--set {}: key '{}': empty key component", spec, path));
     parts.push_back(p);
   }
+  if (!path.empty() && path.back() == '.')  // getline drops the empty last component
+    throw InputError(fmt::format("--set {}: key '{}': empty key component", spec, path));
   // descend without rebinding yaml-cpp handles by assignment (which would overwrite)
   std::vector<YAML::Node> chain{root};
   std::string sofar;
@@ -490,6 +492,15 @@ void apply_override(YAML::Node& root, const std::string& spec, std::map<std::str
 void cross_checks(const Case& c) {
   if (c.has("time.duration") == c.has("time.steps"))
     c.fail("time", "give exactly one of 'time.duration' and 'time.steps'");
+  if (c.has("time.duration")) {
+    // a whole number of steps (to rounding), so that the run ends where the case says
+    const double T = c.real("time.duration"), dt = c.real("time.dt"), n = T / dt;
+    const double whole = std::round(n);
+    if (std::isfinite(n) && whole >= 1.0 && std::fabs(n - whole) > 1e-6 * std::max(1.0, n))
+      c.fail("time.duration", fmt::format("{} s is {:.6g} steps of time.dt = {} s, not a whole number: give {:.10g} or "
+                                          "{:.10g} s, or time.steps", T, n, dt, std::max(1.0, std::floor(n)) * dt,
+                                          std::ceil(n) * dt));
+  }
 
   const bool wing = c.has("wing");
   const std::size_t nprop = c.count("propellers");

@@ -335,6 +335,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
   std::vector<NodeFrame> f_now = rest, f_prev = rest;
   std::vector<multibody::MarkerLoad> loads_now = node_loads(aero_state, f_now, 0.0);
   std::vector<multibody::MarkerLoad> loads_prev;  // the step before (the structure predictor)
+  std::vector<NodeFrame> f_loads_now = f_now;      // the frames loads_now was transferred with
   std::vector<aero::RotorLoads> rotor_prev;
   std::vector<aero::RotorWakeState> ll_state;
   if (lines) {
@@ -456,11 +457,12 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     acc.begin_step();
     int it = 0;
     double res = 0;
-    std::vector<NodeFrame> f_new;
+    std::vector<NodeFrame> f_new, f_loads_new;
     std::vector<multibody::MarkerLoad> loads_new;
     while (true) {
       ++it;
       const std::vector<NodeFrame> f_guess = unpack_frames(x, rest);
+      f_loads_new = f_guess;
       std::vector<Vec3> xa, va;
       transfer.motion(f_guess, xa, va);
       xa.resize(n_aero);
@@ -522,7 +524,8 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
         const double t0s = static_cast<double>(n) * dt, mean = blended_impulse_mean(t0s, t1, F0, t0_imp, T_imp);
         const double d0 = mean - impulse(t0s), d1 = mean - impulse(t1);
         if (d0 != 0.0 || d1 != 0.0) {
-          const auto e0 = excitation_loads(f_now, 0.5 * d0), e1 = excitation_loads(f_guess, 0.5 * d1);
+          // each half in the frames its end sample was transferred with, so the sample cancels exactly
+          const auto e0 = excitation_loads(f_loads_now, 0.5 * d0), e1 = excitation_loads(f_guess, 0.5 * d1);
           for (std::size_t k = 0; k < step_loads.size(); ++k) {
             step_loads[k].F_G += e0[k].F_G + e1[k].F_G;
             step_loads[k].M_G += e0[k].M_G + e1[k].M_G;
@@ -560,6 +563,7 @@ int run_coupled_with(const caseio::Case& c, const CoupledRunSettings& st, std::c
     loads_prev = loads_now;
     rotor_prev = rotor_now;
     loads_now = loads_new;
+    f_loads_now = f_loads_new;
     rotor_state = rotor_trial;
     rotor_now = rotor_new;
     if (lines) {

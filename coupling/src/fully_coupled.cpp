@@ -14,7 +14,8 @@ namespace swirl::coupling {
 namespace {
 
 // The steady BEM trim (swirl, Prandtl losses) of propeller i alone: the lifting lines' reference
-// in axial flow.
+// in axial flow, at the free stream's axial component U cos(alpha), as `swirl trim`'s bem_* (the
+// hybrid trim) takes it.
 aero::TrimResult steady_bem_trim(const caseio::Case& c, std::size_t i, const aero::Rotor& rotor) {
   aero::TrimTarget target;
   if (c.text("trim.condition") == "thrusting") {
@@ -22,7 +23,7 @@ aero::TrimResult steady_bem_trim(const caseio::Case& c, std::size_t i, const aer
     target.thrust = c.real("trim.thrust");
   }
   try {
-    return aero::trim_collective_bem(rotor, c.real("flow.speed"),
+    return aero::trim_collective_bem(rotor, freestream(c, c.real("flow.speed")).x(),
                                      c.real(fmt::format("propellers.{}.rpm", i)) * 2 * std::numbers::pi / 60.0,
                                      c.real("flow.density"), target);
   } catch (const std::runtime_error& e) {
@@ -106,10 +107,11 @@ int run_trim_fully_coupled(const caseio::Case& c, const std::string& command_lin
     const IsolatedLines setting = isolated_lines(c, *rotor, collective, steps);
     const aero::RotorPose& pose = setting.pose;
     const aero::LiftingLineRotor m(rotor, setting.options, induced_evaluator(c));
+    const aero::TrimResult steady = steady_bem_trim(c, 0, *rotor);  // before the long part: it can fail
     const LinesTrim tr = trim_isolated_lines(c, m, pose, quiet);
     write_lines_trim(c, command_line, wall0,
                      "lifting lines with their free vortex-particle wake, isolated propeller, means over whole revolutions",
-                     "alone", tr, {pose}, {pose.collective}, {steady_bem_trim(c, 0, *rotor)});
+                     "alone", tr, {pose}, {pose.collective}, {steady});
     return 0;
   }
   const aero::WingSpec spec = wing_spec(c);

@@ -233,7 +233,7 @@ void check_sweep(const caseio::Case& c) {
     c.fail("wing", "a time-domain flutter sweep needs a flexible wing ('wing.structure'), or an isolated propeller on "
                    "its pylon excited at the hub");
   if (!c.has("excitation")) c.fail("excitation", "a sweep needs an excitation to start the response");
-  check_run(c, c.reals("sweep.speeds").front());  // each speed is a `swirl run` of this case
+  for (double v : c.reals("sweep.speeds")) check_run(c, v);  // each speed is a `swirl run` of this case
   check_sweep_window(c);
 }
 
