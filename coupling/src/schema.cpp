@@ -100,7 +100,7 @@ std::vector<Option> build() {
   add(real("wing.sections[].chord", "m", "chord").req().gt(0.0));
   add(real("wing.sections[].twist", "deg", "twist, nose up").def("0.0").ge(-45.0).le(45.0));
   add(real("wing.sections[].x_le", "m", "x of the leading edge").def("0.0"));
-  add(real("wing.sections[].z_le", "m", "z of the leading edge").def("0.0"));
+  add(real("wing.sections[].z_le", "m", "z of the leading edge, before wing.dihedral (which adds y tan(dihedral))").def("0.0"));
   add(Decl("wing.airfoil", Kind::Text, "", "section shape: NACA followed by 4 digits, or flat (lifting lines need a shipped polar: NACA0012)")
           .def("NACA0012"));
   add(section("wing.aero_mesh", "aerodynamic discretisation of the wing").implicit());
