@@ -95,6 +95,11 @@ TEST_CASE("overrides by --set are checked like the file and named in errors", "[
   r = run_swirl("check " + good + " --set ' flow.speed=150'", work);
   CHECK(r.code == 2);
   CHECK(r.err.find("key ' flow.speed': a key has no spaces") != std::string::npos);
+  // session 35: reals are decimal, as whole numbers are (0x10 ran at 16 m/s)
+  r = run_swirl("check " + good + " --set flow.speed=0x10", work);
+  std::printf("--set flow.speed=0x10 -> exit %d: %s", r.code, r.err.c_str());
+  CHECK(r.code == 2);
+  CHECK(r.err.find("--set flow.speed=0x10: key 'flow.speed': must be a number, got '0x10'") != std::string::npos);
 }
 
 TEST_CASE("command line: --help and --version exit 0, unknown options exit 2", "[regression]") {

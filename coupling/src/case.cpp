@@ -254,7 +254,8 @@ public:
   }
 
   static bool parse_real(const std::string& s, double& out) {
-    if (s.empty()) return false;
+    // decimal only: strtod also reads hexadecimal (0x10 as 16), which whole numbers do not take
+    if (s.empty() || s.find_first_of("xX") != std::string::npos) return false;
     errno = 0;
     char* end = nullptr;
     out = std::strtod(s.c_str(), &end);
