@@ -73,7 +73,9 @@ string(REPLACE ";" "|" exes_arg "${exes}")
 add_test(NAME tiers COMMAND ${CMAKE_COMMAND} "-DEXES=${exes_arg}" -P ${CMAKE_SOURCE_DIR}/cmake/CheckTiers.cmake)
 set_tests_properties(tiers PROPERTIES LABELS unit)
 
-# Slow validation cases carry both labels, validation and slow.
+# Slow validation cases carry both labels, validation and slow, and a cost, so that `ctest -j` on
+# a fresh build (no CTestCostData.txt yet) starts them first and the short tests fill the gaps;
+# in declaration order the long sweeps came last and ran on one core at the end.
 get_property(slow_lists GLOBAL PROPERTY SWIRL_SLOW_LISTS)
-file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/SlowLabels.cmake "foreach(list ${slow_lists})\n  foreach(t \${\${list}})\n    set_tests_properties(\"\${t}\" PROPERTIES LABELS \"validation;slow\")\n  endforeach()\nendforeach()\n")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/SlowLabels.cmake "foreach(list ${slow_lists})\n  foreach(t \${\${list}})\n    set_tests_properties(\"\${t}\" PROPERTIES LABELS \"validation;slow\" COST 1000)\n  endforeach()\nendforeach()\n")
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/SlowLabels.cmake)
