@@ -238,6 +238,21 @@ TEST_CASE("swirl pk --whirl-map: the propeller alone on a rigid mount, neutrally
               "2-DOF equations at the isotropic value %.2e (0)\n", alone[1], alone[0], wing[1], wing[0], zmin);
   for (int i = 0; i < 2; ++i) CHECK(wing[i] == Approx(alone[i]).epsilon(1e-7));
   CHECK(std::fabs(zmin) < 1e-6);
+  // session 35: a map into the folder of an earlier --speeds run leaves no pk.csv of that run
+  // beside its own run.json, and the other way round
+  const fs::path work = scratch("wmap_stale");
+  const std::string base = "pk " + quote(kExamples + "propeller_whirl.yaml") + " --out " + quote((work / "out").string());
+  REQUIRE(run_swirl(base + " --speeds 100:110:10", work).code == 0);
+  CHECK(fs::exists(work / "out" / "pk.csv"));
+  REQUIRE(run_swirl(base + " --whirl-map --ratios 1:1:1", work).code == 0);
+  std::printf("pk --speeds, then --whirl-map into the same folder: pk.csv %s, pk.json %s, whirl_map.csv %s\n",
+              fs::exists(work / "out" / "pk.csv") ? "left" : "removed", fs::exists(work / "out" / "pk.json") ? "left" : "removed",
+              fs::exists(work / "out" / "whirl_map.csv") ? "written" : "missing");
+  CHECK(!fs::exists(work / "out" / "pk.csv"));
+  CHECK(!fs::exists(work / "out" / "pk.json"));
+  CHECK(fs::exists(work / "out" / "whirl_map.csv"));
+  REQUIRE(run_swirl(base + " --speeds 100:110:10", work).code == 0);
+  CHECK(!fs::exists(work / "out" / "whirl_map.csv"));
 }
 
 TEST_CASE("swirl pk: bad input exits 2 naming the option or key", "[regression]") {

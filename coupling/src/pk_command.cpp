@@ -676,6 +676,16 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
     summary["whirl_map"] = map;
   }
 
+  // an earlier pk's files of the part this one did not compute would sit beside this run.json
+  std::vector<std::filesystem::path> stale;
+  if (speeds.empty()) stale = {dir / "pk.csv", dir / "pk.json"};
+  if (!summary.contains("whirl_map")) stale.push_back(dir / "whirl_map.csv");
+  for (const auto& f : stale) {
+    std::error_code ec;
+    if (!std::filesystem::remove(f, ec) && ec)
+      throw RunError(fmt::format("cannot remove the earlier {}: {}", f.string(), ec.message()));
+  }
+
   output::RunInfo info;
   info.command_line = a.command_line;
   info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
