@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <tuple>
 #include <vector>
 #include <fstream>
@@ -244,6 +245,25 @@ TEST_CASE("swirl pk --whirl-map: the propeller alone on a rigid mount, neutrally
   const std::string base = "pk " + quote(kExamples + "propeller_whirl.yaml") + " --out " + quote((work / "out").string());
   REQUIRE(run_swirl(base + " --speeds 100:110:10", work).code == 0);
   CHECK(fs::exists(work / "out" / "pk.csv"));
+  {
+    // a propeller alone: the reduced frequency on its tip radius, 0.9 m (it was 0: no chord)
+    // speed_mps,mode,frequency_hz,damping_ratio,reduced_frequency,converged,description
+    std::ifstream in(work / "out" / "pk.csv");
+    std::string header, line;
+    std::getline(in, header);
+    REQUIRE(header.rfind("speed_mps,mode,frequency_hz,damping_ratio,reduced_frequency,", 0) == 0);
+    REQUIRE(std::getline(in, line));
+    std::vector<double> v;
+    std::stringstream ls(line);
+    for (std::string cell; v.size() < 5 && std::getline(ls, cell, ',');) v.push_back(std::stod(cell));
+    REQUIRE(v.size() == 5);
+    const double k = v[4], f = v[2];
+    const double ref = 2 * std::numbers::pi * f * 0.9 / v[0];
+    std::printf("propeller alone, pk.csv row 1: reduced_frequency %.6g, omega R / U %.6g\n", k, ref);
+    CHECK(k == Approx(ref).epsilon(1e-5));
+    const auto pj = nlohmann::json::parse(std::ifstream(work / "out" / "pk.json"));
+    CHECK(pj["reduced_frequency_length_m"].get<double>() == 0.9);
+  }
   REQUIRE(run_swirl(base + " --whirl-map --ratios 1:1:1", work).code == 0);
   std::printf("pk --speeds, then --whirl-map into the same folder: pk.csv %s, pk.json %s, whirl_map.csv %s\n",
               fs::exists(work / "out" / "pk.csv") ? "left" : "removed", fs::exists(work / "out" / "pk.json") ? "left" : "removed",

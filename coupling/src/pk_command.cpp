@@ -527,7 +527,10 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
     std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,reduced_frequency,converged,description\n";
     int unconverged = 0, shared = 0;
     for (const auto& s : res.speeds) shared += s.shared_roots;
-    const double bref = L.wing.strips.empty() ? 0.0 : L.wing.strips.front().b;
+    // the reduced frequency on the wing's root semi-chord; a propeller alone, on its radius
+    const double bref = !L.wing.strips.empty() ? L.wing.strips.front().b
+                        : !L.props.empty()     ? L.props.front().geometry.radius
+                                               : 0.0;
     for (const auto& s : res.speeds)
       for (std::size_t m = 0; m < s.modes.size(); ++m) {
         const auto& root = s.modes[m];
@@ -540,6 +543,10 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
     output::write_file_atomic(dir / "pk.csv", csv);
     const Divergence div = divergence(r, Q, speeds, flutter::PkOptions{}.max_speed_step);
     nlohmann::json j;
+    j["reduced_frequency"] = !L.wing.strips.empty() ? "omega b / U, b the root semi-chord"
+                             : !L.props.empty()     ? "omega R / U, R the (first) propeller's tip radius"
+                                                    : "0: no reference length";
+    j["reduced_frequency_length_m"] = bref;
     if (res.flutter) {
       j["flutter_speed_mps"] = res.flutter->speed_mps;
       j["flutter_frequency_hz"] = res.flutter->frequency_hz;
