@@ -760,6 +760,8 @@ TEST_CASE("swirl check asks what the command asks before it starts: run by defau
       {quote(ex + "wing_ar8.yaml") + " --set time.duration=0.025",
        "key 'time.duration': 0.025 s is 2.5 steps of time.dt = 0.01 s"},
       {ar8 + " --set flow.speed.=3", "key 'flow.speed.': empty key component"},
+      // a step's travel past the particle box (1e300 s: a singular panel system, an "internal error")
+      {ar8 + " --set time.dt=1e300", "key 'time.dt': 1e+300 s at 10 m/s is 1e+301 m of free-stream travel a step"},
   };
   for (const auto& b : bad) {
     const Output k = run_swirl("check " + b.args, work);
@@ -793,4 +795,40 @@ TEST_CASE("swirl check asks what the command asks before it starts: run by defau
   std::printf("  bench --case wing_ar8.yaml -> exit %d: %s", r.code, r.err.c_str());
   CHECK(r.code == 2);
   CHECK(r.err.find("the structure benchmark needs a case with a structure") != std::string::npos);
+}
+
+TEST_CASE("a command that fails leaves no earlier run's results beside it, and modes without --rpm no earlier Campbell data",
+          "[regression]") {
+  // session 35, from a bug hunt: a trim at 5 m/s that failed (exit 1) left the earlier trim.json
+  // of another speed and angle, with its run.json saying nothing of the failure; so did a failing
+  // pk its pk.csv, and swirl modes without --rpm an earlier campbell.csv
+  const fs::path work = scratch("failed-leaves-none");
+  const std::string whirl = quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl.yaml");
+  const std::string out = " -q --out " + quote((work / "out").string());
+  REQUIRE(run_swirl("trim " + whirl + out + " --set flow.alpha=10", work).code == 0);
+  REQUIRE(fs::exists(work / "out" / "trim.json"));
+  const Output failed = run_swirl("trim " + whirl + out + " --set flow.speed=5", work);
+  std::printf("trim at 5 m/s into the folder of a good trim: exit %d, trim.json %s\n", failed.code,
+              fs::exists(work / "out" / "trim.json") ? "left" : "removed");
+  CHECK(failed.code == 1);
+  CHECK(!fs::exists(work / "out" / "trim.json"));
+  const auto j = nlohmann::json::parse(std::ifstream(work / "out" / "run.json"));
+  CHECK(j["status"] == "failed before its first output");
+  CHECK(j["removed_earlier_results"] == nlohmann::json::array({"trim.json"}));
+  CHECK(j["case"]["flow"]["speed"] == 5.0);
+
+  REQUIRE(run_swirl("pk " + whirl + out + " --speeds 130:140:10", work).code == 0);
+  REQUIRE(fs::exists(work / "out" / "pk.csv"));
+  const Output pk = run_swirl("pk " + whirl + out + " --speeds 5:10:5 --derivatives bem", work);
+  std::printf("pk --derivatives bem at 5 m/s into the folder of a good pk: exit %d, pk.csv %s\n", pk.code,
+              fs::exists(work / "out" / "pk.csv") ? "left" : "removed");
+  CHECK(pk.code == 1);
+  CHECK(!fs::exists(work / "out" / "pk.csv"));
+  CHECK(!fs::exists(work / "out" / "pk.json"));
+
+  REQUIRE(run_swirl("modes " + whirl + out + " --rpm 0:2000:1000", work).code == 0);
+  REQUIRE(fs::exists(work / "out" / "campbell.csv"));
+  REQUIRE(run_swirl("modes " + whirl + out, work).code == 0);
+  CHECK(fs::exists(work / "out" / "modes.csv"));
+  CHECK(!fs::exists(work / "out" / "campbell.csv"));
 }

@@ -4,6 +4,7 @@
 //   exit 1  failure during the run, with what, when and where; or an internal error
 #include "bench.hpp"
 #include "swirl/aero/errors.hpp"
+#include "swirl/aero/wing.hpp"
 #include "swirl/coupling/aero_run.hpp"
 #include "swirl/coupling/case.hpp"
 #include "swirl/coupling/coupled_run.hpp"
@@ -230,6 +231,25 @@ int run_mpe(const MpeArgs& a) {
   return 0;
 }
 
+// A command that fails (exit 1, not bad input) leaves no earlier run standing for it in its output
+// folder: the results it owns that an earlier run wrote are removed, and the earlier run.json is
+// replaced by one saying this run failed (output.hpp). What it wrote itself before failing stays.
+template <class F>
+int guarded(const swirl::caseio::Case& c, const std::vector<std::string>& results, F&& command) {
+  const std::filesystem::path dir = c.text("output.dir");
+  const auto earlier = swirl::output::earlier_run_json(dir);
+  const auto started = std::filesystem::file_time_type::clock::now();
+  try {
+    return command();
+  } catch (const swirl::InputError&) {
+    throw;
+  } catch (...) {
+    const auto removed = swirl::output::remove_earlier_results(dir, results, started);
+    swirl::output::replace_stale_run_json(dir, c.to_json(), earlier, removed);
+    throw;
+  }
+}
+
 // `swirl run`: the kind of run the case describes.
 int run_one(const swirl::caseio::Case& c, bool quiet, const std::string& command_line) {
   // each run checks what swirl check asks too (coupling::check_run)
@@ -390,29 +410,21 @@ int run(int argc, char** argv) {
   if (*bench_cmd) return swirl::app::run_bench(bench_json, bench_case, bench_max, !bench_no_e2e);
   if (*der_cmd) {
     const auto c = der_a.load();
-    return swirl::coupling::run_derivatives(c, der_k, command_line, der_a.quiet);
+    return guarded(c, {"derivatives.csv"}, [&] { return swirl::coupling::run_derivatives(c, der_k, command_line, der_a.quiet); });
   }
   if (*run_cmd) {
     if (check_fast) run_a.sets.push_back("wake.fmm_check=64");
     const auto c = run_a.load();
-    const auto earlier = swirl::output::earlier_run_json(c.text("output.dir"));
-    try {
-      return run_one(c, run_a.quiet, command_line);
-    } catch (const swirl::InputError&) {
-      throw;
-    } catch (...) {
-      // an earlier run's run.json must not stand for this failed one (output.hpp)
-      swirl::output::replace_stale_run_json(c.text("output.dir"), c.to_json(), earlier);
-      throw;
-    }
+    return guarded(c, {"history.csv", "loads.csv"}, [&] { return run_one(c, run_a.quiet, command_line); });
   }
   if (*modes_cmd) {
     const auto c = modes_a.load();
-    return swirl::coupling::run_modes(c, rpm_range, command_line, modes_a.quiet);
+    return guarded(c, {"modes.csv", "campbell.csv"},
+                   [&] { return swirl::coupling::run_modes(c, rpm_range, command_line, modes_a.quiet); });
   }
   if (*trim_cmd) {
     const auto c = trim_a.load();
-    return swirl::coupling::run_trim(c, command_line, trim_a.quiet);
+    return guarded(c, {"trim.json"}, [&] { return swirl::coupling::run_trim(c, command_line, trim_a.quiet); });
   }
   if (*sweep_cmd) {
     const auto c = sweep_a.load();
@@ -432,7 +444,7 @@ int run(int argc, char** argv) {
     const auto c = pk_a.load();
     pk.command_line = command_line;
     pk.quiet = pk_a.quiet;
-    return swirl::coupling::run_pk(c, pk);
+    return guarded(c, {"pk.csv", "pk.json", "whirl_map.csv"}, [&] { return swirl::coupling::run_pk(c, pk); });
   }
   throw std::logic_error("no command handled");
 }
@@ -462,6 +474,10 @@ int main(int argc, char** argv) {
   } catch (const swirl::aero::ConvergenceError& e) {
     std::fflush(stdout);
     std::cerr << "swirl: error: " << e.what() << "\n";
+    return 1;
+  } catch (const swirl::aero::GeometryError& e) {  // the surface degenerate during the run (its wake)
+    std::fflush(stdout);
+    std::cerr << "swirl: error: during the run: " << e.what() << " (key '" << e.key() << "')\n";
     return 1;
   } catch (const std::bad_alloc&) {
     std::fflush(stdout);

@@ -74,6 +74,13 @@ int run_modes(const caseio::Case& c, const std::string& rpm_range, const std::st
                (dir / "campbell.csv").string());
   }
 
+  if (rpms.empty()) {
+    // an earlier --rpm's Campbell data would sit beside this run.json
+    std::error_code ec;
+    if (!std::filesystem::remove(dir / "campbell.csv", ec) && ec)
+      throw RunError(fmt::format("cannot remove the earlier {}: {}", (dir / "campbell.csv").string(), ec.message()));
+  }
+
   output::RunInfo info;
   info.command_line = command_line;
   info.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -79,8 +79,21 @@ std::optional<std::filesystem::file_time_type> earlier_run_json(const std::files
   return t;
 }
 
+std::vector<std::string> remove_earlier_results(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                                                std::filesystem::file_time_type started) {
+  std::vector<std::string> removed;
+  for (const auto& n : names) {
+    std::error_code ec;
+    const auto t = std::filesystem::last_write_time(dir / n, ec);
+    if (ec || !(t < started)) continue;  // absent, or this command's own
+    if (std::filesystem::remove(dir / n, ec) && !ec) removed.push_back(n);
+  }
+  return removed;
+}
+
 bool replace_stale_run_json(const std::filesystem::path& dir, const nlohmann::json& the_case,
-                            std::optional<std::filesystem::file_time_type> earlier) {
+                            std::optional<std::filesystem::file_time_type> earlier,
+                            const std::vector<std::string>& removed) {
   try {
     if (!earlier) return false;
     const std::filesystem::path json = dir / "run.json";
@@ -89,8 +102,10 @@ bool replace_stale_run_json(const std::filesystem::path& dir, const nlohmann::js
     if (ec || written != *earlier) return false;  // gone, or written by this run
     nlohmann::json j;
     j["status"] = "failed before its first output";
-    j["note"] = "this run failed (exit 1, the message on stderr) before writing its run.json; other files in this "
-                "folder may be an earlier run's";
+    j["note"] = "this run failed (exit 1, the message on stderr) before writing its run.json; the earlier run's "
+                "results it would have replaced were removed (removed_earlier_results); other files in this folder "
+                "may be an earlier run's";
+    j["removed_earlier_results"] = removed;
     j["swirl_version"] = version();
     j["case"] = the_case;
     write_file_atomic(json, j.dump(2) + "\n");

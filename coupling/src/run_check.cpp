@@ -100,6 +100,13 @@ void check_wing_flown(const caseio::Case& c, double U) {
   if (!(q >= std::numeric_limits<double>::min()))
     c.fail("flow.speed", fmt::format("{} m/s gives a dynamic pressure 0.5 rho U^2 = {} Pa that underflows the "
                                      "arithmetic (the coefficients divide by it)", U, q));
+  // a step's free-stream travel beyond the particle box sheds the wake straight out of it (and at
+  // time.dt = 1e300 left the wake panels non-finite: a singular surface system at step 0)
+  const double travel = U * c.real("time.dt");
+  if (!(travel < c.real("wake.box_length")))
+    c.fail("time.dt", fmt::format("{} s at {} m/s is {:.4g} m of free-stream travel a step, not less than "
+                                  "wake.box_length = {} m, beyond which the wake is deleted: take a smaller time.dt",
+                                  c.real("time.dt"), U, travel, c.real("wake.box_length")));
   const std::string model = c.text("wing.aero_mesh.model");
   if (model == "lifting_line") (void)shipped_polar(c, "wing.airfoil");
   // the surface's dense influence matrix and its factorisation (panels: the sources' matrix too),

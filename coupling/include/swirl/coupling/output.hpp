@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace swirl::caseio {
 class Case;
@@ -47,6 +48,15 @@ std::optional<std::filesystem::file_time_type> earlier_run_json(const std::files
 /// `the_case` (the resolved case of the failed run). A run.json the run wrote itself stays.
 /// Returns whether it replaced one; never throws (the failure's own message matters more).
 bool replace_stale_run_json(const std::filesystem::path& dir, const nlohmann::json& the_case,
-                            std::optional<std::filesystem::file_time_type> earlier);
+                            std::optional<std::filesystem::file_time_type> earlier,
+                            const std::vector<std::string>& removed = {});
+
+/// After a command failed (exit 1): the results it owns (`names`, in `dir`) that are older than
+/// `started` are an earlier run's, which this one would have replaced; they are removed so that
+/// they do not stand beside this failure (a failed trim left the earlier trim.json of another
+/// speed). Results this command wrote before it failed stay. Returns the names removed; never
+/// throws.
+std::vector<std::string> remove_earlier_results(const std::filesystem::path& dir, const std::vector<std::string>& names,
+                                                std::filesystem::file_time_type started);
 
 }  // namespace swirl::output
