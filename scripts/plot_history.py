@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Time histories of a run: tip heave and pitch, and pylon pitch and yaw when present.
+"""Time histories of a run: tip heave and pitch, and pylon pitch and yaw when present (a propeller
+with its hub held: its thrust and torque).
 
     scripts/plot_history.py RUN_DIR [-o FILE.png]
 
@@ -38,6 +39,12 @@ def main(argv):
         sys.exit(f"plot_history.py: {path} has no rows")
     t = [float(r["time_s"]) for r in rows]
     panels = [(c, l) for c, l in PANELS if c in rows[0]]
+    if not panels:
+        # a propeller with its hub held (no tip, no pylon): its thrust and torque
+        panels = [(c, c) for c in rows[0] if c.startswith(("thrust", "torque"))]
+    if not panels:
+        sys.exit(f"plot_history.py: {path} has none of the columns it plots "
+                 f"({', '.join(c for c, _ in PANELS)}, thrust*, torque*)")
     fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.2 * len(panels)), sharex=True, squeeze=False)
     for ax, (c, label) in zip(axes[:, 0], panels):
         ax.plot(t, [float(r[c]) for r in rows], lw=1)

@@ -277,6 +277,39 @@ TEST_CASE("the sweep's reading: a pair with under half a cycle in the window is 
   CHECK(std::fabs(s.pencil.modes[0].frequency_hz - 13.0) < 1e-6);
 }
 
+TEST_CASE("separate_slow_pairs: a ramp beside a damped mode is no mode of huge amplitude", "[unit]") {
+  // session 35, from a bug hunt: y = 2 t + e^(-0.2 t) cos(2 pi 3 t) over 2 s; a ramp is a double
+  // pole at zero, which the pencil splits into a slow pair of opposite huge amplitudes (swirl mpe
+  // listed it as a 0 Hz mode of amplitude 8e6 m). After separate_slow_pairs the modes are the
+  // 3 Hz one alone (zeta = 0.2 / (2 pi 3)), and the slow terms are real poles whose values at the
+  // start add up to the ramp's, 0.
+  const double dt = 0.01;
+  const int n = 200;
+  Eigen::MatrixXd y(n, 1);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    y(k, 0) = 2.0 * t + std::exp(-0.2 * t) * std::cos(2 * kPi * 3.0 * t);
+  }
+  PencilResult r = matrix_pencil(y, dt);
+  const std::size_t before = r.modes.size();
+  swirl::stability::separate_slow_pairs(r, (n - 1) * dt);
+  double start = 0, pair_hz = 0;
+  for (const auto& p : r.real_poles) {
+    start += p.amplitude[0] * p.sign[0];
+    pair_hz = std::max(pair_hz, p.pair_frequency_hz);
+  }
+  std::printf("ramp + 3 Hz: %zu pencil modes before, %zu after (ref 1); mode %.8f Hz (damped) zeta %.8f (ref 3, %.8f); "
+              "%zu real poles, slowest pair %.3g Hz, their sum at t = 0 %.3e (ref 0)\n",
+              before, r.modes.size(), r.modes.empty() ? 0.0 : r.modes[0].damped_frequency_hz,
+              r.modes.empty() ? 0.0 : r.modes[0].damping_ratio, 0.2 / std::hypot(0.2, 2 * kPi * 3.0),
+              r.real_poles.size(), pair_hz, start);
+  REQUIRE(r.modes.size() == 1);
+  CHECK(std::fabs(r.modes[0].damped_frequency_hz - 3.0) < 1e-6);
+  CHECK(std::fabs(r.modes[0].damping_ratio - 0.2 / std::hypot(0.2, 2 * kPi * 3.0)) < 1e-6);
+  CHECK(!r.real_poles.empty());
+  CHECK(std::fabs(start) < 1e-6);
+}
+
 TEST_CASE("the sweep's reading: a rotor's blade-passage harmonic is no candidate for the critical mode", "[unit]") {
   // y = a 13 Hz mode at 2 % damping + a 30 Hz mode at 3 %, 2 % of its size + the forced response
   // at 4 blades x 2500 rpm = 166.67 Hz, three times the 13 Hz mode's size and growing slightly

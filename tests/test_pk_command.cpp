@@ -421,9 +421,9 @@ TEST_CASE("derivatives identified from the lifting-line rotor and its particle w
   }
   // (a, b, sign): a = sign * b under the quarter turn
   const std::vector<std::tuple<std::string, std::string, double>> pairs = {
-      {"F_z/z_hub", "F_y/y_hub", 1}, {"F_z/y_hub", "F_y/z_hub", -1}, {"F_z/pitch", "F_y/yaw", -1},
-      {"F_z/yaw", "F_y/pitch", 1},   {"M_z/z_hub", "M_y/y_hub", 1}, {"M_z/y_hub", "M_y/z_hub", -1},
-      {"M_z/pitch", "M_y/yaw", -1},  {"M_z/yaw", "M_y/pitch", 1}};
+      {"F_z/z_hub", "F_y/y_hub", 1}, {"F_z/y_hub", "F_y/z_hub", -1}, {"F_z/theta_y", "F_y/theta_z", -1},
+      {"F_z/theta_z", "F_y/theta_y", 1},   {"M_z/z_hub", "M_y/y_hub", 1}, {"M_z/y_hub", "M_y/z_hub", -1},
+      {"M_z/theta_y", "M_y/theta_z", -1},  {"M_z/theta_z", "M_y/theta_y", 1}};
   double worst = 0;
   for (const auto& [a, b, sg] : pairs) {
     worst = std::max(worst, std::fabs(d[a][0] - sg * d[b][0]) / kmax);
@@ -432,11 +432,11 @@ TEST_CASE("derivatives identified from the lifting-line rotor and its particle w
   std::printf("lifting-line derivatives at k = 1: quarter-turn symmetry holds to %.1e of the largest entry (limit 1e-3)\n",
               worst);
   CHECK(worst <= 1e-3);
-  for (const std::string key : {"F_z/pitch", "M_y/yaw"}) {
+  for (const std::string key : {"F_z/theta_y", "M_y/theta_z"}) {
     std::printf("  %-9s stiffness %10.2f, quasi-steady %10.2f\n", key.c_str(), d[key][0], d[key][2]);
     CHECK(d[key][0] * d[key][2] > 0);
   }
-  for (const std::string key : {"F_y/y_hub", "M_y/pitch"}) {
+  for (const std::string key : {"F_y/y_hub", "M_y/theta_y"}) {
     std::printf("  %-9s damping   %10.3f, quasi-steady %10.3f\n", key.c_str(), d[key][1], d[key][3]);
     CHECK(d[key][1] * d[key][3] > 0);
   }

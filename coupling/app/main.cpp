@@ -160,6 +160,8 @@ int run_mpe(const MpeArgs& a) {
   } catch (const InputError& e) {
     throw InputError(fmt::format("{}: {}", a.file, e.what()));
   }
+  // a pair with less than half a cycle in the window is a drift, not a mode (as swirl sweep takes it)
+  swirl::stability::separate_slow_pairs(r, double(n - 1) * dt);
   if (a.json) {
     nlohmann::json j;
     j["modes"] = nlohmann::json::array();
@@ -185,6 +187,7 @@ int run_mpe(const MpeArgs& a) {
       jr["amplitude"] = rp.amplitude[0] * rp.sign[0];
       jr["confidence"] = rp.confidence;
       jr["pole_spread"] = rp.pole_spread;
+      if (rp.pair_frequency_hz > 0) jr["pair_frequency_hz"] = rp.pair_frequency_hz;
       for (std::size_t c = 0; c < cols.size(); ++c) jr["amplitudes"][a.columns[c]] = rp.amplitude[c] * rp.sign[c];
       j["real_poles"].push_back(jr);
     }
@@ -217,13 +220,15 @@ int run_mpe(const MpeArgs& a) {
   }
   if (r.modes.empty()) fmt::print("# no oscillatory mode found\n");
   if (!r.real_poles.empty()) {
-    fmt::print("# real poles (offsets, drifts, static divergence), y = A exp(rate (t - {:.6g} s)); rate > 0 grows\n", t(0));
-    fmt::print("{:>4} {:>14} {:>10}", "pole", "rate_per_s", "confidence");
+    fmt::print("# real poles (offsets, drifts, static divergence), y = A exp(rate (t - {:.6g} s)); rate > 0 grows;\n"
+               "# pair_hz > 0: a pair with less than half a cycle in the window, taken as a real pole (A: its value "
+               "at the start)\n", t(0));
+    fmt::print("{:>4} {:>14} {:>10} {:>12}", "pole", "rate_per_s", "confidence", "pair_hz");
     for (const auto& c : a.columns) fmt::print(" {:>16}", "amplitude[" + c + "]");
     fmt::print("\n");
     int q = 1;
     for (const auto& rp : r.real_poles) {
-      fmt::print("{:>4} {:>14.6f} {:>10.3f}", q++, rp.s, rp.confidence);
+      fmt::print("{:>4} {:>14.6f} {:>10.3f} {:>12.6g}", q++, rp.s, rp.confidence, rp.pair_frequency_hz);
       for (std::size_t c = 0; c < cols.size(); ++c) fmt::print(" {:>16.6e}", rp.amplitude[c] * rp.sign[c]);
       fmt::print("\n");
     }

@@ -207,7 +207,10 @@ int run_derivatives(const caseio::Case& c, const std::string& k_range, const std
     qb.C.setConstant(std::numeric_limits<double>::quiet_NaN());
     fmt::print(stderr, "swirl: warning: no blade-element-momentum derivatives (bem_* columns are nan): {}\n", e.what());
   }
-  const char* motion[4] = {"y_hub", "z_hub", "pitch", "yaw"};
+  // the hub's rotations about +y and +z of the global frame: theta_y is the README's pitch (nose
+  // up), theta_z turns the nose toward -y, the opposite of the README's yaw (until session 35 the
+  // column said "pitch" and "yaw")
+  const char* motion[4] = {"y_hub", "z_hub", "theta_y", "theta_z"};
   const char* load[4] = {"F_y", "F_z", "M_y", "M_z"};
   const char* units_k[4][4] = {{"N/m", "N/m", "N/rad", "N/rad"}, {"N/m", "N/m", "N/rad", "N/rad"},
                                {"N m/m", "N m/m", "N m/rad", "N m/rad"}, {"N m/m", "N m/m", "N m/rad", "N m/rad"}};

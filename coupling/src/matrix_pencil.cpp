@@ -229,4 +229,27 @@ double whirl_circularity(std::complex<double> pitch, std::complex<double> yaw, d
   return spin_x > 0.0 ? c : -c;
 }
 
+void separate_slow_pairs(PencilResult& r, double window_s) {
+  std::vector<PencilMode> kept;
+  for (const auto& m : r.modes) {
+    if (!(m.damped_frequency_hz * window_s < 0.5)) {
+      kept.push_back(m);
+      continue;
+    }
+    PencilRealPole rp;
+    rp.s = m.s.real();
+    for (std::size_t k = 0; k < m.amplitude.size(); ++k) {
+      rp.amplitude.push_back(m.amplitude[k] * std::fabs(std::cos(m.phase_rad[k])));
+      rp.sign.push_back(std::cos(m.phase_rad[k]) < 0.0 ? -1.0 : 1.0);
+    }
+    rp.pole_spread = m.pole_spread;
+    rp.confidence = m.confidence;
+    rp.pair_frequency_hz = m.damped_frequency_hz;
+    r.real_poles.push_back(std::move(rp));
+  }
+  r.modes = std::move(kept);
+  std::sort(r.real_poles.begin(), r.real_poles.end(),
+            [](const PencilRealPole& p, const PencilRealPole& q) { return p.s > q.s; });
+}
+
 }  // namespace swirl::stability

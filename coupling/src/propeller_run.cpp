@@ -94,7 +94,7 @@ int run_propeller(const caseio::Case& c, const PropellerRunSettings& st) {
 
   std::ostringstream hist;
   hist << "time_s,thrust_N,torque_Nm,power_W,force_x_N,force_y_N,force_z_N,moment_x_Nm,moment_y_Nm,moment_z_Nm,"
-          "particles,iterations\n";
+          "particles,circulation_iterations\n";
   auto record = [&](double t, const aero::RotorLoads& L, std::size_t particles, int iterations) {
     hist << num(t) << ',' << num(L.thrust) << ',' << num(L.torque) << ',' << num(L.power) << ',' << num(L.force_G.x())
          << ',' << num(L.force_G.y()) << ',' << num(L.force_G.z()) << ',' << num(L.moment_G.x()) << ','

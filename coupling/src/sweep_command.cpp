@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -23,12 +24,39 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstring>
 
 #include <sys/wait.h>
 #include <unistd.h>
 
 namespace swirl::coupling {
 namespace {
+
+// SIGTERM, SIGINT or SIGHUP to the sweep (a scheduler's time limit, Ctrl-C): the runs in progress
+// are stopped with it, not left running into the output folder.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+
+class StopSignals {
+public:
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR
+    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &sa, &old_[i]);
+  }
+  ~StopSignals() {
+    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &old_[i], nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+private:
+  static constexpr std::array<int, 3> kSignals = {SIGTERM, SIGINT, SIGHUP};
+  std::array<struct sigaction, 3> old_{};
+};
 
 namespace fs = std::filesystem;
 
@@ -139,25 +167,11 @@ SpeedModes analyse_speed(const Eigen::MatrixXd& y, double dt, std::pair<double, 
   out.window_s = double(n - 1) * dt;
   // a pair with less than half a cycle in the window is a non-oscillatory term (a growing static
   // response is often fitted by such a pair): it is taken as a real pole with rate Re s
+  stability::separate_slow_pairs(out.pencil, out.window_s);
   std::vector<stability::PencilMode> in_band;
-  for (const auto& m : out.pencil.modes) {
-    if (m.damped_frequency_hz * out.window_s < 0.5) {
-      stability::PencilRealPole rp;
-      rp.s = m.s.real();
-      for (std::size_t k = 0; k < C; ++k) {
-        rp.amplitude.push_back(m.amplitude[k] * std::fabs(std::cos(m.phase_rad[k])));
-        rp.sign.push_back(std::cos(m.phase_rad[k]) < 0.0 ? -1.0 : 1.0);
-      }
-      rp.pole_spread = m.pole_spread;
-      rp.confidence = m.confidence;
-      out.pencil.real_poles.push_back(std::move(rp));
-    } else if (m.frequency_hz >= band.first && m.frequency_hz <= band.second) {
-      in_band.push_back(m);
-    }
-  }
+  for (const auto& m : out.pencil.modes)
+    if (m.frequency_hz >= band.first && m.frequency_hz <= band.second) in_band.push_back(m);
   out.pencil.modes = std::move(in_band);
-  std::sort(out.pencil.real_poles.begin(), out.pencil.real_poles.end(),
-            [](const stability::PencilRealPole& p, const stability::PencilRealPole& q) { return p.s > q.s; });
   std::vector<double> rms(C);
   for (std::size_t k = 0; k < C; ++k)
     rms[k] = std::max(std::sqrt(y.col(static_cast<Eigen::Index>(k)).squaredNorm() / double(n)), 1e-300);
@@ -248,6 +262,7 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
 
   // --- the runs
   const nlohmann::json this_case = as_run(c.to_json());
+  const StopSignals stop_signals;
   std::map<pid_t, double> running;
   std::map<double, int> exit_code;
   std::size_t next = 0;
@@ -286,9 +301,21 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
     if (running.empty()) break;
     int status = 0;
     pid_t pid = -1;
-    do {
-      pid = waitpid(-1, &status, 0);
-    } while (pid < 0 && errno == EINTR);
+    if (!g_stop_signal) do {
+        pid = waitpid(-1, &status, 0);
+      } while (pid < 0 && errno == EINTR && !g_stop_signal);
+    if (g_stop_signal) {
+      const int sig = g_stop_signal;
+      std::string stopped;
+      for (const auto& [p, v] : running) {
+        kill(p, SIGTERM);
+        stopped += fmt::format("{}{} m/s", stopped.empty() ? "" : ", ", v);
+      }
+      for (const auto& [p, v] : running) waitpid(p, nullptr, 0);
+      throw RunError(fmt::format("sweep: stopped by signal {} ({}); the runs in progress were stopped with it ({}); "
+                                 "the speeds finished are kept, and a re-run goes on from them",
+                                 sig, strsignal(sig), stopped));
+    }
     if (pid < 0) {
       for (const auto& [p, v] : running) kill(p, SIGTERM);
       throw RunError("sweep: waiting for a run failed");
@@ -331,6 +358,15 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
         std::ifstream in(folder(v) / "run.json");
         if (in) status = nlohmann::json::parse(in).value("status", std::string());
       } catch (const std::exception&) {
+      }
+      // no status of its own (it failed before writing its run.json): its error line from the log
+      if (!status.is_string() || status.get<std::string>().empty() ||
+          status.get<std::string>() == "failed before its first output") {
+        std::ifstream log(folder(v) / "swirl.log");
+        std::string line, last;
+        while (std::getline(log, line))
+          if (line.rfind("swirl: ", 0) == 0) last = line;
+        if (!last.empty()) status = last;
       }
       failed.push_back({{"speed_mps", v}, {"exit_code", exit_code[v]}, {"status", status}});
       continue;

@@ -52,6 +52,7 @@ struct PencilRealPole {
   std::vector<double> amplitude;   ///< per channel, |R_cm| in the channel's unit
   std::vector<double> sign;        ///< per channel, the sign of R_cm (+1 or -1)
   double pole_spread = 0, confidence = 1;
+  double pair_frequency_hz = 0;    ///< > 0: taken from a pair with less than half a cycle in the window
 };
 
 struct PencilResult {
@@ -67,6 +68,14 @@ struct PencilResult {
 /// y: N samples x C channels, sampled every dt seconds. Throws InputError on unusable data
 /// (too few samples, a constant or non-finite channel, a bad option).
 PencilResult matrix_pencil(const Eigen::MatrixXd& y, double dt, const PencilOptions& options = {});
+
+/// Moves the pairs of `r` with less than half a cycle in a window of `window_s` seconds to its
+/// real poles: such a pair is a non-oscillatory term (a drift, a static response settling or
+/// growing; a ramp is a double pole at zero, which the pencil splits into a slow pair of huge
+/// opposite amplitudes), not a mode. Each becomes the real pole of rate Re s and amplitude
+/// A cos(phase), the pair's value at the window's start, with its frequency kept in
+/// pair_frequency_hz; the real poles are sorted again, the fastest-growing first.
+void separate_slow_pairs(PencilResult& r, double window_s);
 
 /// Residues of further channels on given discrete poles: the least-squares R (poles x channels)
 /// of y_c(k) = sum_m R_mc z_m^k, the same fit as the pencil's own residues. Used to read channels
