@@ -343,3 +343,28 @@ TEST_CASE("whirl flutter of the propeller alone on its pylon: the time-domain sw
   CHECK(whirl == "backward");
   CHECK(pj["flutter_mode_at_flutter"]["whirl"] == "backward");
 }
+
+TEST_CASE("swirl sweep stopped by a signal stops the runs in progress with it", "[regression]") {
+  // session 35, from a bug hunt: SIGTERM to the sweep (a scheduler's time limit) left its
+  // `swirl run` children running on into the output folder as orphans
+  const fs::path work = scratch("sweep_signal");
+  const fs::path out = work / "out";
+  const std::string cmd = "timeout --foreground -s TERM 3 '" + std::string(SWIRL_EXE) + "' sweep " +
+                          quote(std::string(SWIRL_SOURCE_DIR) + "/examples/propeller_whirl_sweep.yaml") +
+                          " -j 2 --set time.duration=20 --set 'sweep.speeds=[150, 160]' --out " + quote(out.string()) +
+                          " > " + quote((work / "err.txt").string()) + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  // (--foreground: timeout signals the sweep alone, not its process group, as a user's kill does;
+  // the old sweep then left both runs behind.) Any run still going on this folder? timeout's own
+  // exit code is 124 when it had to stop the command.
+  // ([s]: the pattern does not match the probe's own shell, whose command line holds it)
+  const std::string probe = "pgrep -f '[s]wirl run .*sweep_signal/out' > /dev/null";
+  const bool orphans = std::system(probe.c_str()) == 0;
+  const std::string err = slurp(work / "err.txt");
+  std::printf("sweep stopped by SIGTERM after 3 s: exit %d, runs left running: %s; %s", code, orphans ? "yes" : "none",
+              err.substr(err.rfind("swirl:") == std::string::npos ? 0 : err.rfind("swirl:")).c_str());
+  CHECK(code == 124);
+  CHECK(!orphans);
+  CHECK(err.find("sweep: stopped by signal 15") != std::string::npos);
+}
