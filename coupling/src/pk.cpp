@@ -171,6 +171,9 @@ PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
   for (double U : speeds) {
     PkSpeed s;
     s.speed = U;
+    if (opt_.progress)
+      opt_.progress(fmt::format("p-k: {} m/s ({} of {}), {} modes", U, out.speeds.size() + 1, speeds.size(),
+                                current.size()));
     s.modes = carry(at, U, current, &s.shared_roots);
     at = U;
     current = s.modes;
@@ -189,6 +192,7 @@ PkResult PkSolver::sweep(const std::vector<double>& speeds) const {
       // bisection, every mode carried to each midpoint from the bracket's stable end (by the
       // same continuation, so the mode stays the tracked one)
       double a = out.speeds[i - 1].speed, b = out.speeds[i].speed;
+      if (opt_.progress) opt_.progress(fmt::format("p-k: mode {} crosses between {} and {} m/s: refining", m + 1, a, b));
       std::vector<PkRoot> set_a = out.speeds[i - 1].modes;
       PkRoot ra = lo, rb = hi;
       for (int it = 0; it < opt_.refine_iterations && b - a > 1e-9 * b; ++it) {

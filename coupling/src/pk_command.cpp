@@ -296,6 +296,7 @@ struct Aero {
   using Table = std::vector<PropellerDerivatives>;  // one per k_id
   std::shared_ptr<std::map<double, std::vector<Table>>> id_cache = std::make_shared<std::map<double, std::vector<Table>>>();
 
+  bool quiet = true;  // else progress of each identification on stderr
   const std::vector<Table>& identified_at(double U) const {
     auto it = id_cache->find(U);
     if (it != id_cache->end()) return it->second;
@@ -305,7 +306,13 @@ struct Aero {
       aero::RotorState settled;
       const double col = trimmed_collective_axial(*c, i, rotor, settled, U);
       Table t;
-      for (double k : k_id) t.push_back(identify_derivatives(rotor, settled, col, rho, U, L->props[i].omega, k));
+      for (double k : k_id) {
+        const auto t0 = std::chrono::steady_clock::now();
+        t.push_back(identify_derivatives(rotor, settled, col, rho, U, L->props[i].omega, k));
+        if (!quiet)
+          std::cerr << fmt::format("identified: propeller {} at {} m/s, k = {} ({:.1f} s)\n", i, U, k,
+                                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      }
       v.push_back(std::move(t));
     }
     return id_cache->emplace(U, std::move(v)).first->second;
@@ -487,6 +494,7 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
     if (L.props.empty()) c.fail("propellers", "--derivatives identified needs a propeller with its aerodynamics");
     if (a.whirl_map) throw InputError("--derivatives identified is for --speeds (the whirl map uses quasi-steady derivatives)");
     aero.identified = true;
+    aero.quiet = a.quiet;
     aero.id_speeds = speeds;
     std::sort(aero.id_speeds.begin(), aero.id_speeds.end());
     if (!a.quiet)
@@ -521,7 +529,15 @@ int run_pk(const caseio::Case& c, const PkArgs& a) {
   if (!speeds.empty()) {
     const Reduced r = reduce(L, L.K, a.modes);
     const flutter::AeroOperator Q = aero.op(r);
-    const flutter::PkSolver solver(r.M, r.C, r.K, Q);
+    flutter::PkOptions po;
+    if (!a.quiet) {
+      const auto t0 = std::chrono::steady_clock::now();
+      po.progress = [t0](const std::string& what) {
+        std::cerr << fmt::format("{}  (elapsed {:.1f} s)\n", what,
+                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      };
+    }
+    const flutter::PkSolver solver(r.M, r.C, r.K, Q, po);
     const flutter::PkResult res = solver.sweep(speeds);
     const auto roots0 = solver.structural_roots();
     std::string csv = "speed_mps,mode,frequency_hz,damping_ratio,reduced_frequency,converged,description\n";

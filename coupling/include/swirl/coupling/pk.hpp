@@ -37,6 +37,9 @@ struct PkOptions {
   double neutral_damping = 1e-7; ///< |damping ratio| below this counts as neutral, not unstable
   double max_speed_step = 5.0;   ///< m/s: longest continuation step between tracked speeds
   int max_step_halvings = 12;    ///< halvings of a step whose modes share a root, then kept
+  /// Told of each speed of a sweep as it is reached, and of each flutter refinement as it starts
+  /// (swirl pk's progress on stderr); none by default.
+  std::function<void(const std::string&)> progress;
 };
 
 struct PkRoot {
