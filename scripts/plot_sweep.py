@@ -51,6 +51,8 @@ def main(argv):
     prefix = os.path.join(out, "flutter")
     i = 1
     while i < len(args):
+        if args[i] in ("--pk", "--sweep", "-o") and i + 1 >= len(args):
+            sys.exit(f"plot_sweep.py: {args[i]} needs a value (see --help)")
         if args[i] == "--pk":
             pk_path = args[i + 1]
         elif args[i] == "--sweep":

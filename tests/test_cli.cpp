@@ -249,6 +249,17 @@ TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regr
   r = run_swirl("mpe " + quote(csv.string()) + " --column tip_heave_m --t0 0.5 --band 1:3", work);
   REQUIRE(r.code == 0);
   CHECK(r.out.find("2.000000") != std::string::npos);
+  {
+    // a header with quoted names (some tools quote every field) reads as the names
+    std::ifstream in(csv);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(0, text.find('\n'), "\"time_s\",\"tip_heave_m\",\"tip_pitch_rad\",\"flat\"");
+    std::ofstream(work / "quoted.csv") << text;
+    const Output q = run_swirl("mpe " + quote((work / "quoted.csv").string()) + " --column tip_heave_m --json", work);
+    INFO(q.err);
+    REQUIRE(q.code == 0);
+    CHECK(nlohmann::json::parse(q.out)["modes"][0]["frequency_hz"].get<double>() == Approx(2.0).epsilon(1e-6));
+  }
 
   struct Bad { std::string args, message; };
   write_signal(work / "nonuniform.csv", 400, 0.01, false);
@@ -265,7 +276,11 @@ TEST_CASE("swirl mpe: table and JSON on a CSV history, bad data exits 2", "[regr
       // session 34: a window edge of nan was ignored (the whole record analysed, exit 0)
       {"mpe " + quote(csv.string()) + " --column tip_heave_m --t0 nan", "--t0 nan: needs a finite time"},
       {"mpe " + quote(csv.string()) + " --column tip_heave_m --t0 2 --t1 1", "needs t0 < t1"},
+      // session 35: a folder was "empty", a column named twice took the first
+      {"mpe " + quote(work.string()) + " --column x", "is a folder, not a CSV file"},
+      {"mpe " + quote((work / "twice.csv").string()) + " --column y", "twice.csv:1: the header names column 'y' twice"},
   };
+  std::ofstream(work / "twice.csv") << "time_s,y,y\n0,1,2\n";
   for (const auto& b : bad) {
     r = run_swirl(b.args, work);
     std::printf("  swirl %s -> exit %d: %s", b.args.c_str(), r.code, r.err.c_str());
@@ -831,4 +846,8 @@ TEST_CASE("a command that fails leaves no earlier run's results beside it, and m
   REQUIRE(run_swirl("modes " + whirl + out, work).code == 0);
   CHECK(fs::exists(work / "out" / "modes.csv"));
   CHECK(!fs::exists(work / "out" / "campbell.csv"));
+  // an empty --rpm is no value, not "no --rpm"
+  const Output empty = run_swirl("modes " + whirl + out + " --rpm ''", work);
+  CHECK(empty.code == 2);
+  CHECK(empty.err.find("--rpm: has no value") != std::string::npos);
 }

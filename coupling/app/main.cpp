@@ -302,7 +302,7 @@ int run(int argc, char** argv) {
   auto* modes_cmd = app.add_subcommand("modes", "structural modes with rotor spin -> modes.csv");
   modes_a.attach(modes_cmd);
   std::string rpm_range;
-  modes_cmd->add_option("--rpm", rpm_range, "A:B:STEP rotor speeds for a Campbell diagram -> campbell.csv");
+  auto* rpm_opt = modes_cmd->add_option("--rpm", rpm_range, "A:B:STEP rotor speeds for a Campbell diagram -> campbell.csv");
   auto* trim_cmd = app.add_subcommand("trim", "propeller collective for the trim condition -> trim.json");
   trim_a.attach(trim_cmd);
   auto* sweep_cmd = app.add_subcommand("sweep", "flutter sweep over speed -> sweep.csv, flutter.json");
@@ -423,6 +423,7 @@ int run(int argc, char** argv) {
     return guarded(c, {"history.csv", "loads.csv"}, [&] { return run_one(c, run_a.quiet, command_line); });
   }
   if (*modes_cmd) {
+    if (rpm_opt->count() > 0 && rpm_range.empty()) throw swirl::InputError("--rpm: has no value (give A:B:STEP)");
     const auto c = modes_a.load();
     return guarded(c, {"modes.csv", "campbell.csv"},
                    [&] { return swirl::coupling::run_modes(c, rpm_range, command_line, modes_a.quiet); });

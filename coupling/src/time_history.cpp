@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -39,6 +40,8 @@ int TimeHistory::column(const std::string& name, const std::string& origin) cons
 }
 
 TimeHistory read_csv(const std::string& file) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) throw InputError(fmt::format("{}: is a folder, not a CSV file", file));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the file", file));
   TimeHistory h;
@@ -53,8 +56,15 @@ TimeHistory read_csv(const std::string& file) {
     if (t.empty() || t[0] == '#') continue;
     std::vector<std::string> cells = split(t);
     if (h.names.empty()) {
-      for (const auto& c : cells)
+      for (auto& c : cells) {
+        // a quoted name ("time_s", as some tools write every field) is the name
+        if (c.size() >= 2 && c.front() == '"' && c.back() == '"') c = c.substr(1, c.size() - 2);
         if (c.empty()) throw InputError(fmt::format("{}:{}: empty column name in the header", file, lineno));
+      }
+      for (std::size_t a = 0; a < cells.size(); ++a)
+        for (std::size_t b = 0; b < a; ++b)
+          if (cells[a] == cells[b])
+            throw InputError(fmt::format("{}:{}: the header names column '{}' twice", file, lineno, cells[a]));
       h.names = cells;
       continue;
     }
