@@ -166,6 +166,27 @@ TEST_CASE("a run that fails before its first output replaces an earlier run's ru
   CHECK(!std::filesystem::exists(dir / "none"));
 }
 
+TEST_CASE("a failed command removes the earlier run's results it finds unchanged, never what it wrote itself", "[unit]") {
+  const auto dir = std::filesystem::path(SWIRL_BINARY_DIR) / "test-scratch" / "earlier_results";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  swirl::output::write_file_atomic(dir / "pk.csv", "an earlier run's\n");
+  swirl::output::write_file_atomic(dir / "pk.json", "an earlier run's\n");
+  swirl::output::write_file_atomic(dir / "mine.csv", "a user's file\n");
+  const auto found = swirl::output::earlier_results(dir, {"pk.csv", "pk.json", "whirl_map.csv"});
+  CHECK(found.size() == 2);  // whirl_map.csv is not there
+  // the failing command rewrites pk.json before it fails (a new file, as every output is written)
+  swirl::output::write_file_atomic(dir / "pk.json", "this run's\n");
+  const auto removed = swirl::output::remove_earlier_results(dir, found);
+  std::printf("removed %zu: %s; pk.json (rewritten) %s, mine.csv %s\n", removed.size(),
+              removed.empty() ? "-" : removed.front().c_str(), std::filesystem::exists(dir / "pk.json") ? "kept" : "removed",
+              std::filesystem::exists(dir / "mine.csv") ? "kept" : "removed");
+  CHECK(removed == std::vector<std::string>{"pk.csv"});
+  CHECK(!std::filesystem::exists(dir / "pk.csv"));
+  CHECK(std::filesystem::exists(dir / "pk.json"));
+  CHECK(std::filesystem::exists(dir / "mine.csv"));
+}
+
 TEST_CASE("command-line ranges A:B:STEP start at A and end at B, also when STEP does not divide B - A", "[unit]") {
   using swirl::coupling::parse_range;
   const auto exact = parse_range("100:150:10", "--speeds", "m/s", false);

@@ -753,7 +753,7 @@ TEST_CASE("swirl check asks what the command asks before it starts: run by defau
   struct Bad {
     std::string args, key;
   };
-  const std::vector<Bad> bad = {
+  std::vector<Bad> bad = {
       {whirl + " --set interaction=none", "key 'interaction': is none: an isolated propeller is flown by"},
       {whirl + " --set propellers.0.rpm=0", "key 'propellers.0.rpm': must be > 0"},
       {whirl + " --set propellers.0.airfoil=NACA2412", "key 'propellers.0.airfoil': no polar table ships"},
@@ -778,6 +778,22 @@ TEST_CASE("swirl check asks what the command asks before it starts: run by defau
       // a step's travel past the particle box (1e300 s: a singular panel system, an "internal error")
       {ar8 + " --set time.dt=1e300", "key 'time.dt': 1e+300 s at 10 m/s is 1e+301 m of free-stream travel a step"},
   };
+  {
+    // (review, session 35) a flexible wing given by sections reached the disc check's read of
+    // wing.chord, an internal error, before the beam's own rule (a constant chord) could say so
+    std::ifstream in(ex + "wing_propeller.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string chord = "  chord: 1.0\n  airfoil: NACA0012\n";
+    REQUIRE(text.find(chord) != std::string::npos);
+    text.replace(text.find(chord), chord.size(),
+                 "  sections: [{y: 0.0, chord: 1.0}, {y: 4.56, chord: 1.0}]\n  airfoil: NACA0012\n");
+    const std::string x_le = "  x_le: 0.0\n";  // per section with sections
+    REQUIRE(text.find(x_le) != std::string::npos);
+    text.erase(text.find(x_le), x_le.size());
+    std::ofstream(work / "sections.yaml") << text;
+  }
+  bad.push_back({quote((work / "sections.yaml").string()) + " --set time.steps=10",
+                 "key 'wing.structure': the beam model needs a rectangular planform with a constant chord"});
   for (const auto& b : bad) {
     const Output k = run_swirl("check " + b.args, work);
     const fs::path out = work / "out";
@@ -791,6 +807,16 @@ TEST_CASE("swirl check asks what the command asks before it starts: run by defau
   }
   // the same case is fine for the commands that fly no propeller aerodynamics of their own
   CHECK(run_swirl("check --for modes " + seed + " --set interaction=none", work).code == 0);
+  Output r0;
+  // (review) propellers as masses only may sit anywhere on the wing; without particles the box
+  // deletes nothing, so a step may travel past it
+  r0 = run_swirl("check " + seed + " --set interaction=none --set trim.condition=none --set propellers.0.collective=40"
+                 " --set propellers.0.pivot_ahead=0 --set propellers.0.hub_ahead=0", work);
+  INFO(r0.err);
+  CHECK(r0.code == 0);
+  r0 = run_swirl("check " + ar8 + " --set wake.particles=false --set wake.box_length=2 --set time.dt=0.25", work);
+  INFO(r0.err);
+  CHECK(r0.code == 0);
   // a sweep asks for its section, and trim for a condition
   Output r = run_swirl("check --for sweep " + whirl, work);
   CHECK(r.code == 2);

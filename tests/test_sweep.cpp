@@ -59,6 +59,7 @@ TEST_CASE("swirl sweep: one run per speed in parallel, finished speeds skipped, 
     const fs::path json = work / "out" / "speed_15" / "run.json";
     auto old = nlohmann::json::parse(std::ifstream(json));
     old["git_commit"] = "0123456789ab";
+    old["build"] = std::string(old["swirl_version"]) + " (commit 0123456789ab)";
     std::ofstream(json) << old.dump(2);
   }
   const Output upgraded = run_swirl(cmd + " --set excitation.force=2000", work);

@@ -153,7 +153,10 @@ int run_mpe(const MpeArgs& a) {
   opt.threshold = a.threshold;
   opt.floor_factor = a.floor_factor;
   opt.pencil_fraction = a.pencil;
-  if (!a.band.empty()) opt.band = parse_band(a.band);
+  // the band filters the modes after the slow pairs are taken out (as swirl sweep does): a slow
+  // pair below fmin is a real pole, not dropped
+  std::optional<std::pair<double, double>> band;
+  if (!a.band.empty()) band = parse_band(a.band);
   swirl::stability::PencilResult r;
   try {
     r = swirl::stability::matrix_pencil(y, dt, opt);
@@ -162,6 +165,10 @@ int run_mpe(const MpeArgs& a) {
   }
   // a pair with less than half a cycle in the window is a drift, not a mode (as swirl sweep takes it)
   swirl::stability::separate_slow_pairs(r, double(n - 1) * dt);
+  if (band)
+    std::erase_if(r.modes, [&](const swirl::stability::PencilMode& m) {
+      return m.frequency_hz < band->first || m.frequency_hz > band->second;
+    });
   if (a.json) {
     nlohmann::json j;
     j["modes"] = nlohmann::json::array();
@@ -243,13 +250,13 @@ template <class F>
 int guarded(const swirl::caseio::Case& c, const std::vector<std::string>& results, F&& command) {
   const std::filesystem::path dir = c.text("output.dir");
   const auto earlier = swirl::output::earlier_run_json(dir);
-  const auto started = std::filesystem::file_time_type::clock::now();
+  const auto earlier_results = swirl::output::earlier_results(dir, results);
   try {
     return command();
   } catch (const swirl::InputError&) {
     throw;
   } catch (...) {
-    const auto removed = swirl::output::remove_earlier_results(dir, results, started);
+    const auto removed = swirl::output::remove_earlier_results(dir, earlier_results);
     swirl::output::replace_stale_run_json(dir, c.to_json(), earlier, removed);
     throw;
   }

@@ -494,13 +494,16 @@ void cross_checks(const Case& c) {
   if (c.has("time.duration") == c.has("time.steps"))
     c.fail("time", "give exactly one of 'time.duration' and 'time.steps'");
   if (c.has("time.duration")) {
-    // a whole number of steps (to rounding), so that the run ends where the case says
+    // a whole number of steps, to a thousandth of a step (a time.dt of 1/60 s written 0.0166667
+    // gives 59.99988 steps in 1 s), so that the run ends where the case says
     const double T = c.real("time.duration"), dt = c.real("time.dt"), n = T / dt;
     const double whole = std::round(n);
-    if (std::isfinite(n) && whole >= 1.0 && std::fabs(n - whole) > 1e-6 * std::max(1.0, n))
-      c.fail("time.duration", fmt::format("{} s is {:.6g} steps of time.dt = {} s, not a whole number: give {:.10g} or "
-                                          "{:.10g} s, or time.steps", T, n, dt, std::max(1.0, std::floor(n)) * dt,
-                                          std::ceil(n) * dt));
+    if (std::isfinite(n) && whole >= 1.0 && std::fabs(n - whole) > 1e-3)
+      c.fail("time.duration",
+             n < 1.0 ? fmt::format("{} s is {:.6g} of a step of time.dt = {} s: give {:.10g} s, or time.steps", T, n,
+                                   dt, dt)
+                     : fmt::format("{} s is {:.6g} steps of time.dt = {} s, not a whole number: give {:.10g} or "
+                                   "{:.10g} s, or time.steps", T, n, dt, std::floor(n) * dt, std::ceil(n) * dt));
   }
 
   const bool wing = c.has("wing");

@@ -14,6 +14,8 @@
 #include <system_error>
 #include <unistd.h>
 
+#include <sys/stat.h>
+
 namespace swirl::output {
 
 void write_file_atomic(const std::filesystem::path& path, const std::string& content) {
@@ -54,10 +56,23 @@ void clear_vtk_snapshots(const std::filesystem::path& dir) {
   if (fs::is_empty(vtk, ec)) fs::remove(vtk, ec);
 }
 
+std::string build_id() {
+  const std::string commit = git_commit();
+  std::string id = fmt::format("{} (commit {})", version(), commit);
+  if (commit == "unknown" || commit.ends_with("-dirty")) {
+    std::error_code ec;
+    const auto t = std::filesystem::last_write_time("/proc/self/exe", ec);
+    id += ec ? std::string(", executable time unknown")
+             : fmt::format(", executable of {}", t.time_since_epoch().count());
+  }
+  return id;
+}
+
 nlohmann::json run_json(const caseio::Case& c, const RunInfo& info) {
   nlohmann::json j;
   j["swirl_version"] = version();
   j["git_commit"] = git_commit();
+  j["build"] = build_id();
   j["simbody_version"] = multibody::simbody_version();
   j["case_file"] = c.file();
   j["command_line"] = info.command_line;
@@ -79,14 +94,35 @@ std::optional<std::filesystem::file_time_type> earlier_run_json(const std::files
   return t;
 }
 
-std::vector<std::string> remove_earlier_results(const std::filesystem::path& dir, const std::vector<std::string>& names,
-                                                std::filesystem::file_time_type started) {
+namespace {
+
+std::optional<ResultFile> identity(const std::filesystem::path& f, const std::string& name) {
+  struct stat st {};
+  if (::stat(f.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+  ResultFile r;
+  r.name = name;
+  r.inode = static_cast<long long>(st.st_ino);
+  r.size = static_cast<long long>(st.st_size);
+  r.mtime_ns = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  return r;
+}
+
+}  // namespace
+
+std::vector<ResultFile> earlier_results(const std::filesystem::path& dir, const std::vector<std::string>& names) {
+  std::vector<ResultFile> out;
+  for (const auto& n : names)
+    if (auto r = identity(dir / n, n)) out.push_back(*r);
+  return out;
+}
+
+std::vector<std::string> remove_earlier_results(const std::filesystem::path& dir, const std::vector<ResultFile>& earlier) {
   std::vector<std::string> removed;
-  for (const auto& n : names) {
+  for (const auto& e : earlier) {
+    const auto now = identity(dir / e.name, e.name);
+    if (!now || now->inode != e.inode || now->size != e.size || now->mtime_ns != e.mtime_ns) continue;  // rewritten
     std::error_code ec;
-    const auto t = std::filesystem::last_write_time(dir / n, ec);
-    if (ec || !(t < started)) continue;  // absent, or this command's own
-    if (std::filesystem::remove(dir / n, ec) && !ec) removed.push_back(n);
+    if (std::filesystem::remove(dir / e.name, ec) && !ec) removed.push_back(e.name);
   }
   return removed;
 }

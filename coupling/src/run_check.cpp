@@ -51,23 +51,26 @@ void check_propellers_flown(const caseio::Case& c, double U) {
   }
 }
 
-// A propeller's disc at rest, the blades' largest chord thick, may not cut through the wing. The
+// A flown propeller's disc at rest, the blades' largest chord thick, may not cut through the wing. The
 // hub as structure_spec places it: pivot_ahead ahead of the elastic axis (a flexible wing) or of
 // the section's quarter chord (a rigid one), the rotor plane hub_ahead further ahead, the shaft
 // along x.
 void check_discs_clear_wing(const caseio::Case& c) {
+  // propellers as masses and gyroscopics only (interaction: none) have no blades in the flow
+  if (c.count("propellers") == 0 || c.text("interaction") == "none") return;
   const aero::WingSpec spec = wing_spec(c);
   const double b = c.real("wing.semi_span");
   for (std::size_t i = 0; i < c.count("propellers"); ++i) {
     const std::string p = fmt::format("propellers.{}", i);
     const double yh = c.real(p + ".span_fraction") * b, R = c.real(p + ".radius");
     double xp = 0.0, zh = 0.0;
+    const aero::WingSection sh = aero::section_at(spec, yh);
     if (c.has("wing.structure")) {
-      xp = c.real("wing.x_le") + c.real("wing.structure.elastic_axis") * c.real("wing.chord");
+      // (the beam's own rules, a constant chord among them, come when the structure is built)
+      xp = sh.x_le + c.real("wing.structure.elastic_axis") * sh.chord;
     } else {
-      const aero::WingSection s = aero::section_at(spec, yh);
-      xp = s.x_le + 0.25 * s.chord * std::cos(s.twist_rad);
-      zh = s.z_le - 0.25 * s.chord * std::sin(s.twist_rad);
+      xp = sh.x_le + 0.25 * sh.chord * std::cos(sh.twist_rad);
+      zh = sh.z_le - 0.25 * sh.chord * std::sin(sh.twist_rad);
     }
     const double xh = xp - c.real(p + ".pivot_ahead") - c.real(p + ".hub_ahead");
     double half = 0.0;  // the blades' axial half-thickness, at most half their chord
@@ -103,7 +106,7 @@ void check_wing_flown(const caseio::Case& c, double U) {
   // a step's free-stream travel beyond the particle box sheds the wake straight out of it (and at
   // time.dt = 1e300 left the wake panels non-finite: a singular surface system at step 0)
   const double travel = U * c.real("time.dt");
-  if (!(travel < c.real("wake.box_length")))
+  if (c.boolean("wake.particles") && !(travel < c.real("wake.box_length")))
     c.fail("time.dt", fmt::format("{} s at {} m/s is {:.4g} m of free-stream travel a step, not less than "
                                   "wake.box_length = {} m, beyond which the wake is deleted: take a smaller time.dt",
                                   c.real("time.dt"), U, travel, c.real("wake.box_length")));

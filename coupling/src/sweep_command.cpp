@@ -25,6 +25,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstring>
+#include <ctime>
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -36,6 +37,11 @@ namespace {
 // are stopped with it, not left running into the output folder.
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
+constexpr std::array<int, 3> kStopSignals = {SIGTERM, SIGINT, SIGHUP};
+void stop_signal_set(sigset_t& set) {
+  sigemptyset(&set);
+  for (int sig : kStopSignals) sigaddset(&set, sig);
+}
 
 class StopSignals {
 public:
@@ -45,16 +51,15 @@ public:
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0;  // no SA_RESTART: waitpid returns EINTR
-    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &sa, &old_[i]);
+    for (std::size_t i = 0; i < kStopSignals.size(); ++i) sigaction(kStopSignals[i], &sa, &old_[i]);
   }
   ~StopSignals() {
-    for (std::size_t i = 0; i < kSignals.size(); ++i) sigaction(kSignals[i], &old_[i], nullptr);
+    for (std::size_t i = 0; i < kStopSignals.size(); ++i) sigaction(kStopSignals[i], &old_[i], nullptr);
   }
   StopSignals(const StopSignals&) = delete;
   StopSignals& operator=(const StopSignals&) = delete;
 
 private:
-  static constexpr std::array<int, 3> kSignals = {SIGTERM, SIGINT, SIGHUP};
   std::array<struct sigaction, 3> old_{};
 };
 
@@ -75,7 +80,7 @@ struct FinishedRun {
   std::string build;        // "version (commit c)"; "" when not recorded
 };
 
-std::string this_build() { return fmt::format("{} (commit {})", version(), git_commit()); }
+std::string this_build() { return output::build_id(); }
 
 std::optional<FinishedRun> finished_run(const fs::path& dir) {
   std::ifstream in(dir / "run.json");
@@ -85,7 +90,9 @@ std::optional<FinishedRun> finished_run(const fs::path& dir) {
     if (j.value("status", "") != "completed") return std::nullopt;
     FinishedRun r;
     if (j.contains("case")) r.the_case = j["case"];
-    if (j.contains("swirl_version") || j.contains("git_commit"))
+    if (j.contains("build") && j["build"].is_string())
+      r.build = j["build"].get<std::string>();
+    else if (j.contains("swirl_version") || j.contains("git_commit"))  // written before session 35
       r.build = fmt::format("{} (commit {})", j.value("swirl_version", "?"), j.value("git_commit", "?"));
     return r;
   } catch (const std::exception&) {
@@ -144,15 +151,23 @@ pid_t launch(const SweepSettings& s, double speed, const fs::path& dir) {
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // the stop signals are blocked over the fork, so that the child never runs the sweep's handler:
+  // it takes the default actions back, then unblocks them, before anything that can wait
+  sigset_t stop, old;
+  stop_signal_set(stop);
+  sigprocmask(SIG_BLOCK, &stop, &old);
   const pid_t pid = fork();
-  if (pid < 0) throw RunError("sweep: cannot start a process");
   if (pid == 0) {
+    for (int sig : kStopSignals) std::signal(sig, SIG_DFL);
+    sigprocmask(SIG_SETMASK, &old, nullptr);
     // the child's messages go to the speed's own log
     FILE* f = std::freopen(log.c_str(), "w", stderr);
     (void)f;
     execv("/proc/self/exe", argv.data());
     std::_Exit(127);
   }
+  sigprocmask(SIG_SETMASK, &old, nullptr);
+  if (pid < 0) throw RunError("sweep: cannot start a process");
   return pid;
 }
 
@@ -262,12 +277,32 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
 
   // --- the runs
   const nlohmann::json this_case = as_run(c.to_json());
-  const StopSignals stop_signals;
   std::map<pid_t, double> running;
   std::map<double, int> exit_code;
   std::size_t next = 0;
+  std::optional<StopSignals> stop_signals(std::in_place);  // over the runs only
+  // a stop signal: the runs in progress are stopped and waited for, then the sweep dies by the
+  // signal itself (a shell loop over sweeps stops too); the speeds finished stay for a re-run
+  auto stop_now = [&]() {
+    const int sig = g_stop_signal;
+    std::string stopped;
+    for (const auto& [p, v] : running) {
+      kill(p, SIGTERM);
+      stopped += fmt::format("{}{} m/s", stopped.empty() ? "" : ", ", v);
+    }
+    for (const auto& [p, v] : running) waitpid(p, nullptr, 0);
+    std::fflush(stdout);
+    std::cerr << fmt::format("swirl: error: sweep: stopped by signal {} ({}); the runs in progress were stopped with "
+                             "it ({}); the speeds finished are kept, and a re-run goes on from them\n",
+                             sig, strsignal(sig), stopped.empty() ? "none" : stopped);
+    stop_signals.reset();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    std::_Exit(128 + sig);
+  };
   while (next < speeds.size() || !running.empty()) {
-    while (next < speeds.size() && static_cast<int>(running.size()) < s.jobs) {
+    if (g_stop_signal) stop_now();
+    while (next < speeds.size() && static_cast<int>(running.size()) < s.jobs && !g_stop_signal) {
       const double v = speeds[next++];
       // a finished speed is kept only when this build ran this very case (the same file, --set
       // values and defaults); otherwise it runs again
@@ -298,24 +333,18 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
         throw;
       }
     }
+    if (g_stop_signal) stop_now();
     if (running.empty()) break;
     int status = 0;
     pid_t pid = -1;
-    if (!g_stop_signal) do {
-        pid = waitpid(-1, &status, 0);
-      } while (pid < 0 && errno == EINTR && !g_stop_signal);
-    if (g_stop_signal) {
-      const int sig = g_stop_signal;
-      std::string stopped;
-      for (const auto& [p, v] : running) {
-        kill(p, SIGTERM);
-        stopped += fmt::format("{}{} m/s", stopped.empty() ? "" : ", ", v);
-      }
-      for (const auto& [p, v] : running) waitpid(p, nullptr, 0);
-      throw RunError(fmt::format("sweep: stopped by signal {} ({}); the runs in progress were stopped with it ({}); "
-                                 "the speeds finished are kept, and a re-run goes on from them",
-                                 sig, strsignal(sig), stopped));
+    // polled, so that a signal arriving between a check and a blocking wait is not missed
+    while (!g_stop_signal) {
+      pid = waitpid(-1, &status, WNOHANG);
+      if (pid != 0 && !(pid < 0 && errno == EINTR)) break;
+      const struct timespec nap = {0, 50'000'000};  // 50 ms
+      nanosleep(&nap, nullptr);
     }
+    if (g_stop_signal) stop_now();
     if (pid < 0) {
       for (const auto& [p, v] : running) kill(p, SIGTERM);
       throw RunError("sweep: waiting for a run failed");
@@ -333,6 +362,9 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
                                  (folder(v) / "swirl.log").string());
     }
   }
+
+  if (g_stop_signal) stop_now();
+  stop_signals.reset();  // the analysis below is short: a signal there acts as usual
 
   // --- the matrix pencil on every completed speed
   // the rotors' blade-passage frequencies (blades x rev/s), whose multiples force the wing
@@ -364,8 +396,8 @@ int run_sweep(const caseio::Case& c, const SweepSettings& s) {
           status.get<std::string>() == "failed before its first output") {
         std::ifstream log(folder(v) / "swirl.log");
         std::string line, last;
-        while (std::getline(log, line))
-          if (line.rfind("swirl: ", 0) == 0) last = line;
+        while (std::getline(log, line))  // its error, not a warning before it
+          if (line.rfind("swirl: error", 0) == 0 || line.rfind("swirl: internal error", 0) == 0) last = line;
         if (!last.empty()) status = last;
       }
       failed.push_back({{"speed_mps", v}, {"exit_code", exit_code[v]}, {"status", status}});

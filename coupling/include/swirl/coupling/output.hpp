@@ -39,6 +39,11 @@ nlohmann::json run_json(const caseio::Case& c, const RunInfo& info);
 
 void write_run_json(const std::filesystem::path& dir, const caseio::Case& c, const RunInfo& info);
 
+/// This build: "version (commit c)", and for a build of uncommitted changes (commit "…-dirty") or
+/// outside git ("unknown") also the executable's modification time, so that two such builds
+/// differ (run.json's `build`; swirl sweep keeps a finished speed only from the same build).
+std::string build_id();
+
 /// The modification time of the run.json in `dir` when a run starts (an earlier run's), if any.
 std::optional<std::filesystem::file_time_type> earlier_run_json(const std::filesystem::path& dir);
 
@@ -51,12 +56,20 @@ bool replace_stale_run_json(const std::filesystem::path& dir, const nlohmann::js
                             std::optional<std::filesystem::file_time_type> earlier,
                             const std::vector<std::string>& removed = {});
 
-/// After a command failed (exit 1): the results it owns (`names`, in `dir`) that are older than
-/// `started` are an earlier run's, which this one would have replaced; they are removed so that
-/// they do not stand beside this failure (a failed trim left the earlier trim.json of another
-/// speed). Results this command wrote before it failed stay. Returns the names removed; never
-/// throws.
-std::vector<std::string> remove_earlier_results(const std::filesystem::path& dir, const std::vector<std::string>& names,
-                                                std::filesystem::file_time_type started);
+/// A result file as a command finds it when it starts: the earlier run's, if any.
+struct ResultFile {
+  std::string name;
+  long long inode = 0, size = 0, mtime_ns = 0;
+};
+
+/// The results a command owns (`names`, in `dir`) that exist when it starts.
+std::vector<ResultFile> earlier_results(const std::filesystem::path& dir, const std::vector<std::string>& names);
+
+/// After a command failed (exit 1): its results found at its start (`earlier`) that are still
+/// the same files, unchanged (inode, size, modification time), are an earlier run's, which this
+/// one would have replaced; they are removed so that they do not stand beside this failure (a
+/// failed trim left the earlier trim.json of another speed). What the command wrote itself
+/// stays. Returns the names removed; never throws.
+std::vector<std::string> remove_earlier_results(const std::filesystem::path& dir, const std::vector<ResultFile>& earlier);
 
 }  // namespace swirl::output
